@@ -39,9 +39,12 @@ pub trait FuzzyInference {
 ///
 /// Create one per system with [`FuzzyInference::new_firing`]; refilling it never
 /// allocates.
-#[derive(Debug, Clone, Default, PartialEq)]
+#[derive(Debug, Clone, Default)]
 pub struct Firing {
+    /// Storage; only the first `len` entries are live. Kept at its full size so that
+    /// refilling writes by index instead of pushing.
     rules: Vec<(usize, f64)>,
+    len: usize,
     num_rules: usize,
 }
 
@@ -50,7 +53,8 @@ impl Firing {
     /// `num_rules` rules.
     pub fn with_capacity(capacity: usize, num_rules: usize) -> Self {
         Self {
-            rules: Vec::with_capacity(capacity),
+            rules: vec![(0, 0.0); capacity],
+            len: 0,
             num_rules,
         }
     }
@@ -58,7 +62,7 @@ impl Firing {
     /// Clears the buffer for a system with `num_rules` rules (for implementors of
     /// [`FuzzyInference`]).
     pub fn reset(&mut self, num_rules: usize) {
-        self.rules.clear();
+        self.len = 0;
         self.num_rules = num_rules;
     }
 
@@ -73,23 +77,28 @@ impl Firing {
                 rules: self.num_rules,
             });
         }
-        self.rules.push((rule, strength));
+        if self.len < self.rules.len() {
+            self.rules[self.len] = (rule, strength);
+        } else {
+            self.rules.push((rule, strength));
+        }
+        self.len += 1;
         Ok(())
     }
 
     /// The fired rules.
     pub fn rules(&self) -> &[(usize, f64)] {
-        &self.rules
+        &self.rules[..self.len]
     }
 
     /// Number of fired rules.
     pub fn len(&self) -> usize {
-        self.rules.len()
+        self.len
     }
 
     /// True when nothing has been fired yet.
     pub fn is_empty(&self) -> bool {
-        self.rules.is_empty()
+        self.len == 0
     }
 
     /// Rule count of the system that filled the buffer.
@@ -110,10 +119,14 @@ impl Firing {
                 got: consequents.len(),
             });
         }
-        if self.rules.is_empty() {
+        if self.len == 0 {
             return Err(Error::EmptyFiring);
         }
-        Ok(self.rules.iter().map(|&(l, phi)| phi * consequents[l]).sum())
+        Ok(self
+            .rules()
+            .iter()
+            .map(|&(l, phi)| phi * consequents[l])
+            .sum())
     }
 
     /// Adds `scale * phi_l` to `target[l]` for every fired rule: the gradient step of
@@ -129,7 +142,7 @@ impl Firing {
                 got: target.len(),
             });
         }
-        for &(l, phi) in &self.rules {
+        for &(l, phi) in self.rules() {
             target[l] += scale * phi;
         }
         Ok(())
@@ -314,7 +327,11 @@ impl RuleGrid {
             .zip(labels)
             .map(|(p, label)| format!("{} is {}", p.name(), label))
             .collect();
-        Ok(format!("IF {} THEN {:.6}", premise.join(" AND "), consequent))
+        Ok(format!(
+            "IF {} THEN {:.6}",
+            premise.join(" AND "),
+            consequent
+        ))
     }
 
     /// Dense firing strengths of every rule (a reference for tests; allocates).
@@ -371,27 +388,34 @@ impl FuzzyInference for RuleGrid {
     #[inline]
     fn fire(&self, inputs: &[f64], firing: &mut Firing) -> Result<(), Error> {
         self.check_inputs(inputs)?;
-        let rules = &mut firing.rules;
-        rules.clear();
+        let max = 1usize << self.inputs.len();
+        if firing.rules.len() < max {
+            // A buffer not made by `new_firing`: grow once, then never again.
+            firing.rules.resize(max, (0, 0.0));
+        }
         firing.num_rules = self.num_rules;
-        rules.push((0, 1.0));
+        let buf = &mut firing.rules[..];
+        buf[0] = (0, 1.0);
+        let mut m = 1;
         for ((p, &stride), &x) in self.inputs.iter().zip(&self.strides).zip(inputs) {
             let [(i, mu_i), (j, mu_j)] = p.active_unchecked_nan(x);
-            let m = rules.len();
             if mu_j == 0.0 || mu_i == 0.0 {
-                // Exactly one set is active (on a peak or saturated).
-                let (set, _) = if mu_j == 0.0 { (i, mu_i) } else { (j, mu_j) };
-                for entry in rules.iter_mut() {
-                    entry.0 += set * stride;
+                // Exactly one set is active (on a peak or saturated): no split.
+                let offset = if mu_j == 0.0 { i } else { j } * stride;
+                for entry in &mut buf[..m] {
+                    entry.0 += offset;
                 }
             } else {
-                for e in 0..m {
-                    let (rule, strength) = rules[e];
-                    rules[e] = (rule + i * stride, strength * mu_i);
-                    rules.push((rule + j * stride, strength * mu_j));
+                let (head, tail) = buf.split_at_mut(m);
+                for (low, high) in head.iter_mut().zip(tail.iter_mut()) {
+                    let (rule, strength) = *low;
+                    *low = (rule + i * stride, strength * mu_i);
+                    *high = (rule + j * stride, strength * mu_j);
                 }
+                m *= 2;
             }
         }
+        firing.len = m;
         Ok(())
     }
 }

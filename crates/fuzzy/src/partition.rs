@@ -29,7 +29,7 @@ pub struct Partition {
     name: String,
     peaks: Vec<f64>,
     labels: Vec<String>,
-    /// `Some((lo, 1 / step))` when the peaks are evenly spaced: O(1) lookup.
+    /// `Some((lo, step))` when the peaks are evenly spaced: O(1) lookup.
     uniform: Option<(f64, f64)>,
 }
 
@@ -114,9 +114,7 @@ impl Partition {
         let step = (hi - lo) / (n - 1) as f64;
         let mut peaks: Vec<f64> = (0..n).map(|i| lo + step * i as f64).collect();
         peaks[n - 1] = hi;
-        let mut p = Self::from_peaks(peaks)?;
-        p.uniform = Some((lo, 1.0 / step));
-        Ok(p)
+        Self::from_peaks(peaks)
     }
 
     /// Sets peaking at the given strictly increasing, finite `peaks`.
@@ -134,12 +132,27 @@ impl Partition {
             }
         }
         let labels = default_labels(peaks.len());
+        let uniform = Self::detect_uniform(&peaks);
         Ok(Self {
             name: String::from("x"),
             peaks,
             labels,
-            uniform: None,
+            uniform,
         })
+    }
+
+    /// `Some((lo, step))` if the peaks are evenly spaced (to 1e-12 of the width), so
+    /// that a partition read back from a file gets the O(1) lookup again.
+    fn detect_uniform(peaks: &[f64]) -> Option<(f64, f64)> {
+        let n = peaks.len();
+        let (lo, hi) = (peaks[0], peaks[n - 1]);
+        let step = (hi - lo) / (n - 1) as f64;
+        let tolerance = 1e-12 * (hi - lo);
+        let even = peaks
+            .iter()
+            .enumerate()
+            .all(|(i, &p)| (p - (lo + step * i as f64)).abs() <= tolerance);
+        (even && step.is_finite() && step > 0.0).then_some((lo, step))
     }
 
     /// Replaces the labels (one per set).
@@ -250,8 +263,10 @@ impl Partition {
     pub(crate) fn active_unchecked_nan(&self, x: f64) -> [(usize, f64); 2] {
         let n = self.peaks.len();
         let (i, frac) = match self.uniform {
-            Some((lo, inv_step)) => {
-                let t = ((x - lo) * inv_step).clamp(0.0, (n - 1) as f64);
+            Some((lo, step)) => {
+                // Division, not multiplication by 1/step: hand-computable values
+                // (6 / 10 = 0.6) come out exact.
+                let t = ((x - lo) / step).clamp(0.0, (n - 1) as f64);
                 // `t` is clamped, so the cast cannot overflow; NaN casts to 0.
                 let i = (t as usize).min(n - 2);
                 (i, (t - i as f64).clamp(0.0, 1.0))
