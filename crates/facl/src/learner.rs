@@ -1,0 +1,154 @@
+//! The narrow interface an agent drives: [`Learner`], with [`Action`] and
+//! [`Transition`].
+
+/// The action chosen for a state: the greedy output `a` of the actor (eq. 5) and the
+/// explored action `a' = a + eps` actually sent to the environment (eq. 8).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Action {
+    /// `a_t`, the actor's output.
+    pub greedy: f64,
+    /// `a'_t = a_t + eps`, the action to apply.
+    pub explored: f64,
+}
+
+impl Action {
+    /// An action without exploration (`a' = a`).
+    pub fn greedy(value: f64) -> Self {
+        Self {
+            greedy: value,
+            explored: value,
+        }
+    }
+
+    /// The exploration noise `eps = a' - a` that eq. (12) multiplies in.
+    #[inline]
+    pub fn exploration(&self) -> f64 {
+        self.explored - self.greedy
+    }
+}
+
+/// One step of experience `(s_t, a_t, r_t, s_{t+1})`.
+#[derive(Debug, Clone, Copy)]
+pub struct Transition<'a> {
+    /// `s_t`, the state the action was chosen in.
+    pub state: &'a [f64],
+    /// The action returned by [`Learner::act`] for `state`.
+    pub action: Action,
+    /// `r_t`, the reward received.
+    pub reward: f64,
+    /// `s_{t+1}`, the state reached. Not read when `terminal` is set.
+    pub next_state: &'a [f64],
+    /// `s_{t+1}` ends the episode: its value is taken as 0 (eq. 4).
+    pub terminal: bool,
+}
+
+impl<'a> Transition<'a> {
+    /// A transition (all fields in order).
+    pub fn new(
+        state: &'a [f64],
+        action: Action,
+        reward: f64,
+        next_state: &'a [f64],
+        terminal: bool,
+    ) -> Self {
+        Self {
+            state,
+            action,
+            reward,
+            next_state,
+            terminal,
+        }
+    }
+}
+
+/// A learner that an agent drives step by step: choose an action for a state, then
+/// learn from the transition it led to.
+///
+/// This is all an SK-FACL agent needs; [`Facl`](crate::Facl) implements it, and so
+/// can a learner with eligibility traces (it clears them in
+/// [`Learner::start_episode`]) or a fuzzy Q-learner (its "greedy" action is the
+/// arg-max, its "explored" one the action taken).
+///
+/// ```
+/// use rand::SeedableRng;
+/// use rand_chacha::ChaCha8Rng;
+/// use skfacl_facl::{Facl, FaclParams, Learner, Transition};
+///
+/// fn one_step<L: Learner>(learner: &mut L, rng: &mut ChaCha8Rng) -> Result<f64, L::Error> {
+///     let (s, s_next) = ([1.0, 0.2, 0.0], [0.5, 0.1, 0.0]);
+///     let action = learner.act(&s, rng)?;
+///     let reward = -action.explored.abs();
+///     learner.learn(&Transition::new(&s, action, reward, &s_next, false))
+/// }
+///
+/// let mut facl = Facl::new(Facl::paper_grid(), FaclParams::default().check()?);
+/// let mut rng = ChaCha8Rng::seed_from_u64(7);
+/// let delta = one_step(&mut facl, &mut rng)?;
+/// assert!(delta.is_finite());
+/// # Ok::<(), skfacl_facl::Error>(())
+/// ```
+pub trait Learner {
+    /// What can go wrong (bad input, divergence).
+    type Error: std::error::Error + Send + Sync + 'static;
+
+    /// Greedy and explored action for `state`.
+    ///
+    /// # Errors
+    /// A state the learner cannot evaluate (wrong length, NaN), or a non-finite
+    /// output.
+    fn act<R: rand::Rng + ?Sized>(
+        &mut self,
+        state: &[f64],
+        rng: &mut R,
+    ) -> Result<Action, Self::Error>;
+
+    /// Learn from one transition; returns the TD error.
+    ///
+    /// # Errors
+    /// Bad input, or an update that would make a parameter non-finite (the learner
+    /// is then left as before the call).
+    fn learn(&mut self, transition: &Transition<'_>) -> Result<f64, Self::Error>;
+
+    /// Called at the start of every episode (default: nothing; a traces learner clears
+    /// its traces).
+    fn start_episode(&mut self) {}
+}
+
+impl<L: Learner + ?Sized> Learner for &mut L {
+    type Error = L::Error;
+
+    fn act<R: rand::Rng + ?Sized>(
+        &mut self,
+        state: &[f64],
+        rng: &mut R,
+    ) -> Result<Action, Self::Error> {
+        (**self).act(state, rng)
+    }
+
+    fn learn(&mut self, transition: &Transition<'_>) -> Result<f64, Self::Error> {
+        (**self).learn(transition)
+    }
+
+    fn start_episode(&mut self) {
+        (**self).start_episode();
+    }
+}
+
+#[cfg(test)]
+#[allow(
+    clippy::float_cmp,
+    reason = "hand-computed values are exact dyadic rationals"
+)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn exploration_is_the_difference() {
+        let a = Action {
+            greedy: 0.25,
+            explored: 0.75,
+        };
+        assert_eq!(a.exploration(), 0.5);
+        assert_eq!(Action::greedy(0.3).exploration(), 0.0);
+    }
+}

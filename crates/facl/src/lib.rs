@@ -1,0 +1,63 @@
+//! # skfacl-facl
+//!
+//! Fuzzy actor–critic learning (FACL, paper section 2.2): an actor and a critic that
+//! share one zero-order TSK fuzzy inference system and its firing strengths
+//! (eqs. 5 and 10), Gaussian exploration (eq. 8), and TD(0) updates of both
+//! consequent vectors (eqs. 4 and 12).
+//!
+//! It sits between `skfacl-fuzzy` (the rule grid, [`FuzzyInference`]) and `sk-facl`,
+//! which adds the Apollonius-circle knowledge controller and drives a learner through
+//! the narrow [`Learner`] trait.
+//!
+//! - [`Learner`], [`Action`], [`Transition`]: choose `(a, a')` for a state, learn from
+//!   one transition. Other learners (eligibility traces, fuzzy Q-learning) implement
+//!   the same trait.
+//! - [`Facl`]: the learner, generic over the FIS; [`Facl::paper_grid`] is the paper's
+//!   3 x 3 grid (27 rules, 8 firing). Each state is fuzzified once, steps do not
+//!   allocate, and divergence is an [`Error::Diverged`] instead of NaN.
+//! - [`FaclParams`] -> [`FaclParams::check`] -> [`FaclValidParams`]: hyperparameters,
+//!   defaulting to the paper's `alpha_L = beta_L = 0.001`, `gamma = 0.93`,
+//!   `sigma = 0.02`.
+//! - Policy files: [`Facl::save`], [`Facl::load`], [`Facl::load_expecting`]
+//!   (versioned JSON, atomic writes, [`PolicyFile`]) and [`Facl::rule_table`].
+//!
+//! ```
+//! use rand::SeedableRng;
+//! use rand_chacha::ChaCha8Rng;
+//! use skfacl_facl::{Facl, FaclParams, Learner, Transition};
+//!
+//! // A one-step task whose best action is 0.3 everywhere: reward -(a' - 0.3)^2.
+//! let params = FaclParams::default()
+//!     .with_critic_rate(0.2)
+//!     .with_actor_rate(0.2)
+//!     .with_sigma(0.3)
+//!     .check()?;
+//! let mut facl = Facl::new(Facl::paper_grid(), params);
+//! let mut rng = ChaCha8Rng::seed_from_u64(42);
+//! let state = [1.0, -0.2, 0.4];
+//! for _ in 0..5_000 {
+//!     let action = facl.act(&state, &mut rng)?;
+//!     let reward = -(action.explored - 0.3).powi(2);
+//!     facl.learn(&Transition::new(&state, action, reward, &state, true))?;
+//! }
+//! assert!((facl.greedy(&state)? - 0.3).abs() < 0.05);
+//! println!("{}", facl.rule_table());
+//! # Ok::<(), skfacl_facl::Error>(())
+//! ```
+//!
+//! Where the paper is ambiguous (equal learning rates despite `beta_L < alpha_L`,
+//! Algorithm 1's "12 consequents"), the reading taken is documented on the item and
+//! in `docs/paper-mapping.md`.
+
+mod error;
+mod facl;
+mod learner;
+mod params;
+mod policy;
+
+pub use error::{Error, Quantity};
+pub use facl::Facl;
+pub use learner::{Action, Learner, Transition};
+pub use params::{FaclParams, FaclValidParams};
+pub use policy::{POLICY_FORMAT, POLICY_VERSION, PolicyFile};
+pub use skfacl_fuzzy::{Firing, FuzzyInference, RuleGrid};

@@ -1,0 +1,288 @@
+//! Hyperparameters: the plain [`FaclParams`] and the validated [`FaclValidParams`].
+
+use serde::{Deserialize, Serialize};
+
+use crate::Error;
+
+/// Hyperparameters of the fuzzy actor–critic learner, unchecked.
+///
+/// Defaults are the paper's (section 5.2): `alpha_L = 0.001`, `beta_L = 0.001`,
+/// `gamma = 0.93`, `sigma = 0.02`. Turn them into [`FaclValidParams`] with
+/// [`FaclParams::check`]; only validated parameters reach the learner.
+///
+/// Missing fields take their defaults when deserialised.
+///
+/// ```
+/// use skfacl_facl::FaclParams;
+/// let params = FaclParams::default().with_sigma(0.1).check()?;
+/// assert_eq!(params.sigma(), 0.1);
+/// assert_eq!(params.gamma(), 0.93);
+/// # Ok::<(), skfacl_facl::Error>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct FaclParams {
+    /// `alpha_L`, the critic's learning rate (eq. 11), in `(0, 1)`.
+    pub critic_rate: f64,
+    /// `beta_L`, the actor's learning rate (eq. 9), in `(0, 1)`.
+    pub actor_rate: f64,
+    /// `gamma`, the discount factor (eq. 2), in `[0, 1]`.
+    pub gamma: f64,
+    /// `sigma`, the standard deviation of the exploration noise (eq. 8), `>= 0`.
+    /// `sigma = 0` gives `eps = 0` exactly: the actor then never moves.
+    pub sigma: f64,
+    /// Enforce the paper's `beta_L < alpha_L` (section 2.2, "to prevent instability
+    /// in the actor"), relaxed to `beta_L <= alpha_L` because the paper's own
+    /// experiments use `beta_L = alpha_L = 0.001`. Off by default: without it any
+    /// rates in `(0, 1)` are accepted.
+    pub strict: bool,
+}
+
+impl Default for FaclParams {
+    fn default() -> Self {
+        Self {
+            critic_rate: 0.001,
+            actor_rate: 0.001,
+            gamma: 0.93,
+            sigma: 0.02,
+            strict: false,
+        }
+    }
+}
+
+impl FaclParams {
+    /// The paper's values (the same as [`Default`]).
+    pub fn paper() -> Self {
+        Self::default()
+    }
+
+    /// Sets `alpha_L`, the critic's learning rate.
+    #[must_use]
+    pub fn with_critic_rate(mut self, critic_rate: f64) -> Self {
+        self.critic_rate = critic_rate;
+        self
+    }
+
+    /// Sets `beta_L`, the actor's learning rate.
+    #[must_use]
+    pub fn with_actor_rate(mut self, actor_rate: f64) -> Self {
+        self.actor_rate = actor_rate;
+        self
+    }
+
+    /// Sets the discount factor `gamma`.
+    #[must_use]
+    pub fn with_gamma(mut self, gamma: f64) -> Self {
+        self.gamma = gamma;
+        self
+    }
+
+    /// Sets the exploration standard deviation `sigma`.
+    #[must_use]
+    pub fn with_sigma(mut self, sigma: f64) -> Self {
+        self.sigma = sigma;
+        self
+    }
+
+    /// Turns strict mode (`beta_L <= alpha_L`) on or off.
+    #[must_use]
+    pub fn with_strict(mut self, strict: bool) -> Self {
+        self.strict = strict;
+        self
+    }
+
+    /// Validates the parameters.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParam`] naming the first bad field: a learning rate outside the
+    /// open interval `(0, 1)`, `gamma` outside `[0, 1]`, `sigma` negative or infinite,
+    /// any NaN. In strict mode, [`Error::ActorFasterThanCritic`] if
+    /// `actor_rate > critic_rate`.
+    pub fn check(&self) -> Result<FaclValidParams, Error> {
+        let open_unit = |field, value: f64| {
+            if value > 0.0 && value < 1.0 {
+                Ok(())
+            } else {
+                Err(Error::InvalidParam {
+                    field,
+                    value,
+                    expected: "a number in the open interval (0, 1)",
+                })
+            }
+        };
+        open_unit("critic_rate", self.critic_rate)?;
+        open_unit("actor_rate", self.actor_rate)?;
+        if !(0.0..=1.0).contains(&self.gamma) {
+            return Err(Error::InvalidParam {
+                field: "gamma",
+                value: self.gamma,
+                expected: "a number in the closed interval [0, 1]",
+            });
+        }
+        if !(self.sigma >= 0.0 && self.sigma.is_finite()) {
+            return Err(Error::InvalidParam {
+                field: "sigma",
+                value: self.sigma,
+                expected: "a finite number >= 0",
+            });
+        }
+        if self.strict && self.actor_rate > self.critic_rate {
+            return Err(Error::ActorFasterThanCritic {
+                actor_rate: self.actor_rate,
+                critic_rate: self.critic_rate,
+            });
+        }
+        Ok(FaclValidParams(*self))
+    }
+}
+
+/// Hyperparameters that passed [`FaclParams::check`]; the only kind the learner
+/// accepts.
+///
+/// Serialises as [`FaclParams`] and is validated again when deserialised.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "FaclParams", into = "FaclParams")]
+pub struct FaclValidParams(FaclParams);
+
+impl Default for FaclValidParams {
+    /// The paper's values, known to be valid.
+    fn default() -> Self {
+        Self(FaclParams::default())
+    }
+}
+
+impl TryFrom<FaclParams> for FaclValidParams {
+    type Error = Error;
+    fn try_from(params: FaclParams) -> Result<Self, Error> {
+        params.check()
+    }
+}
+
+impl From<FaclValidParams> for FaclParams {
+    fn from(valid: FaclValidParams) -> Self {
+        valid.0
+    }
+}
+
+impl FaclValidParams {
+    /// The unchecked parameters these were built from.
+    pub fn params(&self) -> &FaclParams {
+        &self.0
+    }
+
+    /// `alpha_L`, the critic's learning rate.
+    pub fn critic_rate(&self) -> f64 {
+        self.0.critic_rate
+    }
+
+    /// `beta_L`, the actor's learning rate.
+    pub fn actor_rate(&self) -> f64 {
+        self.0.actor_rate
+    }
+
+    /// The discount factor `gamma`.
+    pub fn gamma(&self) -> f64 {
+        self.0.gamma
+    }
+
+    /// The exploration standard deviation `sigma`.
+    pub fn sigma(&self) -> f64 {
+        self.0.sigma
+    }
+
+    /// Whether strict mode was asked for.
+    pub fn strict(&self) -> bool {
+        self.0.strict
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn field_of(err: Error) -> &'static str {
+        match err {
+            Error::InvalidParam { field, .. } => field,
+            other => panic!("expected InvalidParam, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn defaults_are_the_papers_and_valid() {
+        let p = FaclParams::default();
+        assert_eq!(
+            (p.critic_rate, p.actor_rate, p.gamma, p.sigma, p.strict),
+            (0.001, 0.001, 0.93, 0.02, false)
+        );
+        assert_eq!(p.check().unwrap(), FaclValidParams::default());
+        // Equal rates pass strict mode too: only beta_L > alpha_L is rejected.
+        assert!(p.with_strict(true).check().is_ok());
+    }
+
+    #[test]
+    fn each_bad_field_is_named_with_its_value() {
+        let base = FaclParams::default();
+        for (params, field, value) in [
+            (base.with_critic_rate(0.0), "critic_rate", 0.0),
+            (base.with_critic_rate(1.0), "critic_rate", 1.0),
+            (base.with_critic_rate(f64::NAN), "critic_rate", f64::NAN),
+            (base.with_actor_rate(-0.1), "actor_rate", -0.1),
+            (
+                base.with_actor_rate(f64::INFINITY),
+                "actor_rate",
+                f64::INFINITY,
+            ),
+            (base.with_gamma(1.5), "gamma", 1.5),
+            (base.with_gamma(-1e-9), "gamma", -1e-9),
+            (base.with_gamma(f64::NAN), "gamma", f64::NAN),
+            (base.with_sigma(-0.01), "sigma", -0.01),
+            (base.with_sigma(f64::INFINITY), "sigma", f64::INFINITY),
+            (base.with_sigma(f64::NAN), "sigma", f64::NAN),
+        ] {
+            let err = params.check().unwrap_err();
+            let msg = err.to_string();
+            assert!(msg.contains(field), "{msg}");
+            assert!(msg.contains(&value.to_string()), "{msg}");
+            assert_eq!(field_of(err), field);
+        }
+    }
+
+    #[test]
+    fn boundary_values_are_accepted() {
+        let base = FaclParams::default();
+        assert!(base.with_gamma(0.0).check().is_ok());
+        assert!(base.with_gamma(1.0).check().is_ok());
+        assert!(base.with_sigma(0.0).check().is_ok());
+        assert!(base.with_critic_rate(0.999_999).check().is_ok());
+    }
+
+    #[test]
+    fn strict_mode_rejects_a_faster_actor_only() {
+        let fast_actor = FaclParams::default()
+            .with_actor_rate(0.01)
+            .with_critic_rate(0.001);
+        assert!(fast_actor.check().is_ok());
+        match fast_actor.with_strict(true).check() {
+            Err(Error::ActorFasterThanCritic {
+                actor_rate,
+                critic_rate,
+            }) => assert_eq!((actor_rate, critic_rate), (0.01, 0.001)),
+            other => panic!("{other:?}"),
+        }
+        let slow_actor = fast_actor.with_actor_rate(0.0001).with_strict(true);
+        assert!(slow_actor.check().is_ok());
+    }
+
+    #[test]
+    fn serde_round_trip_and_validation_on_load() {
+        let valid = FaclParams::default().with_gamma(0.5).check().unwrap();
+        let json = serde_json::to_string(&valid).unwrap();
+        let back: FaclValidParams = serde_json::from_str(&json).unwrap();
+        assert_eq!(back, valid);
+        let partial: FaclParams = serde_json::from_str(r#"{"sigma": 0.5}"#).unwrap();
+        assert_eq!(partial, FaclParams::default().with_sigma(0.5));
+        let bad = serde_json::from_str::<FaclValidParams>(r#"{"gamma": 2.0}"#);
+        assert!(bad.unwrap_err().to_string().contains("gamma"));
+        assert!(serde_json::from_str::<FaclParams>(r#"{"gama": 0.5}"#).is_err());
+    }
+}

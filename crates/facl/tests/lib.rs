@@ -1,0 +1,13 @@
+//! Integration tests of `skfacl-facl`: the update rule against a dense second
+//! derivation, learning on tasks with a known best action, determinism, divergence
+//! detection, bad inputs and policy files.
+
+// Exact comparisons are the point here: hand-computed dyadic values, saturated
+// memberships and bit-identical round trips.
+#![allow(clippy::float_cmp)]
+
+mod divergence;
+mod learning;
+mod policy_files;
+mod properties;
+mod strategies;

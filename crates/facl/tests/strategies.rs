@@ -1,0 +1,68 @@
+//! Shared proptest strategies and helpers.
+
+use proptest::prelude::*;
+use skfacl_facl::{FaclParams, FaclValidParams};
+use skfacl_fuzzy::{Partition, RuleGrid};
+
+/// A partition with 2..=5 sets, uniform or with irregular peaks.
+pub fn partition() -> impl Strategy<Value = Partition> {
+    let uniform = (-5.0..5.0f64, 0.5..10.0f64, 2usize..=5)
+        .prop_map(|(lo, width, n)| Partition::uniform(lo, lo + width, n).expect("valid"));
+    let irregular =
+        (-5.0..5.0f64, prop::collection::vec(0.1..4.0f64, 1..=4)).prop_map(|(start, gaps)| {
+            let mut peaks = vec![start];
+            for g in gaps {
+                let last = *peaks.last().expect("non-empty");
+                peaks.push(last + g);
+            }
+            Partition::from_peaks(peaks).expect("increasing")
+        });
+    prop_oneof![uniform, irregular]
+}
+
+/// A grid of 1..=3 inputs.
+pub fn grid() -> impl Strategy<Value = RuleGrid> {
+    prop::collection::vec(partition(), 1..=3).prop_map(|p| RuleGrid::new(p).expect("valid"))
+}
+
+/// A state component: mostly inside the partitions, sometimes far outside.
+pub fn component() -> impl Strategy<Value = f64> {
+    prop_oneof![8 => -8.0..8.0f64, 1 => -1e3..1e3f64, 1 => Just(f64::INFINITY)]
+}
+
+/// A grid, its consequents (actor, critic) and two states.
+pub fn setup() -> impl Strategy<Value = (RuleGrid, Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>)> {
+    grid().prop_flat_map(|g| {
+        let (k, m) = (
+            skfacl_fuzzy::FuzzyInference::num_inputs(&g),
+            skfacl_fuzzy::FuzzyInference::num_rules(&g),
+        );
+        (
+            Just(g),
+            prop::collection::vec(-2.0..2.0f64, m),
+            prop::collection::vec(-5.0..5.0f64, m),
+            prop::collection::vec(component(), k),
+            prop::collection::vec(component(), k),
+        )
+    })
+}
+
+/// Valid hyperparameters with test-sized rates.
+pub fn params() -> impl Strategy<Value = FaclValidParams> {
+    (0.001..0.9f64, 0.001..0.9f64, 0.0..=1.0f64, 0.0..1.0f64).prop_map(
+        |(alpha, beta, gamma, sigma)| {
+            FaclParams::default()
+                .with_critic_rate(alpha)
+                .with_actor_rate(beta)
+                .with_gamma(gamma)
+                .with_sigma(sigma)
+                .check()
+                .expect("valid by construction")
+        },
+    )
+}
+
+/// Bit patterns of a slice, for exact comparisons.
+pub fn bits(values: &[f64]) -> Vec<u64> {
+    values.iter().map(|v| v.to_bits()).collect()
+}
