@@ -1,0 +1,58 @@
+//! The crate's error type.
+
+/// Everything that can go wrong when building geometry or evaluating a guide law.
+///
+/// Every variant names the offending field (or derived quantity) and its value, so a
+/// message can be shown to a user as is.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// An input is NaN or infinite.
+    #[error("{field} must be finite, got {value}")]
+    NonFinite {
+        /// Name of the field, e.g. `"evader_heading"` or `"pursuer.x"`.
+        field: &'static str,
+        /// The value that was passed.
+        value: f64,
+    },
+    /// A speed, duration or ratio that must be non-negative is negative.
+    #[error("{field} must be >= 0, got {value}")]
+    Negative {
+        /// Name of the field, e.g. `"pursuer_speed"`, `"dt"`, `"lead_time"`, `"zeta"`.
+        field: &'static str,
+        /// The value that was passed.
+        value: f64,
+    },
+    /// A law or construction divides by a speed that is zero.
+    #[error("{field} must be > 0 here (it is divided by), got {value}")]
+    ZeroSpeed {
+        /// `"pursuer_speed"` or `"evader_speed"`.
+        field: &'static str,
+        /// The value that was passed (`0.0` or `-0.0`).
+        value: f64,
+    },
+    /// The proportional-navigation gain is not finite and positive.
+    #[error("gain N must be finite and > 0, got {value}")]
+    InvalidGain {
+        /// The gain that was passed.
+        value: f64,
+    },
+    /// Pursuer and evader coincide where the construction needs a line of sight
+    /// (the zeta = 1 bisector of two equal points is the whole plane).
+    #[error("pursuer and evader coincide at ({x}, {y}); the construction needs distinct points")]
+    CoincidentPositions {
+        /// Shared x coordinate.
+        x: f64,
+        /// Shared y coordinate.
+        y: f64,
+    },
+    /// Finite inputs produced a quantity that overflows `f64` (for example the
+    /// difference of two positions near `f64::MAX`).
+    #[error("{quantity} overflows f64 (got {value}) for these finite inputs")]
+    Overflow {
+        /// Name of the derived quantity, e.g. `"evader - pursuer"`.
+        quantity: &'static str,
+        /// The non-finite value it came out as.
+        value: f64,
+    },
+}

@@ -1,0 +1,222 @@
+//! The `GuideLaw` trait and the two laws that need no geometry beyond the line of
+//! sight: pure pursuit and a fixed heading.
+
+use crate::angle::wrap_angle;
+use crate::{Engagement, Error};
+
+/// A guide law: maps an engagement to a commanded heading.
+///
+/// Contract: for any engagement, either a finite heading in `(-pi, pi]` or a typed
+/// [`Error`]. Every law in this crate starts by calling [`Engagement::check`], so a
+/// NaN or infinite field, or a negative speed or `dt`, is an error whatever the law
+/// would have read.
+///
+/// Closures `Fn(&Engagement) -> Result<f64, Error>` are guide laws, so a new law is
+/// one line; their output is wrapped to `(-pi, pi]`, and a non-finite output becomes
+/// [`Error::NonFinite`] (`"closure heading"`), so the contract holds for them too.
+///
+/// ```
+/// use skfacl_apollonius::{Engagement, Error, GuideLaw, Point2, PurePursuit};
+///
+/// // Pure pursuit, offset by a fixed lead of 0.1 rad.
+/// let lead = |e: &Engagement| -> Result<f64, Error> { Ok(PurePursuit.heading(e)? + 0.1) };
+/// let e = Engagement {
+///     pursuer: Point2::new(0.0, 0.0),
+///     pursuer_heading: 0.0,
+///     evader: Point2::new(0.0, 10.0),
+///     evader_heading: 0.0,
+///     pursuer_speed: 1.0,
+///     evader_speed: 1.0,
+///     dt: 0.1,
+/// };
+/// assert!((lead.heading(&e)? - (std::f64::consts::FRAC_PI_2 + 0.1)).abs() < 1e-12);
+/// # Ok::<(), Error>(())
+/// ```
+pub trait GuideLaw {
+    /// Commanded heading in radians (wrapped to `(-pi, pi]`).
+    ///
+    /// # Errors
+    /// Whatever the law documents; at least the errors of [`Engagement::check`].
+    fn heading(&self, engagement: &Engagement) -> Result<f64, Error>;
+}
+
+impl<F: Fn(&Engagement) -> Result<f64, Error>> GuideLaw for F {
+    fn heading(&self, engagement: &Engagement) -> Result<f64, Error> {
+        let heading = self(engagement)?;
+        if heading.is_finite() {
+            Ok(wrap_angle(heading))
+        } else {
+            Err(Error::NonFinite {
+                field: "closure heading",
+                value: heading,
+            })
+        }
+    }
+}
+
+impl GuideLaw for Box<dyn GuideLaw + '_> {
+    fn heading(&self, engagement: &Engagement) -> Result<f64, Error> {
+        (**self).heading(engagement)
+    }
+}
+
+impl GuideLaw for Box<dyn GuideLaw + Send + Sync + '_> {
+    fn heading(&self, engagement: &Engagement) -> Result<f64, Error> {
+        (**self).heading(engagement)
+    }
+}
+
+/// Pure pursuit: head at the evader's current position, `theta = beta`.
+///
+/// Needs no speed. Coincident positions return the evader's heading (wrapped):
+/// sitting on the evader, matching its direction is the only sensible command.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct PurePursuit;
+
+impl GuideLaw for PurePursuit {
+    /// # Errors
+    /// [`Engagement::check`]'s errors; [`Error::Overflow`] when `E - P` overflows.
+    fn heading(&self, e: &Engagement) -> Result<f64, Error> {
+        e.check()?;
+        Ok(match e.sight()? {
+            Some(sight) => sight.beta,
+            None => wrap_angle(e.evader_heading),
+        })
+    }
+}
+
+/// A constant absolute heading, whatever the engagement: the neutral law for a
+/// learner that commands the absolute heading itself (`Fixed::zero()` plus the
+/// actor's output is the actor's output).
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(
+        try_from = "crate::serde_impl::FixedSpec",
+        into = "crate::serde_impl::FixedSpec"
+    )
+)]
+pub struct Fixed {
+    angle: f64,
+}
+
+impl Fixed {
+    /// A law that always commands `heading` (stored wrapped to `(-pi, pi]`).
+    ///
+    /// # Errors
+    /// [`Error::NonFinite`] (`"heading"`) for NaN or an infinity.
+    pub fn new(heading: f64) -> Result<Self, Error> {
+        if !heading.is_finite() {
+            return Err(Error::NonFinite {
+                field: "heading",
+                value: heading,
+            });
+        }
+        Ok(Self {
+            angle: wrap_angle(heading),
+        })
+    }
+
+    /// The law that always commands heading 0.
+    #[must_use]
+    pub const fn zero() -> Self {
+        Self { angle: 0.0 }
+    }
+
+    /// The commanded heading.
+    #[must_use]
+    pub fn angle(&self) -> f64 {
+        self.angle
+    }
+}
+
+impl Default for Fixed {
+    fn default() -> Self {
+        Self::zero()
+    }
+}
+
+impl GuideLaw for Fixed {
+    /// # Errors
+    /// [`Engagement::check`]'s errors (the engagement is checked for uniformity with
+    /// the other laws even though the heading does not depend on it).
+    fn heading(&self, e: &Engagement) -> Result<f64, Error> {
+        e.check()?;
+        Ok(self.angle)
+    }
+}
+
+#[cfg(test)]
+#[allow(clippy::float_cmp)] // exact values by construction are compared exactly
+mod tests {
+    use super::*;
+    use nalgebra::Point2;
+    use std::f64::consts::PI;
+
+    fn engagement() -> Engagement {
+        Engagement {
+            pursuer: Point2::new(1.0, 1.0),
+            pursuer_heading: 0.5,
+            evader: Point2::new(1.0, -4.0),
+            evader_heading: 2.0,
+            pursuer_speed: 45.0,
+            evader_speed: 50.0,
+            dt: 0.1,
+        }
+    }
+
+    #[test]
+    fn pure_pursuit_points_at_the_evader() {
+        assert!((PurePursuit.heading(&engagement()).unwrap() + PI / 2.0).abs() < 1e-15);
+        let mut e = engagement();
+        e.evader = e.pursuer;
+        e.evader_heading = 7.0;
+        assert!((PurePursuit.heading(&e).unwrap() - wrap_angle(7.0)).abs() < 1e-15);
+        e.pursuer_speed = 0.0;
+        assert!(PurePursuit.heading(&e).is_ok());
+    }
+
+    #[test]
+    fn fixed_law() {
+        assert_eq!(Fixed::zero().heading(&engagement()), Ok(0.0));
+        let f = Fixed::new(3.0 * PI).unwrap();
+        assert!((f.angle() - PI).abs() < 1e-12);
+        assert!(matches!(
+            Fixed::new(f64::NAN),
+            Err(Error::NonFinite {
+                field: "heading",
+                ..
+            })
+        ));
+        let mut e = engagement();
+        e.dt = f64::NAN;
+        assert!(matches!(
+            Fixed::zero().heading(&e),
+            Err(Error::NonFinite { field: "dt", .. })
+        ));
+    }
+
+    #[test]
+    fn closure_output_is_wrapped_and_nan_rejected() {
+        let spin = |_: &Engagement| -> Result<f64, Error> { Ok(3.0 * PI / 2.0) };
+        assert!((spin.heading(&engagement()).unwrap() + PI / 2.0).abs() < 1e-12);
+        let broken = |_: &Engagement| -> Result<f64, Error> { Ok(f64::NAN) };
+        assert!(matches!(
+            broken.heading(&engagement()),
+            Err(Error::NonFinite {
+                field: "closure heading",
+                ..
+            })
+        ));
+    }
+
+    #[test]
+    fn boxed_laws_dispatch() {
+        let laws: Vec<Box<dyn GuideLaw>> = vec![Box::new(PurePursuit), Box::new(Fixed::zero())];
+        let e = engagement();
+        assert!((laws[0].heading(&e).unwrap() + PI / 2.0).abs() < 1e-15);
+        assert_eq!(laws[1].heading(&e), Ok(0.0));
+    }
+}

@@ -1,0 +1,180 @@
+//! Serde shapes of the validated types: deserialising goes through the same
+//! constructors as code does, so an invalid file is a typed error, not a bad value.
+//!
+//! The structs are `pub` inside a private module so they can appear in the serde
+//! attributes of public types without becoming part of the API.
+
+use nalgebra::Point2;
+use serde::{Deserialize, Serialize};
+
+use crate::{Apollonius, ApolloniusCircle, CaptureCone, Error, Fixed, ProportionalNavigation};
+
+/// `Apollonius` on disk: `{ "lead_time": null | seconds }`.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ApolloniusSpec {
+    #[serde(default)]
+    lead_time: Option<f64>,
+}
+
+impl TryFrom<ApolloniusSpec> for Apollonius {
+    type Error = Error;
+    fn try_from(spec: ApolloniusSpec) -> Result<Self, Error> {
+        spec.lead_time.map_or(Ok(Self::new()), Self::with_lead_time)
+    }
+}
+
+impl From<Apollonius> for ApolloniusSpec {
+    fn from(law: Apollonius) -> Self {
+        Self {
+            lead_time: law.lead_time(),
+        }
+    }
+}
+
+/// `ProportionalNavigation` on disk: `{ "gain": N }`.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ProportionalNavigationSpec {
+    gain: f64,
+}
+
+impl TryFrom<ProportionalNavigationSpec> for ProportionalNavigation {
+    type Error = Error;
+    fn try_from(spec: ProportionalNavigationSpec) -> Result<Self, Error> {
+        Self::new(spec.gain)
+    }
+}
+
+impl From<ProportionalNavigation> for ProportionalNavigationSpec {
+    fn from(law: ProportionalNavigation) -> Self {
+        Self { gain: law.gain() }
+    }
+}
+
+/// `Fixed` on disk: `{ "heading": radians }`.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FixedSpec {
+    heading: f64,
+}
+
+impl TryFrom<FixedSpec> for Fixed {
+    type Error = Error;
+    fn try_from(spec: FixedSpec) -> Result<Self, Error> {
+        Self::new(spec.heading)
+    }
+}
+
+impl From<Fixed> for FixedSpec {
+    fn from(law: Fixed) -> Self {
+        Self {
+            heading: law.angle(),
+        }
+    }
+}
+
+/// `CaptureCone` on disk: `{ "zeta": ratio }`.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ConeSpec {
+    zeta: f64,
+}
+
+impl TryFrom<ConeSpec> for CaptureCone {
+    type Error = Error;
+    fn try_from(spec: ConeSpec) -> Result<Self, Error> {
+        Self::new(spec.zeta)
+    }
+}
+
+impl From<CaptureCone> for ConeSpec {
+    fn from(cone: CaptureCone) -> Self {
+        Self { zeta: cone.zeta() }
+    }
+}
+
+/// `ApolloniusCircle` on disk: its inputs; the locus is recomputed on load.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CircleSpec {
+    pursuer: Point2<f64>,
+    evader: Point2<f64>,
+    zeta: f64,
+}
+
+impl TryFrom<CircleSpec> for ApolloniusCircle {
+    type Error = Error;
+    fn try_from(spec: CircleSpec) -> Result<Self, Error> {
+        Self::new(spec.pursuer, spec.evader, spec.zeta)
+    }
+}
+
+impl From<ApolloniusCircle> for CircleSpec {
+    fn from(circle: ApolloniusCircle) -> Self {
+        Self {
+            pursuer: circle.pursuer(),
+            evader: circle.evader(),
+            zeta: circle.zeta(),
+        }
+    }
+}
+
+#[cfg(test)]
+#[allow(clippy::float_cmp)] // exact values by construction are compared exactly
+mod tests {
+    use super::*;
+    use serde::de::value::{Error as ValueError, MapDeserializer};
+
+    fn from_pairs<T: for<'de> Deserialize<'de>>(
+        pairs: Vec<(&'static str, f64)>,
+    ) -> Result<T, ValueError> {
+        T::deserialize(MapDeserializer::new(pairs.into_iter()))
+    }
+
+    #[test]
+    fn laws_are_validated_on_load() {
+        let pn: ProportionalNavigation = from_pairs(vec![("gain", 3.0)]).unwrap();
+        assert_eq!(pn.gain(), 3.0);
+        let err = from_pairs::<ProportionalNavigation>(vec![("gain", -3.0)]).unwrap_err();
+        assert!(
+            err.to_string().contains("gain N must be finite and > 0"),
+            "{err}"
+        );
+
+        let fixed: Fixed = from_pairs(vec![("heading", 1.0)]).unwrap();
+        assert_eq!(fixed.angle(), 1.0);
+        assert!(from_pairs::<Fixed>(vec![("heading", f64::NAN)]).is_err());
+
+        // serde's value deserializers cannot feed an Option field, so the optional
+        // lead time is checked through the same TryFrom the derive calls.
+        let law = Apollonius::try_from(ApolloniusSpec {
+            lead_time: Some(2.0),
+        })
+        .unwrap();
+        assert_eq!(law.lead_time(), Some(2.0));
+        let err = Apollonius::try_from(ApolloniusSpec {
+            lead_time: Some(-2.0),
+        })
+        .unwrap_err();
+        assert!(err.to_string().contains("lead_time"), "{err}");
+        let default: Apollonius = from_pairs(vec![]).unwrap();
+        assert_eq!(default.lead_time(), None);
+
+        let cone: CaptureCone = from_pairs(vec![("zeta", 0.5)]).unwrap();
+        assert_eq!(cone.zeta(), 0.5);
+        assert!(from_pairs::<CaptureCone>(vec![("zeta", -0.5)]).is_err());
+        assert!(from_pairs::<Fixed>(vec![("heading", 1.0), ("extra", 2.0)]).is_err());
+    }
+
+    #[test]
+    fn specs_round_trip_through_into() {
+        let spec = ProportionalNavigationSpec::from(ProportionalNavigation::new(4.0).unwrap());
+        let back = ProportionalNavigation::try_from(spec).unwrap();
+        assert_eq!(back.gain(), 4.0);
+        let circle =
+            ApolloniusCircle::new(Point2::new(1.0, 2.0), Point2::new(-3.0, 0.5), 0.8).unwrap();
+        let again = ApolloniusCircle::try_from(CircleSpec::from(circle)).unwrap();
+        assert_eq!(again, circle);
+    }
+}

@@ -1,0 +1,119 @@
+//! Every law commutes with rigid motions of the whole scene.
+
+use std::f64::consts::PI;
+
+use proptest::prelude::*;
+use skfacl_apollonius::{Engagement, Point2, Vector2};
+
+use crate::strategies::{
+    SCENE, all_laws, angle_close, away_from_boundaries, engagement, relative_laws,
+};
+
+/// Rotates the scene by `rho` about the origin and then translates it by `shift`.
+fn moved(e: &Engagement, rho: f64, shift: Vector2<f64>) -> Engagement {
+    let (s, c) = rho.sin_cos();
+    let turn = |p: Point2<f64>| Point2::new(c * p.x - s * p.y, s * p.x + c * p.y) + shift;
+    Engagement {
+        pursuer: turn(e.pursuer),
+        pursuer_heading: e.pursuer_heading + rho,
+        evader: turn(e.evader),
+        evader_heading: e.evader_heading + rho,
+        ..*e
+    }
+}
+
+/// Mirrors the scene in the x axis.
+fn mirrored(e: &Engagement) -> Engagement {
+    Engagement {
+        pursuer: Point2::new(e.pursuer.x, -e.pursuer.y),
+        pursuer_heading: -e.pursuer_heading,
+        evader: Point2::new(e.evader.x, -e.evader.y),
+        evader_heading: -e.evader_heading,
+        ..*e
+    }
+}
+
+proptest! {
+    #[test]
+    fn heading_rotates_with_the_scene(
+        e in engagement(),
+        rho in -PI..PI,
+        sx in -SCENE..SCENE,
+        sy in -SCENE..SCENE,
+    ) {
+        prop_assume!(away_from_boundaries(&e, 1e-6));
+        let f = moved(&e, rho, Vector2::new(sx, sy));
+        for (name, law) in relative_laws() {
+            let before = law.heading(&e).unwrap();
+            let after = law.heading(&f).unwrap();
+            prop_assert!(angle_close(after, before + rho, 1e-7),
+                "{name}: {after} vs {before} + {rho}");
+        }
+    }
+
+    #[test]
+    fn heading_is_translation_invariant(e in engagement(), sx in -SCENE..SCENE, sy in -SCENE..SCENE) {
+        prop_assume!(away_from_boundaries(&e, 1e-6));
+        let f = moved(&e, 0.0, Vector2::new(sx, sy));
+        for (name, law) in all_laws() {
+            let before = law.heading(&e).unwrap();
+            let after = law.heading(&f).unwrap();
+            prop_assert!(angle_close(after, before, 1e-7), "{name}: {after} vs {before}");
+        }
+    }
+
+    #[test]
+    fn heading_mirrors_under_reflection(e in engagement()) {
+        prop_assume!(away_from_boundaries(&e, 1e-6));
+        let f = mirrored(&e);
+        for (name, law) in relative_laws() {
+            let before = law.heading(&e).unwrap();
+            let after = law.heading(&f).unwrap();
+            prop_assert!(angle_close(after, -before, 1e-7), "{name}: {after} vs -{before}");
+        }
+    }
+
+    /// Scaling every speed by k and dt by 1/k leaves the geometry of every law
+    /// unchanged (only ratios and the lead distance `v_e dt` matter), down to tiny
+    /// and up to huge speeds.
+    #[test]
+    fn speed_scale_invariance(e in engagement(), exponent in -200_i32..200) {
+        prop_assume!(away_from_boundaries(&e, 1e-6));
+        let k = 10f64.powi(exponent);
+        let f = Engagement {
+            pursuer_speed: e.pursuer_speed * k,
+            evader_speed: e.evader_speed * k,
+            dt: e.dt / k,
+            ..e
+        };
+        for (name, law) in all_laws() {
+            if name.starts_with("apollonius(") {
+                continue; // a fixed lead time is not rescaled
+            }
+            let before = law.heading(&e).unwrap();
+            let after = law.heading(&f).unwrap();
+            prop_assert!(angle_close(after, before, 1e-9), "{name}: {after} vs {before} at k = {k}");
+        }
+    }
+}
+
+/// The absolute `Fixed` law ignores rotations on purpose.
+#[test]
+fn fixed_law_is_absolute() {
+    let e = Engagement {
+        pursuer: Point2::new(1.0, 2.0),
+        pursuer_heading: 0.3,
+        evader: Point2::new(-4.0, 7.0),
+        evader_heading: 2.0,
+        pursuer_speed: 45.0,
+        evader_speed: 50.0,
+        dt: 0.1,
+    };
+    let law = skfacl_apollonius::Fixed::new(0.7).unwrap();
+    use skfacl_apollonius::GuideLaw;
+    assert_eq!(
+        law.heading(&moved(&e, 1.0, Vector2::new(5.0, 5.0))),
+        Ok(0.7)
+    );
+    assert_eq!(law.heading(&mirrored(&e)), Ok(0.7));
+}

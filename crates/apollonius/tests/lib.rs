@@ -1,0 +1,9 @@
+//! Integration tests of skfacl-apollonius: one binary built from the modules below.
+
+#![allow(clippy::float_cmp)] // some expected values are exact by construction
+
+mod edge_cases;
+mod geometry;
+mod intercept;
+mod invariance;
+mod strategies;
