@@ -1,0 +1,847 @@
+//! Scenarios: start states, speeds, model error, horizon; presets, TOML and validation.
+
+use std::fs;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
+
+use nalgebra::Point2;
+use serde::{Deserialize, Serialize};
+
+use crate::error::Error;
+use crate::evader::BehaviourSpec;
+
+/// Default time step (s): the paper's 200 s chase is 200 steps of eq. (1).
+pub const DEFAULT_DT: f64 = 1.0;
+/// Default horizon (s): section 5.1, "the simulated time was set to 200 s".
+pub const DEFAULT_HORIZON: f64 = 200.0;
+
+fn default_dt() -> f64 {
+    DEFAULT_DT
+}
+fn default_horizon() -> f64 {
+    DEFAULT_HORIZON
+}
+
+/// A complete description of one pursuit-evasion game (paper section 2.1).
+///
+/// A scenario is plain data: it is (de)serialised with serde (TOML files through
+/// [`Scenario::load`], [`Scenario::save`], [`Scenario::from_toml_str`] and
+/// [`Scenario::to_toml`]; unknown keys are rejected) and checked by
+/// [`Scenario::validate`], which [`PursuitGame::new`](crate::PursuitGame::new) calls.
+///
+/// Truth and knowledge are kept apart. `speed` of a pursuer is its *nominal* speed
+/// `v_p`, the number the paper quotes; what the simulation really moves it at and
+/// what it believes about itself and the evader follow from [`Scenario::delta_v`]
+/// (the paper's named speed error) or from its own [`PursuerSpec::model_error`]; see
+/// [`Scenario::pursuer_speeds`].
+///
+/// ```
+/// use skfacl_pursuit_game::{DvReading, Scenario};
+///
+/// let s = Scenario::case1().with_speed_error(DvReading::EstimateOwn, 0.3);
+/// let speeds = s.pursuer_speeds()?;
+/// assert_eq!(speeds[0].true_speed, 45.0);
+/// assert!((speeds[0].believed_speed - 58.5).abs() < 1e-12); // (1 + 0.3) * 45
+/// let back = skfacl_pursuit_game::Scenario::from_toml_str(&s.to_toml()?)?;
+/// assert_eq!(back, s);
+/// # Ok::<(), skfacl_pursuit_game::Error>(())
+/// ```
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// Time step `dt` (s) of eq. (1); default 1.
+    #[serde(default = "default_dt")]
+    pub dt: f64,
+    /// Episode length (s); default 200. The episode lasts `floor(horizon / dt)` steps
+    /// (with a 1e-9 step tolerance, so 200 / 1 and 20 / 0.1 both give whole steps).
+    #[serde(default = "default_horizon")]
+    pub horizon: f64,
+    /// Capture distance `d_c` (section 2.1). `None` (the default) runs every episode
+    /// to the horizon, as the paper's minimum-distance results do.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub capture_distance: Option<f64>,
+    /// How capture is tested when [`Scenario::capture_distance`] is set.
+    #[serde(default)]
+    pub capture_check: CaptureCheck,
+    /// The paper's named speed error `Delta v`, applied to every pursuer that has no
+    /// [`PursuerSpec::model_error`] of its own. Default: no error.
+    #[serde(default)]
+    pub delta_v: DeltaV,
+    /// Optional random perturbation of the start state, drawn by `reset(seed)`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub start_noise: Option<StartNoise>,
+    /// The evader `E_0`.
+    pub evader: EvaderSpec,
+    /// The pursuers `P_0, P_1, ...` (at least one).
+    pub pursuers: Vec<PursuerSpec>,
+}
+
+/// Start state and behaviour of the evader.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EvaderSpec {
+    /// Start position `(x_E0, y_E0)`, written `[x, y]` in TOML.
+    pub position: Point2<f64>,
+    /// Start heading `theta_E0` (rad, counter-clockwise from +x).
+    pub heading: f64,
+    /// Constant speed `v_e` (the truth; every pursuer measures it, section 2.1
+    /// assumption 2, unless its model error says otherwise).
+    pub speed: f64,
+    /// How the evader picks its heading; default a straight line.
+    #[serde(default)]
+    pub behaviour: BehaviourSpec,
+}
+
+/// Start state, nominal speed and optional model error of one pursuer.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PursuerSpec {
+    /// Start position `(x_Pi, y_Pi)`, written `[x, y]` in TOML.
+    pub position: Point2<f64>,
+    /// Start heading `theta_Pi` (rad).
+    pub heading: f64,
+    /// Nominal speed `v_p`: the paper's constant pursuer speed.
+    pub speed: f64,
+    /// This pursuer's own model error. When set it *replaces* the scenario-wide
+    /// [`Scenario::delta_v`] for this pursuer.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub model_error: Option<ModelError>,
+}
+
+/// When a capture is detected (only used when a capture distance is set).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CaptureCheck {
+    /// The paper's reading (section 2.1): capture when the distance at a step instant
+    /// `t_k` is `<= d_c`; the capture time is that instant.
+    #[default]
+    Sampled,
+    /// Capture when the straight-line segment between two step instants comes within
+    /// `d_c`; the capture time is the first contact inside the step. The positions
+    /// reported are still those at the end of the step.
+    Continuous,
+}
+
+/// Which quantity the paper's "`Delta v = 30 % v_p`" perturbs (section 5.1).
+///
+/// Every reading makes the pursuer *optimistic*: it acts as if it were relatively
+/// faster than it is, so its Apollonius circle is too large.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DvReading {
+    /// Actuation error (the default): the pursuer believes `v_p` and knows `v_e`, but
+    /// really moves at `(1 - dv) v_p` (31.5 for `v_p = 45`, `dv = 0.3`).
+    #[default]
+    Actuation,
+    /// Own-speed estimate error: it moves at `v_p` but believes `(1 + dv) v_p`.
+    EstimateOwn,
+    /// Evader-speed estimate error: it moves at and believes `v_p`, but believes the
+    /// evader's speed is `v_e - dv * v_p`.
+    EstimateEvader,
+}
+
+/// The paper's named speed error: a [`DvReading`] and the fraction `dv` of `v_p`.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DeltaV {
+    /// Which quantity is perturbed; default [`DvReading::Actuation`].
+    #[serde(default)]
+    pub reading: DvReading,
+    /// `dv` as a fraction of the pursuer's nominal speed, in `[0, 1)`; 0 is Case 1's
+    /// "no velocity estimation error", 0.3 is Cases 2 and 3.
+    #[serde(default)]
+    pub fraction: f64,
+}
+
+impl DeltaV {
+    /// No speed error (Case 1).
+    pub const NONE: Self = Self {
+        reading: DvReading::Actuation,
+        fraction: 0.0,
+    };
+
+    /// The general [`ModelError`] this named error amounts to for a pursuer of
+    /// nominal speed `nominal_speed`.
+    pub fn model_error(&self, nominal_speed: f64) -> ModelError {
+        let dv = self.fraction;
+        let mut error = ModelError::default();
+        match self.reading {
+            DvReading::Actuation => error.actuation.factor = 1.0 - dv,
+            DvReading::EstimateOwn => error.own_estimate.factor = 1.0 + dv,
+            DvReading::EstimateEvader => error.evader_estimate.offset = -dv * nominal_speed,
+        }
+        error
+    }
+}
+
+/// An affine distortion `factor * x + offset` of a speed: `factor` is a
+/// multiplicative error, `offset` an additive one. The identity is `factor = 1`,
+/// `offset = 0` (the defaults).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SpeedDistortion {
+    /// Multiplicative error; default 1.
+    #[serde(default = "one")]
+    pub factor: f64,
+    /// Additive error (same unit as speed); default 0.
+    #[serde(default)]
+    pub offset: f64,
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+impl Default for SpeedDistortion {
+    fn default() -> Self {
+        Self::IDENTITY
+    }
+}
+
+impl SpeedDistortion {
+    /// No distortion.
+    pub const IDENTITY: Self = Self {
+        factor: 1.0,
+        offset: 0.0,
+    };
+
+    /// `factor * speed + offset`.
+    pub fn apply(&self, speed: f64) -> f64 {
+        self.factor * speed + self.offset
+    }
+}
+
+/// General model error of one pursuer: truth (actuation) and knowledge (estimates)
+/// distorted separately.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ModelError {
+    /// True speed = `actuation.apply(v_p)`: what the simulation moves it at.
+    #[serde(default)]
+    pub actuation: SpeedDistortion,
+    /// Believed own speed = `own_estimate.apply(v_p)`.
+    #[serde(default)]
+    pub own_estimate: SpeedDistortion,
+    /// Believed evader speed = `evader_estimate.apply(v_e)`.
+    #[serde(default)]
+    pub evader_estimate: SpeedDistortion,
+}
+
+/// The resolved truth and knowledge of one pursuer's speeds.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct PursuerSpeeds {
+    /// Speed the simulation moves the pursuer at.
+    pub true_speed: f64,
+    /// Speed the pursuer believes it has (hand this to a guide law).
+    pub believed_speed: f64,
+    /// Speed the pursuer believes the evader has (hand this to a guide law).
+    pub believed_evader_speed: f64,
+}
+
+/// Uniform perturbation of the start state, drawn by
+/// [`reset(seed)`](crate::Environment::reset) from
+/// `ChaCha8Rng::seed_from_u64(seed)`.
+///
+/// For each agent in the order evader, pursuer 0, pursuer 1, ..., the draws are
+/// `dx`, `dy` in `[-position, position)` and `dheading` in `[-heading, heading)`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StartNoise {
+    /// Half-width of the uniform offset per axis (same unit as positions), `>= 0`.
+    #[serde(default)]
+    pub position: f64,
+    /// Half-width of the uniform heading offset (rad), `>= 0`.
+    #[serde(default)]
+    pub heading: f64,
+}
+
+const TOML_HEADER: &str = "\
+# skfacl pursuit-game scenario. Positions in length units, speeds in units/s, times in s,
+# angles in rad (counter-clockwise from +x). Unknown keys are rejected.
+# delta_v.reading: actuation | estimate_own | estimate_evader; fraction in [0, 1).
+# capture_check: sampled | continuous.
+# evader.behaviour.kind: straight | scripted (changes = [{ time, heading }]) | smart.
+";
+
+/// Names accepted by [`Scenario::preset`].
+pub const PRESETS: [&str; 3] = ["case1", "case2", "case3"];
+
+impl Scenario {
+    /// Paper Case 1 (section 5.1, Fig. 9): `P0 = (2500, -1500)` heading 0,
+    /// `P1 = (3200, 2500)` heading 3 rad, `E0 = (-500, -500)` heading 0.25 rad,
+    /// `v_p = 45`, `v_e = 50`, 200 s, straight-line evader, no speed error.
+    pub fn case1() -> Self {
+        Self {
+            dt: DEFAULT_DT,
+            horizon: DEFAULT_HORIZON,
+            capture_distance: None,
+            capture_check: CaptureCheck::Sampled,
+            delta_v: DeltaV::NONE,
+            start_noise: None,
+            evader: EvaderSpec {
+                position: Point2::new(-500.0, -500.0),
+                heading: 0.25,
+                speed: 50.0,
+                behaviour: BehaviourSpec::Straight,
+            },
+            pursuers: vec![
+                PursuerSpec {
+                    position: Point2::new(2500.0, -1500.0),
+                    heading: 0.0,
+                    speed: 45.0,
+                    model_error: None,
+                },
+                PursuerSpec {
+                    position: Point2::new(3200.0, 2500.0),
+                    heading: 3.0,
+                    speed: 45.0,
+                    model_error: None,
+                },
+            ],
+        }
+    }
+
+    /// Paper Case 2 (sections 5.1 Fig. 10 and 5.2): Case 1 with
+    /// `Delta v = 30 % v_p`, actuation reading (see [`DvReading`]).
+    pub fn case2() -> Self {
+        Self::case1().with_speed_error(DvReading::Actuation, 0.3)
+    }
+
+    /// Paper Case 3 (section 5.3, Fig. 16): Case 2 with a smart evader that turns
+    /// away twice (see [`SmartEvaderParams::case3`](crate::SmartEvaderParams::case3)
+    /// for the chosen trigger distance, cooldown and turn rule).
+    pub fn case3() -> Self {
+        let mut s = Self::case2();
+        s.evader.behaviour = BehaviourSpec::Smart(crate::evader::SmartEvaderParams::case3());
+        s
+    }
+
+    /// A preset by name: one of [`PRESETS`] (`"case1"`, `"case2"`, `"case3"`).
+    pub fn preset(name: &str) -> Result<Self, Error> {
+        match name {
+            "case1" => Ok(Self::case1()),
+            "case2" => Ok(Self::case2()),
+            "case3" => Ok(Self::case3()),
+            _ => Err(Error::UnknownPreset {
+                name: name.to_owned(),
+                known: PRESETS.join(", "),
+            }),
+        }
+    }
+
+    /// Sets the scenario-wide named speed error (`reading`, fraction `dv`). Checked
+    /// by [`Scenario::validate`], not here.
+    #[must_use]
+    pub fn with_speed_error(mut self, reading: DvReading, fraction: f64) -> Self {
+        self.delta_v = DeltaV { reading, fraction };
+        self
+    }
+
+    /// Sets (or clears) the capture distance.
+    #[must_use]
+    pub fn with_capture_distance(mut self, capture_distance: Option<f64>) -> Self {
+        self.capture_distance = capture_distance;
+        self
+    }
+
+    /// Sets (or clears) the start perturbation.
+    #[must_use]
+    pub fn with_start_noise(mut self, start_noise: Option<StartNoise>) -> Self {
+        self.start_noise = start_noise;
+        self
+    }
+
+    /// Sets the time step (s).
+    #[must_use]
+    pub fn with_dt(mut self, dt: f64) -> Self {
+        self.dt = dt;
+        self
+    }
+
+    /// Sets the horizon (s).
+    #[must_use]
+    pub fn with_horizon(mut self, horizon: f64) -> Self {
+        self.horizon = horizon;
+        self
+    }
+
+    /// Sets the evader's behaviour.
+    #[must_use]
+    pub fn with_evader_behaviour(mut self, behaviour: BehaviourSpec) -> Self {
+        self.evader.behaviour = behaviour;
+        self
+    }
+
+    /// Number of steps of an episode that is not ended early by a capture:
+    /// `floor(horizon / dt)` with a tolerance of 1e-9 step. Meaningful for a valid
+    /// scenario only.
+    pub fn num_steps(&self) -> usize {
+        // Saturating float-to-int cast: an absurd ratio gives usize::MAX, not UB.
+        (self.horizon / self.dt + 1e-9).floor() as usize
+    }
+
+    /// Resolves every pursuer's true and believed speeds (truth versus knowledge).
+    ///
+    /// A pursuer with its own [`PursuerSpec::model_error`] uses it; the others use
+    /// [`DeltaV::model_error`] of [`Scenario::delta_v`]. Fails when a resolved speed
+    /// is not positive, naming it (`pursuers[0].believed_evader_speed = -1`).
+    pub fn pursuer_speeds(&self) -> Result<Vec<PursuerSpeeds>, Error> {
+        self.pursuers
+            .iter()
+            .enumerate()
+            .map(|(i, p)| self.resolve_speeds(i, p))
+            .collect()
+    }
+
+    fn resolve_speeds(&self, index: usize, pursuer: &PursuerSpec) -> Result<PursuerSpeeds, Error> {
+        let error = pursuer
+            .model_error
+            .unwrap_or_else(|| self.delta_v.model_error(pursuer.speed));
+        let speeds = PursuerSpeeds {
+            true_speed: error.actuation.apply(pursuer.speed),
+            believed_speed: error.own_estimate.apply(pursuer.speed),
+            believed_evader_speed: error.evader_estimate.apply(self.evader.speed),
+        };
+        let prefix = format!("pursuers[{index}]");
+        positive(&format!("{prefix}.true_speed"), speeds.true_speed)?;
+        positive(&format!("{prefix}.believed_speed"), speeds.believed_speed)?;
+        positive(
+            &format!("{prefix}.believed_evader_speed"),
+            speeds.believed_evader_speed,
+        )?;
+        Ok(speeds)
+    }
+
+    /// Checks every field; the error names the first offending one.
+    ///
+    /// Rules: finite positions and headings; positive finite speeds (a pursuer faster
+    /// than the evader is allowed); `dt > 0`; `horizon >= dt`; capture distance, if
+    /// set, positive; `delta_v.fraction` in `[0, 1)`; model-error factors and offsets
+    /// finite and the resolved speeds positive; start noise finite and `>= 0`; at
+    /// least one pursuer; a valid evader behaviour; and no pursuer already within the
+    /// capture distance at the (unperturbed) start. NaN fails every rule.
+    pub fn validate(&self) -> Result<(), Error> {
+        positive("dt", self.dt)?;
+        positive("horizon", self.horizon)?;
+        if self.horizon < self.dt {
+            return Err(Error::HorizonShorterThanStep {
+                horizon: self.horizon,
+                dt: self.dt,
+            });
+        }
+        if let Some(dc) = self.capture_distance {
+            positive("capture_distance", dc)?;
+        }
+        let dv = self.delta_v.fraction;
+        if !(0.0..1.0).contains(&dv) {
+            return Err(Error::OutOfRange {
+                field: "delta_v.fraction".into(),
+                value: dv,
+                range: "[0, 1)",
+            });
+        }
+        if let Some(noise) = &self.start_noise {
+            non_negative("start_noise.position", noise.position)?;
+            non_negative("start_noise.heading", noise.heading)?;
+        }
+        point("evader.position", &self.evader.position)?;
+        finite("evader.heading", self.evader.heading)?;
+        positive("evader.speed", self.evader.speed)?;
+        self.evader.behaviour.validate("evader.behaviour")?;
+        if self.pursuers.is_empty() {
+            return Err(Error::NoPursuers);
+        }
+        for (i, p) in self.pursuers.iter().enumerate() {
+            let prefix = format!("pursuers[{i}]");
+            point(&format!("{prefix}.position"), &p.position)?;
+            finite(&format!("{prefix}.heading"), p.heading)?;
+            positive(&format!("{prefix}.speed"), p.speed)?;
+            if let Some(error) = &p.model_error {
+                for (name, d) in [
+                    ("actuation", &error.actuation),
+                    ("own_estimate", &error.own_estimate),
+                    ("evader_estimate", &error.evader_estimate),
+                ] {
+                    finite(&format!("{prefix}.model_error.{name}.factor"), d.factor)?;
+                    finite(&format!("{prefix}.model_error.{name}.offset"), d.offset)?;
+                }
+            }
+            self.resolve_speeds(i, p)?;
+        }
+        if let Some(dc) = self.capture_distance {
+            for (i, p) in self.pursuers.iter().enumerate() {
+                let distance = (p.position - self.evader.position).norm();
+                if distance <= dc {
+                    return Err(Error::CapturedAtStart {
+                        pursuer: i,
+                        distance,
+                        capture_distance: dc,
+                    });
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Parses and validates a scenario from TOML text. Unknown keys are rejected.
+    pub fn from_toml_str(text: &str) -> Result<Self, Error> {
+        let scenario: Self = toml::from_str(text)?;
+        scenario.validate()?;
+        Ok(scenario)
+    }
+
+    /// The scenario as TOML text, e.g. to write a preset out as a template. Every
+    /// set field is written, defaults included; a comment header lists the optional
+    /// keys that are unset, so the file documents itself.
+    pub fn to_toml(&self) -> Result<String, Error> {
+        let mut text = String::from(TOML_HEADER);
+        if self.capture_distance.is_none() {
+            text.push_str(
+                "# capture_distance = 10.0   # optional: terminate when a pursuer is this close\n",
+            );
+        }
+        if self.start_noise.is_none() {
+            text.push_str(
+                "# start_noise = { position = 100.0, heading = 0.1 }   # optional: \
+                 perturb starts by reset(seed)\n",
+            );
+        }
+        if self.pursuers.iter().all(|p| p.model_error.is_none()) {
+            text.push_str(
+                "# per pursuer, optional, replaces delta_v: model_error = { actuation = \
+                 { factor = 0.7 }, own_estimate = { offset = 5.0 }, evader_estimate = {} }\n",
+            );
+        }
+        text.push('\n');
+        text.push_str(&toml::to_string(self)?);
+        Ok(text)
+    }
+
+    /// Reads and validates a TOML scenario file.
+    pub fn load(path: impl AsRef<Path>) -> Result<Self, Error> {
+        let path = path.as_ref();
+        let text = fs::read_to_string(path).map_err(|source| Error::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Self::from_toml_str(&text)
+    }
+
+    /// Validates the scenario and writes it as TOML, atomically: the text goes to a
+    /// temporary file in the same directory, is flushed to disk, then renamed over
+    /// `path`, so a reader never sees a half-written file.
+    pub fn save(&self, path: impl AsRef<Path>) -> Result<(), Error> {
+        self.validate()?;
+        write_atomic(path.as_ref(), self.to_toml()?.as_bytes())
+    }
+}
+
+/// Writes `bytes` to `path` through a temporary sibling file and a rename.
+fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), Error> {
+    static COUNTER: AtomicU64 = AtomicU64::new(0);
+    let io = |p: &Path| {
+        let p = p.to_path_buf();
+        move |source| Error::Io { path: p, source }
+    };
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    let name = path
+        .file_name()
+        .map_or_else(|| "scenario".into(), |n| n.to_string_lossy().into_owned());
+    let tmp = dir.join(format!(
+        ".{name}.{}.{}.tmp",
+        std::process::id(),
+        COUNTER.fetch_add(1, Ordering::Relaxed)
+    ));
+    let result = (|| {
+        let mut file = fs::OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .open(&tmp)
+            .map_err(io(&tmp))?;
+        file.write_all(bytes).map_err(io(&tmp))?;
+        file.sync_all().map_err(io(&tmp))?;
+        fs::rename(&tmp, path).map_err(io(path))
+    })();
+    if result.is_err() {
+        // Best effort: do not leave the temporary file behind; the first error wins.
+        let _ = fs::remove_file(&tmp);
+    }
+    result
+}
+
+pub(crate) fn finite(field: &str, value: f64) -> Result<(), Error> {
+    if value.is_finite() {
+        Ok(())
+    } else {
+        Err(Error::NotFinite {
+            field: field.to_owned(),
+            value,
+        })
+    }
+}
+
+pub(crate) fn positive(field: &str, value: f64) -> Result<(), Error> {
+    finite(field, value)?;
+    if value > 0.0 {
+        Ok(())
+    } else {
+        Err(Error::NotPositive {
+            field: field.to_owned(),
+            value,
+        })
+    }
+}
+
+pub(crate) fn non_negative(field: &str, value: f64) -> Result<(), Error> {
+    finite(field, value)?;
+    if value >= 0.0 {
+        Ok(())
+    } else {
+        Err(Error::Negative {
+            field: field.to_owned(),
+            value,
+        })
+    }
+}
+
+fn point(field: &str, p: &Point2<f64>) -> Result<(), Error> {
+    finite(&format!("{field}.x"), p.x)?;
+    finite(&format!("{field}.y"), p.y)
+}
+
+#[cfg(test)]
+// Exact equality is the property under test: values are copied through or exactly
+// representable.
+#[allow(clippy::float_cmp)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn presets_match_section_5_1() {
+        let c1 = Scenario::case1();
+        assert_eq!(c1.pursuers.len(), 2);
+        assert_eq!(c1.pursuers[0].position, Point2::new(2500.0, -1500.0));
+        assert_eq!(c1.pursuers[1].position, Point2::new(3200.0, 2500.0));
+        assert_eq!(c1.evader.position, Point2::new(-500.0, -500.0));
+        assert_eq!(
+            [
+                c1.pursuers[0].heading,
+                c1.pursuers[1].heading,
+                c1.evader.heading
+            ],
+            [0.0, 3.0, 0.25]
+        );
+        assert_eq!(c1.evader.speed, 50.0);
+        assert!(c1.pursuers.iter().all(|p| p.speed == 45.0));
+        assert_eq!(c1.num_steps(), 200);
+        assert_eq!(c1.delta_v.fraction, 0.0);
+        let c2 = Scenario::case2();
+        assert_eq!(c2.delta_v.reading, DvReading::Actuation);
+        assert_eq!(c2.delta_v.fraction, 0.3);
+        assert_eq!(c2.evader.behaviour, BehaviourSpec::Straight);
+        assert!(matches!(
+            Scenario::case3().evader.behaviour,
+            BehaviourSpec::Smart(_)
+        ));
+        for name in PRESETS {
+            Scenario::preset(name).unwrap().validate().unwrap();
+        }
+        assert!(matches!(
+            Scenario::preset("case4"),
+            Err(Error::UnknownPreset { name, .. }) if name == "case4"
+        ));
+    }
+
+    #[test]
+    fn dv_readings_give_the_documented_speeds() {
+        // Hand values for v_p = 45, v_e = 50, dv = 0.3.
+        let cases = [
+            (DvReading::Actuation, [31.5, 45.0, 50.0]),
+            (DvReading::EstimateOwn, [45.0, 58.5, 50.0]),
+            (DvReading::EstimateEvader, [45.0, 45.0, 36.5]),
+        ];
+        for (reading, [t, b, e]) in cases {
+            let speeds = Scenario::case1()
+                .with_speed_error(reading, 0.3)
+                .pursuer_speeds()
+                .unwrap();
+            for s in speeds {
+                assert!((s.true_speed - t).abs() < 1e-12, "{reading:?} {s:?}");
+                assert!((s.believed_speed - b).abs() < 1e-12, "{reading:?} {s:?}");
+                assert!(
+                    (s.believed_evader_speed - e).abs() < 1e-12,
+                    "{reading:?} {s:?}"
+                );
+                // Every reading is optimistic: believed ratio v_p/v_e above the true one.
+                assert!(s.believed_speed / s.believed_evader_speed >= s.true_speed / 50.0);
+            }
+        }
+        // dv = 0: truth equals knowledge whatever the reading.
+        for reading in [
+            DvReading::Actuation,
+            DvReading::EstimateOwn,
+            DvReading::EstimateEvader,
+        ] {
+            let s = Scenario::case1()
+                .with_speed_error(reading, 0.0)
+                .pursuer_speeds()
+                .unwrap();
+            assert_eq!(
+                s[1],
+                PursuerSpeeds {
+                    true_speed: 45.0,
+                    believed_speed: 45.0,
+                    believed_evader_speed: 50.0
+                }
+            );
+        }
+    }
+
+    #[test]
+    fn own_model_error_replaces_delta_v() {
+        let mut s = Scenario::case2();
+        s.pursuers[1].model_error = Some(ModelError {
+            actuation: SpeedDistortion {
+                factor: 1.0,
+                offset: -5.0,
+            },
+            own_estimate: SpeedDistortion::IDENTITY,
+            evader_estimate: SpeedDistortion {
+                factor: 1.1,
+                offset: 0.0,
+            },
+        });
+        let speeds = s.pursuer_speeds().unwrap();
+        assert!((speeds[0].true_speed - 31.5).abs() < 1e-12);
+        assert_eq!(speeds[1].true_speed, 40.0);
+        assert_eq!(speeds[1].believed_speed, 45.0);
+        assert!((speeds[1].believed_evader_speed - 55.0).abs() < 1e-12);
+    }
+
+    fn field_of(e: Error) -> String {
+        match e {
+            Error::NotFinite { field, .. }
+            | Error::NotPositive { field, .. }
+            | Error::Negative { field, .. }
+            | Error::OutOfRange { field, .. }
+            | Error::NotIncreasing { field, .. } => field,
+            other => format!("{other:?}"),
+        }
+    }
+
+    #[test]
+    fn validation_names_the_field() {
+        let bad = |f: &dyn Fn(&mut Scenario)| {
+            let mut s = Scenario::case3();
+            f(&mut s);
+            field_of(s.validate().unwrap_err())
+        };
+        assert_eq!(bad(&|s| s.pursuers[1].speed = -3.0), "pursuers[1].speed");
+        assert_eq!(
+            bad(&|s| s.pursuers[0].position.y = f64::NAN),
+            "pursuers[0].position.y"
+        );
+        assert_eq!(
+            bad(&|s| s.evader.position.x = f64::INFINITY),
+            "evader.position.x"
+        );
+        assert_eq!(bad(&|s| s.evader.heading = f64::NAN), "evader.heading");
+        assert_eq!(bad(&|s| s.evader.speed = 0.0), "evader.speed");
+        assert_eq!(bad(&|s| s.dt = 0.0), "dt");
+        assert_eq!(bad(&|s| s.dt = f64::NAN), "dt");
+        assert_eq!(
+            bad(&|s| s.capture_distance = Some(-1.0)),
+            "capture_distance"
+        );
+        assert_eq!(bad(&|s| s.delta_v.fraction = 1.0), "delta_v.fraction");
+        assert_eq!(bad(&|s| s.delta_v.fraction = -0.1), "delta_v.fraction");
+        assert_eq!(bad(&|s| s.delta_v.fraction = f64::NAN), "delta_v.fraction");
+        assert_eq!(
+            bad(&|s| s.start_noise = Some(StartNoise {
+                position: -1.0,
+                heading: 0.0
+            })),
+            "start_noise.position"
+        );
+        assert_eq!(
+            bad(&|s| s.pursuers[1].model_error = Some(ModelError {
+                actuation: SpeedDistortion {
+                    factor: -1.0,
+                    offset: 0.0
+                },
+                ..ModelError::default()
+            })),
+            "pursuers[1].true_speed"
+        );
+        assert_eq!(
+            bad(&|s| s.pursuers[0].model_error = Some(ModelError {
+                own_estimate: SpeedDistortion {
+                    factor: f64::NAN,
+                    offset: 0.0
+                },
+                ..ModelError::default()
+            })),
+            "pursuers[0].model_error.own_estimate.factor"
+        );
+        // EstimateEvader with a pursuer so fast that the believed evader speed is <= 0.
+        assert_eq!(
+            bad(&|s| {
+                s.pursuers[0].speed = 200.0;
+                s.delta_v = DeltaV {
+                    reading: DvReading::EstimateEvader,
+                    fraction: 0.5,
+                };
+            }),
+            "pursuers[0].believed_evader_speed"
+        );
+        let mut s = Scenario::case1();
+        s.horizon = 0.5;
+        assert!(matches!(
+            s.validate(),
+            Err(Error::HorizonShorterThanStep { horizon, dt }) if horizon == 0.5 && dt == 1.0
+        ));
+        s.pursuers.clear();
+        s.horizon = 10.0;
+        assert!(matches!(s.validate(), Err(Error::NoPursuers)));
+        let near = Scenario::case1().with_capture_distance(Some(3200.0));
+        assert!(matches!(
+            near.validate(),
+            Err(Error::CapturedAtStart { pursuer: 0, .. })
+        ));
+        // A pursuer faster than the evader is fine.
+        let mut fast = Scenario::case1();
+        fast.pursuers[0].speed = 80.0;
+        fast.validate().unwrap();
+    }
+
+    #[test]
+    fn error_message_reads_like_the_brief() {
+        let mut s = Scenario::case1();
+        s.pursuers[1].speed = -3.0;
+        assert_eq!(
+            s.validate().unwrap_err().to_string(),
+            "pursuers[1].speed = -3: must be positive"
+        );
+    }
+
+    #[test]
+    fn step_count_absorbs_rounding() {
+        let s = Scenario::case1().with_dt(0.1).with_horizon(20.0);
+        assert_eq!(s.num_steps(), 200);
+        assert_eq!(
+            Scenario::case1()
+                .with_dt(3.0)
+                .with_horizon(10.0)
+                .num_steps(),
+            3
+        );
+        assert_eq!(
+            Scenario::case1().with_dt(1.0).with_horizon(1.0).num_steps(),
+            1
+        );
+    }
+}

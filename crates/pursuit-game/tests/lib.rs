@@ -1,0 +1,11 @@
+//! Integration tests of skfacl-pursuit-game, one binary built from modules.
+
+// Exact float equality is asserted only where values are copied through or exactly
+// representable (times k * dt with dt = 1, preset constants, bitwise replays).
+#![allow(clippy::float_cmp)]
+
+mod cases;
+mod conformance;
+mod props;
+mod scenario_files;
+mod strategies;
