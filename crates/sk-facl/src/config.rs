@@ -1,0 +1,146 @@
+//! The paper's methods as compositions, and learning configurations.
+
+use crate::Error;
+use crate::agent::{Replan, SkFacl};
+use crate::features::{FeatureParams, Features};
+use crate::guide::Guide;
+use crate::learners::{AnyLearner, NoLearning};
+use crate::reward::{AnyReward, RewardParams};
+use skfacl_apollonius::{Apollonius, Fixed};
+use skfacl_facl::{Facl, FaclParams};
+
+/// The agent type every built-in method is an instance of.
+pub type Agent = SkFacl<Guide, AnyLearner, Features, AnyReward>;
+
+/// What the learner of pure FACL adds its action to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "kebab-case")
+)]
+pub enum FaclBase {
+    /// The line of sight (pure pursuit): the actor learns a correction to it. The
+    /// default: a base with no model knowledge but the geometry.
+    #[default]
+    LineOfSight,
+    /// Heading 0: the actor commands the absolute heading.
+    Absolute,
+}
+
+/// The paper's three methods (section 5).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "kebab-case")
+)]
+pub enum Method {
+    /// Knowledge control: the guide law alone.
+    KnowledgeControl,
+    /// SK-FACL: the guide law plus a FACL correction.
+    SkFacl,
+    /// Pure FACL over a base with no model knowledge.
+    Facl(FaclBase),
+}
+
+impl Method {
+    /// Short name (`kc`, `sk-facl`, `facl-los`, `facl-abs`).
+    pub fn name(&self) -> &'static str {
+        match self {
+            Method::KnowledgeControl => "kc",
+            Method::SkFacl => "sk-facl",
+            Method::Facl(FaclBase::LineOfSight) => "facl-los",
+            Method::Facl(FaclBase::Absolute) => "facl-abs",
+        }
+    }
+
+    /// True if the method learns.
+    pub fn learns(&self) -> bool {
+        !matches!(self, Method::KnowledgeControl)
+    }
+}
+
+/// Everything that defines how a learning method learns.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(deny_unknown_fields, default)
+)]
+pub struct LearningConfig {
+    /// FACL hyperparameters.
+    pub facl: FaclParams,
+    /// State features.
+    pub features: FeatureParams,
+    /// Reward.
+    pub reward: RewardParams,
+    /// Guide replanning.
+    pub replan: Replan,
+    /// Bootstrap `V` at the horizon instead of treating it as terminal.
+    pub bootstrap_truncated: bool,
+}
+
+impl Default for LearningConfig {
+    fn default() -> Self {
+        Self::paper()
+    }
+}
+
+impl LearningConfig {
+    /// The paper's configuration (section 5.2): `alpha_L = beta_L = 0.001`,
+    /// `gamma = 0.93`, `sigma = 0.02`, eq. (25) with `v1..v4 = 10, 1, 1.05, 80`
+    /// (corrected local term, exponential bonus, global terms every step), guide
+    /// replanned every step.
+    pub fn paper() -> Self {
+        Self {
+            facl: FaclParams::paper(),
+            features: FeatureParams::default(),
+            reward: RewardParams::default(),
+            replan: Replan::EveryStep,
+            bootstrap_truncated: false,
+        }
+    }
+
+    /// Builds the agent of `method` for `pursuers` pursuers. `guide` is the knowledge
+    /// controller of KC and SK-FACL (pure FACL ignores it and uses its base).
+    ///
+    /// # Errors
+    /// Invalid hyperparameters, features or reward, naming the field.
+    pub fn build(
+        &self,
+        method: Method,
+        guide: Guide,
+        pursuers: usize,
+        seed: u64,
+    ) -> Result<Agent, Error> {
+        let features = self.features.check()?;
+        let reward = self.reward.check()?;
+        let params = self.facl.check().map_err(|e| Error::Learner {
+            pursuer: 0,
+            source: Box::new(e),
+        })?;
+        let guide = match method {
+            Method::KnowledgeControl | Method::SkFacl => guide,
+            Method::Facl(FaclBase::LineOfSight) => Guide::PurePursuit,
+            Method::Facl(FaclBase::Absolute) => Guide::Fixed(Fixed::zero()),
+        };
+        let learners = (0..pursuers)
+            .map(|_| {
+                if method.learns() {
+                    AnyLearner::Facl(Facl::new(Facl::paper_grid(), params))
+                } else {
+                    AnyLearner::None(NoLearning)
+                }
+            })
+            .collect();
+        Ok(SkFacl::new(guide, learners, features, reward, seed)
+            .with_replan(self.replan)
+            .with_bootstrap_on_truncation(self.bootstrap_truncated))
+    }
+}
+
+/// The paper's knowledge controller: the Apollonius law with the default lead time.
+pub fn apollonius() -> Guide {
+    Guide::Apollonius(Apollonius::default())
+}

@@ -1,0 +1,175 @@
+//! State features: what a pursuer's learner sees (paper section 4.2).
+
+use crate::Error;
+use skfacl_pursuit_game::{Observation, wrap_angle};
+use std::f64::consts::PI;
+
+/// Maps an observation to one pursuer's learner state.
+///
+/// One instance per pursuer; it may keep what it needs from the previous step (for
+/// example, the previous angle for a rate). [`FeatureMap::reset`] is called with the
+/// first observation of every episode.
+pub trait FeatureMap {
+    /// Length of the state vector.
+    fn dim(&self) -> usize;
+    /// Starts an episode at `obs` for pursuer `pursuer`.
+    fn reset(&mut self, obs: &Observation, pursuer: usize);
+    /// Writes pursuer `pursuer`'s state at `obs` into `out` (length [`dim`]).
+    ///
+    /// [`dim`]: FeatureMap::dim
+    fn features(&mut self, obs: &Observation, pursuer: usize, out: &mut [f64]);
+}
+
+/// Which angle `s2` measures.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "kebab-case")
+)]
+pub enum AngleFeature {
+    /// The paper's reading: `s2 = wrap(theta_P - theta_E) / pi`, the heading-angle
+    /// difference between pursuer and evader. `theta_P` is the heading flown over the
+    /// last step, i.e. the action just taken.
+    #[default]
+    Heading,
+    /// Geometry only: `s2 = wrap(beta - theta_E) / pi`, the line-of-sight angle
+    /// relative to the evader's heading. It does not contain the pursuer's own last
+    /// action.
+    LineOfSight,
+}
+
+/// Scales of the paper's three inputs.
+///
+/// The paper fixes the universes (`s1` in `[-10, 10]`, `s2` and `s3` in `[-1, 1]`)
+/// but not the scales; these defaults make each input sweep its universe during the
+/// Case 2 chase (see `docs/paper-mapping.md`):
+/// - `s1 = (d - distance_offset) / distance_scale`: `d` from 2000 down to 0 spans
+///   `[10, -10]`; larger distances saturate at "positive far".
+/// - `s2 = angle / pi` (already in `[-1, 1]`).
+/// - `s3 = (change of the s2 angle over one step) / rate_scale`.
+///
+/// Values outside the universes are clamped to them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(deny_unknown_fields, default)
+)]
+pub struct FeatureParams {
+    /// Which angle `s2` measures.
+    pub angle: AngleFeature,
+    /// Distance mapped to `s1 = 0` ("close" peaks here).
+    pub distance_offset: f64,
+    /// Distance per unit of `s1`.
+    pub distance_scale: f64,
+    /// Angle change per step (rad) mapped to `s3 = 1`.
+    pub rate_scale: f64,
+}
+
+impl Default for FeatureParams {
+    fn default() -> Self {
+        Self {
+            angle: AngleFeature::Heading,
+            distance_offset: 1000.0,
+            distance_scale: 100.0,
+            rate_scale: 0.2,
+        }
+    }
+}
+
+impl FeatureParams {
+    /// Validates the scales.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] for a non-finite offset or a scale that is not
+    /// finite and positive.
+    pub fn check(&self) -> Result<Features, Error> {
+        if !self.distance_offset.is_finite() {
+            return Err(Error::InvalidParameter {
+                field: "features.distance_offset",
+                value: self.distance_offset,
+                reason: "must be finite",
+            });
+        }
+        for (field, value) in [
+            ("features.distance_scale", self.distance_scale),
+            ("features.rate_scale", self.rate_scale),
+        ] {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(Error::InvalidParameter {
+                    field,
+                    value,
+                    reason: "must be finite and > 0",
+                });
+            }
+        }
+        Ok(Features {
+            params: *self,
+            previous_angle: 0.0,
+        })
+    }
+}
+
+/// The paper's three-input state `[s1, s2, s3]` (section 4.2), with validated scales.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Features {
+    params: FeatureParams,
+    previous_angle: f64,
+}
+
+impl Default for Features {
+    fn default() -> Self {
+        Self {
+            params: FeatureParams::default(),
+            previous_angle: 0.0,
+        }
+    }
+}
+
+/// Universe of `s1`.
+pub const DISTANCE_UNIVERSE: (f64, f64) = (-10.0, 10.0);
+/// Universe of `s2` and `s3`.
+pub const ANGLE_UNIVERSE: (f64, f64) = (-1.0, 1.0);
+
+impl Features {
+    /// The parameters.
+    pub fn params(&self) -> &FeatureParams {
+        &self.params
+    }
+
+    fn angle(&self, obs: &Observation, pursuer: usize) -> f64 {
+        let p = &obs.pursuers[pursuer];
+        let reference = match self.params.angle {
+            AngleFeature::Heading => p.heading,
+            AngleFeature::LineOfSight => {
+                let los = obs.evader.position - p.position;
+                los.y.atan2(los.x)
+            }
+        };
+        wrap_angle(reference - obs.evader.heading)
+    }
+}
+
+impl FeatureMap for Features {
+    fn dim(&self) -> usize {
+        3
+    }
+
+    fn reset(&mut self, obs: &Observation, pursuer: usize) {
+        self.previous_angle = self.angle(obs, pursuer);
+    }
+
+    #[inline]
+    fn features(&mut self, obs: &Observation, pursuer: usize, out: &mut [f64]) {
+        let p = &self.params;
+        let distance = obs.pursuers[pursuer].distance;
+        let angle = self.angle(obs, pursuer);
+        let rate = wrap_angle(angle - self.previous_angle);
+        self.previous_angle = angle;
+        out[0] = ((distance - p.distance_offset) / p.distance_scale)
+            .clamp(DISTANCE_UNIVERSE.0, DISTANCE_UNIVERSE.1);
+        out[1] = (angle / PI).clamp(ANGLE_UNIVERSE.0, ANGLE_UNIVERSE.1);
+        out[2] = (rate / p.rate_scale).clamp(ANGLE_UNIVERSE.0, ANGLE_UNIVERSE.1);
+    }
+}

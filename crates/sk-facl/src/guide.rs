@@ -1,0 +1,77 @@
+//! Guide laws as a runtime choice, and the engagement a pursuer believes in.
+
+use skfacl_apollonius::{
+    Apollonius, Engagement, Error as GuideError, Fixed, GuideLaw, ParallelNavigation,
+    ProportionalNavigation, PurePursuit,
+};
+use skfacl_pursuit_game::Observation;
+
+/// The engagement as pursuer `pursuer` believes it: true positions and headings (the
+/// paper's assumption 1: positions are known), believed speeds (the model error).
+#[inline]
+pub fn engagement(obs: &Observation, pursuer: usize) -> Engagement {
+    let p = &obs.pursuers[pursuer];
+    Engagement {
+        pursuer: p.position,
+        pursuer_heading: p.heading,
+        evader: obs.evader.position,
+        evader_heading: obs.evader.heading,
+        pursuer_speed: p.believed_speed,
+        evader_speed: p.believed_evader_speed,
+        dt: obs.dt,
+    }
+}
+
+/// Every built-in guide law, chosen at run time (from a configuration file or the
+/// command line). Any other [`GuideLaw`] composes with [`SkFacl`](crate::SkFacl)
+/// directly.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "kebab-case")
+)]
+pub enum Guide {
+    /// The Apollonius-circle law, eq. (24): the paper's knowledge controller.
+    Apollonius(Apollonius),
+    /// Head at the evader's current position (the line-of-sight base of pure FACL).
+    PurePursuit,
+    /// Constant-bearing collision course.
+    Parallel,
+    /// Proportional navigation with the given law.
+    Proportional(ProportionalNavigation),
+    /// A constant heading (`Fixed::zero()`: the absolute base of pure FACL).
+    Fixed(Fixed),
+}
+
+impl Default for Guide {
+    fn default() -> Self {
+        Guide::Apollonius(Apollonius::default())
+    }
+}
+
+impl Guide {
+    /// Short name, as used on the command line.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Guide::Apollonius(_) => "apollonius",
+            Guide::PurePursuit => "pure-pursuit",
+            Guide::Parallel => "parallel",
+            Guide::Proportional(_) => "pn",
+            Guide::Fixed(_) => "zero",
+        }
+    }
+}
+
+impl GuideLaw for Guide {
+    #[inline]
+    fn heading(&self, e: &Engagement) -> Result<f64, GuideError> {
+        match self {
+            Guide::Apollonius(g) => g.heading(e),
+            Guide::PurePursuit => PurePursuit.heading(e),
+            Guide::Parallel => ParallelNavigation.heading(e),
+            Guide::Proportional(g) => g.heading(e),
+            Guide::Fixed(g) => g.heading(e),
+        }
+    }
+}

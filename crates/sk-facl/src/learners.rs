@@ -1,0 +1,78 @@
+//! Learners for the compositions: no learning (knowledge control), FACL, and a
+//! runtime choice between them.
+
+use rand::Rng;
+use skfacl_facl::{Action, Facl, Learner, Transition};
+
+/// The learner that adds nothing and learns nothing: `SkFacl<G, NoLearning>` is
+/// knowledge control, the guide law alone.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct NoLearning;
+
+impl Learner for NoLearning {
+    type Error = std::convert::Infallible;
+
+    #[inline]
+    fn act<R: Rng + ?Sized>(
+        &mut self,
+        _state: &[f64],
+        _rng: &mut R,
+    ) -> Result<Action, Self::Error> {
+        Ok(Action::greedy(0.0))
+    }
+
+    #[inline]
+    fn learn(&mut self, _transition: &Transition<'_>) -> Result<f64, Self::Error> {
+        Ok(0.0)
+    }
+}
+
+/// A runtime choice of learner, so that one agent type covers every method.
+// One value per pursuer, stepped in the hot loop: keeping FACL inline avoids a
+// pointer chase per step, and the few bytes wasted on `None` do not matter.
+#[allow(clippy::large_enum_variant)]
+#[derive(Debug, Clone)]
+#[non_exhaustive]
+pub enum AnyLearner {
+    /// No learning (knowledge control).
+    None(NoLearning),
+    /// One-step fuzzy actor–critic (the paper's FACL).
+    Facl(Facl),
+}
+
+impl AnyLearner {
+    /// The FACL inside, if any.
+    pub fn as_facl(&self) -> Option<&Facl> {
+        match self {
+            AnyLearner::Facl(f) => Some(f),
+            AnyLearner::None(_) => None,
+        }
+    }
+}
+
+impl Learner for AnyLearner {
+    type Error = skfacl_facl::Error;
+
+    #[inline]
+    fn act<R: Rng + ?Sized>(&mut self, state: &[f64], rng: &mut R) -> Result<Action, Self::Error> {
+        match self {
+            AnyLearner::None(_) => Ok(Action::greedy(0.0)),
+            AnyLearner::Facl(l) => l.act(state, rng),
+        }
+    }
+
+    #[inline]
+    fn learn(&mut self, transition: &Transition<'_>) -> Result<f64, Self::Error> {
+        match self {
+            AnyLearner::None(_) => Ok(0.0),
+            AnyLearner::Facl(l) => l.learn(transition),
+        }
+    }
+
+    fn start_episode(&mut self) {
+        match self {
+            AnyLearner::None(_) => {}
+            AnyLearner::Facl(l) => l.start_episode(),
+        }
+    }
+}

@@ -1,0 +1,62 @@
+//! # sk-facl
+//!
+//! SK-FACL (paper sections 3 and 4.2): each pursuer flies
+//! `theta_SK = theta_guide + a'`, the heading of a guide law computed from its
+//! (possibly wrong) beliefs plus the explored action of its own fuzzy actor–critic
+//! learner. This crate composes the lower crates:
+//!
+//! - a [`GuideLaw`](skfacl_apollonius::GuideLaw) from `skfacl-apollonius`,
+//! - a [`Learner`](skfacl_facl::Learner) from `skfacl-facl`,
+//! - the [`PursuitGame`](skfacl_pursuit_game::PursuitGame) environment,
+//!
+//! with the paper's state ([`Features`], section 4.2), its reward ([`PaperReward`],
+//! eq. 25, with every reading selectable) and objective-aligned alternatives
+//! ([`TerminalMiss`], [`ZemShaping`]), a [`train`]er that records learning curves
+//! and an [`evaluate`] function.
+//!
+//! Knowledge control, SK-FACL and pure FACL are one type, [`SkFacl`], with different
+//! parts ([`Method`]).
+//!
+//! ```
+//! use sk_facl::{LearningConfig, Method, Mode, TrainConfig, apollonius, evaluate, train};
+//! use skfacl_pursuit_game::{PursuitGame, Scenario};
+//!
+//! let mut game = PursuitGame::new(Scenario::case2())?; // Delta v = 30 %
+//! let config = LearningConfig::paper();
+//!
+//! let mut kc = config.build(Method::KnowledgeControl, apollonius(), 2, 0)?;
+//! let kc_metrics = evaluate(&mut kc, &mut game, 0, Mode::Greedy)?;
+//!
+//! let mut sk = config.build(Method::SkFacl, apollonius(), 2, 7)?;
+//! let report = train(&mut sk, &mut game, &TrainConfig { episodes: 20, ..Default::default() }, |_| {})?;
+//! assert_eq!(report.curve.min_distance[0].len(), 20);
+//! let sk_metrics = evaluate(&mut sk, &mut game, 0, Mode::Greedy)?;
+//! println!("KC {:.1} vs SK-FACL {:.1}", kc_metrics.pursuers[0].min_distance, sk_metrics.pursuers[0].min_distance);
+//! # Ok::<(), sk_facl::Error>(())
+//! ```
+
+mod agent;
+mod config;
+mod error;
+mod features;
+mod guide;
+mod learners;
+mod reward;
+mod train;
+
+pub use agent::{EpisodeOutcome, Mode, Replan, SkFacl};
+pub use config::{Agent, FaclBase, LearningConfig, Method, apollonius};
+pub use error::Error;
+pub use features::{
+    ANGLE_UNIVERSE, AngleFeature, DISTANCE_UNIVERSE, FeatureMap, FeatureParams, Features,
+};
+pub use guide::{Guide, engagement};
+pub use learners::{AnyLearner, NoLearning};
+pub use reward::{
+    AnyReward, BonusTerm, GlobalTiming, LocalTerm, MissMeasure, PaperReward, PaperRewardParams,
+    Reward, RewardParams, TerminalMiss, ZemShaping, zero_effort_miss,
+};
+pub use train::{
+    Evaluation, LearningCurve, Progress, TrainConfig, TrainReport, episode_seed, evaluate,
+    evaluate_with_trajectory, train,
+};

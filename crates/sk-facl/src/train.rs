@@ -1,0 +1,199 @@
+//! Training over many episodes (the learning curves of Fig. 15) and evaluation.
+
+use crate::Error;
+use crate::agent::{Mode, SkFacl};
+use crate::features::FeatureMap;
+use crate::reward::Reward;
+use skfacl_apollonius::GuideLaw;
+use skfacl_facl::Learner;
+use skfacl_pursuit_game::{EpisodeMetrics, PursuitGame, Trajectory};
+
+/// How to train.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(deny_unknown_fields, default)
+)]
+pub struct TrainConfig {
+    /// Number of training episodes `K`.
+    pub episodes: usize,
+    /// Seed of the environment resets (matters only when the scenario draws random
+    /// starts; the paper restarts every episode from the same state).
+    pub env_seed: u64,
+    /// Greedy evaluation every this many episodes (and once before training), if set.
+    pub eval_every: Option<usize>,
+    /// Environment seed of those evaluations.
+    pub eval_seed: u64,
+}
+
+impl Default for TrainConfig {
+    fn default() -> Self {
+        Self {
+            episodes: 1000,
+            env_seed: 0,
+            eval_every: None,
+            eval_seed: 0,
+        }
+    }
+}
+
+/// Per-episode, per-pursuer minimum distances of the training episodes (with
+/// exploration): the learning curve of Fig. 15.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct LearningCurve {
+    /// `min_distance[i][k]`: sampled minimum distance of pursuer `i` in episode `k`.
+    pub min_distance: Vec<Vec<f64>>,
+    /// `min_distance_exact[i][k]`: exact closest approach.
+    pub min_distance_exact: Vec<Vec<f64>>,
+}
+
+/// A greedy evaluation made during training.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Evaluation {
+    /// Training episodes completed before this evaluation.
+    pub episode: usize,
+    /// The greedy episode's metrics.
+    pub metrics: EpisodeMetrics,
+}
+
+/// What [`train`] returns.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct TrainReport {
+    /// Training-episode learning curve.
+    pub curve: LearningCurve,
+    /// Greedy evaluations (when [`TrainConfig::eval_every`] is set).
+    pub evaluations: Vec<Evaluation>,
+}
+
+/// Progress of a training run, for a progress bar.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Progress {
+    /// Episodes done.
+    pub done: usize,
+    /// Episodes in all.
+    pub total: usize,
+}
+
+/// The environment reset seed of training episode `k` (SplitMix64 of `seed + k`), so
+/// that random starts differ between episodes but are fixed by the seed.
+pub fn episode_seed(seed: u64, episode: usize) -> u64 {
+    let mut z = seed.wrapping_add((episode as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15));
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// Trains `agent` for `config.episodes` episodes of `game`, each restarting from the
+/// scenario's initial state (section 5.2), and records the learning curve.
+///
+/// `progress` is called after every episode; the library itself prints nothing.
+///
+/// # Errors
+/// Whatever [`SkFacl::run_episode`] returns; training stops at the first error (for
+/// example a diverged learner), naming the pursuer.
+pub fn train<G, L, F, R>(
+    agent: &mut SkFacl<G, L, F, R>,
+    game: &mut PursuitGame,
+    config: &TrainConfig,
+    mut progress: impl FnMut(Progress),
+) -> Result<TrainReport, Error>
+where
+    G: GuideLaw,
+    L: Learner,
+    F: FeatureMap + Clone,
+    R: Reward + Clone,
+{
+    let n = agent.num_pursuers();
+    let mut report = TrainReport {
+        curve: LearningCurve {
+            min_distance: vec![Vec::with_capacity(config.episodes); n],
+            min_distance_exact: vec![Vec::with_capacity(config.episodes); n],
+        },
+        evaluations: Vec::new(),
+    };
+    let evaluate_now = |k: usize| {
+        config
+            .eval_every
+            .is_some_and(|every| every > 0 && k % every == 0)
+    };
+    let recording = game.trajectory().is_some();
+    game.set_recording(false);
+    for k in 0..config.episodes {
+        if evaluate_now(k) {
+            let metrics = evaluate(agent, game, config.eval_seed, Mode::Greedy)?;
+            report.evaluations.push(Evaluation {
+                episode: k,
+                metrics,
+            });
+        }
+        agent.run_episode(game, episode_seed(config.env_seed, k), Mode::Train)?;
+        for (i, m) in game.metrics().pursuers.iter().enumerate() {
+            report.curve.min_distance[i].push(m.min_distance);
+            report.curve.min_distance_exact[i].push(m.min_distance_exact);
+        }
+        progress(Progress {
+            done: k + 1,
+            total: config.episodes,
+        });
+    }
+    if evaluate_now(config.episodes) {
+        let metrics = evaluate(agent, game, config.eval_seed, Mode::Greedy)?;
+        report.evaluations.push(Evaluation {
+            episode: config.episodes,
+            metrics,
+        });
+    }
+    game.set_recording(recording);
+    Ok(report)
+}
+
+/// Runs one evaluation episode (greedy, or with exploration noise) and returns its
+/// metrics. Nothing is learned and the rewards' memories are left alone.
+///
+/// # Errors
+/// As [`SkFacl::run_episode`].
+pub fn evaluate<G, L, F, R>(
+    agent: &mut SkFacl<G, L, F, R>,
+    game: &mut PursuitGame,
+    env_seed: u64,
+    mode: Mode,
+) -> Result<EpisodeMetrics, Error>
+where
+    G: GuideLaw,
+    L: Learner,
+    F: FeatureMap + Clone,
+    R: Reward + Clone,
+{
+    let mode = if mode == Mode::Train {
+        Mode::Greedy
+    } else {
+        mode
+    };
+    agent.run_episode(game, env_seed, mode)?;
+    Ok(game.metrics().clone())
+}
+
+/// As [`evaluate`], also returning the recorded trajectory.
+///
+/// # Errors
+/// As [`SkFacl::run_episode`].
+pub fn evaluate_with_trajectory<G, L, F, R>(
+    agent: &mut SkFacl<G, L, F, R>,
+    game: &mut PursuitGame,
+    env_seed: u64,
+    mode: Mode,
+) -> Result<(EpisodeMetrics, Trajectory), Error>
+where
+    G: GuideLaw,
+    L: Learner,
+    F: FeatureMap + Clone,
+    R: Reward + Clone,
+{
+    let recording = game.trajectory().is_some();
+    game.set_recording(true);
+    let metrics = evaluate(agent, game, env_seed, mode)?;
+    let trajectory = game.take_trajectory().unwrap_or_default();
+    game.set_recording(recording);
+    Ok((metrics, trajectory))
+}

@@ -1,0 +1,172 @@
+//! The methods are compositions: knowledge control is the guide alone, an untrained
+//! learner changes nothing, and a seed fixes a run bit for bit.
+
+use sk_facl::{
+    FaclBase, LearningConfig, Method, Mode, TrainConfig, apollonius, engagement, evaluate, train,
+};
+use skfacl_apollonius::{Apollonius, GuideLaw, PurePursuit};
+use skfacl_pursuit_game::{Environment, EpisodeMetrics, PursuitGame, Scenario};
+
+/// Flies `law` directly on the game, without any of this crate's machinery.
+fn fly(law: &impl GuideLaw, scenario: Scenario) -> EpisodeMetrics {
+    let mut game = PursuitGame::new(scenario).expect("valid");
+    let mut headings = vec![0.0; game.num_actions()];
+    let mut obs = game.reset(0).expect("reset").clone();
+    loop {
+        for (i, h) in headings.iter_mut().enumerate() {
+            *h = law.heading(&engagement(&obs, i)).expect("finite");
+        }
+        let step = game.step(&headings).expect("step");
+        let done = step.terminated || step.truncated;
+        obs = step.observation.clone();
+        if done {
+            return game.metrics().clone();
+        }
+    }
+}
+
+#[test]
+fn knowledge_control_is_the_guide_alone() {
+    for scenario in [Scenario::case1(), Scenario::case2(), Scenario::case3()] {
+        let expected = fly(&Apollonius::default(), scenario.clone());
+        let mut game = PursuitGame::new(scenario).expect("valid");
+        let mut kc = LearningConfig::paper()
+            .build(Method::KnowledgeControl, apollonius(), 2, 3)
+            .expect("valid");
+        let got = evaluate(&mut kc, &mut game, 0, Mode::Greedy).expect("episode");
+        assert_eq!(got, expected);
+    }
+}
+
+#[test]
+fn untrained_learners_reproduce_their_base_law() {
+    let config = LearningConfig::paper();
+    let cases = [
+        (
+            Method::SkFacl,
+            fly(&Apollonius::default(), Scenario::case2()),
+        ),
+        (
+            Method::Facl(FaclBase::LineOfSight),
+            fly(&PurePursuit, Scenario::case2()),
+        ),
+    ];
+    for (method, expected) in cases {
+        let mut game = PursuitGame::new(Scenario::case2()).expect("valid");
+        let mut agent = config.build(method, apollonius(), 2, 9).expect("valid");
+        let got = evaluate(&mut agent, &mut game, 0, Mode::Greedy).expect("episode");
+        assert_eq!(got, expected, "{}", method.name());
+    }
+}
+
+#[test]
+fn training_is_deterministic_and_the_seed_matters() {
+    let run = |seed: u64| {
+        let mut game = PursuitGame::new(Scenario::case2()).expect("valid");
+        let mut agent = LearningConfig::paper()
+            .build(Method::SkFacl, apollonius(), 2, seed)
+            .expect("valid");
+        let config = TrainConfig {
+            episodes: 30,
+            eval_every: Some(10),
+            ..TrainConfig::default()
+        };
+        let report = train(&mut agent, &mut game, &config, |_| {}).expect("train");
+        let actors: Vec<Vec<f64>> = (0..2)
+            .map(|i| {
+                agent
+                    .learner(i)
+                    .and_then(|l| l.as_facl())
+                    .expect("facl")
+                    .actor()
+                    .to_vec()
+            })
+            .collect();
+        (report, actors)
+    };
+    let (a, actors_a) = run(5);
+    let (b, actors_b) = run(5);
+    let (_, actors_c) = run(6);
+    assert_eq!(a, b);
+    assert_eq!(actors_a, actors_b);
+    assert_ne!(actors_a, actors_c);
+    assert_eq!(a.curve.min_distance[1].len(), 30);
+    let eval_episodes: Vec<usize> = a.evaluations.iter().map(|e| e.episode).collect();
+    assert_eq!(eval_episodes, [0, 10, 20, 30]);
+}
+
+#[test]
+fn evaluation_does_not_change_training() {
+    // Same seed, with and without interleaved evaluations: same learned actor.
+    let actor = |eval_every: Option<usize>| {
+        let mut game = PursuitGame::new(Scenario::case2()).expect("valid");
+        let mut agent = LearningConfig::paper()
+            .build(Method::SkFacl, apollonius(), 2, 11)
+            .expect("valid");
+        let config = TrainConfig {
+            episodes: 12,
+            eval_every,
+            ..TrainConfig::default()
+        };
+        train(&mut agent, &mut game, &config, |_| {}).expect("train");
+        agent
+            .learner(0)
+            .and_then(|l| l.as_facl())
+            .expect("facl")
+            .actor()
+            .to_vec()
+    };
+    assert_eq!(actor(None), actor(Some(3)));
+}
+
+#[test]
+fn progress_is_reported_every_episode() {
+    let mut game = PursuitGame::new(Scenario::case1()).expect("valid");
+    let mut agent = LearningConfig::paper()
+        .build(Method::SkFacl, apollonius(), 2, 0)
+        .expect("valid");
+    let mut seen = Vec::new();
+    let config = TrainConfig {
+        episodes: 5,
+        ..TrainConfig::default()
+    };
+    train(&mut agent, &mut game, &config, |p| {
+        seen.push((p.done, p.total))
+    })
+    .expect("train");
+    assert_eq!(seen, [(1, 5), (2, 5), (3, 5), (4, 5), (5, 5)]);
+}
+
+#[test]
+fn a_wrong_number_of_learners_is_an_error() {
+    let mut game = PursuitGame::new(Scenario::case2()).expect("valid");
+    let mut agent = LearningConfig::paper()
+        .build(Method::SkFacl, apollonius(), 3, 0)
+        .expect("valid");
+    let err = evaluate(&mut agent, &mut game, 0, Mode::Greedy).expect_err("3 vs 2");
+    assert!(
+        err.to_string().contains("3 learners for 2 pursuers"),
+        "{err}"
+    );
+}
+
+#[test]
+fn learning_changes_the_actor_only_in_training() {
+    let mut game = PursuitGame::new(Scenario::case2()).expect("valid");
+    let mut agent = LearningConfig::paper()
+        .build(Method::SkFacl, apollonius(), 2, 0)
+        .expect("valid");
+    evaluate(&mut agent, &mut game, 0, Mode::Explore).expect("episode");
+    let facl = agent.learner(0).and_then(|l| l.as_facl()).expect("facl");
+    assert!(facl.actor().iter().all(|&w| w == 0.0));
+    // Two episodes: eq. (25) pays nothing in the first one here (no predecessor to
+    // compare with, and the minimum stays above v4), so nothing is learned before the
+    // second.
+    let config = TrainConfig {
+        episodes: 2,
+        ..TrainConfig::default()
+    };
+    train(&mut agent, &mut game, &config, |_| {}).expect("train");
+    let facl = agent.learner(0).and_then(|l| l.as_facl()).expect("facl");
+    assert!(facl.actor().iter().any(|&w| w != 0.0));
+}

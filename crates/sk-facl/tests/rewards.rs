@@ -1,0 +1,264 @@
+//! Rewards and features against hand-computed values.
+
+use approx::assert_relative_eq;
+use sk_facl::{
+    AngleFeature, BonusTerm, FeatureMap, FeatureParams, GlobalTiming, LocalTerm, MissMeasure,
+    PaperReward, PaperRewardParams, Reward, RewardParams, TerminalMiss, ZemShaping,
+    zero_effort_miss,
+};
+use skfacl_pursuit_game::{AgentState, Observation, Point2, PursuerObservation, Vector2};
+
+/// An observation with one pursuer at `p` (heading `hp`) and the evader at `e`
+/// (heading `he`).
+fn obs(p: (f64, f64), hp: f64, e: (f64, f64), he: f64) -> Observation {
+    let (pp, ee) = (Point2::new(p.0, p.1), Point2::new(e.0, e.1));
+    Observation {
+        step: 0,
+        time: 0.0,
+        dt: 1.0,
+        evader: AgentState {
+            position: ee,
+            heading: he,
+            speed: 50.0,
+        },
+        pursuers: vec![PursuerObservation {
+            position: pp,
+            heading: hp,
+            true_speed: 45.0,
+            believed_speed: 45.0,
+            believed_evader_speed: 50.0,
+            distance: (pp - ee).norm(),
+        }],
+    }
+}
+
+/// Observations at the given distances along the x axis (evader at the origin).
+fn at_distances(ds: &[f64]) -> Vec<Observation> {
+    ds.iter()
+        .map(|&d| obs((d, 0.0), 0.0, (0.0, 0.0), 0.0))
+        .collect()
+}
+
+/// Runs one episode of `reward` over the distances; returns the rewards.
+fn episode(reward: &mut impl Reward, ds: &[f64]) -> Vec<f64> {
+    let o = at_distances(ds);
+    reward.start_episode(&o[0], 0);
+    (1..o.len())
+        .map(|t| reward.reward(&o[t], 0, t + 1 == o.len()))
+        .collect()
+}
+
+#[test]
+fn eq25_first_episode_pays_only_the_bonus() {
+    let mut r = PaperReward::new(PaperRewardParams::default());
+    let got = episode(&mut r, &[100.0, 90.0, 70.0]);
+    // No predecessor: local and v2 terms are 0. Running minima 90 (>= v4: no bonus)
+    // and 70 (bonus 1.05^(80 - 70)).
+    assert_relative_eq!(got[0], 0.0);
+    assert_relative_eq!(got[1], 1.05f64.powf(10.0), max_relative = 1e-12);
+}
+
+#[test]
+fn eq25_second_episode_by_hand_for_each_reading() {
+    let first = [100.0, 90.0, 70.0];
+    let second = [100.0, 80.0, 75.0];
+    let cases = [
+        (
+            LocalTerm::Corrected,
+            BonusTerm::Exponential,
+            GlobalTiming::EveryStep,
+        ),
+        (
+            LocalTerm::Printed,
+            BonusTerm::Exponential,
+            GlobalTiming::EveryStep,
+        ),
+        (
+            LocalTerm::Corrected,
+            BonusTerm::Printed,
+            GlobalTiming::EveryStep,
+        ),
+        (
+            LocalTerm::Corrected,
+            BonusTerm::Exponential,
+            GlobalTiming::EpisodeEnd,
+        ),
+    ];
+    for (local, bonus, global) in cases {
+        let params = PaperRewardParams {
+            local,
+            bonus,
+            global,
+            ..PaperRewardParams::default()
+        };
+        let mut r = PaperReward::new(params);
+        episode(&mut r, &first);
+        let got = episode(&mut r, &second);
+        let sign = if local == LocalTerm::Corrected {
+            1.0
+        } else {
+            -1.0
+        };
+        // Step 1: closed 20 now vs 10 then; step 2: 5 now vs 20 then.
+        let local1 = sign * 10.0 * (20.0 - 10.0);
+        let local2 = sign * 10.0 * (5.0 - 20.0);
+        let b = |m: f64| match bonus {
+            BonusTerm::Exponential if m < 80.0 => 1.05f64.powf(80.0 - m),
+            BonusTerm::Exponential => 0.0,
+            BonusTerm::Printed => 1.05 * (80.0 - m),
+        };
+        // Previous minimum 70; running minima 80 then 75.
+        let (g1, g2) = (1.0 * (70.0 - 80.0) + b(80.0), 1.0 * (70.0 - 75.0) + b(75.0));
+        let (e1, e2) = match global {
+            GlobalTiming::EveryStep => (local1 + g1, local2 + g2),
+            GlobalTiming::EpisodeEnd => (local1, local2 + g2),
+        };
+        assert_relative_eq!(got[0], e1, max_relative = 1e-12);
+        assert_relative_eq!(got[1], e2, max_relative = 1e-12);
+    }
+}
+
+#[test]
+fn eq25_local_term_stops_where_the_previous_episode_ended() {
+    let mut r = PaperReward::new(PaperRewardParams {
+        v2: 0.0,
+        v3: 1.0,
+        v4: 0.0,
+        ..PaperRewardParams::default()
+    });
+    episode(&mut r, &[100.0, 90.0]);
+    let got = episode(&mut r, &[100.0, 95.0, 60.0]);
+    assert_relative_eq!(got[0], 10.0 * (5.0 - 10.0));
+    assert_relative_eq!(got[1], 0.0);
+}
+
+#[test]
+fn terminal_miss_pays_minus_the_miss_at_the_end_only() {
+    let mut r = TerminalMiss::new(0.5, MissMeasure::Sampled);
+    let got = episode(&mut r, &[100.0, 40.0, 60.0]);
+    assert_relative_eq!(got[0], 0.0);
+    assert_relative_eq!(got[1], -0.5 * 40.0);
+}
+
+#[test]
+fn exact_terminal_miss_sees_a_pass_between_samples() {
+    // The pursuer passes through the evader between two samples: sampled miss 10,
+    // exact miss 0.
+    let o = [
+        obs((10.0, 0.0), 0.0, (0.0, 0.0), 0.0),
+        obs((-10.0, 0.0), 0.0, (0.0, 0.0), 0.0),
+    ];
+    for (measure, expected) in [(MissMeasure::Sampled, -10.0), (MissMeasure::Exact, 0.0)] {
+        let mut r = TerminalMiss::new(1.0, measure);
+        r.start_episode(&o[0], 0);
+        assert_relative_eq!(r.reward(&o[1], 0, true), expected, epsilon = 1e-12);
+    }
+}
+
+#[test]
+fn zem_shaping_telescopes() {
+    // Pursuer on a curved path around a fixed evader.
+    let path: Vec<Observation> = (0..8)
+        .map(|k| {
+            let a = 0.3 * f64::from(k);
+            obs(
+                (100.0 * a.cos() + 20.0, 60.0 * a.sin()),
+                0.0,
+                (5.0, -3.0),
+                0.0,
+            )
+        })
+        .collect();
+    let mut r = ZemShaping::new(2.0);
+    r.start_episode(&path[0], 0);
+    let total: f64 = (1..path.len())
+        .map(|t| r.reward(&path[t], 0, t + 1 == path.len()))
+        .sum();
+    let zem = |t: usize| {
+        let o = &path[t];
+        let vp = o.pursuers[0].position - path[t - 1].pursuers[0].position;
+        zero_effort_miss(o.pursuers[0].position - o.evader.position, vp)
+    };
+    assert_relative_eq!(
+        total,
+        2.0 * (zem(1) - zem(path.len() - 1)),
+        max_relative = 1e-9
+    );
+}
+
+#[test]
+fn zero_effort_miss_by_hand() {
+    // Passing 3 to the side at constant velocity.
+    let zem = zero_effort_miss(Vector2::new(-10.0, 3.0), Vector2::new(1.0, 0.0));
+    assert_relative_eq!(zem, 3.0);
+    // Moving away: the miss is the current distance.
+    let away = zero_effort_miss(Vector2::new(3.0, 4.0), Vector2::new(1.0, 0.0));
+    assert_relative_eq!(away, 5.0);
+}
+
+#[test]
+fn invalid_rewards_are_typed_errors() {
+    let bad = RewardParams::Paper(PaperRewardParams {
+        v3: -1.0,
+        ..PaperRewardParams::default()
+    });
+    let err = bad.check().expect_err("v3 < 0");
+    assert!(err.to_string().contains("reward.v3"), "{err}");
+    let nan = RewardParams::TerminalMiss {
+        scale: f64::NAN,
+        miss: MissMeasure::Exact,
+    };
+    assert!(nan.check().is_err());
+}
+
+#[test]
+fn paper_features_by_hand() {
+    let mut f = FeatureParams::default()
+        .check()
+        .expect("defaults are valid");
+    // Distance 1250 -> s1 = (1250 - 1000) / 100 = 2.5; heading difference 0.5 rad.
+    let o0 = obs((1250.0, 0.0), 0.75, (0.0, 0.0), 0.25);
+    let mut s = [0.0; 3];
+    f.reset(&o0, 0);
+    f.features(&o0, 0, &mut s);
+    assert_relative_eq!(s[0], 2.5);
+    assert_relative_eq!(s[1], 0.5 / std::f64::consts::PI);
+    assert_relative_eq!(s[2], 0.0);
+    // Next step: difference 0.6 rad -> rate 0.1 / 0.2 = 0.5; far away saturates.
+    let o1 = obs((9000.0, 0.0), 0.85, (0.0, 0.0), 0.25);
+    f.features(&o1, 0, &mut s);
+    assert_relative_eq!(s[0], 10.0);
+    assert_relative_eq!(s[2], 0.5, max_relative = 1e-12);
+}
+
+#[test]
+fn line_of_sight_features_ignore_the_pursuers_heading() {
+    let params = FeatureParams {
+        angle: AngleFeature::LineOfSight,
+        ..FeatureParams::default()
+    };
+    let mut f = params.check().expect("valid");
+    let mut a = [0.0; 3];
+    let mut b = [0.0; 3];
+    let o = obs((0.0, 0.0), 0.1, (100.0, 100.0), 0.25);
+    f.reset(&o, 0);
+    f.features(&o, 0, &mut a);
+    let turned = obs((0.0, 0.0), 2.0, (100.0, 100.0), 0.25);
+    f.reset(&turned, 0);
+    f.features(&turned, 0, &mut b);
+    assert_eq!(a, b);
+    assert_relative_eq!(
+        a[1],
+        (std::f64::consts::FRAC_PI_4 - 0.25) / std::f64::consts::PI
+    );
+}
+
+#[test]
+fn invalid_features_are_typed_errors() {
+    let bad = FeatureParams {
+        rate_scale: 0.0,
+        ..FeatureParams::default()
+    };
+    let err = bad.check().expect_err("zero scale");
+    assert!(err.to_string().contains("features.rate_scale"), "{err}");
+}
