@@ -1,0 +1,48 @@
+//! # skfacl-bench-harness
+//!
+//! The reproduction harness of the SK-FACL workspace: it sits on top of every
+//! other crate and turns their results into the files a reader looks at. This
+//! part of it is domain-agnostic and depends on no other crate of the workspace:
+//!
+//! - [`plot`]: data-driven figures. Describe a [`Figure`] as panels of
+//!   [`Series`] and [`Annotation`]s, then [`render`] it to SVG and PNG. The
+//!   builders [`trajectory_stages`], [`learning_curves`] and [`sweep_plot`] give
+//!   the styles of the paper's Figs. 9–14 and 16, 15 and 17. A font (DejaVu Sans)
+//!   is bundled, so rendering needs no system font library.
+//! - [`atomic`]: atomic file replacement for every output (figures, CSV, JSON,
+//!   Markdown), so an interrupted run never leaves a half-written file.
+//!
+//! ```
+//! use skfacl_bench_harness::{AgentTrack, render, trajectory_stages};
+//!
+//! // A straight evader and a pursuer turning after it, 100 steps of 1 s.
+//! let evader: Vec<(f64, f64)> = (0..=100).map(|k| (50.0 * k as f64, 0.0)).collect();
+//! let pursuer: Vec<(f64, f64)> = (0..=100)
+//!     .map(|k| (3000.0 + 10.0 * k as f64, 2000.0 - 20.0 * k as f64))
+//!     .collect();
+//! let figure = trajectory_stages(
+//!     "Knowledge control, no speed error",
+//!     &[
+//!         AgentTrack::new("E0", evader, true).with_event(60, "E0 turns"),
+//!         AgentTrack::new("P0", pursuer, false),
+//!     ],
+//!     &[25, 50, 75, 100],
+//! );
+//! assert_eq!(figure.panels.len(), 4);
+//!
+//! let dir = tempfile::tempdir()?;
+//! let [svg, png] = render(&figure, &dir.path().join("fig9"))?;
+//! assert!(std::fs::read_to_string(&svg)?.contains("(d) t = 0-100 s"));
+//! assert!(std::fs::read(&png)?.starts_with(b"\x89PNG"));
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+pub mod atomic;
+mod error;
+pub mod plot;
+
+pub use error::Error;
+pub use plot::{
+    AgentTrack, Annotation, Figure, Marker, Panel, Series, StageOptions, learning_curves, render,
+    sweep_plot, trajectory_stages, trajectory_stages_with,
+};

@@ -1,0 +1,201 @@
+//! Rendering every kind of figure to files.
+
+use std::fs;
+
+use skfacl_bench_harness::plot::{Figure, Panel, render_rgb, render_svg};
+use skfacl_bench_harness::{Series, render};
+
+use crate::common::{PNG_SIGNATURE, assorted, learning, png_size, sweep, trajectories};
+
+fn check_files(figure: &Figure, name: &str) {
+    let dir = tempfile::tempdir().unwrap();
+    let stem = dir.path().join(name);
+    let [svg_path, png_path] = render(figure, &stem).unwrap();
+    assert_eq!(svg_path, dir.path().join(format!("{name}.svg")));
+    assert_eq!(png_path, dir.path().join(format!("{name}.png")));
+
+    let svg = fs::read_to_string(&svg_path).unwrap();
+    assert!(
+        svg.starts_with("<svg"),
+        "{name}: {}",
+        &svg[..40.min(svg.len())]
+    );
+    assert!(
+        svg.contains(&figure.title),
+        "{name}: title missing from the SVG"
+    );
+    for panel in &figure.panels {
+        assert!(
+            svg.contains(&panel.title),
+            "{name}: caption {:?} missing",
+            panel.title
+        );
+    }
+
+    let png = fs::read(&png_path).unwrap();
+    assert!(png.starts_with(&PNG_SIGNATURE));
+    let expected = figure.canvas_size().unwrap();
+    assert_eq!(png_size(&png), expected, "{name}");
+    assert_eq!(
+        expected.0,
+        figure.panel_size.0 * figure.columns.min(figure.panels.len()) as u32
+    );
+
+    // Nothing but the two files: no temporary file is left behind.
+    let mut names: Vec<String> = fs::read_dir(dir.path())
+        .unwrap()
+        .map(|entry| entry.unwrap().file_name().into_string().unwrap())
+        .collect();
+    names.sort();
+    assert_eq!(names, [format!("{name}.png"), format!("{name}.svg")]);
+}
+
+#[test]
+fn trajectory_figures_render() {
+    let figure = trajectories();
+    check_files(&figure, "trajectories");
+    let svg = render_svg(&figure).unwrap();
+    for text in ["P0", "P1", "E0", "E0 turns", "start", "(d) t = 0-119 s"] {
+        assert!(svg.contains(text), "{text:?} missing");
+    }
+}
+
+#[test]
+fn learning_curves_render() {
+    check_files(&learning(), "learning");
+    let svg = render_svg(&learning()).unwrap();
+    // Decade ticks of the log axis: 3010 down to about 10 covers 10, 100, 1000.
+    for label in [">10<", ">100<", ">1000<"] {
+        assert!(svg.replace('\n', "").contains(label), "{label} missing");
+    }
+}
+
+#[test]
+fn sweep_plots_render() {
+    check_files(&sweep(), "sweep");
+}
+
+#[test]
+fn assorted_figures_render_and_note_empty_panels() {
+    check_files(&assorted(), "assorted");
+    let svg = render_svg(&assorted()).unwrap();
+    assert!(svg.contains("no finite data"));
+    assert_eq!(svg.matches("no finite data").count(), 1);
+}
+
+#[test]
+fn output_is_deterministic() {
+    let figure = trajectories();
+    assert_eq!(render_svg(&figure).unwrap(), render_svg(&figure).unwrap());
+    let dir = tempfile::tempdir().unwrap();
+    let first = render(&figure, &dir.path().join("a")).unwrap();
+    let second = render(&figure, &dir.path().join("b")).unwrap();
+    for (a, b) in first.iter().zip(&second) {
+        assert_eq!(
+            fs::read(a).unwrap(),
+            fs::read(b).unwrap(),
+            "{}",
+            a.display()
+        );
+    }
+}
+
+#[test]
+fn rendering_replaces_existing_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let stem = dir.path().join("fig");
+    fs::write(dir.path().join("fig.svg"), "old").unwrap();
+    fs::write(dir.path().join("fig.png"), "old").unwrap();
+    let [svg, png] = render(&sweep(), &stem).unwrap();
+    assert!(fs::read_to_string(svg).unwrap().starts_with("<svg"));
+    assert!(fs::read(png).unwrap().starts_with(&PNG_SIGNATURE));
+}
+
+/// Number of dark pixels in rows `rows` of an RGB buffer `width` wide.
+fn dark_pixels(rgb: &[u8], width: u32, rows: std::ops::Range<u32>) -> usize {
+    let row_bytes = width as usize * 3;
+    rgb[rows.start as usize * row_bytes..rows.end as usize * row_bytes]
+        .chunks(3)
+        .filter(|p| p.iter().all(|&c| c < 128))
+        .count()
+}
+
+#[test]
+fn bitmap_text_is_rasterised_with_the_bundled_font() {
+    // The same figure with and without a title: only the title band differs, and
+    // it holds the glyphs' dark pixels.
+    let mut titled = sweep();
+    titled.title = "Title text WWWW".to_owned();
+    let mut untitled = titled.clone();
+    untitled.title.clear();
+    let (rgb, (width, height)) = render_rgb(&titled).unwrap();
+    let (plain, (plain_width, plain_height)) = render_rgb(&untitled).unwrap();
+    assert_eq!(width, plain_width);
+    let band = height - plain_height;
+    assert!(band > 10, "title band of {band} px");
+    assert!(
+        dark_pixels(&rgb, width, 0..band) > 100,
+        "no glyph pixels in the title band"
+    );
+    // Below the band the images agree.
+    assert_eq!(&rgb[(band * width * 3) as usize..], &plain[..]);
+    // A panel caption is text too: caption pixels appear in an empty panel.
+    let mut captioned = Figure::new("", vec![Panel::new("Caption", "", "")], 1, (300, 200));
+    let (with_caption, _) = render_rgb(&captioned).unwrap();
+    captioned.panels[0].title.clear();
+    let (without_caption, _) = render_rgb(&captioned).unwrap();
+    assert_ne!(with_caption, without_caption);
+}
+
+#[test]
+fn equal_aspect_spaces_ticks_equally() {
+    // A wide, flat track: with equal aspect, 1000 units span the same pixels on
+    // both axes. Read the tick label positions back from the SVG.
+    let mut panel = Panel::new("", "x", "y");
+    panel.equal_aspect = true;
+    panel
+        .series
+        .push(Series::line("flat", vec![(0.0, 0.0), (4000.0, 600.0)], 1));
+    let svg = render_svg(&Figure::new("", vec![panel], 1, (600, 500))).unwrap();
+    let texts = svg_texts(&svg);
+    let position = |label: &str, anchor: &str| -> (i32, i32) {
+        texts
+            .iter()
+            .find(|t| t.3 == label && t.2 == anchor)
+            .map(|t| (t.0, t.1))
+            .unwrap_or_else(|| panic!("no {anchor} label {label}: {texts:?}"))
+    };
+    // x labels are centred under their tick; y labels right-aligned beside theirs.
+    let (x0, _) = position("0", "middle");
+    let (x2000, _) = position("2000", "middle");
+    let (_, y_low) = position("-1000", "end");
+    let (_, y_high) = position("1000", "end");
+    let x_px = x2000 - x0;
+    let y_px = y_low - y_high;
+    assert!(
+        (x_px - y_px).abs() <= 2,
+        "2000 units: {x_px} px in x, {y_px} px in y"
+    );
+}
+
+/// `(x, y, text-anchor, text)` of every `<text>` element of a plotters SVG.
+fn svg_texts(svg: &str) -> Vec<(i32, i32, String, String)> {
+    let flat = svg.replace('\n', "");
+    flat.split("<text")
+        .skip(1)
+        .map(|element| {
+            let (tag, rest) = element.split_once('>').unwrap();
+            let text = rest.split("</text>").next().unwrap().to_owned();
+            let attr = |name: &str| -> String {
+                let at = tag.find(&format!(" {name}=\"")).unwrap() + name.len() + 3;
+                tag[at..].split('"').next().unwrap().to_owned()
+            };
+            (
+                attr("x").parse().unwrap(),
+                attr("y").parse().unwrap(),
+                attr("text-anchor"),
+                text,
+            )
+        })
+        .collect()
+}
