@@ -108,7 +108,7 @@ impl<F: FuzzyInference> Facl<F> {
             cached_state: Vec::with_capacity(inputs),
             cached: false,
             next_state: Vec::with_capacity(inputs),
-            undo: Vec::with_capacity(max_fired),
+            undo: vec![(0, 0.0, 0.0); max_fired],
         }
     }
 
@@ -235,38 +235,51 @@ impl<F: FuzzyInference> Facl<F> {
     /// Each entry is `x_l + step * phi_l`, exactly what [`Firing::accumulate`] computes,
     /// fused into one pass with the undo log and the finiteness check. The old values
     /// are read from the vectors as the pass goes, so a system that lists a rule twice
-    /// is handled too (and restored exactly, in reverse order).
+    /// is handled too (and restored exactly, in reverse order): once a value is
+    /// non-finite, adding to it keeps it non-finite, so the final values show every
+    /// rule that went bad.
     #[inline]
     fn update(&mut self, delta: f64, eps: f64) -> Result<(), Error> {
         let actor_step = self.params.actor_rate() * delta * eps;
         let critic_step = self.params.critic_rate() * delta;
-        let (actor, critic, undo) = (&mut self.actor, &mut self.critic, &mut self.undo);
         let rules = self.firing.rules();
-        undo.clear();
-        let mut first_bad = None;
+        if self.undo.len() < rules.len() {
+            // Only for a system that fires more than its `max_fired`: grow once.
+            self.undo.resize(rules.len(), (0, 0.0, 0.0));
+        }
+        // Slices, not the vectors: lengths and pointers stay in registers.
+        let (actor, critic) = (self.actor.as_mut_slice(), self.critic.as_mut_slice());
+        let undo = &mut self.undo[..rules.len()];
+        let mut finite = true;
         // `output(&critic)` succeeded on this firing, so every fired rule indexes both
-        // vectors (they have one entry per rule).
-        for &(l, phi) in rules {
+        // slices (they have one entry per rule).
+        for (&(l, phi), saved) in rules.iter().zip(undo.iter_mut()) {
             let (w, theta) = (actor[l], critic[l]);
-            undo.push((l, w, theta));
+            *saved = (l, w, theta);
             let (w, theta) = (w + actor_step * phi, theta + critic_step * phi);
             actor[l] = w;
             critic[l] = theta;
-            if first_bad.is_none() && !(w.is_finite() && theta.is_finite()) {
-                first_bad = Some(if w.is_finite() {
-                    (Quantity::CriticConsequent, l, theta)
-                } else {
-                    (Quantity::ActorConsequent, l, w)
-                });
-            }
+            finite &= w.is_finite() & theta.is_finite();
         }
-        let Some((quantity, index, value)) = first_bad else {
+        if finite {
             return Ok(());
-        };
+        }
+        let first_bad = rules.iter().find_map(|&(l, _)| {
+            if !actor[l].is_finite() {
+                Some((Quantity::ActorConsequent, l, actor[l]))
+            } else if !critic[l].is_finite() {
+                Some((Quantity::CriticConsequent, l, critic[l]))
+            } else {
+                None
+            }
+        });
         for &(l, w, theta) in undo.iter().rev() {
             actor[l] = w;
             critic[l] = theta;
         }
+        // `finite` was false, so some final value is non-finite; the fallback only
+        // keeps this total.
+        let (quantity, index, value) = first_bad.unwrap_or((Quantity::TdError, 0, delta));
         Err(Error::Diverged {
             quantity,
             index: Some(index),

@@ -185,48 +185,20 @@ impl PolicyFile {
     /// Builds the learner. `params` overrides the stored hyperparameters (e.g. a new
     /// `sigma` to go on training, or `sigma = 0` to evaluate); `None` keeps them.
     ///
-    /// Partitions whose peaks are exactly those of [`Partition::uniform`] are rebuilt
-    /// as uniform partitions, so a loaded grid fuzzifies bit-identically to (and as
-    /// fast as) the grid that was saved.
+    /// Evenly spaced peaks are recognised as a uniform partition by `skfacl-fuzzy`, so
+    /// a loaded grid equals (and fuzzifies bit-identically to) the grid that was saved.
     ///
     /// # Errors
     /// [`Error::Fuzzy`] for an invalid grid, [`Error::ConsequentLength`] or
     /// [`Error::NonFiniteConsequent`] for bad consequents.
     pub fn into_facl(self, params: Option<FaclValidParams>) -> Result<Facl<RuleGrid>, Error> {
-        let inputs = self
-            .grid
-            .inputs
-            .into_iter()
-            .map(as_uniform_if_possible)
-            .collect::<Result<Vec<_>, _>>()?;
-        let grid = RuleGrid::new(inputs)?;
+        let grid = RuleGrid::try_from(self.grid)?;
         Facl::with_consequents(
             grid,
             params.unwrap_or(self.params),
             &self.actor,
             &self.critic,
         )
-    }
-}
-
-/// A deserialised partition forgets that it was uniform (the spec holds only peaks);
-/// recover it when the peaks are exactly the uniform ones.
-fn as_uniform_if_possible(p: Partition) -> Result<Partition, Error> {
-    let uniform = match Partition::uniform(p.lo(), p.hi(), p.len()) {
-        Ok(u) => u,
-        Err(_) => return Ok(p),
-    };
-    let exact = uniform
-        .peaks()
-        .iter()
-        .zip(p.peaks())
-        .all(|(a, b)| a.to_bits() == b.to_bits());
-    if exact {
-        Ok(uniform
-            .with_labels(p.labels().iter().cloned())?
-            .named(p.name()))
-    } else {
-        Ok(p)
     }
 }
 
@@ -344,20 +316,6 @@ mod tests {
         let mut firing = grid.new_firing();
         grid.fire(&[3.0, 0.4, -0.7], &mut firing).unwrap();
         assert_eq!(firing.len(), 8);
-    }
-
-    #[test]
-    fn uniform_partitions_are_recovered_after_a_spec_round_trip() {
-        let grid = Facl::paper_grid();
-        let spec = RuleGridSpec::from(grid.clone());
-        let rebuilt: Vec<Partition> = spec
-            .inputs
-            .into_iter()
-            .map(|p| as_uniform_if_possible(p).unwrap())
-            .collect();
-        assert_eq!(RuleGrid::new(rebuilt).unwrap(), grid);
-        let odd = Partition::from_peaks(vec![-1.0, 0.1, 1.0]).unwrap();
-        assert_eq!(as_uniform_if_possible(odd.clone()).unwrap(), odd);
     }
 
     #[test]
