@@ -527,6 +527,13 @@ mod tests {
     }
 
     #[test]
+    fn games_can_move_between_threads() {
+        fn send_sync<T: Send + Sync>() {}
+        send_sync::<PursuitGame>();
+        send_sync::<Box<dyn EvaderBehaviour>>();
+    }
+
+    #[test]
     fn wrap_angle_is_idempotent_and_in_range() {
         for a in [-10.0, -PI, -3.0, 0.0, 1.0, PI, 3.5, 7.0, 100.0, -PI - 1e-12] {
             let w = wrap_angle(a);

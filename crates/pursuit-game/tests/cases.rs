@@ -199,3 +199,32 @@ fn any_number_of_pursuers() {
         assert_eq!(game.metrics().pursuers.len(), n);
     }
 }
+
+/// The observation, the distances and the trajectory buffers are reused in place:
+/// their addresses and capacities do not change over an episode. (A counting global
+/// allocator would need `unsafe`, which the workspace forbids.)
+#[test]
+fn buffers_are_reused_in_place() {
+    let mut game = PursuitGame::new(Scenario::case3()).unwrap();
+    game.set_recording(true);
+    game.reset(0).unwrap();
+    let observation = game.observation() as *const _;
+    let pursuers = game.observation().pursuers.as_ptr();
+    let distances = game.distances().as_ptr();
+    let capacity = game.trajectory().unwrap().times.capacity();
+    let mut actions = vec![0.0; game.num_actions()];
+    loop {
+        pure_pursuit(game.observation(), &mut actions);
+        let step = game.step(&actions).unwrap();
+        assert!(std::ptr::eq(step.observation, observation));
+        assert_eq!(step.observation.pursuers.as_ptr(), pursuers);
+        assert_eq!(step.distances.as_ptr(), distances);
+        if step.done() {
+            break;
+        }
+    }
+    let t = game.trajectory().unwrap();
+    assert_eq!(t.times.capacity(), capacity);
+    assert!(t.pursuers.iter().all(|p| p.capacity() == capacity));
+    assert!(capacity >= 201);
+}
