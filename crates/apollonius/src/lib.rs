@@ -15,9 +15,22 @@
 //!   [`ProportionalNavigation`], [`Fixed`]; any closure
 //!   `Fn(&Engagement) -> Result<f64, Error>` is a law too.
 //!
-//! Every law returns either a finite heading in `(-pi, pi]` or a typed [`Error`]:
-//! non-finite fields and negative speeds are errors for all of them, and each law's
-//! documentation lists what it does at coincident positions and zero speeds.
+//! Every law returns either a finite heading in `(-pi, pi]` or a typed [`Error`]
+//! (tested for arbitrary finite inputs):
+//!
+//! | input | `Apollonius` | `PurePursuit` | `ParallelNavigation` | `ProportionalNavigation` | `Fixed` |
+//! |---|---|---|---|---|---|
+//! | NaN / inf field | `NonFinite` | `NonFinite` | `NonFinite` | `NonFinite` | `NonFinite` |
+//! | negative speed or `dt` | `Negative` | `Negative` | `Negative` | `Negative` | `Negative` |
+//! | `P = E` | evader heading | evader heading | evader heading | own heading | its heading |
+//! | `v_p = 0` | `ZeroSpeed` | `beta` | `ZeroSpeed` | finite | its heading |
+//! | `v_e = 0` | `beta` | `beta` | `beta` | finite | its heading |
+//! | `zeta >= 1` | eq. 21 for every `alpha` | `beta` | collision course | finite | its heading |
+//! | `E - P` beyond `f64::MAX` | `Overflow` | `Overflow` | `Overflow` | `Overflow` | its heading |
+//!
+//! Tiny positive speeds and huge coordinates (1e12) are ordinary inputs: only
+//! `E - P` and speed ratios enter the laws. `ProportionalNavigation` also returns
+//! `Overflow` when `N lambda_dot dt` does not fit in an `f64`.
 //!
 //! ```
 //! use skfacl_apollonius::{Apollonius, Engagement, GuideLaw, Point2};
