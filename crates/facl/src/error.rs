@@ -13,10 +13,8 @@ pub enum Quantity {
     ActorConsequent,
     /// A critic consequent `theta_l` (eq. 12, second line).
     CriticConsequent,
-    /// The greedy action `a = sum phi_l w_l` (eq. 5).
+    /// The greedy or explored action (eqs. 5 and 8).
     Action,
-    /// The critic's value `V = sum phi_l theta_l` (eq. 10).
-    Value,
 }
 
 impl fmt::Display for Quantity {
@@ -25,8 +23,7 @@ impl fmt::Display for Quantity {
             Quantity::TdError => "TD error",
             Quantity::ActorConsequent => "actor consequent",
             Quantity::CriticConsequent => "critic consequent",
-            Quantity::Action => "greedy action",
-            Quantity::Value => "critic value",
+            Quantity::Action => "action",
         })
     }
 }
@@ -80,7 +77,7 @@ pub enum Error {
     Diverged {
         /// What became non-finite.
         quantity: Quantity,
-        /// Rule index for a consequent; `None` for the TD error, action or value.
+        /// Rule index for a consequent; `None` for the TD error or the action.
         index: Option<usize>,
         /// The non-finite value.
         value: f64,

@@ -277,12 +277,15 @@ impl<F: FuzzyInference> Facl<F> {
             actor[l] = w;
             critic[l] = theta;
         }
-        // `finite` was false, so some final value is non-finite; the fallback only
-        // keeps this total.
-        let (quantity, index, value) = first_bad.unwrap_or((Quantity::TdError, 0, delta));
+        // `finite` was false, so some final value is non-finite and `first_bad` is
+        // set; the fallback only keeps this total.
+        let (quantity, index, value) = match first_bad {
+            Some((quantity, rule, value)) => (quantity, Some(rule), value),
+            None => (Quantity::TdError, None, delta),
+        };
         Err(Error::Diverged {
             quantity,
-            index: Some(index),
+            index,
             value,
         })
     }
@@ -471,6 +474,39 @@ mod tests {
         // The critic had moved too (0.25 per half-step) and is restored as well.
         assert_eq!(doubled.actor(), &big);
         assert_eq!(doubled.critic(), &[0.0; 3]);
+    }
+
+    /// A (non-normalised) system whose single rule fires with strength 4.
+    #[derive(Debug)]
+    struct Amplified;
+
+    impl FuzzyInference for Amplified {
+        fn num_inputs(&self) -> usize {
+            1
+        }
+        fn num_rules(&self) -> usize {
+            1
+        }
+        fn fire(&self, _: &[f64], firing: &mut Firing) -> Result<(), skfacl_fuzzy::Error> {
+            firing.reset(1);
+            firing.push(0, 4.0)
+        }
+    }
+
+    #[test]
+    fn an_overflowing_action_is_an_error_not_infinity() {
+        let mut facl =
+            Facl::with_consequents(Amplified, FaclValidParams::default(), &[f64::MAX], &[0.0])
+                .unwrap();
+        let mut rng = ChaCha8Rng::seed_from_u64(0);
+        match facl.act(&[0.0], &mut rng) {
+            Err(Error::Diverged {
+                quantity: Quantity::Action,
+                index: None,
+                value,
+            }) => assert_eq!(value, f64::INFINITY),
+            other => panic!("{other:?}"),
+        }
     }
 
     /// Hand computation on peaks -1, 0, 1: s = 0.5 fires rules 1 and 2 with 0.5 each,
