@@ -86,4 +86,16 @@ pub enum Error {
         #[source]
         source: std::io::Error,
     },
+    /// A run of the reproduction failed.
+    #[error("run `{id}`: {source}")]
+    Experiment {
+        /// The run's id.
+        id: String,
+        /// Why it failed.
+        #[source]
+        source: sk_facl::Error,
+    },
+    /// A result could not be serialised to JSON.
+    #[error("serialising results to JSON: {0}")]
+    Json(#[source] serde_json::Error),
 }

@@ -40,6 +40,7 @@
 pub mod atomic;
 mod error;
 pub mod plot;
+pub mod reproduce;
 
 pub use error::Error;
 pub use plot::{

@@ -11,12 +11,8 @@ use skfacl_facl::{Action, Learner, Transition};
 use skfacl_pursuit_game::{Environment, Observation, wrap_angle};
 
 /// How often the guide heading is recomputed.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-#[cfg_attr(
-    feature = "serde",
-    derive(serde::Serialize, serde::Deserialize),
-    serde(rename_all = "kebab-case")
-)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum Replan {
     /// Every step, from the current beliefs (section 3: the guide "is updated in real
     /// time"). The default.

@@ -13,12 +13,8 @@ use skfacl_facl::{Facl, FaclParams};
 pub type Agent = SkFacl<Guide, AnyLearner, Features, AnyReward>;
 
 /// What the learner of pure FACL adds its action to.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-#[cfg_attr(
-    feature = "serde",
-    derive(serde::Serialize, serde::Deserialize),
-    serde(rename_all = "kebab-case")
-)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum FaclBase {
     /// The line of sight (pure pursuit): the actor learns a correction to it. The
     /// default: a base with no model knowledge but the geometry.
@@ -29,12 +25,8 @@ pub enum FaclBase {
 }
 
 /// The paper's three methods (section 5).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-#[cfg_attr(
-    feature = "serde",
-    derive(serde::Serialize, serde::Deserialize),
-    serde(rename_all = "kebab-case")
-)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum Method {
     /// Knowledge control: the guide law alone.
     KnowledgeControl,
@@ -62,12 +54,8 @@ impl Method {
 }
 
 /// Everything that defines how a learning method learns.
-#[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(
-    feature = "serde",
-    derive(serde::Serialize, serde::Deserialize),
-    serde(deny_unknown_fields, default)
-)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields, default)]
 pub struct LearningConfig {
     /// FACL hyperparameters.
     pub facl: FaclParams,
@@ -97,6 +85,25 @@ impl LearningConfig {
             facl: FaclParams::paper(),
             features: FeatureParams::default(),
             reward: RewardParams::default(),
+            replan: Replan::EveryStep,
+            bootstrap_truncated: false,
+        }
+    }
+
+    /// The project's default configuration: the best one found by the tuning
+    /// harness (see `docs/learning.md` for the search and the reasons).
+    pub fn project_default() -> Self {
+        Self {
+            facl: FaclParams::paper()
+                .with_critic_rate(0.05)
+                .with_actor_rate(0.05)
+                .with_gamma(0.95)
+                .with_sigma(0.05),
+            features: FeatureParams {
+                angle: crate::features::AngleFeature::LineOfSight,
+                ..FeatureParams::default()
+            },
+            reward: RewardParams::ZemShaping { scale: 0.05 },
             replan: Replan::EveryStep,
             bootstrap_truncated: false,
         }

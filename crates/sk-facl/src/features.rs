@@ -21,12 +21,8 @@ pub trait FeatureMap {
 }
 
 /// Which angle `s2` measures.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-#[cfg_attr(
-    feature = "serde",
-    derive(serde::Serialize, serde::Deserialize),
-    serde(rename_all = "kebab-case")
-)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum AngleFeature {
     /// The paper's reading: `s2 = wrap(theta_P - theta_E) / pi`, the heading-angle
     /// difference between pursuer and evader. `theta_P` is the heading flown over the
@@ -50,12 +46,8 @@ pub enum AngleFeature {
 /// - `s3 = (change of the s2 angle over one step) / rate_scale`.
 ///
 /// Values outside the universes are clamped to them.
-#[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(
-    feature = "serde",
-    derive(serde::Serialize, serde::Deserialize),
-    serde(deny_unknown_fields, default)
-)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields, default)]
 pub struct FeatureParams {
     /// Which angle `s2` measures.
     pub angle: AngleFeature,

@@ -25,12 +25,8 @@ pub fn engagement(obs: &Observation, pursuer: usize) -> Engagement {
 /// Every built-in guide law, chosen at run time (from a configuration file or the
 /// command line). Any other [`GuideLaw`] composes with [`SkFacl`](crate::SkFacl)
 /// directly.
-#[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(
-    feature = "serde",
-    derive(serde::Serialize, serde::Deserialize),
-    serde(rename_all = "kebab-case")
-)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum Guide {
     /// The Apollonius-circle law, eq. (24): the paper's knowledge controller.
     Apollonius(Apollonius),

@@ -41,6 +41,7 @@ mod error;
 mod features;
 mod guide;
 mod learners;
+mod policy;
 mod reward;
 mod train;
 
@@ -52,6 +53,7 @@ pub use features::{
 };
 pub use guide::{Guide, engagement};
 pub use learners::{AnyLearner, NoLearning};
+pub use policy::{PolicyError, TEAM_POLICY_FORMAT, TEAM_POLICY_VERSION, TeamPolicy};
 pub use reward::{
     AnyReward, BonusTerm, GlobalTiming, LocalTerm, MissMeasure, PaperReward, PaperRewardParams,
     Reward, RewardParams, TerminalMiss, ZemShaping, zero_effort_miss,

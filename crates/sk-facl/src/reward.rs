@@ -19,12 +19,8 @@ pub trait Reward {
 }
 
 /// Which way round the local term of eq. (25) is.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-#[cfg_attr(
-    feature = "serde",
-    derive(serde::Serialize, serde::Deserialize),
-    serde(rename_all = "kebab-case")
-)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum LocalTerm {
     /// `v1 [(d_k(t-1) - d_k(t)) - (d_{k-1}(t-1) - d_{k-1}(t))]`: closing faster than
     /// in the previous episode at the same step is rewarded (the paper's prose).
@@ -36,12 +32,8 @@ pub enum LocalTerm {
 }
 
 /// The form of the bonus term of eq. (25).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-#[cfg_attr(
-    feature = "serde",
-    derive(serde::Serialize, serde::Deserialize),
-    serde(rename_all = "kebab-case")
-)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum BonusTerm {
     /// `v3^(v4 - d_k(m))` while `d_k(m) < v4`, else 0: the "exponentially increasing
     /// global bonus" of the prose.
@@ -52,12 +44,8 @@ pub enum BonusTerm {
 }
 
 /// When the global terms (`v2` and the bonus) of eq. (25) enter.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-#[cfg_attr(
-    feature = "serde",
-    derive(serde::Serialize, serde::Deserialize),
-    serde(rename_all = "kebab-case")
-)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum GlobalTiming {
     /// Every step, with `d_k(m)` the running minimum so far (eq. 25 read literally:
     /// `r_t` contains them).
@@ -70,12 +58,8 @@ pub enum GlobalTiming {
 /// Parameters of eq. (25); defaults are the paper's (`v1 = 10`, `v2 = 1`,
 /// `v3 = 1.05`, `v4 = 80`) with the corrected local term, the exponential bonus and
 /// the global terms every step.
-#[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(
-    feature = "serde",
-    derive(serde::Serialize, serde::Deserialize),
-    serde(deny_unknown_fields, default)
-)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields, default)]
 pub struct PaperRewardParams {
     /// Weight of the local term.
     pub v1: f64,
@@ -108,12 +92,8 @@ impl Default for PaperRewardParams {
 }
 
 /// Which miss a miss-based reward measures.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-#[cfg_attr(
-    feature = "serde",
-    derive(serde::Serialize, serde::Deserialize),
-    serde(rename_all = "kebab-case")
-)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum MissMeasure {
     /// Minimum over the step instants (what the paper's figures report).
     #[default]
@@ -123,12 +103,8 @@ pub enum MissMeasure {
 }
 
 /// Every built-in reward, as a serialisable choice.
-#[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(
-    feature = "serde",
-    derive(serde::Serialize, serde::Deserialize),
-    serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)
-)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
 pub enum RewardParams {
     /// Eq. (25) and its readings.
     Paper(PaperRewardParams),

@@ -9,12 +9,8 @@ use skfacl_facl::Learner;
 use skfacl_pursuit_game::{EpisodeMetrics, PursuitGame, Trajectory};
 
 /// How to train.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-#[cfg_attr(
-    feature = "serde",
-    derive(serde::Serialize, serde::Deserialize),
-    serde(deny_unknown_fields, default)
-)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields, default)]
 pub struct TrainConfig {
     /// Number of training episodes `K`.
     pub episodes: usize,

@@ -1,0 +1,570 @@
+//! `skfacl`: reproduce the SK-FACL paper, simulate and train single runs, print
+//! learned rule tables and write scenario templates.
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use serde_json::{Value, json};
+use sk_facl::{
+    Agent, FaclBase, Guide, LearningConfig, Method, Mode, TeamPolicy, TrainConfig, TrainReport,
+    apollonius, evaluate_with_trajectory, train,
+};
+use skfacl_apollonius::ProportionalNavigation;
+use skfacl_bench_harness::atomic::write_atomic;
+use skfacl_bench_harness::reproduce::{self, ReproduceOptions};
+use skfacl_facl::Facl;
+use skfacl_pursuit_game::{DvReading, EpisodeMetrics, PursuitGame, Scenario};
+use std::error::Error as StdError;
+use std::fmt::Write as _;
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Instant;
+
+/// Reproduce and extend "Accelerating Fuzzy Actor-Critic Learning via Suboptimal
+/// Knowledge for a Multi-Agent Tracking Problem" (SK-FACL).
+#[derive(Debug, Parser)]
+#[command(name = "skfacl", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Run every experiment of the paper's section 5 and write results and figures.
+    Reproduce(ReproduceArgs),
+    /// Run one episode and report the minimum distances.
+    Simulate(SimulateArgs),
+    /// Train a method, report its greedy evaluation, optionally save the policy.
+    Train(TrainArgs),
+    /// Print a learned policy as readable fuzzy rules.
+    Rules(RulesArgs),
+    /// Print (or write) a scenario as a TOML template to edit.
+    Scenario(ScenarioArgs),
+}
+
+#[derive(Debug, Args)]
+struct ReproduceArgs {
+    /// Output directory.
+    #[arg(long, default_value = "results")]
+    out: PathBuf,
+    /// Fewer episodes and seeds (a first look; what CI runs).
+    #[arg(long)]
+    quick: bool,
+    /// Training episodes per learning run (default: 50000, or 400 with --quick).
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+    episodes: Option<u64>,
+    /// Learning seeds per method in Case 2 (default: 3, or 2 with --quick).
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=100))]
+    seeds: Option<u64>,
+    /// Worker threads (default: all cores). Results do not depend on it.
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=256))]
+    threads: Option<u64>,
+    /// No progress bar.
+    #[arg(long)]
+    quiet: bool,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum Preset {
+    Case1,
+    Case2,
+    Case3,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum Reading {
+    Actuation,
+    EstimateOwn,
+    EstimateEvader,
+}
+
+#[derive(Debug, Args)]
+struct ScenarioChoice {
+    /// A built-in scenario of the paper.
+    #[arg(long, value_enum, conflicts_with = "scenario")]
+    preset: Option<Preset>,
+    /// A scenario file (TOML; `skfacl scenario --preset case2` writes a template).
+    #[arg(long)]
+    scenario: Option<PathBuf>,
+    /// Speed error Delta v as a fraction of v_p (overrides the scenario's).
+    #[arg(long)]
+    dv: Option<f64>,
+    /// Which speed Delta v perturbs (default: actuation).
+    #[arg(long, value_enum)]
+    dv_reading: Option<Reading>,
+    /// Time step in seconds (overrides the scenario's).
+    #[arg(long)]
+    dt: Option<f64>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum MethodArg {
+    /// Knowledge control: the guide law alone.
+    Kc,
+    /// Pure FACL (see --facl-base).
+    Facl,
+    /// SK-FACL: the guide law plus a FACL correction.
+    SkFacl,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum GuideArg {
+    Apollonius,
+    PurePursuit,
+    Parallel,
+    Pn,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum BaseArg {
+    /// Line of sight (pure pursuit).
+    Los,
+    /// Absolute heading (zero base).
+    Abs,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum ConfigArg {
+    /// The paper's hyperparameters and reward (eq. 25).
+    Paper,
+    /// The project's default (best found; see docs/learning.md).
+    Default,
+}
+
+#[derive(Debug, Args)]
+struct MethodChoice {
+    /// Method.
+    #[arg(long, value_enum, default_value = "sk-facl")]
+    method: MethodArg,
+    /// Guide law of kc and sk-facl.
+    #[arg(long, value_enum, default_value = "apollonius")]
+    guide: GuideArg,
+    /// Base of pure FACL.
+    #[arg(long, value_enum, default_value = "los")]
+    facl_base: BaseArg,
+    /// Learning configuration.
+    #[arg(long, value_enum, default_value = "default")]
+    config: ConfigArg,
+}
+
+#[derive(Debug, Args)]
+struct SimulateArgs {
+    #[command(flatten)]
+    scenario: ScenarioChoice,
+    #[command(flatten)]
+    method: MethodChoice,
+    /// A policy saved by `skfacl train --save` (it defines method, guide and config).
+    #[arg(long)]
+    policy: Option<PathBuf>,
+    /// Seed (exploration streams and random starts).
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Print one JSON object instead of text.
+    #[arg(long)]
+    json: bool,
+    /// Write the trajectory as CSV.
+    #[arg(long)]
+    trajectory: Option<PathBuf>,
+}
+
+#[derive(Debug, Args)]
+struct TrainArgs {
+    #[command(flatten)]
+    scenario: ScenarioChoice,
+    #[command(flatten)]
+    method: MethodChoice,
+    /// Training episodes.
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+    episodes: u64,
+    /// Seed of the learners' exploration.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Save the learned policy (JSON).
+    #[arg(long)]
+    save: Option<PathBuf>,
+    /// Write the training curve (per-episode minimum distances) as CSV.
+    #[arg(long)]
+    curve: Option<PathBuf>,
+    /// Greedy evaluation every N episodes (reported in the JSON `evaluations`).
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+    eval_every: Option<u64>,
+    /// Print one JSON object instead of text.
+    #[arg(long)]
+    json: bool,
+    /// No progress bar.
+    #[arg(long)]
+    quiet: bool,
+}
+
+#[derive(Debug, Args)]
+struct RulesArgs {
+    /// A policy file (`skfacl train --save`).
+    #[arg(long)]
+    policy: PathBuf,
+}
+
+#[derive(Debug, Args)]
+struct ScenarioArgs {
+    /// Which built-in scenario.
+    #[arg(long, value_enum, default_value = "case2")]
+    preset: Preset,
+    /// Write to this file (atomically) instead of standard output.
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
+type Failure = Box<dyn StdError + Send + Sync>;
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Reproduce(a) => run_reproduce(&a),
+        Command::Simulate(a) => run_simulate(&a),
+        Command::Train(a) => run_train(&a),
+        Command::Rules(a) => run_rules(&a),
+        Command::Scenario(a) => run_scenario(&a),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            let mut message = format!("error: {e}");
+            let mut source = e.source();
+            while let Some(s) = source {
+                let text = s.to_string();
+                if !message.contains(&text) {
+                    let _ = write!(message, ": {text}");
+                }
+                source = s.source();
+            }
+            // One line: multi-line messages (TOML snippets) are folded.
+            let one_line: Vec<&str> = message
+                .lines()
+                .map(str::trim)
+                .filter(|l| !l.is_empty())
+                .collect();
+            eprintln!("{}", one_line.join(" | "));
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn progress_bar(total: u64, quiet: bool, what: &str) -> ProgressBar {
+    let bar = ProgressBar::new(total);
+    if quiet || !std::io::stderr().is_terminal() {
+        bar.set_draw_target(ProgressDrawTarget::hidden());
+    }
+    if let Ok(style) = ProgressStyle::with_template(
+        "{msg} [{elapsed_precise}] {wide_bar} {pos}/{len} episodes (eta {eta})",
+    ) {
+        bar.set_style(style);
+    }
+    bar.set_message(what.to_owned());
+    bar
+}
+
+fn run_reproduce(a: &ReproduceArgs) -> Result<(), Failure> {
+    let mut options = if a.quick {
+        ReproduceOptions::quick(&a.out)
+    } else {
+        ReproduceOptions::full(&a.out)
+    };
+    if let Some(e) = a.episodes {
+        options.episodes = usize::try_from(e)?;
+    }
+    if let Some(s) = a.seeds {
+        options.seeds = usize::try_from(s)?;
+    }
+    let jobs = reproduce::jobs(&options);
+    let bar = progress_bar(reproduce::total_episodes(&jobs), a.quiet, "reproduce");
+    let start = Instant::now();
+    let run = || reproduce::reproduce(&options, &|n| bar.inc(n));
+    let repro = match a.threads {
+        Some(t) => rayon::ThreadPoolBuilder::new()
+            .num_threads(usize::try_from(t)?)
+            .build()?
+            .install(run)?,
+        None => run()?,
+    };
+    bar.finish_and_clear();
+    println!(
+        "wrote {} files to {} in {:.1} s ({} runs)",
+        repro.files.len(),
+        a.out.display(),
+        start.elapsed().as_secs_f64(),
+        repro.runs.len()
+    );
+    println!("{}", a.out.join("summary.md").display());
+    Ok(())
+}
+
+fn load_scenario(choice: &ScenarioChoice) -> Result<(String, Scenario), Failure> {
+    let (name, mut scenario) = match (&choice.scenario, choice.preset) {
+        (Some(path), _) => {
+            let scenario = Scenario::load(path).map_err(|e| {
+                let text = e.to_string();
+                if text.contains(&path.display().to_string()) {
+                    text
+                } else {
+                    format!("{}: {text}", path.display())
+                }
+            })?;
+            (path.display().to_string(), scenario)
+        }
+        (None, preset) => {
+            let preset = preset.unwrap_or(Preset::Case2);
+            let name = match preset {
+                Preset::Case1 => "case1",
+                Preset::Case2 => "case2",
+                Preset::Case3 => "case3",
+            };
+            (name.to_owned(), Scenario::preset(name)?)
+        }
+    };
+    if choice.dv.is_some() || choice.dv_reading.is_some() {
+        let reading = match choice.dv_reading {
+            Some(Reading::Actuation) => DvReading::Actuation,
+            Some(Reading::EstimateOwn) => DvReading::EstimateOwn,
+            Some(Reading::EstimateEvader) => DvReading::EstimateEvader,
+            None => scenario.delta_v.reading,
+        };
+        let fraction = choice.dv.unwrap_or(scenario.delta_v.fraction);
+        scenario = scenario.with_speed_error(reading, fraction);
+    }
+    if let Some(dt) = choice.dt {
+        scenario = scenario.with_dt(dt);
+    }
+    scenario.validate()?;
+    Ok((name, scenario))
+}
+
+fn method_of(choice: &MethodChoice) -> Result<(Method, Guide, LearningConfig), Failure> {
+    let method = match choice.method {
+        MethodArg::Kc => Method::KnowledgeControl,
+        MethodArg::SkFacl => Method::SkFacl,
+        MethodArg::Facl => Method::Facl(match choice.facl_base {
+            BaseArg::Los => FaclBase::LineOfSight,
+            BaseArg::Abs => FaclBase::Absolute,
+        }),
+    };
+    let guide = match choice.guide {
+        GuideArg::Apollonius => apollonius(),
+        GuideArg::PurePursuit => Guide::PurePursuit,
+        GuideArg::Parallel => Guide::Parallel,
+        GuideArg::Pn => Guide::Proportional(ProportionalNavigation::new(3.0)?),
+    };
+    let config = match choice.config {
+        ConfigArg::Paper => LearningConfig::paper(),
+        ConfigArg::Default => LearningConfig::project_default(),
+    };
+    Ok((method, guide, config))
+}
+
+fn pursuers_json(m: &EpisodeMetrics) -> Value {
+    Value::Array(
+        m.pursuers
+            .iter()
+            .map(|p| {
+                json!({
+                    "min_distance": p.min_distance,
+                    "min_distance_exact": p.min_distance_exact,
+                    "time_of_min": p.time_of_min,
+                    "time_of_min_exact": p.time_of_min_exact,
+                    "captured_at": p.captured_at,
+                })
+            })
+            .collect(),
+    )
+}
+
+fn print_metrics(m: &EpisodeMetrics) {
+    for (i, p) in m.pursuers.iter().enumerate() {
+        let capture = p
+            .captured_at
+            .map_or(String::new(), |t| format!(", captured at {t:.1} s"));
+        println!(
+            "P{i}: min distance {:.1} at t = {:.1} s (exact closest approach {:.1} at {:.2} s){capture}",
+            p.min_distance, p.time_of_min, p.min_distance_exact, p.time_of_min_exact
+        );
+    }
+}
+
+fn write_text(path: &Path, text: &str) -> Result<(), Failure> {
+    write_atomic(path, text.as_bytes())
+        .map_err(|e| format!("cannot write `{}`: {e}", path.display()).into())
+}
+
+fn run_simulate(a: &SimulateArgs) -> Result<(), Failure> {
+    let (name, scenario) = load_scenario(&a.scenario)?;
+    let pursuers = scenario.pursuers.len();
+    let mut game = PursuitGame::new(scenario)?;
+    let (mut agent, method, guide): (Agent, Method, Guide) = match &a.policy {
+        Some(path) => {
+            let policy = TeamPolicy::load(path)?;
+            let (method, guide) = (policy.method, policy.guide);
+            (policy.into_agent(pursuers, a.seed, path)?, method, guide)
+        }
+        None => {
+            let (method, guide, config) = method_of(&a.method)?;
+            (
+                config.build(method, guide, pursuers, a.seed)?,
+                method,
+                guide,
+            )
+        }
+    };
+    let (metrics, trajectory) =
+        evaluate_with_trajectory(&mut agent, &mut game, a.seed, Mode::Greedy)?;
+    if let Some(path) = &a.trajectory {
+        write_text(path, &reproduce::trajectory_csv(&trajectory))?;
+    }
+    if a.json {
+        let out = json!({
+            "scenario": name,
+            "method": method.name(),
+            "guide": agent_guide_name(&guide),
+            "pursuers": pursuers_json(&metrics),
+        });
+        println!("{out}");
+    } else {
+        println!("{name}, {} ({})", method.name(), agent_guide_name(&guide));
+        print_metrics(&metrics);
+    }
+    Ok(())
+}
+
+fn agent_guide_name(guide: &Guide) -> &'static str {
+    guide.name()
+}
+
+fn curve_csv(report: &TrainReport) -> String {
+    let mut s = String::from("episode");
+    let n = report.curve.min_distance.len();
+    for i in 0..n {
+        let _ = write!(s, ",p{i}_min_distance,p{i}_min_distance_exact");
+    }
+    s.push('\n');
+    let episodes = report.curve.min_distance.first().map_or(0, Vec::len);
+    for k in 0..episodes {
+        let _ = write!(s, "{}", k + 1);
+        for i in 0..n {
+            let _ = write!(
+                s,
+                ",{},{}",
+                report.curve.min_distance[i][k], report.curve.min_distance_exact[i][k]
+            );
+        }
+        s.push('\n');
+    }
+    s
+}
+
+fn run_train(a: &TrainArgs) -> Result<(), Failure> {
+    let (name, scenario) = load_scenario(&a.scenario)?;
+    let (method, guide, config) = method_of(&a.method)?;
+    if !method.learns() && a.save.is_some() {
+        return Err("--save: knowledge control (--method kc) learns nothing to save".into());
+    }
+    let pursuers = scenario.pursuers.len();
+    let mut game = PursuitGame::new(scenario)?;
+    let mut agent = config.build(method, guide, pursuers, a.seed)?;
+    let episodes = usize::try_from(a.episodes)?;
+    let train_config = TrainConfig {
+        episodes,
+        env_seed: a.seed,
+        eval_every: a.eval_every.map(usize::try_from).transpose()?,
+        eval_seed: a.seed,
+    };
+    let bar = progress_bar(a.episodes, a.quiet, "train");
+    let report = train(&mut agent, &mut game, &train_config, |p| {
+        if p.done % 100 == 0 || p.done == p.total {
+            bar.set_position(p.done as u64);
+        }
+    })?;
+    bar.finish_and_clear();
+    let (metrics, _) = evaluate_with_trajectory(&mut agent, &mut game, a.seed, Mode::Greedy)?;
+    if let Some(path) = &a.curve {
+        write_text(path, &curve_csv(&report))?;
+    }
+    if let Some(path) = &a.save {
+        TeamPolicy::of(&agent, method, config)?.save(path)?;
+    }
+    if a.json {
+        let mut out = json!({
+            "scenario": name,
+            "method": method.name(),
+            "guide": guide.name(),
+            "episodes": episodes,
+            "seed": a.seed,
+            "pursuers": pursuers_json(&metrics),
+        });
+        if a.eval_every.is_some() {
+            out["evaluations"] = Value::Array(
+                report
+                    .evaluations
+                    .iter()
+                    .map(|e| json!({"episode": e.episode, "pursuers": pursuers_json(&e.metrics)}))
+                    .collect(),
+            );
+        }
+        println!("{out}");
+    } else {
+        println!(
+            "{name}, {} ({}), {episodes} episodes, seed {}: greedy evaluation",
+            method.name(),
+            guide.name(),
+            a.seed
+        );
+        print_metrics(&metrics);
+    }
+    Ok(())
+}
+
+fn run_rules(a: &RulesArgs) -> Result<(), Failure> {
+    let text = std::fs::read_to_string(&a.policy)
+        .map_err(|e| format!("cannot read `{}`: {e}", a.policy.display()))?;
+    let format = serde_json::from_str::<Value>(&text)
+        .map_err(|e| format!("`{}` is not JSON: {e}", a.policy.display()))?
+        .get("format")
+        .and_then(Value::as_str)
+        .map(str::to_owned);
+    if format.as_deref() == Some(skfacl_facl::POLICY_FORMAT) {
+        let facl = Facl::load(&a.policy, None)?;
+        print!("{}", facl.rule_table());
+        return Ok(());
+    }
+    let policy = TeamPolicy::load(&a.policy)?;
+    let pursuers = policy.pursuers.len();
+    let path = a.policy.clone();
+    let method = policy.method;
+    let guide = policy.guide;
+    let agent = policy.into_agent(pursuers, 0, &path)?;
+    println!(
+        "# {} over {} guide; consequents are heading corrections in radians",
+        method.name(),
+        guide.name()
+    );
+    for i in 0..pursuers {
+        if let Some(facl) = agent.learner(i).and_then(sk_facl::AnyLearner::as_facl) {
+            println!("\n## P{i}");
+            print!("{}", facl.rule_table());
+        }
+    }
+    Ok(())
+}
+
+fn run_scenario(a: &ScenarioArgs) -> Result<(), Failure> {
+    let scenario = match a.preset {
+        Preset::Case1 => Scenario::case1(),
+        Preset::Case2 => Scenario::case2(),
+        Preset::Case3 => Scenario::case3(),
+    };
+    let text = scenario.to_toml()?;
+    match &a.out {
+        Some(path) => write_text(path, &text),
+        None => {
+            print!("{text}");
+            Ok(())
+        }
+    }
+}

@@ -1,0 +1,257 @@
+//! The `skfacl` binary: `reproduce --quick`, `simulate --json`, `train`, `rules`,
+//! `scenario`, and bad input.
+
+use serde_json::Value;
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn skfacl(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_skfacl"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// A failure: non-zero exit, a one-line message naming `needle`, no panic.
+fn assert_clean_failure(o: &Output, needle: &str) {
+    assert!(
+        !o.status.success(),
+        "expected failure, got success: {}",
+        stdout(o)
+    );
+    let err = stderr(o);
+    assert!(
+        err.contains(needle),
+        "stderr does not name `{needle}`: {err}"
+    );
+    assert!(!err.contains("panicked"), "panic: {err}");
+    assert!(!err.contains("RUST_BACKTRACE"), "backtrace hint: {err}");
+}
+
+#[test]
+fn reproduce_quick_writes_the_summary_and_every_figure() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let out = dir.path().join("results");
+    let o = skfacl(&[
+        "reproduce",
+        "--quick",
+        "--episodes",
+        "40",
+        "--out",
+        out.to_str().expect("utf-8 path"),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let summary: Value =
+        serde_json::from_slice(&std::fs::read(out.join("summary.json")).expect("summary.json"))
+            .expect("valid JSON");
+    let files = summary["files"].as_array().expect("files list");
+    for f in files {
+        let f = f.as_str().expect("string");
+        assert!(out.join(f).is_file(), "listed file {f} is missing");
+    }
+    for fig in [
+        "fig09_case1_kc_dv0",
+        "fig15_learning_curves_paper",
+        "fig17_dv_sweep",
+    ] {
+        for ext in ["svg", "png"] {
+            let path = out.join("figures").join(format!("{fig}.{ext}"));
+            assert!(path.is_file(), "{} missing", path.display());
+        }
+    }
+    let md = std::fs::read_to_string(out.join("summary.md")).expect("summary.md");
+    assert!(md.contains("| Case 1, KC, no error: min distance P0 | Fig. 9d | 12.4 |"));
+    assert!(
+        summary["comparison"]
+            .as_array()
+            .is_some_and(|c| c.len() >= 8)
+    );
+    // No temporary file is left behind.
+    let leftovers: Vec<_> = walk(&out)
+        .into_iter()
+        .filter(|p| {
+            Path::new(p)
+                .file_name()
+                .is_some_and(|n| n.to_string_lossy().contains("tmp"))
+        })
+        .collect();
+    assert!(leftovers.is_empty(), "{leftovers:?}");
+}
+
+fn walk(dir: &Path) -> Vec<String> {
+    let mut out = Vec::new();
+    for entry in std::fs::read_dir(dir).expect("readable").flatten() {
+        let p = entry.path();
+        if p.is_dir() {
+            out.extend(walk(&p));
+        } else {
+            out.push(p.display().to_string());
+        }
+    }
+    out
+}
+
+#[test]
+fn simulate_json_reports_every_pursuer() {
+    let o = skfacl(&["simulate", "--preset", "case2", "--method", "kc", "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: Value = serde_json::from_str(&stdout(&o)).expect("one JSON object");
+    let pursuers = v["pursuers"].as_array().expect("pursuers array");
+    assert_eq!(pursuers.len(), 2);
+    for p in pursuers {
+        let sampled = p["min_distance"].as_f64().expect("number");
+        let exact = p["min_distance_exact"].as_f64().expect("number");
+        assert!(exact <= sampled);
+        assert!(p["time_of_min"].as_f64().is_some());
+        assert!(p.get("captured_at").is_some());
+    }
+}
+
+#[test]
+fn simulate_agrees_with_the_dv_flags() {
+    // --dv 0 on Case 2 is Case 1's error-free setting (same start).
+    let case1 = skfacl(&["simulate", "--preset", "case1", "--method", "kc", "--json"]);
+    let case2 = skfacl(&[
+        "simulate", "--preset", "case2", "--method", "kc", "--dv", "0", "--json",
+    ]);
+    let a: Value = serde_json::from_str(&stdout(&case1)).expect("json");
+    let b: Value = serde_json::from_str(&stdout(&case2)).expect("json");
+    assert_eq!(a["pursuers"], b["pursuers"]);
+}
+
+#[test]
+fn train_saves_a_policy_that_simulate_and_rules_read() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let policy = dir.path().join("policy.json");
+    let curve = dir.path().join("curve.csv");
+    let o = skfacl(&[
+        "train",
+        "--preset",
+        "case2",
+        "--episodes",
+        "30",
+        "--eval-every",
+        "10",
+        "--save",
+        policy.to_str().expect("utf-8"),
+        "--curve",
+        curve.to_str().expect("utf-8"),
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: Value = serde_json::from_str(&stdout(&o)).expect("json");
+    let evals = v["evaluations"].as_array().expect("evaluations");
+    let episodes: Vec<u64> = evals.iter().filter_map(|e| e["episode"].as_u64()).collect();
+    assert_eq!(episodes, [0, 10, 20, 30]);
+    assert!(
+        evals[0]["pursuers"][1]["min_distance_exact"]
+            .as_f64()
+            .is_some()
+    );
+    let csv = std::fs::read_to_string(&curve).expect("curve");
+    assert_eq!(csv.lines().count(), 31);
+
+    let sim = skfacl(&[
+        "simulate",
+        "--preset",
+        "case2",
+        "--policy",
+        policy.to_str().expect("utf-8"),
+        "--json",
+    ]);
+    assert!(sim.status.success(), "{}", stderr(&sim));
+    let s: Value = serde_json::from_str(&stdout(&sim)).expect("json");
+    // The saved policy, evaluated greedily, gives the training run's final evaluation.
+    assert_eq!(s["pursuers"], v["pursuers"]);
+
+    let rules = skfacl(&["rules", "--policy", policy.to_str().expect("utf-8")]);
+    assert!(rules.status.success(), "{}", stderr(&rules));
+    assert!(stdout(&rules).contains("IF distance is"));
+}
+
+#[test]
+fn scenario_template_round_trips_through_simulate() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let file = dir.path().join("case2.toml");
+    let o = skfacl(&[
+        "scenario",
+        "--preset",
+        "case2",
+        "--out",
+        file.to_str().expect("utf-8"),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let from_file = skfacl(&[
+        "simulate",
+        "--scenario",
+        file.to_str().expect("utf-8"),
+        "--method",
+        "kc",
+        "--json",
+    ]);
+    let preset = skfacl(&["simulate", "--preset", "case2", "--method", "kc", "--json"]);
+    let a: Value = serde_json::from_str(&stdout(&from_file)).expect("json");
+    let b: Value = serde_json::from_str(&stdout(&preset)).expect("json");
+    assert_eq!(a["pursuers"], b["pursuers"]);
+}
+
+#[test]
+fn bad_input_fails_cleanly() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    assert_clean_failure(&skfacl(&["simulate", "--preset", "case9"]), "case9");
+    let bad_toml = dir.path().join("bad.toml");
+    std::fs::write(&bad_toml, "dt = [oops").expect("write");
+    assert_clean_failure(
+        &skfacl(&["simulate", "--scenario", bad_toml.to_str().expect("utf-8")]),
+        "bad.toml",
+    );
+    let invalid = dir.path().join("invalid.toml");
+    let template = stdout(&skfacl(&["scenario", "--preset", "case2"]));
+    std::fs::write(&invalid, template.replacen("dt = 1.0", "dt = -1.0", 1)).expect("write");
+    assert_clean_failure(
+        &skfacl(&["simulate", "--scenario", invalid.to_str().expect("utf-8")]),
+        "dt",
+    );
+    assert_clean_failure(
+        &skfacl(&["simulate", "--preset", "case2", "--dv", "1.5"]),
+        "1.5",
+    );
+    assert_clean_failure(
+        &skfacl(&["simulate", "--preset", "case2", "--dt", "nan"]),
+        "dt",
+    );
+    assert_clean_failure(&skfacl(&["train", "--episodes", "0"]), "episodes");
+    assert_clean_failure(
+        &skfacl(&["rules", "--policy", "/nonexistent/policy.json"]),
+        "policy.json",
+    );
+    let garbage = dir.path().join("garbage.json");
+    std::fs::write(&garbage, "{\"format\": \"something-else\", \"version\": 7}").expect("write");
+    assert_clean_failure(
+        &skfacl(&["rules", "--policy", garbage.to_str().expect("utf-8")]),
+        "something-else",
+    );
+    // An output directory that cannot be created.
+    let blocker = dir.path().join("file");
+    std::fs::write(&blocker, "not a directory").expect("write");
+    let out = blocker.join("results");
+    assert_clean_failure(
+        &skfacl(&[
+            "reproduce",
+            "--quick",
+            "--episodes",
+            "2",
+            "--out",
+            out.to_str().expect("utf-8"),
+        ]),
+        "file",
+    );
+}

@@ -1,0 +1,3 @@
+//! Cross-crate integration tests: the `skfacl` binary end to end.
+
+mod cli;
