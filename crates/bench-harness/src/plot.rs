@@ -36,7 +36,12 @@
 //! [`render`] writes `<stem>.svg` and `<stem>.png`, each atomically (temporary
 //! file in the same directory, then rename; see [`crate::atomic`]), after all
 //! drawing has succeeded in memory. Output is deterministic: the same figure
-//! gives the same bytes. Text uses the bundled DejaVu Sans (see
+//! gives the same bytes. Long polylines are thinned before drawing to at most
+//! four points per pixel column (the first, lowest, highest and last of each
+//! run of points in the column), which leaves the drawn pixels as they were and
+//! keeps a 50,000-episode learning curve small and fast. In the PNG, lines
+//! wider than 1 px are split at turns sharper than 60° (plotters' rasteriser
+//! draws such joins with long spikes and fills overlaps as holes). Text uses the bundled DejaVu Sans (see
 //! [`register_bundled_font`]), so no system font is needed; the SVG names the
 //! family `sans-serif` and leaves the glyphs to the viewer.
 
@@ -234,7 +239,8 @@ pub struct Panel {
     /// Logarithmic y axis (learning curves); `y <= 0` is skipped.
     pub log_y: bool,
     /// Exact x range `(lo, hi)` instead of the automatic one; data outside is
-    /// clipped. Must be finite with `lo < hi`.
+    /// clipped. Must be finite with `lo < hi`, `|lo|, |hi| <= 1e150` and
+    /// `hi - lo > 1e-9 max(|lo|, |hi|)` (else [`Error::AxisRange`]).
     pub x_range: Option<(f64, f64)>,
     /// Exact y range, as `x_range`; on a log axis `lo` must be positive.
     pub y_range: Option<(f64, f64)>,
@@ -390,7 +396,7 @@ pub fn render_svg(figure: &Figure) -> Result<String, Error> {
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, plan.canvas).into_drawing_area();
-        draw::figure(&root, figure, &plan).map_err(|error| Error::Draw {
+        draw::figure(&root, figure, &plan, draw::Target::Svg).map_err(|error| Error::Draw {
             format: "SVG",
             title: figure.title.clone(),
             message: error.to_string(),
@@ -412,7 +418,7 @@ pub fn render_rgb(figure: &Figure) -> Result<(Vec<u8>, (u32, u32)), Error> {
     let mut rgb = vec![0; width as usize * height as usize * 3];
     {
         let root = BitMapBackend::with_buffer(&mut rgb, plan.canvas).into_drawing_area();
-        draw::figure(&root, figure, &plan).map_err(|error| Error::Draw {
+        draw::figure(&root, figure, &plan, draw::Target::Bitmap).map_err(|error| Error::Draw {
             format: "PNG",
             title: figure.title.clone(),
             message: error.to_string(),

@@ -199,3 +199,46 @@ fn svg_texts(svg: &str) -> Vec<(i32, i32, String, String)> {
         })
         .collect()
 }
+
+/// Rows holding a pixel of exactly `color`.
+fn rows_with(rgb: &[u8], width: u32, color: (u8, u8, u8)) -> Vec<u32> {
+    rgb.chunks(width as usize * 3)
+        .enumerate()
+        .filter(|(_, row)| row.chunks(3).any(|p| (p[0], p[1], p[2]) == color))
+        .map(|(y, _)| y as u32)
+        .collect()
+}
+
+#[test]
+fn noisy_lines_stay_within_their_data_in_the_png() {
+    // A zigzag between y = 0 and y = 10 (a noisy learning curve) against two flat
+    // lines at 0 and 10, on fixed axes: the zigzag must cover no row the flat
+    // lines do not bound (plotters' wide joins would spike far beyond).
+    let panel_with = |series: Vec<Series>| {
+        let mut panel = Panel::new("", "", "");
+        panel.x_range = Some((-10.0, 2010.0));
+        panel.y_range = Some((-40.0, 50.0));
+        panel.series = series;
+        Figure::new("", vec![panel], 1, (500, 400))
+    };
+    let zigzag: Vec<(f64, f64)> = (0..2000)
+        .map(|i| (f64::from(i), if i % 2 == 0 { 0.0 } else { 10.0 }))
+        .collect();
+    let flat = vec![
+        Series::line("", vec![(0.0, 0.0), (1999.0, 0.0)], 1),
+        Series::line("", vec![(0.0, 10.0), (1999.0, 10.0)], 1),
+    ];
+    let color = skfacl_bench_harness::plot::palette_color(1);
+    let (rgb, (width, _)) = render_rgb(&panel_with(vec![Series::line("", zigzag, 1)])).unwrap();
+    let (bounds, _) = render_rgb(&panel_with(flat)).unwrap();
+    let noisy = rows_with(&rgb, width, color);
+    let bounded = rows_with(&bounds, width, color);
+    assert!(!noisy.is_empty() && !bounded.is_empty());
+    let (top, bottom) = (bounded[0], bounded[bounded.len() - 1]);
+    assert!(
+        noisy[0] + 1 >= top && noisy[noisy.len() - 1] <= bottom + 1,
+        "zigzag rows {}..={} outside the flat lines' {top}..={bottom}",
+        noisy[0],
+        noisy[noisy.len() - 1]
+    );
+}

@@ -251,8 +251,11 @@ fn sample_pixels(
     for (series, prepared) in panel.series.iter().zip(&prepared.series) {
         for run in &prepared.runs {
             if series.line && run.len() > 1 {
-                for pair in run.windows(2) {
-                    segment(&mut samples, pair[0], pair[1]);
+                // The decimated lines cover the same pixels with far fewer segments.
+                for line in layout::clipped_polylines(run, rect) {
+                    for pair in layout::decimate(&line, rect, plot_px).windows(2) {
+                        segment(&mut samples, pair[0], pair[1]);
+                    }
                 }
             } else {
                 for &point in run {

@@ -11,7 +11,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::data::{self, LegendBox, PanelLayout, Prepared};
-use super::layout::{Corner, Rect, Ticks, format_value};
+use super::layout::{Corner, Ticks, clipped_polylines, decimate, format_value, split_sharp_turns};
 use super::{Figure, Marker, Panel, PanelRanges, Plan, Series, Style, palette_color};
 
 type DrawResult<T, DB> = Result<T, DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
@@ -79,11 +79,22 @@ fn titled<DB: DrawingBackend>(
     Ok(area.split_vertically(height + 2 * pad).1)
 }
 
+/// What the drawing is for; the bitmap needs help with wide polylines.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Target {
+    /// SVG: the viewer joins lines itself (miters limited by SVG's default).
+    Svg,
+    /// plotters' own rasteriser: wide polylines are split at sharp turns (see
+    /// [`split_sharp_turns`]).
+    Bitmap,
+}
+
 /// Draws `figure` on `root` (of the canvas size `plan` computed) and presents it.
 pub(crate) fn figure<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     figure: &Figure,
     plan: &Plan,
+    target: Target,
 ) -> DrawResult<(), DB> {
     root.fill(&WHITE)?;
     let style = plan.style;
@@ -99,7 +110,7 @@ pub(crate) fn figure<DB: DrawingBackend>(
     };
     let cells = body.split_evenly((figure.rows(), figure.effective_columns()));
     for ((panel_data, cell), ranges) in figure.panels.iter().zip(&cells).zip(&plan.panels) {
-        panel(cell, panel_data, *ranges, style)?;
+        panel(cell, panel_data, *ranges, style, target)?;
     }
     root.present()
 }
@@ -277,50 +288,10 @@ fn glyph<C, DB: DrawingBackend>(at: C, look: Look, line_half: i32, offset: i32) 
         (look.color.filled(), OUTLINE.stroke_width(1))
     };
     let mut edge_path = vertices.clone();
-    if !stroked {
-        if let Some(&first) = vertices.first() {
-            edge_path.push(first);
-        }
+    if !stroked && let Some(&first) = vertices.first() {
+        edge_path.push(first);
     }
     EmptyElement::at(at) + line + Polygon::new(vertices, fill) + PathElement::new(edge_path, edge)
-}
-
-/// The polylines of `run` inside `rect`: segments are clipped, and a run that
-/// leaves and re-enters the rectangle becomes several polylines.
-fn clipped_polylines(run: &[(f64, f64)], rect: Rect) -> Vec<Vec<(f64, f64)>> {
-    let same = |a: (f64, f64), b: (f64, f64)| {
-        a.0.to_bits() == b.0.to_bits() && a.1.to_bits() == b.1.to_bits()
-    };
-    let mut lines = Vec::new();
-    if let [point] = run {
-        if rect.contains(*point) {
-            lines.push(vec![*point]);
-        }
-        return lines;
-    }
-    let mut current: Vec<(f64, f64)> = Vec::new();
-    for pair in run.windows(2) {
-        match rect.clip(pair[0], pair[1]) {
-            Some((a, b)) => {
-                if !current.last().is_some_and(|&last| same(last, a)) {
-                    if !current.is_empty() {
-                        lines.push(std::mem::take(&mut current));
-                    }
-                    current.push(a);
-                }
-                current.push(b);
-            }
-            None => {
-                if !current.is_empty() {
-                    lines.push(std::mem::take(&mut current));
-                }
-            }
-        }
-    }
-    if !current.is_empty() {
-        lines.push(current);
-    }
-    lines
 }
 
 /// Size of the legend box plotters will draw for `labels` (its own layout rule:
@@ -354,6 +325,7 @@ fn panel<DB: DrawingBackend>(
     panel: &Panel,
     ranges: PanelRanges,
     style: Style,
+    target: Target,
 ) -> DrawResult<(), DB> {
     let area = if has_text(&panel.title) {
         titled(
@@ -439,7 +411,9 @@ fn panel<DB: DrawingBackend>(
         mesh.draw()?;
     }
 
-    draw_data(&mut chart, panel, &prepared, &layout, plot_px, style)?;
+    draw_data(
+        &mut chart, panel, &prepared, &layout, plot_px, style, target,
+    )?;
 
     if let Some(corner) = layout.legend {
         let half = (key_width as i32 - style.px(8.0) as i32) / 2;
@@ -494,6 +468,7 @@ fn draw_data<DB: DrawingBackend>(
     layout: &PanelLayout,
     plot_px: (u32, u32),
     style: Style,
+    target: Target,
 ) -> DrawResult<(), DB> {
     let rect = layout.rect;
     for (series, data) in panel.series.iter().zip(&prepared.series) {
@@ -528,12 +503,15 @@ fn draw_data<DB: DrawingBackend>(
         for run in &data.runs {
             let lines = clipped_polylines(run, rect);
             if series.line {
-                chart.draw_series(
-                    lines
-                        .iter()
-                        .filter(|line| line.len() > 1)
-                        .map(|line| PathElement::new(line.clone(), line_style)),
-                )?;
+                let pieces = lines.iter().filter(|line| line.len() > 1).flat_map(|line| {
+                    let thin = decimate(line, rect, plot_px);
+                    if look.width > 1 && target == Target::Bitmap {
+                        split_sharp_turns(&thin, rect, plot_px)
+                    } else {
+                        vec![thin]
+                    }
+                });
+                chart.draw_series(pieces.map(|piece| PathElement::new(piece, line_style)))?;
             }
             let isolated = |line: &&Vec<(f64, f64)>| line.len() == 1;
             if series.marker != Marker::None {
@@ -602,36 +580,6 @@ fn draw_data<DB: DrawingBackend>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::plot::layout::Interval;
-
-    fn unit_rect() -> Rect {
-        Rect {
-            x: Interval { lo: 0.0, hi: 1.0 },
-            y: Interval { lo: 0.0, hi: 1.0 },
-        }
-    }
-
-    #[test]
-    fn clipping_splits_a_run_that_leaves_and_returns() {
-        let run = [(0.2, 0.5), (1.5, 0.5), (1.5, 0.8), (0.5, 0.8), (0.5, 0.9)];
-        let lines = clipped_polylines(&run, unit_rect());
-        assert_eq!(
-            lines,
-            vec![
-                vec![(0.2, 0.5), (1.0, 0.5)],
-                vec![(1.0, 0.8), (0.5, 0.8), (0.5, 0.9)]
-            ]
-        );
-        // Out and back through the same edge point stays one polyline.
-        let bounce = [(0.2, 0.5), (1.5, 0.5), (0.5, 0.5)];
-        assert_eq!(clipped_polylines(&bounce, unit_rect()).len(), 1);
-        assert!(clipped_polylines(&[(2.0, 2.0)], unit_rect()).is_empty());
-        assert_eq!(
-            clipped_polylines(&[(0.5, 0.5)], unit_rect()),
-            vec![vec![(0.5, 0.5)]]
-        );
-    }
-
     #[test]
     fn geometry_matches_the_plotting_area_plotters_builds() {
         crate::plot::register_bundled_font().unwrap();

@@ -356,6 +356,123 @@ impl Rect {
     }
 }
 
+/// The polylines of `run` inside `rect`: segments are clipped, and a run that
+/// leaves and re-enters the rectangle becomes several polylines.
+pub(crate) fn clipped_polylines(run: &[(f64, f64)], rect: Rect) -> Vec<Vec<(f64, f64)>> {
+    let same = |a: (f64, f64), b: (f64, f64)| {
+        a.0.to_bits() == b.0.to_bits() && a.1.to_bits() == b.1.to_bits()
+    };
+    let mut lines = Vec::new();
+    if let [point] = run {
+        if rect.contains(*point) {
+            lines.push(vec![*point]);
+        }
+        return lines;
+    }
+    let mut current: Vec<(f64, f64)> = Vec::new();
+    for pair in run.windows(2) {
+        match rect.clip(pair[0], pair[1]) {
+            Some((a, b)) => {
+                if !current.last().is_some_and(|&last| same(last, a)) {
+                    if !current.is_empty() {
+                        lines.push(std::mem::take(&mut current));
+                    }
+                    current.push(a);
+                }
+                current.push(b);
+            }
+            None => {
+                if !current.is_empty() {
+                    lines.push(std::mem::take(&mut current));
+                }
+            }
+        }
+    }
+    if !current.is_empty() {
+        lines.push(current);
+    }
+    lines
+}
+
+/// Thins a polyline for drawing without changing its pixels: consecutive points
+/// in the same pixel column are reduced to the first, the lowest, the highest and
+/// the last of them, in their original order. A 50,000-episode learning curve
+/// becomes a few thousand points; a trajectory with one point per column is
+/// unchanged.
+pub(crate) fn decimate(line: &[(f64, f64)], rect: Rect, plot_px: (u32, u32)) -> Vec<(f64, f64)> {
+    let column = |point: (f64, f64)| rect.to_pixel(point, plot_px).0.floor() as i64;
+    let mut kept = Vec::with_capacity(line.len().min(4 * plot_px.0 as usize + 4));
+    let mut start = 0;
+    while start < line.len() {
+        let col = column(line[start]);
+        let mut end = start + 1;
+        while end < line.len() && column(line[end]) == col {
+            end += 1;
+        }
+        let group = &line[start..end];
+        if group.len() <= 4 {
+            kept.extend_from_slice(group);
+        } else {
+            let by_y = |a: &(usize, &(f64, f64)), b: &(usize, &(f64, f64))| a.1.1.total_cmp(&b.1.1);
+            let low = group.iter().enumerate().min_by(by_y).map_or(0, |(i, _)| i);
+            let high = group.iter().enumerate().max_by(by_y).map_or(0, |(i, _)| i);
+            let mut picks = [0, low, high, group.len() - 1];
+            picks.sort_unstable();
+            let mut previous = None;
+            for index in picks {
+                if previous != Some(index) {
+                    kept.push(group[index]);
+                    previous = Some(index);
+                }
+            }
+        }
+        start = end;
+    }
+    kept
+}
+
+/// Splits a polyline at its sharp turns (more than 60 degrees in pixel space),
+/// the pieces sharing the turning vertex.
+///
+/// plotters draws a polyline wider than 1 px as one polygon whose joins have no
+/// limit on the inner side, and fills it as one shape: at a reversal (a noisy
+/// learning curve) the join spikes far beyond the data, and overlapping parts
+/// cancel into holes. Pieces without sharp turns draw cleanly; a smooth track
+/// stays one piece.
+pub(crate) fn split_sharp_turns(
+    line: &[(f64, f64)],
+    rect: Rect,
+    plot_px: (u32, u32),
+) -> Vec<Vec<(f64, f64)>> {
+    /// cos(60 degrees).
+    const MIN_COS: f64 = 0.5;
+    let mut pieces = Vec::new();
+    let mut piece: Vec<(f64, f64)> = Vec::new();
+    let mut heading: Option<(f64, f64)> = None;
+    for &point in line {
+        if let Some(&last) = piece.last() {
+            let (a, b) = (rect.to_pixel(last, plot_px), rect.to_pixel(point, plot_px));
+            let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+            let length = dx.hypot(dy);
+            if length > 1e-9 {
+                let direction = (dx / length, dy / length);
+                if let Some(previous) = heading {
+                    let cos = previous.0 * direction.0 + previous.1 * direction.1;
+                    if cos < MIN_COS && piece.len() > 1 {
+                        pieces.push(std::mem::replace(&mut piece, vec![last]));
+                    }
+                }
+                heading = Some(direction);
+            }
+        }
+        piece.push(point);
+    }
+    if !piece.is_empty() {
+        pieces.push(piece);
+    }
+    pieces
+}
+
 /// Where a legend box may go, in order of preference (plotters' names).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) enum Corner {
@@ -629,7 +746,122 @@ mod tests {
         assert_eq!(headroom(y, 10.0, 150.0, 200), None);
     }
 
+    fn unit() -> Rect {
+        Rect {
+            x: interval(0.0, 1.0),
+            y: interval(0.0, 1.0),
+        }
+    }
+
+    #[test]
+    fn clipping_splits_a_run_that_leaves_and_returns() {
+        let run = [(0.2, 0.5), (1.5, 0.5), (1.5, 0.8), (0.5, 0.8), (0.5, 0.9)];
+        let lines = clipped_polylines(&run, unit());
+        assert_eq!(
+            lines,
+            vec![
+                vec![(0.2, 0.5), (1.0, 0.5)],
+                vec![(1.0, 0.8), (0.5, 0.8), (0.5, 0.9)]
+            ]
+        );
+        // Out and back through the same edge point stays one polyline.
+        let bounce = [(0.2, 0.5), (1.5, 0.5), (0.5, 0.5)];
+        assert_eq!(clipped_polylines(&bounce, unit()).len(), 1);
+        assert!(clipped_polylines(&[(2.0, 2.0)], unit()).is_empty());
+        assert_eq!(
+            clipped_polylines(&[(0.5, 0.5)], unit()),
+            vec![vec![(0.5, 0.5)]]
+        );
+    }
+
+    #[test]
+    fn sharp_turns_split_the_line_and_smooth_ones_do_not() {
+        let rect = Rect {
+            x: interval(0.0, 100.0),
+            y: interval(0.0, 100.0),
+        };
+        let arc: Vec<(f64, f64)> = (0..=30)
+            .map(|k| {
+                let t = f64::from(k) * 0.1;
+                (50.0 + 40.0 * t.cos(), 50.0 + 40.0 * t.sin())
+            })
+            .collect();
+        assert_eq!(split_sharp_turns(&arc, rect, (100, 100)), vec![arc.clone()]);
+        let zigzag = [(0.0, 0.0), (10.0, 50.0), (20.0, 0.0), (30.0, 50.0)];
+        let pieces = split_sharp_turns(&zigzag, rect, (100, 100));
+        assert_eq!(
+            pieces,
+            vec![
+                vec![(0.0, 0.0), (10.0, 50.0)],
+                vec![(10.0, 50.0), (20.0, 0.0)],
+                vec![(20.0, 0.0), (30.0, 50.0)]
+            ]
+        );
+        // A right angle (90 degrees) splits; a 45 degree bend does not.
+        let bend = [(0.0, 0.0), (10.0, 0.0), (20.0, 10.0)];
+        assert_eq!(split_sharp_turns(&bend, rect, (100, 100)).len(), 1);
+        let corner = [(0.0, 0.0), (10.0, 0.0), (10.0, 10.0)];
+        assert_eq!(split_sharp_turns(&corner, rect, (100, 100)).len(), 2);
+        // Repeated points do not count as turns.
+        let repeated = [(0.0, 0.0), (10.0, 0.0), (10.0, 0.0), (20.0, 0.0)];
+        assert_eq!(split_sharp_turns(&repeated, rect, (100, 100)).len(), 1);
+    }
+
+    #[test]
+    fn decimation_keeps_the_extremes_of_each_column() {
+        let rect = Rect {
+            x: interval(0.0, 10.0),
+            y: interval(-2.0, 2.0),
+        };
+        // 1000 points over 10 columns of 1 px each.
+        let line: Vec<(f64, f64)> = (0..1000)
+            .map(|i| {
+                let x = f64::from(i) / 100.0;
+                (x, (x * 7.0).sin())
+            })
+            .collect();
+        let kept = decimate(&line, rect, (10, 100));
+        assert!(kept.len() <= 40 && kept.len() >= 20, "{}", kept.len());
+        assert_eq!(kept.first(), line.first());
+        assert_eq!(kept.last(), line.last());
+        for col in 0..10 {
+            let in_column = |p: &&(f64, f64)| (p.0.floor() as i32) == col;
+            let max =
+                |points: Vec<&(f64, f64)>| points.iter().map(|p| p.1).fold(f64::MIN, f64::max);
+            let min =
+                |points: Vec<&(f64, f64)>| points.iter().map(|p| p.1).fold(f64::MAX, f64::min);
+            let all: Vec<_> = line.iter().filter(in_column).collect();
+            let some: Vec<_> = kept.iter().filter(in_column).collect();
+            assert_eq!(
+                max(all.clone()).to_bits(),
+                max(some.clone()).to_bits(),
+                "column {col}"
+            );
+            assert_eq!(min(all).to_bits(), min(some).to_bits(), "column {col}");
+        }
+        // One point per column: nothing to drop.
+        let sparse: Vec<(f64, f64)> = (0..10).map(|i| (f64::from(i) + 0.5, 0.0)).collect();
+        assert_eq!(decimate(&sparse, rect, (10, 100)), sparse);
+    }
+
     proptest! {
+        #[test]
+        fn decimation_is_an_ordered_subset(
+            ys in prop::collection::vec(-5f64..5.0, 0..300), width in 1u32..50,
+        ) {
+            let line: Vec<(f64, f64)> = ys.iter().enumerate().map(|(i, &y)| (i as f64, y)).collect();
+            let rect = Rect { x: interval(-1.0, 301.0), y: interval(-6.0, 6.0) };
+            let kept = decimate(&line, rect, (width, 100));
+            let mut cursor = 0;
+            for point in &kept {
+                let found = line[cursor..].iter().position(|p| p == point);
+                prop_assert!(found.is_some());
+                cursor += found.unwrap_or(0) + 1;
+            }
+            prop_assert_eq!(kept.first(), line.first());
+            prop_assert_eq!(kept.last(), line.last());
+        }
+
         #[test]
         fn padded_contains_the_data(a in -1e12f64..1e12, b in -1e12f64..1e12) {
             let (min, max) = (a.min(b), a.max(b));
