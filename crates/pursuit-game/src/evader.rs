@@ -122,15 +122,14 @@ fn validate_changes(prefix: &str, changes: &[HeadingChange]) -> Result<(), Error
     for (i, c) in changes.iter().enumerate() {
         let field = format!("{prefix}[{i}].time");
         non_negative(&field, c.time)?;
-        if let Some(prev) = previous {
-            if c.time <= prev {
+        if let Some(prev) = previous
+            && c.time <= prev {
                 return Err(Error::NotIncreasing {
                     field,
                     value: c.time,
                     previous: prev,
                 });
             }
-        }
         previous = Some(c.time);
         finite(&format!("{prefix}[{i}].heading"), c.heading)?;
     }

@@ -324,8 +324,8 @@ impl PursuitGame {
             p.distance = (position - e).norm();
             self.distances[i] = p.distance;
             self.metrics.pursuers[i] = PursuerMetrics::start(p.distance);
-            if let Some(dc) = scenario.capture_distance {
-                if p.distance <= dc {
+            if let Some(dc) = scenario.capture_distance
+                && p.distance <= dc {
                     self.metrics.pursuers[i].captured_at = Some(0.0);
                     captured.get_or_insert(Error::CapturedAtStart {
                         pursuer: i,
@@ -333,7 +333,6 @@ impl PursuitGame {
                         capture_distance: dc,
                     });
                 }
-            }
         }
         if let Some(t) = &mut self.trajectory {
             t.clear();
