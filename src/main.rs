@@ -41,6 +41,25 @@ enum Command {
     Rules(RulesArgs),
     /// Print (or write) a scenario as a TOML template to edit.
     Scenario(ScenarioArgs),
+    /// The paper-faithful pipeline under every reading of eq. (25): Case 2, paper
+    /// hyperparameters, KC / SK-FACL / FACL at several checkpoints and seeds.
+    Study(StudyArgs),
+}
+
+#[derive(Debug, Args)]
+struct StudyArgs {
+    /// Output directory (eq25_study.md, eq25_study.csv).
+    #[arg(long, default_value = "results/study")]
+    out: PathBuf,
+    /// Checkpoints (training episodes) at which the greedy policy is evaluated.
+    #[arg(long, value_delimiter = ',', default_value = "1000,5000,10000,50000")]
+    checkpoints: Vec<usize>,
+    /// Learning seeds per reading and method.
+    #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u64).range(1..=100))]
+    seeds: u64,
+    /// No progress bar.
+    #[arg(long)]
+    quiet: bool,
 }
 
 #[derive(Debug, Args)]
@@ -224,6 +243,7 @@ fn main() -> ExitCode {
         Command::Train(a) => run_train(&a),
         Command::Rules(a) => run_rules(&a),
         Command::Scenario(a) => run_scenario(&a),
+        Command::Study(a) => run_study(&a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -567,4 +587,25 @@ fn run_scenario(a: &ScenarioArgs) -> Result<(), Failure> {
             Ok(())
         }
     }
+}
+
+fn run_study(a: &StudyArgs) -> Result<(), Failure> {
+    if a.checkpoints.is_empty() || a.checkpoints.contains(&0) {
+        return Err("--checkpoints: give positive episode counts, e.g. 1000,5000".into());
+    }
+    let seeds = usize::try_from(a.seeds)?;
+    let episodes = a.checkpoints.iter().copied().max().unwrap_or(0) as u64;
+    let runs = skfacl_bench_harness::study::eq25_readings().len() as u64 * 3 * a.seeds;
+    let bar = progress_bar(episodes * runs, a.quiet, "eq. 25 study");
+    let start = Instant::now();
+    let rows =
+        skfacl_bench_harness::study::eq25_study(&a.out, &a.checkpoints, seeds, &|n| bar.inc(n))?;
+    bar.finish_and_clear();
+    println!(
+        "{} rows in {:.1} s: {}",
+        rows.len(),
+        start.elapsed().as_secs_f64(),
+        a.out.join("eq25_study.md").display()
+    );
+    Ok(())
 }

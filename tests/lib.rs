@@ -1,3 +1,4 @@
 //! Cross-crate integration tests: the `skfacl` binary end to end.
 
 mod cli;
+mod readme;

@@ -41,6 +41,7 @@ pub mod atomic;
 mod error;
 pub mod plot;
 pub mod reproduce;
+pub mod study;
 
 pub use error::Error;
 pub use plot::{

@@ -29,7 +29,7 @@ impl Replan {
     fn due(self, step: usize) -> bool {
         match self {
             Replan::EveryStep => true,
-            Replan::Every(n) => step % n.max(1) == 0,
+            Replan::Every(n) => step.is_multiple_of(n.max(1)),
             Replan::OncePerEpisode => step == 0,
         }
     }

@@ -73,7 +73,7 @@ pub enum PolicyError {
         pursuer: usize,
         /// The cause.
         #[source]
-        source: skfacl_facl::Error,
+        source: Box<skfacl_facl::Error>,
     },
     /// The policy's team size does not match the scenario.
     #[error("policy has {found} pursuers, the scenario has {expected}")]
@@ -197,7 +197,7 @@ impl TeamPolicy {
             let wrap = |source| PolicyError::Pursuer {
                 path: path.to_owned(),
                 pursuer: i,
-                source,
+                source: Box::new(source),
             };
             file.check_grid(&Facl::paper_grid(), path).map_err(wrap)?;
             let facl = file.into_facl(None).map_err(wrap)?;

@@ -111,7 +111,7 @@ where
     let evaluate_now = |k: usize| {
         config
             .eval_every
-            .is_some_and(|every| every > 0 && k % every == 0)
+            .is_some_and(|every| every > 0 && k.is_multiple_of(every))
     };
     let recording = game.trajectory().is_some();
     game.set_recording(false);

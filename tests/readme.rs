@@ -1,0 +1,41 @@
+//! The README's composition example, compiled and run.
+
+use sk_facl::{LearningConfig, Mode, SkFacl, TrainConfig, evaluate, train};
+use skfacl_apollonius::{Apollonius, Engagement, Error, GuideLaw, PurePursuit};
+use skfacl_facl::Facl;
+use skfacl_pursuit_game::{PursuitGame, Scenario};
+
+#[test]
+fn readme_hybrid_guide_law_composes_and_trains() -> Result<(), Box<dyn std::error::Error>> {
+    let hybrid = |e: &Engagement| -> Result<f64, Error> {
+        if e.can_intercept()? {
+            Apollonius::default().heading(e)
+        } else {
+            PurePursuit.heading(e)
+        }
+    };
+    let config = LearningConfig::project_default();
+    let params = config.facl.check()?;
+    let learners = (0..2)
+        .map(|_| Facl::new(Facl::paper_grid(), params))
+        .collect();
+    let mut agent = SkFacl::new(
+        hybrid,
+        learners,
+        config.features.check()?,
+        config.reward.check()?,
+        7,
+    );
+    let mut game = PursuitGame::new(Scenario::case2())?;
+    let before = evaluate(&mut agent, &mut game, 0, Mode::Greedy)?;
+    let config = TrainConfig {
+        episodes: 300,
+        ..Default::default()
+    };
+    train(&mut agent, &mut game, &config, |_| {})?;
+    let after = evaluate(&mut agent, &mut game, 0, Mode::Greedy)?;
+    assert_eq!(after.pursuers.len(), 2);
+    // Learning moved the policy: the greedy episode is not the untrained one.
+    assert_ne!(before, after);
+    Ok(())
+}
