@@ -123,13 +123,14 @@ fn validate_changes(prefix: &str, changes: &[HeadingChange]) -> Result<(), Error
         let field = format!("{prefix}[{i}].time");
         non_negative(&field, c.time)?;
         if let Some(prev) = previous
-            && c.time <= prev {
-                return Err(Error::NotIncreasing {
-                    field,
-                    value: c.time,
-                    previous: prev,
-                });
-            }
+            && c.time <= prev
+        {
+            return Err(Error::NotIncreasing {
+                field,
+                value: c.time,
+                previous: prev,
+            });
+        }
         previous = Some(c.time);
         finite(&format!("{prefix}[{i}].heading"), c.heading)?;
     }

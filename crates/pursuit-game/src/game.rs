@@ -325,14 +325,15 @@ impl PursuitGame {
             self.distances[i] = p.distance;
             self.metrics.pursuers[i] = PursuerMetrics::start(p.distance);
             if let Some(dc) = scenario.capture_distance
-                && p.distance <= dc {
-                    self.metrics.pursuers[i].captured_at = Some(0.0);
-                    captured.get_or_insert(Error::CapturedAtStart {
-                        pursuer: i,
-                        distance: p.distance,
-                        capture_distance: dc,
-                    });
-                }
+                && p.distance <= dc
+            {
+                self.metrics.pursuers[i].captured_at = Some(0.0);
+                captured.get_or_insert(Error::CapturedAtStart {
+                    pursuer: i,
+                    distance: p.distance,
+                    capture_distance: dc,
+                });
+            }
         }
         if let Some(t) = &mut self.trajectory {
             t.clear();
