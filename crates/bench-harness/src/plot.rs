@@ -28,9 +28,14 @@
 //! values is widened to ±5 % of its magnitude (±1 around zero). `equal_aspect`
 //! widens the automatic axis that is shorter in units per pixel, so one unit has
 //! the same length on both axes; it is ignored on log panels. Explicit
-//! `x_range`/`y_range` are used exactly and clip the data. When a legend would
-//! cover data in every corner, the top of an automatic y axis is raised to make
-//! room for it.
+//! `x_range`/`y_range` are used exactly and clip the data.
+//!
+//! The legend goes into the corner of the plot where it covers no data. If every
+//! corner covers some, the top of an automatic y axis is raised to make room,
+//! by at most 30 % of the plot's height; failing that, the legend goes beside
+//! the plot (which narrows), or, in a panel too narrow for that, into the corner
+//! covering the least. Figure titles and panel captions wider than their space
+//! are set in a smaller font (down to 9 px).
 //!
 //! # Output
 //! [`render`] writes `<stem>.svg` and `<stem>.png`, each atomically (temporary
@@ -469,6 +474,8 @@ impl Style {
 struct Plan {
     canvas: (u32, u32),
     style: Style,
+    /// Font size of the figure title, shrunk to fit the canvas width.
+    title_size: f64,
     panels: Vec<PanelRanges>,
 }
 
@@ -503,8 +510,13 @@ impl Plan {
             });
         }
         let style = Style::new(figure.panel_size);
-        let title_band = draw::title_band(&figure.title, style);
         let canvas_width = u64::from(width) * figure.effective_columns() as u64;
+        let title_size = draw::title_size(
+            &figure.title,
+            style,
+            u32::try_from(canvas_width).unwrap_or(u32::MAX),
+        );
+        let title_band = draw::title_band(&figure.title, title_size, style);
         let canvas_height = u64::from(height) * figure.rows() as u64 + u64::from(title_band);
         if canvas_width.saturating_mul(canvas_height) > MAX_CANVAS_PIXELS {
             return Err(Error::CanvasTooLarge {
@@ -528,6 +540,7 @@ impl Plan {
             // Both fit in u32: their product is at most MAX_CANVAS_PIXELS.
             canvas: (canvas_width as u32, canvas_height as u32),
             style,
+            title_size,
             panels,
         })
     }

@@ -242,3 +242,65 @@ fn noisy_lines_stay_within_their_data_in_the_png() {
         noisy[noisy.len() - 1]
     );
 }
+
+#[test]
+fn a_legend_with_no_free_corner_goes_beside_the_plot() {
+    // Eight labelled zigzags filling the whole plot on fixed x axis 0..100.
+    let mut panel = Panel::new("", "x", "y");
+    panel.x_range = Some((0.0, 100.0));
+    for series in 0..8 {
+        let points = (0..=100)
+            .map(|i| (f64::from(i), if (i + series) % 2 == 0 { 0.0 } else { 10.0 }))
+            .collect();
+        panel.series.push(Series::line(
+            format!("series {series}"),
+            points,
+            series as usize,
+        ));
+    }
+    let svg = render_svg(&Figure::new("", vec![panel], 1, (760, 480))).unwrap();
+    let texts = svg_texts(&svg);
+    let axis_end = texts
+        .iter()
+        .find(|t| t.3 == "100" && t.2 == "middle")
+        .map(|t| t.0)
+        .unwrap();
+    let labels: Vec<_> = texts
+        .iter()
+        .filter(|t| t.3.starts_with("series "))
+        .collect();
+    assert_eq!(labels.len(), 8);
+    assert!(
+        labels.iter().all(|t| t.0 > axis_end),
+        "legend labels at {:?}, axis ends at {axis_end}",
+        labels.iter().map(|t| t.0).collect::<Vec<_>>()
+    );
+    // The labels stay on the canvas.
+    assert!(labels.iter().all(|t| t.0 < 760));
+}
+
+#[test]
+fn long_titles_shrink_to_fit() {
+    let font_size = |title: &str| -> f64 {
+        let mut figure = sweep();
+        figure.title = title.to_owned();
+        let svg = render_svg(&figure).unwrap().replace('\n', "");
+        let end = svg.find(&format!(">{title}</text>")).unwrap();
+        let tag = &svg[svg[..end].rfind("<text").unwrap()..end];
+        let at = tag.find("font-size=\"").unwrap() + 11;
+        tag[at..].split('"').next().unwrap().parse().unwrap()
+    };
+    let title = "A very long figure title ".repeat(4);
+    let short = font_size("Short");
+    let long = font_size(&title);
+    assert!(long < short, "{long} vs {short}");
+    // At the reduced size (plotters' SVG writes size / 1.24) the title fits the
+    // 700 px canvas less its 10 px padding on each side.
+    use plotters::style::IntoFont;
+    skfacl_bench_harness::plot::register_bundled_font().unwrap();
+    let (width, _) = ("sans-serif", long * 1.24)
+        .into_font()
+        .box_size(&title)
+        .unwrap();
+    assert!(width <= 680, "{width} px at {long}");
+}

@@ -157,13 +157,31 @@ pub(crate) struct LegendBox {
     pub(crate) pad: f64,
 }
 
+/// Where the legend goes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum LegendSpot {
+    /// In this corner of the plotting area, covering no data.
+    Inside(Corner),
+    /// Every corner covers data and raising the y axis would cost more than
+    /// [`MAX_HEADROOM`] of the height: beside the plotting area, if the panel
+    /// is wide enough, else in `fallback`, the corner covering the least.
+    Outside {
+        /// The corner to use when there is no room beside the plot.
+        fallback: Corner,
+    },
+}
+
+/// Largest fraction of the plotting height given up to keep a legend off the
+/// data; beyond it the legend moves beside the plot.
+pub(crate) const MAX_HEADROOM: f64 = 0.3;
+
 /// Everything about a panel's axes, decided before drawing.
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) struct PanelLayout {
     pub(crate) rect: Rect,
     pub(crate) x_ticks: Ticks,
     pub(crate) y_ticks: Ticks,
-    pub(crate) legend: Option<Corner>,
+    pub(crate) legend: Option<LegendSpot>,
 }
 
 /// Axis intervals, ticks and legend corner of a panel drawn in a plotting area
@@ -193,24 +211,27 @@ pub(crate) fn layout_panel(
     let legend = legend.map(|legend| {
         let samples = sample_pixels(panel, prepared, rect, plot_px);
         let (corner, covered) = layout::best_corner(&samples, legend.size, plot_px, legend.pad);
-        if covered == 0 || !y_free {
-            return corner;
+        if covered == 0 {
+            return LegendSpot::Inside(corner);
         }
-        let Some((_, _, _, data_top)) = prepared.bounds else {
-            return corner;
+        let outside = LegendSpot::Outside { fallback: corner };
+        let Some((_, _, _, data_top)) = prepared.bounds.filter(|_| y_free) else {
+            return outside;
         };
         // Legend height, its 5 px inset and the gap.
         let clearance = f64::from(legend.size.1) + 5.0 + 2.0 * legend.pad;
-        match layout::headroom(rect.y, data_top, clearance, plot_px.1) {
+        match layout::headroom(rect.y, data_top, clearance, plot_px.1, MAX_HEADROOM) {
             Some(raised) => {
                 rect.y = raised;
                 if equal {
                     layout::equalize(&mut rect.x, &mut rect.y, x_free, false, plot_px);
                 }
                 let samples = sample_pixels(panel, prepared, rect, plot_px);
-                layout::best_corner(&samples, legend.size, plot_px, legend.pad).0
+                LegendSpot::Inside(
+                    layout::best_corner(&samples, legend.size, plot_px, legend.pad).0,
+                )
             }
-            None => corner,
+            None => outside,
         }
     });
     let x_target = (plot_px.0 / 90).clamp(2, 10) as usize;
@@ -393,7 +414,7 @@ mod tests {
             pad: 4.0,
         });
         let layout = layout_panel(&panel, FREE, &prepare(&panel), (500, 400), legend);
-        assert_eq!(layout.legend, Some(Corner::UpperLeft));
+        assert_eq!(layout.legend, Some(LegendSpot::Inside(Corner::UpperLeft)));
         // A horizontal band across the whole middle and both edges: no corner is
         // free, so the y axis grows above the data.
         let mut dense = Vec::new();
@@ -406,7 +427,9 @@ mod tests {
         let plain = layout_panel(&panel, FREE, &prepared, (500, 400), None);
         let layout = layout_panel(&panel, FREE, &prepared, (500, 400), legend);
         assert!(layout.rect.y.hi > plain.rect.y.hi, "{layout:?}");
-        let corner = layout.legend.unwrap();
+        let Some(LegendSpot::Inside(corner)) = layout.legend else {
+            panic!("{layout:?}");
+        };
         let samples = sample_pixels(&panel, &prepared, layout.rect, (500, 400));
         let (_, covered) = layout::best_corner(&samples, (120, 40), (500, 400), 4.0);
         assert_eq!(covered, 0);
@@ -414,5 +437,27 @@ mod tests {
             corner,
             Corner::UpperLeft | Corner::UpperRight | Corner::UpperMiddle
         ));
+        // A legend taller than MAX_HEADROOM of the plot goes beside it, and the
+        // axes stay as they are without a legend.
+        let tall = Some(LegendBox {
+            size: (120, 150),
+            pad: 4.0,
+        });
+        let layout = layout_panel(&panel, FREE, &prepared, (500, 400), tall);
+        assert!(
+            matches!(layout.legend, Some(LegendSpot::Outside { .. })),
+            "{layout:?}"
+        );
+        assert_eq!(layout.rect, plain.rect);
+        // With a fixed y axis there is no headroom to take: beside the plot too.
+        let fixed = PanelRanges {
+            x: None,
+            y: Some(Interval { lo: -1.0, hi: 11.0 }),
+        };
+        let layout = layout_panel(&panel, fixed, &prepared, (500, 400), legend);
+        assert!(
+            matches!(layout.legend, Some(LegendSpot::Outside { .. })),
+            "{layout:?}"
+        );
     }
 }

@@ -10,8 +10,8 @@ use plotters::element::ComposedElement;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use super::data::{self, LegendBox, PanelLayout, Prepared};
-use super::layout::{Corner, Ticks, clipped_polylines, decimate, format_value, split_sharp_turns};
+use super::data::{self, LegendBox, LegendSpot, PanelLayout, Prepared};
+use super::layout::{Ticks, clipped_polylines, decimate, format_value, split_sharp_turns};
 use super::{Figure, Marker, Panel, PanelRanges, Plan, Series, Style, palette_color};
 
 type DrawResult<T, DB> = Result<T, DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
@@ -48,18 +48,41 @@ const TITLE_PAD: f64 = 10.0;
 /// Padding above and below a panel caption, at the reference size.
 const CAPTION_PAD: f64 = 6.0;
 
-/// Height of the figure's title band (text height plus padding), zero without a
-/// title.
-pub(crate) fn title_band(title: &str, style: Style) -> u32 {
+/// Smallest font a title or caption shrinks to when it is wider than its space.
+const MIN_FONT: f64 = 9.0;
+
+/// `size`, reduced so that `text` fits in `max_width` pixels (down to
+/// [`MIN_FONT`]; longer text overflows).
+pub(crate) fn fitted_size(text: &str, size: f64, max_width: u32) -> f64 {
+    let width = ("sans-serif", size)
+        .into_font()
+        .box_size(text)
+        .map_or(0, |(width, _)| width);
+    if width <= max_width {
+        size
+    } else {
+        (size * f64::from(max_width) / f64::from(width))
+            .floor()
+            .max(MIN_FONT)
+    }
+}
+
+/// Font size of the figure title on a canvas `canvas_width` wide.
+pub(crate) fn title_size(title: &str, style: Style, canvas_width: u32) -> f64 {
+    let room = canvas_width.saturating_sub(2 * style.px(TITLE_PAD));
+    fitted_size(title, style.font(TITLE_FONT), room)
+}
+
+/// Height of the figure's title band (text height plus padding) at font `size`,
+/// zero without a title.
+pub(crate) fn title_band(title: &str, size: f64, style: Style) -> u32 {
     if !has_text(title) {
         return 0;
     }
-    let size = style.font(TITLE_FONT);
     let height = ("sans-serif", size)
         .into_font()
         .box_size(title)
-        .map(|(_, height)| height)
-        .unwrap_or(size as u32);
+        .map_or(size as u32, |(_, height)| height);
     height + 2 * style.px(TITLE_PAD)
 }
 
@@ -99,12 +122,7 @@ pub(crate) fn figure<DB: DrawingBackend>(
     root.fill(&WHITE)?;
     let style = plan.style;
     let body = if has_text(&figure.title) {
-        titled(
-            root,
-            &figure.title,
-            style.font(TITLE_FONT),
-            style.px(TITLE_PAD),
-        )?
+        titled(root, &figure.title, plan.title_size, style.px(TITLE_PAD))?
     } else {
         root.clone()
     };
@@ -199,21 +217,6 @@ impl ValueFormatter<f64> for Axis {
     }
 }
 
-impl From<Corner> for SeriesLabelPosition {
-    fn from(corner: Corner) -> Self {
-        match corner {
-            Corner::UpperRight => SeriesLabelPosition::UpperRight,
-            Corner::UpperLeft => SeriesLabelPosition::UpperLeft,
-            Corner::LowerRight => SeriesLabelPosition::LowerRight,
-            Corner::LowerLeft => SeriesLabelPosition::LowerLeft,
-            Corner::MiddleRight => SeriesLabelPosition::MiddleRight,
-            Corner::MiddleLeft => SeriesLabelPosition::MiddleLeft,
-            Corner::UpperMiddle => SeriesLabelPosition::UpperMiddle,
-            Corner::LowerMiddle => SeriesLabelPosition::LowerMiddle,
-        }
-    }
-}
-
 /// How one series or annotation looks: colour, stroke and marker size.
 #[derive(Clone, Copy, Debug)]
 struct Look {
@@ -294,8 +297,9 @@ fn glyph<C, DB: DrawingBackend>(at: C, look: Look, line_half: i32, offset: i32) 
     EmptyElement::at(at) + line + Polygon::new(vertices, fill) + PathElement::new(edge_path, edge)
 }
 
-/// Size of the legend box plotters will draw for `labels` (its own layout rule:
-/// lines 1.25 font sizes apart, plus the key area and margins).
+/// Size of the legend box [`draw_legend`] draws for `labels`: lines 1.25 font
+/// sizes apart (plotters' rule for its own legends), plus the key column and
+/// margins.
 fn legend_box<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     labels: &[&str],
@@ -319,6 +323,52 @@ fn legend_box<DB: DrawingBackend>(
     })
 }
 
+/// Sizes of the legend's key column, in pixels.
+#[derive(Clone, Copy, Debug)]
+struct LegendKeys {
+    width: u32,
+    margin: u32,
+    line_half: i32,
+}
+
+/// Draws the legend box of `size` (from [`legend_box`]) with its top-left corner
+/// at `origin` of `area`: one line per series, its key glyph then its label.
+fn draw_legend<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    origin: (i32, i32),
+    size: (i32, i32),
+    series: &[&Series],
+    text: &TextStyle,
+    keys: LegendKeys,
+    style: Style,
+) -> DrawResult<(), DB> {
+    let (x0, y0) = origin;
+    let corners = [(x0, y0), (x0 + size.0, y0 + size.1)];
+    area.draw(&Rectangle::new(corners, WHITE.mix(0.92).filled()))?;
+    area.draw(&Rectangle::new(corners, BLACK.mix(0.35)))?;
+    let line_height = text.font.get_size() * 1.25;
+    let margin = keys.margin as i32;
+    let top_left = text.pos(Pos::new(HPos::Left, VPos::Top));
+    for (index, entry) in series.iter().enumerate() {
+        let y = y0 + margin + (index as f64 * line_height).round() as i32;
+        let (_, height) = area.estimate_text_size(&entry.label, text)?;
+        let centre = y + height as i32 / 2;
+        let look = look_of(entry, style);
+        area.draw(&glyph::<_, DB>(
+            (x0 + margin, centre),
+            look,
+            keys.line_half,
+            keys.line_half,
+        ))?;
+        area.draw(&Text::new(
+            entry.label.as_str(),
+            (x0 + margin + keys.width as i32, y),
+            top_left.clone(),
+        ))?;
+    }
+    Ok(())
+}
+
 /// Draws one panel into `cell`.
 fn panel<DB: DrawingBackend>(
     cell: &DrawingArea<DB, Shift>,
@@ -328,12 +378,12 @@ fn panel<DB: DrawingBackend>(
     target: Target,
 ) -> DrawResult<(), DB> {
     let area = if has_text(&panel.title) {
-        titled(
-            cell,
-            &panel.title,
-            style.font(CAPTION_FONT),
-            style.px(CAPTION_PAD),
-        )?
+        let room = cell
+            .dim_in_pixel()
+            .0
+            .saturating_sub(2 * style.px(CAPTION_PAD));
+        let size = fitted_size(&panel.title, style.font(CAPTION_FONT), room);
+        titled(cell, &panel.title, size, style.px(CAPTION_PAD))?
     } else {
         cell.clone()
     };
@@ -381,8 +431,23 @@ fn panel<DB: DrawingBackend>(
         0
     };
     geometry.y_labels = (widest + description + style.px(16.0)).max(style.px(48.0));
-    let plot_px = geometry.plot_px(area.dim_in_pixel());
-    let layout = data::layout_panel(panel, ranges, &prepared, plot_px, legend);
+    let mut plot_px = geometry.plot_px(area.dim_in_pixel());
+    let mut layout = data::layout_panel(panel, ranges, &prepared, plot_px, legend);
+    // A legend that fits in no corner goes beside the plot, if that leaves the
+    // plot at least half its width.
+    let mut beside = None;
+    if let (Some(LegendSpot::Outside { fallback }), Some(legend)) = (layout.legend, legend) {
+        let gap = style.px(12.0);
+        let extra = legend.size.0.max(0) as u32 + gap;
+        if extra * 2 <= plot_px.0 {
+            geometry.right += extra;
+            plot_px = geometry.plot_px(area.dim_in_pixel());
+            layout = data::layout_panel(panel, ranges, &prepared, plot_px, None);
+            beside = Some((plot_px.0 + gap) as i32);
+        } else {
+            layout.legend = Some(LegendSpot::Inside(fallback));
+        }
+    }
 
     let mut chart = ChartBuilder::on(&area)
         .margin_left(geometry.left)
@@ -415,24 +480,40 @@ fn panel<DB: DrawingBackend>(
         &mut chart, panel, &prepared, &layout, plot_px, style, target,
     )?;
 
-    if let Some(corner) = layout.legend {
-        let half = (key_width as i32 - style.px(8.0) as i32) / 2;
-        for series in &labelled {
-            let look = look_of(series, style);
-            chart
-                .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())?
-                .label(series.label.as_str())
-                .legend(move |(x, y)| glyph((x, y), look, half, half));
+    // The legend is drawn by hand rather than by plotters' series labels, which
+    // clip to the plotting area and so cannot sit beside it.
+    let (plot_x, plot_y) = {
+        let (base_x, base_y) = area.get_base_pixel();
+        let (x_range, y_range) = chart.plotting_area().get_pixel_range();
+        (x_range.start - base_x, y_range.start - base_y)
+    };
+    let origin = match (beside, layout.legend, legend) {
+        (Some(x), _, Some(_)) => Some((plot_x + x, plot_y)),
+        (
+            None,
+            Some(LegendSpot::Inside(corner) | LegendSpot::Outside { fallback: corner }),
+            Some(legend),
+        ) => {
+            let (x, y) = corner.origin(legend.size, plot_px);
+            Some((plot_x + x, plot_y + y))
         }
-        chart
-            .configure_series_labels()
-            .position(corner.into())
-            .margin(legend_margin)
-            .legend_area_size(key_width)
-            .label_font(legend_font)
-            .background_style(WHITE.mix(0.92))
-            .border_style(BLACK.mix(0.35))
-            .draw()?;
+        _ => None,
+    };
+    if let (Some(origin), Some(legend)) = (origin, legend) {
+        let keys = LegendKeys {
+            width: key_width,
+            margin: legend_margin,
+            line_half: (key_width as i32 - style.px(8.0) as i32) / 2,
+        };
+        draw_legend(
+            &area,
+            origin,
+            legend.size,
+            &labelled,
+            &legend_font,
+            keys,
+            style,
+        )?;
     }
 
     if prepared.has_no_data() {

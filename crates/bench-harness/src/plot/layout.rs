@@ -551,15 +551,16 @@ pub(crate) fn best_corner(
 
 /// The top of a `y` axis raised so that data up to `data_top` stays at least
 /// `clearance_px` below the top edge of a `height_px` plotting area. Returns
-/// `None` when that would take more than half the height.
+/// `None` when that would take more than `max_fraction` (< 1) of the height.
 pub(crate) fn headroom(
     y: Interval,
     data_top: f64,
     clearance_px: f64,
     height_px: u32,
+    max_fraction: f64,
 ) -> Option<Interval> {
     let fraction = clearance_px / f64::from(height_px.max(1));
-    if !(0.0..0.5).contains(&fraction) {
+    if !(0.0..=max_fraction.min(0.9)).contains(&fraction) {
         return None;
     }
     // Solve (hi' - data_top) / (hi' - lo) = fraction for hi'.
@@ -736,14 +737,14 @@ mod tests {
     #[test]
     fn headroom_keeps_the_data_below_the_clearance() {
         let y = interval(0.0, 10.0);
-        let raised = headroom(y, 10.0, 50.0, 200).unwrap();
+        let raised = headroom(y, 10.0, 50.0, 200, 0.3).unwrap();
         let (_, top_px) = Rect {
             x: interval(0.0, 1.0),
             y: raised,
         }
         .to_pixel((0.0, 10.0), (1, 200));
         assert!((top_px - 50.0).abs() < 1e-9, "{top_px}");
-        assert_eq!(headroom(y, 10.0, 150.0, 200), None);
+        assert_eq!(headroom(y, 10.0, 70.0, 200, 0.3), None);
     }
 
     fn unit() -> Rect {
