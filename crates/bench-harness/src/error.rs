@@ -40,8 +40,12 @@ pub enum Error {
         max_pixels: u64,
     },
     /// An explicit axis range (`Panel::x_range` / `Panel::y_range`) is not a finite
-    /// interval with `lo < hi` (and `lo > 0` on a logarithmic axis).
-    #[error("panels[{panel}].{axis} = ({lo}, {hi}): need finite lo < hi{log_note}")]
+    /// interval with `lo < hi`, `|lo|, |hi| <= 1e150` and a span above 1e-9 of
+    /// its magnitude (and `lo > 0` on a logarithmic axis).
+    #[error(
+        "panels[{panel}].{axis} = ({lo}, {hi}): need finite lo < hi within ±1e150, \
+         hi - lo > 1e-9 max(|lo|, |hi|){log_note}"
+    )]
     AxisRange {
         /// Index of the panel in `Figure::panels`.
         panel: usize,
