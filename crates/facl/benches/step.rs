@@ -1,12 +1,23 @@
-//! One `act` + `learn` step of the fuzzy actor–critic learner, in the usual loop
-//! (the firing of `s_{t+1}` is reused by the next `act`): the paper's 3 x 3 grid
-//! (27 rules, 8 firing) and 3 inputs x 7 sets (343 rules, 8 firing). The time should
-//! be nearly flat in the number of sets.
+//! One `act` + `learn` step, in the usual loop (the firing of `s_{t+1}` is reused by
+//! the next `act`), on the paper's 3 x 3 grid (27 rules, 8 firing) and 3 inputs x 7
+//! sets (343 rules, 8 firing).
+//!
+//! - `facl_act_learn`: one-step FACL on a fixed cycle of 64 scattered states. The
+//!   time should be nearly flat in the number of sets.
+//! - `facl_lambda_act_learn`: FACL(lambda) (paper rates, lambda = 0.9) on the same
+//!   cycle: the worst case for traces, since the states jump across the grid and
+//!   every rule the cycle fires keeps a live trace (all 27, and up to 239 of 343).
+//! - `episode_act_learn`: both learners on a smooth 200-step episode (distance
+//!   closing from 10 to -10, angles oscillating), the shape of a pursuit episode,
+//!   with `start_episode` and a terminal step at the end: the training step of the
+//!   application.
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
-use skfacl_facl::{Facl, FaclValidParams, Learner, RuleGrid, Transition};
+use skfacl_facl::{
+    Facl, FaclLambda, FaclLambdaParams, FaclValidParams, Learner, RuleGrid, TraceKind, Transition,
+};
 use std::hint::black_box;
 
 /// A fixed cycle of varied states inside (and a little outside) the paper's ranges.
@@ -19,28 +30,127 @@ fn states() -> Vec<[f64; 3]> {
         .collect()
 }
 
+/// One smooth episode of 200 states.
+fn episode() -> Vec<[f64; 3]> {
+    (0..200)
+        .map(|t| {
+            let t = t as f64;
+            [
+                10.0 - 0.1 * t,
+                0.8 * (t / 25.0).sin(),
+                0.8 * (t / 17.0).cos(),
+            ]
+        })
+        .collect()
+}
+
+fn grid(sets: usize) -> RuleGrid {
+    RuleGrid::uniform(&[(-10.0, 10.0), (-1.0, 1.0), (-1.0, 1.0)], sets).expect("valid grid")
+}
+
+fn lambda_learner(sets: usize, trace: TraceKind) -> FaclLambda {
+    let params = FaclLambdaParams::default()
+        .with_trace(trace)
+        .check()
+        .expect("valid");
+    FaclLambda::new(grid(sets), params)
+}
+
+/// Benchmarks `learner` on the scattered cycle.
+fn cycle<L: Learner>(
+    group: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
+    id: BenchmarkId,
+    mut learner: L,
+) where
+    L::Error: std::fmt::Debug,
+{
+    let mut rng = ChaCha8Rng::seed_from_u64(1);
+    let xs = states();
+    group.bench_function(id, |b| {
+        let mut i = 0;
+        b.iter(|| {
+            let (s, next) = (&xs[i], &xs[(i + 1) % xs.len()]);
+            i = (i + 1) % xs.len();
+            let action = learner.act(black_box(s), &mut rng).expect("act");
+            let reward = -0.01 * next[0].abs();
+            black_box(
+                learner
+                    .learn(&Transition::new(s, action, reward, black_box(next), false))
+                    .expect("learn"),
+            )
+        });
+    });
+}
+
+/// Benchmarks `learner` on repeated smooth episodes; the time is per step.
+fn episodes<L: Learner>(
+    group: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
+    id: BenchmarkId,
+    mut learner: L,
+) where
+    L::Error: std::fmt::Debug,
+{
+    let mut rng = ChaCha8Rng::seed_from_u64(1);
+    let xs = episode();
+    group.bench_function(id, |b| {
+        let mut i = 0;
+        b.iter(|| {
+            if i == 0 {
+                learner.start_episode();
+            }
+            let terminal = i + 1 == xs.len();
+            let (s, next) = (&xs[i], &xs[(i + 1) % xs.len()]);
+            i = (i + 1) % xs.len();
+            let action = learner.act(black_box(s), &mut rng).expect("act");
+            let reward = if terminal { -next[0].abs() } else { 0.0 };
+            black_box(
+                learner
+                    .learn(&Transition::new(
+                        s,
+                        action,
+                        reward,
+                        black_box(next),
+                        terminal,
+                    ))
+                    .expect("learn"),
+            )
+        });
+    });
+}
+
 fn bench_step(c: &mut Criterion) {
     let mut group = c.benchmark_group("facl_act_learn");
     for sets in [3usize, 7] {
-        let grid = RuleGrid::uniform(&[(-10.0, 10.0), (-1.0, 1.0), (-1.0, 1.0)], sets)
-            .expect("valid grid");
-        let mut facl = Facl::new(grid, FaclValidParams::default());
-        let mut rng = ChaCha8Rng::seed_from_u64(1);
-        let xs = states();
         let label = format!("3x{sets}");
-        group.bench_with_input(BenchmarkId::from_parameter(&label), &sets, |b, _| {
-            let mut i = 0;
-            b.iter(|| {
-                let (s, next) = (&xs[i], &xs[(i + 1) % xs.len()]);
-                i = (i + 1) % xs.len();
-                let action = facl.act(black_box(s), &mut rng).expect("act");
-                let reward = -0.01 * next[0].abs();
-                black_box(
-                    facl.learn(&Transition::new(s, action, reward, black_box(next), false))
-                        .expect("learn"),
-                )
-            });
-        });
+        let facl = Facl::new(grid(sets), FaclValidParams::default());
+        cycle(&mut group, BenchmarkId::from_parameter(&label), facl);
+    }
+    group.finish();
+
+    let mut group = c.benchmark_group("facl_lambda_act_learn");
+    for sets in [3usize, 7] {
+        for (name, trace) in [
+            ("accumulating", TraceKind::Accumulating),
+            ("replacing", TraceKind::Replacing),
+        ] {
+            let id = BenchmarkId::new(name, format!("3x{sets}"));
+            cycle(&mut group, id, lambda_learner(sets, trace));
+        }
+    }
+    group.finish();
+
+    let mut group = c.benchmark_group("episode_act_learn");
+    for sets in [3usize, 7] {
+        let label = format!("3x{sets}");
+        let facl = Facl::new(grid(sets), FaclValidParams::default());
+        episodes(&mut group, BenchmarkId::new("facl", &label), facl);
+        for (name, trace) in [
+            ("accumulating", TraceKind::Accumulating),
+            ("replacing", TraceKind::Replacing),
+        ] {
+            let id = BenchmarkId::new(name, &label);
+            episodes(&mut group, id, lambda_learner(sets, trace));
+        }
     }
     group.finish();
 }

@@ -15,6 +15,10 @@ pub enum Quantity {
     CriticConsequent,
     /// The greedy or explored action (eqs. 5 and 8).
     Action,
+    /// An actor eligibility trace of [`FaclLambda`](crate::FaclLambda).
+    ActorTrace,
+    /// A critic eligibility trace of [`FaclLambda`](crate::FaclLambda).
+    CriticTrace,
 }
 
 impl fmt::Display for Quantity {
@@ -24,6 +28,8 @@ impl fmt::Display for Quantity {
             Quantity::ActorConsequent => "actor consequent",
             Quantity::CriticConsequent => "critic consequent",
             Quantity::Action => "action",
+            Quantity::ActorTrace => "actor trace",
+            Quantity::CriticTrace => "critic trace",
         })
     }
 }
@@ -47,7 +53,8 @@ pub enum Error {
     /// A hyperparameter is outside its admissible range (or NaN / infinite).
     #[error("{field} = {value} is invalid: expected {expected}")]
     InvalidParam {
-        /// Field name in [`FaclParams`](crate::FaclParams).
+        /// Field name in [`FaclParams`](crate::FaclParams) or
+        /// [`FaclLambdaParams`](crate::FaclLambdaParams).
         field: &'static str,
         /// Value that was given.
         value: f64,
@@ -77,7 +84,8 @@ pub enum Error {
     Diverged {
         /// What became non-finite.
         quantity: Quantity,
-        /// Rule index for a consequent; `None` for the TD error or the action.
+        /// Rule index for a consequent or a trace; `None` for the TD error or the
+        /// action.
         index: Option<usize>,
         /// The non-finite value.
         value: f64,

@@ -229,6 +229,71 @@ impl<F: FuzzyInference> Facl<F> {
         Ok(())
     }
 
+    /// The first half of a learning step, shared with
+    /// [`FaclLambda`](crate::FaclLambda): validates the transition, makes
+    /// `self.firing` the firing of `s_t`, fuzzifies `s_{t+1}` into the scratch buffer
+    /// (unless terminal) and returns `(delta, eps)` (eq. 4, `eps = a' - a`). Only the
+    /// caches change; a non-finite `delta` is an [`Error::Diverged`].
+    #[inline]
+    pub(crate) fn td_error(&mut self, t: &Transition<'_>) -> Result<(f64, f64), Error> {
+        if !t.reward.is_finite() {
+            return Err(Error::InvalidReward { value: t.reward });
+        }
+        for (field, value) in [("greedy", t.action.greedy), ("explored", t.action.explored)] {
+            if !value.is_finite() {
+                return Err(Error::InvalidAction { field, value });
+            }
+        }
+        let eps = t.action.exploration();
+        if !eps.is_finite() {
+            return Err(Error::InvalidAction {
+                field: "explored - greedy",
+                value: eps,
+            });
+        }
+        self.fire_cached(t.state, "state")?;
+        let value_next = if t.terminal {
+            0.0
+        } else {
+            self.fis
+                .fire(t.next_state, &mut self.next_firing)
+                .map_err(|source| Error::State {
+                    which: "next_state",
+                    source,
+                })?;
+            self.next_firing.output(&self.critic)?
+        };
+        let value = self.firing.output(&self.critic)?;
+        let delta = t.reward + self.params.gamma() * value_next - value;
+        if !delta.is_finite() {
+            return Err(Error::Diverged {
+                quantity: Quantity::TdError,
+                index: None,
+                value: delta,
+            });
+        }
+        Ok((delta, eps))
+    }
+
+    /// The last half of a successful learning step: `s_{t+1}` becomes the cached
+    /// state, so the next `act` does not fuzzify it.
+    #[inline]
+    pub(crate) fn advance(&mut self, t: &Transition<'_>) {
+        if !t.terminal {
+            self.next_state.clear();
+            self.next_state.extend_from_slice(t.next_state);
+            std::mem::swap(&mut self.firing, &mut self.next_firing);
+            std::mem::swap(&mut self.cached_state, &mut self.next_state);
+        }
+    }
+
+    /// The firing of `s_t` (valid after [`Facl::td_error`]) and the consequents, for
+    /// an update that is not eq. (12)'s.
+    #[inline]
+    pub(crate) fn firing_and_consequents(&mut self) -> (&Firing, &mut [f64], &mut [f64]) {
+        (&self.firing, &mut self.actor, &mut self.critic)
+    }
+
     /// Eq. (12) over the rules fired by `s_t`, kept only if every touched consequent
     /// stays finite.
     ///
@@ -317,50 +382,9 @@ impl<F: FuzzyInference> Learner for Facl<F> {
     /// `s_{t+1}` for the next step.
     #[inline]
     fn learn(&mut self, t: &Transition<'_>) -> Result<f64, Error> {
-        if !t.reward.is_finite() {
-            return Err(Error::InvalidReward { value: t.reward });
-        }
-        for (field, value) in [("greedy", t.action.greedy), ("explored", t.action.explored)] {
-            if !value.is_finite() {
-                return Err(Error::InvalidAction { field, value });
-            }
-        }
-        let eps = t.action.exploration();
-        if !eps.is_finite() {
-            return Err(Error::InvalidAction {
-                field: "explored - greedy",
-                value: eps,
-            });
-        }
-        self.fire_cached(t.state, "state")?;
-        let value_next = if t.terminal {
-            0.0
-        } else {
-            self.fis
-                .fire(t.next_state, &mut self.next_firing)
-                .map_err(|source| Error::State {
-                    which: "next_state",
-                    source,
-                })?;
-            self.next_firing.output(&self.critic)?
-        };
-        let value = self.firing.output(&self.critic)?;
-        let delta = t.reward + self.params.gamma() * value_next - value;
-        if !delta.is_finite() {
-            return Err(Error::Diverged {
-                quantity: Quantity::TdError,
-                index: None,
-                value: delta,
-            });
-        }
+        let (delta, eps) = self.td_error(t)?;
         self.update(delta, eps)?;
-        if !t.terminal {
-            // s_{t+1} becomes the cached state: the next `act` will not fuzzify it.
-            self.next_state.clear();
-            self.next_state.extend_from_slice(t.next_state);
-            std::mem::swap(&mut self.firing, &mut self.next_firing);
-            std::mem::swap(&mut self.cached_state, &mut self.next_state);
-        }
+        self.advance(t);
         Ok(delta)
     }
 }

@@ -1,12 +1,14 @@
 //! Integration tests of `skfacl-facl`: the update rule against a dense second
 //! derivation, learning on tasks with a known best action, determinism, divergence
-//! detection, bad inputs and policy files.
+//! detection, bad inputs and policy files; FACL(lambda) against `Facl` and a dense
+//! derivation of the trace equations, and on a delayed-reward task.
 
 // Exact comparisons are the point here: hand-computed dyadic values, saturated
 // memberships and bit-identical round trips.
 #![allow(clippy::float_cmp)]
 
 mod divergence;
+mod lambda;
 mod learning;
 mod policy_files;
 mod properties;

@@ -1,0 +1,1220 @@
+//! FACL(lambda): the fuzzy actor–critic learner with eligibility traces on actor and
+//! critic. Beyond the paper, which uses one-step TD (eq. 12).
+
+use skfacl_fuzzy::{Firing, FuzzyInference, RuleGrid};
+
+use crate::{Action, Error, Facl, FaclLambdaValidParams, Learner, Quantity, TraceKind, Transition};
+
+/// A rule's traces are dropped (set to zero, the rule stops being visited) once both
+/// have decayed below this magnitude: `f64::EPSILON`, so what is dropped is below
+/// the rounding error of one update by a fully fired rule. The check runs when the
+/// decay scale is renormalised (every `32 ln 2 / |ln(gamma lambda)|` steps: about
+/// 125 for the default `gamma lambda = 0.93 * 0.9`), so a rule is dropped within that
+/// many steps of falling below the cut-off.
+pub const TRACE_CUTOFF: f64 = f64::EPSILON;
+
+/// Fuzzy actor–critic learning with eligibility traces, FACL(lambda): the actor and
+/// critic of [`Facl`] (eqs. 5, 8, 10; the same TD error, eq. 4), with eq. (12)'s
+/// one-step gradients replaced by decaying traces of them (actor–critic with traces,
+/// Sutton and Barto, 2nd ed., §13.5, with FACL's eq. 12 as the eligibility). Beyond
+/// the paper: with one-step TD the credit for a reward at the end of a long episode
+/// reaches an early action only as the critic learns to propagate it back; a trace
+/// hands it over at once.
+///
+/// With `phi` the firing of `s_t`, `eps = a' - a` and `d = gamma lambda`, every step
+///
+/// - `delta = r + gamma V(s') - V(s)`, `V(s') = 0` at a terminal state, exactly as
+///   [`Facl`] computes it;
+/// - accumulating traces ([`TraceKind::Accumulating`]):
+///   `z_c = d z_c + phi`, `z_a = d z_a + eps phi` (a rule listed twice by the FIS
+///   adds both entries);
+/// - replacing traces ([`TraceKind::Replacing`]), for each fired rule: if
+///   `phi_l >= d z_c[l]`, `z_c[l] = phi_l` and `z_a[l] = eps phi_l`, else both keep
+///   their decayed values (`phi_l` is the rule's total strength in the firing);
+///   rules that do not fire decay;
+/// - `theta += alpha delta z_c`, `w += beta delta z_a`.
+///
+/// **Replacing rule for fuzzy features: max, not "soft" `min(1, d z + phi)`.** Both
+/// are the classic replacing trace (`z = 1`) for binary features. The max keeps each
+/// rule's trace equal to that of its single most eligible visit, so the graded credit
+/// of the fuzzy partition survives: a rule revisited at strength 0.5 keeps a trace of
+/// 0.5, where the soft rule saturates it at 1 after a few steps, as if it had fired
+/// fully. It also reduces to the one-step trace `phi` at `d = 0` for any firing
+/// strengths, and it needs no assumption that strengths are at most 1. The actor
+/// trace follows the visit that holds the critic trace (`z_a = eps_k z_c` for that
+/// visit `k`), the natural analogue: the exploration that is credited is the one of
+/// the visit whose eligibility is kept.
+///
+/// **`gamma lambda = 0` is [`Facl`], bit for bit.** The traces are then the one-step
+/// gradients, and a rule without history is updated as `w + (beta delta eps) phi`
+/// and `theta + (alpha delta) phi`, [`Facl`]'s floating-point order: the same
+/// transitions and generator give bit-identical consequents (tested for random
+/// grids and parameters). With history, accumulating traces apply the step as its
+/// history part plus this fresh part.
+///
+/// **Episodes.** [`Learner::start_episode`] clears the traces, and so does a terminal
+/// transition (after its update): the credit of one episode never leaks into the
+/// next. An episode cut off by a time limit (a non-terminal last transition) needs
+/// `start_episode`.
+///
+/// **Cost.** Traces are stored divided by a global decay scale, so decaying all of
+/// them is one multiplication; a rule with a live trace that does not fire costs two
+/// multiply-adds (its consequents' updates). Only live rules are visited
+/// ([`FaclLambda::live_traces`], see [`TRACE_CUTOFF`]): a step costs the rules fired
+/// in the episode so far (at most the grid), not the grid. Nothing is allocated per
+/// step. The consequents live in an inner [`Facl`] ([`FaclLambda::facl`]), so
+/// policy files, the rule table and the firing cache (each state fuzzified once) are
+/// [`Facl`]'s.
+///
+/// **Divergence is an error, not NaN**, as in [`Facl`]: a non-finite TD error, trace
+/// or consequent gives [`Error::Diverged`] naming it (the lowest rule index, trace
+/// before consequent) and leaves consequents and traces as before the call. Each
+/// step first bounds its worst case (traces grow by at most the fired strength,
+/// consequents by at most `|step| max |z|`); when that is far from `f64::MAX`, as
+/// always in practice, nothing can overflow and the step runs unchecked, otherwise
+/// it copies the state, checks every value and restores the copy on failure.
+///
+/// ```
+/// use rand::SeedableRng;
+/// use rand_chacha::ChaCha8Rng;
+/// use skfacl_facl::{Facl, FaclLambda, FaclLambdaParams, FaclParams, Learner, Transition};
+///
+/// let params = FaclLambdaParams::default()
+///     .with_facl(FaclParams::default().with_sigma(0.0).with_gamma(0.5))
+///     .with_lambda(0.5)
+///     .check()?;
+/// let mut learner = FaclLambda::new(Facl::paper_grid(), params);
+/// let mut rng = ChaCha8Rng::seed_from_u64(1);
+/// let s = [0.0, 0.0, 0.0]; // fires rule 13 alone
+/// let action = learner.act(&s, &mut rng)?;
+/// learner.learn(&Transition::new(&s, action, 1.0, &s, false))?;
+/// assert_eq!(learner.critic_traces()[13], 1.0);
+/// learner.learn(&Transition::new(&s, action, 1.0, &s, false))?;
+/// assert_eq!(learner.critic_traces()[13], 1.25); // 0.5 * 0.5 * 1 + 1
+/// learner.start_episode();
+/// assert!(learner.critic_traces().iter().all(|&z| z == 0.0));
+/// # Ok::<(), skfacl_facl::Error>(())
+/// ```
+#[derive(Debug, Clone)]
+pub struct FaclLambda<F: FuzzyInference = RuleGrid> {
+    facl: Facl<F>,
+    params: FaclLambdaValidParams,
+    traces: Traces,
+}
+
+/// The eligibility traces of [`FaclLambda`], stored scaled, with the per-step
+/// scratch space.
+///
+/// The true traces are `scale * stored`: decaying every trace is one multiplication
+/// of `scale`, and a rule that only decays costs two multiply-adds (its consequents'
+/// updates) per step. When `scale` falls below [`RENORMALISE`] it is folded back
+/// into the stored values and the negligible traces are dropped.
+#[derive(Debug, Clone)]
+struct Traces {
+    /// `[z_a, z_c] / scale`, one per rule; zero unless live. The only per-rule data
+    /// the rules that just decay touch.
+    stored: Vec<[f64; 2]>,
+    /// One per rule.
+    slots: Vec<Slot>,
+    scale: f64,
+    /// The rules with `slots[l].live`, each once.
+    active: Vec<usize>,
+    /// Learning steps taken; `slots[l].stamp == step` marks the rules fired by this
+    /// step (replacing traces only).
+    step: u64,
+    /// The distinct rules fired by this step (replacing traces only).
+    fired: Vec<usize>,
+    /// Upper bounds on `|z_a|`, `|z_c|` (true values), `|w_l|` and `|theta_l|`. A
+    /// step whose worst case stays below [`SAFE`] cannot produce a non-finite value
+    /// and runs without checks (see [`Traces::update`]).
+    bounds: Bounds,
+    /// A copy of everything a step touches, for the careful path.
+    backup: Backup,
+}
+
+/// One rule's bookkeeping.
+#[derive(Debug, Clone, Copy, Default)]
+struct Slot {
+    /// Total firing of the rule in this step (valid when `stamp` is this step): a
+    /// system may list a rule more than once.
+    fresh: f64,
+    stamp: u64,
+    /// In `active`.
+    live: bool,
+}
+
+#[derive(Debug, Clone, Copy, Default)]
+struct Bounds {
+    actor_trace: f64,
+    critic_trace: f64,
+    actor: f64,
+    critic: f64,
+}
+
+#[derive(Debug, Clone, Default)]
+struct Backup {
+    actor: Vec<f64>,
+    critic: Vec<f64>,
+    stored: Vec<[f64; 2]>,
+    slots: Vec<Slot>,
+    active: Vec<usize>,
+    scale: f64,
+    bounds: Bounds,
+}
+
+/// What one step multiplies in (eq. 12's factors).
+#[derive(Debug, Clone, Copy)]
+struct Steps {
+    /// `gamma lambda`.
+    decay: f64,
+    replacing: bool,
+    eps: f64,
+    /// `alpha delta`, `beta delta` and `beta delta eps`, the first and last exactly
+    /// as `Facl::update` computes them.
+    critic: f64,
+    actor: f64,
+    fresh_actor: f64,
+}
+
+/// Largest magnitude (NaN-free input).
+fn max_abs(values: &[f64]) -> f64 {
+    values.iter().fold(0.0, |m, v| m.max(v.abs()))
+}
+
+/// Below this, the sum of two terms bounded by it cannot overflow.
+const SAFE: f64 = f64::MAX / 4.0;
+
+/// `scale` is folded back into the stored traces once below `2^-32`.
+const RENORMALISE: f64 = 1.0 / 4_294_967_296.0;
+
+/// A decayed scale below `2^-600` (in practice `gamma lambda = 0`) means no history:
+/// the traces are cleared instead of divided by it.
+const NO_HISTORY: f64 = 2.409_919_865_102_884e-181;
+
+impl Traces {
+    fn new(rules: usize, actor: &[f64], critic: &[f64]) -> Self {
+        Self {
+            stored: vec![[0.0; 2]; rules],
+            slots: vec![Slot::default(); rules],
+            scale: 1.0,
+            // Each rule enters `active` and `fired` at most once, so these
+            // capacities are never exceeded.
+            active: Vec::with_capacity(rules),
+            step: 0,
+            fired: Vec::with_capacity(rules),
+            bounds: Bounds {
+                actor_trace: 0.0,
+                critic_trace: 0.0,
+                actor: max_abs(actor),
+                critic: max_abs(critic),
+            },
+            backup: Backup {
+                actor: vec![0.0; rules],
+                critic: vec![0.0; rules],
+                stored: vec![[0.0; 2]; rules],
+                slots: vec![Slot::default(); rules],
+                active: Vec::with_capacity(rules),
+                scale: 1.0,
+                bounds: Bounds::default(),
+            },
+        }
+    }
+
+    /// The true actor traces.
+    fn actor_values(&self) -> Vec<f64> {
+        self.stored.iter().map(|z| self.scale * z[0]).collect()
+    }
+
+    /// The true critic traces.
+    fn critic_values(&self) -> Vec<f64> {
+        self.stored.iter().map(|z| self.scale * z[1]).collect()
+    }
+
+    fn clear(&mut self) {
+        for &l in &self.active {
+            self.stored[l] = [0.0; 2];
+            self.slots[l].live = false;
+        }
+        self.active.clear();
+        self.scale = 1.0;
+        self.bounds.actor_trace = 0.0;
+        self.bounds.critic_trace = 0.0;
+    }
+
+    /// Tightens the consequent bounds to the exact maxima.
+    fn tighten(&mut self, actor: &[f64], critic: &[f64]) {
+        self.bounds.actor = max_abs(actor);
+        self.bounds.critic = max_abs(critic);
+    }
+
+    /// One step of traces and consequents after the TD error: kept only if
+    /// everything stays finite, else an [`Error::Diverged`] and nothing changed.
+    ///
+    /// The worst case of the step is bounded first: a trace grows by at most the
+    /// total fired strength (times `|eps|` for the actor), a consequent by at most
+    /// `|step| * max |z|`. Below [`SAFE`] (tightened once if needed) nothing can
+    /// overflow and the passes run unchecked; otherwise the state is copied, the
+    /// passes check every value, and a failure restores the copy.
+    fn update(
+        &mut self,
+        firing: &Firing,
+        actor: &mut [f64],
+        critic: &mut [f64],
+        steps: Steps,
+    ) -> Result<(), Error> {
+        self.step += 1;
+        let total_strength: f64 = firing.rules().iter().map(|&(_, phi)| phi.abs()).sum();
+        let decayed_scale = self.scale * steps.decay;
+        // A NaN scale cannot arise; if it did, it would mean no history.
+        let no_history = decayed_scale.is_nan() || decayed_scale < NO_HISTORY;
+        let (scale, decay) = if no_history {
+            (1.0, 0.0)
+        } else {
+            (decayed_scale, steps.decay)
+        };
+        let bound = |bounds: &Bounds| {
+            let actor_trace = decay * bounds.actor_trace + steps.eps.abs() * total_strength;
+            let critic_trace = decay * bounds.critic_trace + total_strength;
+            let grow = |consequent: f64, step: f64, trace: f64| {
+                consequent * (1.0 + 4.0 * f64::EPSILON) + 2.0 * step.abs() * trace
+            };
+            Bounds {
+                actor_trace,
+                critic_trace,
+                actor: grow(bounds.actor, steps.actor, actor_trace),
+                critic: grow(bounds.critic, steps.critic, critic_trace),
+            }
+        };
+        let safe = |b: &Bounds| {
+            // Stored traces are the true ones divided by `scale` (>= 2^-600 here).
+            b.actor < SAFE
+                && b.critic < SAFE
+                && b.actor_trace / scale < SAFE
+                && b.critic_trace / scale < SAFE
+        };
+        let mut next = bound(&self.bounds);
+        if !safe(&next) {
+            // The consequent bounds only drift upwards between episodes: tighten.
+            self.tighten(actor, critic);
+            next = bound(&self.bounds);
+        }
+        if safe(&next) {
+            self.passes::<false>(firing, actor, critic, steps, scale, no_history);
+            self.bounds = next;
+            self.renormalise_if_small();
+            return Ok(());
+        }
+        self.save(actor, critic);
+        if self.passes::<true>(firing, actor, critic, steps, scale, no_history) {
+            self.bounds = next;
+            self.tighten(actor, critic);
+            self.renormalise_if_small();
+            return Ok(());
+        }
+        let error = self.first_bad(actor, critic);
+        self.restore(actor, critic);
+        Err(error)
+    }
+
+    /// Decays the traces to `scale` and applies the step; returns whether every new
+    /// value is finite (always true when not `CAREFUL`, which checks nothing).
+    ///
+    /// A fired rule without history takes exactly [`Facl`]'s one-step update
+    /// (`w + (beta delta eps) phi`), which makes `lambda = 0` bit-identical to it.
+    #[inline]
+    fn passes<const CAREFUL: bool>(
+        &mut self,
+        firing: &Firing,
+        actor: &mut [f64],
+        critic: &mut [f64],
+        steps: Steps,
+        scale: f64,
+        no_history: bool,
+    ) -> bool {
+        if no_history {
+            self.clear();
+        }
+        self.scale = scale;
+        if steps.replacing {
+            self.replacing::<CAREFUL>(firing, actor, critic, steps)
+        } else {
+            self.accumulating::<CAREFUL>(firing, actor, critic, steps)
+        }
+    }
+
+    /// Accumulating traces: the step of rule `l` is `step * (history + fresh)`,
+    /// applied as its two parts. The history part goes to every live rule (fired or
+    /// not); the fresh part `phi_l` (`eps phi_l`) to the fired rules, in `Facl`'s
+    /// order. Repeated entries of a rule simply add.
+    #[inline]
+    fn accumulating<const CAREFUL: bool>(
+        &mut self,
+        firing: &Firing,
+        actor: &mut [f64],
+        critic: &mut [f64],
+        steps: Steps,
+    ) -> bool {
+        let mut finite = true;
+        let (actor_step, critic_step) = (steps.actor * self.scale, steps.critic * self.scale);
+        // `Facl::td_error` evaluated the critic on this firing, so every fired rule
+        // indexes the per-rule vectors; `active` holds rule indices.
+        for &l in &self.active {
+            let [za, zc] = self.stored[l];
+            let w = actor[l] + actor_step * za;
+            let theta = critic[l] + critic_step * zc;
+            actor[l] = w;
+            critic[l] = theta;
+            if CAREFUL {
+                finite &= w.is_finite() & theta.is_finite();
+            }
+        }
+        let unscale = 1.0 / self.scale;
+        for &(l, phi) in firing.rules() {
+            let w = actor[l] + steps.fresh_actor * phi;
+            let theta = critic[l] + steps.critic * phi;
+            let z = &mut self.stored[l];
+            z[0] += steps.eps * phi * unscale;
+            z[1] += phi * unscale;
+            actor[l] = w;
+            critic[l] = theta;
+            if CAREFUL {
+                finite &= w.is_finite() & theta.is_finite() & z[0].is_finite() & z[1].is_finite();
+            }
+            let slot = &mut self.slots[l];
+            if !slot.live {
+                slot.live = true;
+                self.active.push(l);
+            }
+        }
+        finite
+    }
+
+    /// Replacing traces: each fired rule (with its total strength) either takes the
+    /// fresh trace or keeps its decayed history; then the other live rules take
+    /// their history's step.
+    #[inline]
+    fn replacing<const CAREFUL: bool>(
+        &mut self,
+        firing: &Firing,
+        actor: &mut [f64],
+        critic: &mut [f64],
+        steps: Steps,
+    ) -> bool {
+        let (step, scale) = (self.step, self.scale);
+        self.fired.clear();
+        for &(l, phi) in firing.rules() {
+            let slot = &mut self.slots[l];
+            if slot.stamp == step {
+                slot.fresh += phi;
+            } else {
+                slot.stamp = step;
+                slot.fresh = phi;
+                self.fired.push(l);
+            }
+        }
+        let mut finite = true;
+        let unscale = 1.0 / scale;
+        for &l in &self.fired {
+            let slot = &mut self.slots[l];
+            let z = &mut self.stored[l];
+            let phi = slot.fresh;
+            let (history_a, history_c) = (scale * z[0], scale * z[1]);
+            let (w, theta) = if !slot.live || phi >= history_c {
+                // A fresh trace: eq. (12)'s one-step update, in `Facl`'s order.
+                *z = [steps.eps * phi * unscale, phi * unscale];
+                (
+                    actor[l] + steps.fresh_actor * phi,
+                    critic[l] + steps.critic * phi,
+                )
+            } else {
+                (
+                    actor[l] + steps.actor * history_a,
+                    critic[l] + steps.critic * history_c,
+                )
+            };
+            actor[l] = w;
+            critic[l] = theta;
+            if CAREFUL {
+                finite &= w.is_finite() & theta.is_finite() & z[0].is_finite() & z[1].is_finite();
+            }
+            if !slot.live {
+                slot.live = true;
+                self.active.push(l);
+            }
+        }
+        let (actor_step, critic_step) = (steps.actor * scale, steps.critic * scale);
+        for &l in &self.active {
+            if self.slots[l].stamp != step {
+                let [za, zc] = self.stored[l];
+                let w = actor[l] + actor_step * za;
+                let theta = critic[l] + critic_step * zc;
+                actor[l] = w;
+                critic[l] = theta;
+                if CAREFUL {
+                    finite &= w.is_finite() & theta.is_finite();
+                }
+            }
+        }
+        finite
+    }
+
+    /// Folds a small `scale` into the stored traces and drops the rules whose traces
+    /// are both below [`TRACE_CUTOFF`]. Values only shrink: this cannot fail.
+    fn renormalise_if_small(&mut self) {
+        if self.scale >= RENORMALISE {
+            return;
+        }
+        let scale = self.scale;
+        let (mut actor_max, mut critic_max) = (0.0f64, 0.0f64);
+        let mut kept = 0;
+        for i in 0..self.active.len() {
+            let l = self.active[i];
+            let [za, zc] = self.stored[l];
+            let (za, zc) = (scale * za, scale * zc);
+            if za.abs() < TRACE_CUTOFF && zc.abs() < TRACE_CUTOFF {
+                self.stored[l] = [0.0; 2];
+                self.slots[l].live = false;
+                continue;
+            }
+            self.stored[l] = [za, zc];
+            actor_max = actor_max.max(za.abs());
+            critic_max = critic_max.max(zc.abs());
+            self.active[kept] = l;
+            kept += 1;
+        }
+        self.active.truncate(kept);
+        self.scale = 1.0;
+        self.bounds.actor_trace = actor_max;
+        self.bounds.critic_trace = critic_max;
+    }
+
+    /// Copies what a step may touch (the careful path only: `O(rules)`).
+    fn save(&mut self, actor: &[f64], critic: &[f64]) {
+        let b = &mut self.backup;
+        b.actor.copy_from_slice(actor);
+        b.critic.copy_from_slice(critic);
+        b.stored.copy_from_slice(&self.stored);
+        b.slots.copy_from_slice(&self.slots);
+        b.active.clear();
+        b.active.extend_from_slice(&self.active);
+        b.scale = self.scale;
+        b.bounds = self.bounds;
+    }
+
+    /// Undoes a failed careful step.
+    fn restore(&mut self, actor: &mut [f64], critic: &mut [f64]) {
+        let b = &self.backup;
+        actor.copy_from_slice(&b.actor);
+        critic.copy_from_slice(&b.critic);
+        self.stored.copy_from_slice(&b.stored);
+        self.slots.copy_from_slice(&b.slots);
+        self.active.clear();
+        self.active.extend_from_slice(&b.active);
+        self.scale = b.scale;
+        self.bounds = b.bounds;
+    }
+
+    /// The first non-finite value in rule order, trace before consequent.
+    fn first_bad(&self, actor: &[f64], critic: &[f64]) -> Error {
+        let first_bad = self.stored.iter().enumerate().find_map(|(l, z)| {
+            [
+                (Quantity::ActorTrace, self.scale * z[0]),
+                (Quantity::CriticTrace, self.scale * z[1]),
+                (Quantity::ActorConsequent, actor[l]),
+                (Quantity::CriticConsequent, critic[l]),
+            ]
+            .into_iter()
+            .find(|(_, value)| !value.is_finite())
+            .map(|(quantity, value)| (quantity, l, value))
+        });
+        // Only called when some new value is non-finite; the fallback keeps this
+        // total.
+        let (quantity, index, value) = match first_bad {
+            Some((quantity, rule, value)) => (quantity, Some(rule), value),
+            None => (Quantity::TdError, None, f64::NAN),
+        };
+        Error::Diverged {
+            quantity,
+            index,
+            value,
+        }
+    }
+}
+
+impl<F: FuzzyInference> FaclLambda<F> {
+    /// A learner over `fis` with all consequents and traces zero.
+    pub fn new(fis: F, params: FaclLambdaValidParams) -> Self {
+        Self::from_facl(Facl::new(fis, params.facl()), params)
+    }
+
+    /// A learner that continues from `facl`'s consequents (e.g. a loaded policy),
+    /// with zero traces. `params` replaces `facl`'s hyperparameters; to keep them,
+    /// pass [`FaclLambdaValidParams::new`]`(*facl.params(), lambda, trace)`.
+    pub fn from_facl(mut facl: Facl<F>, params: FaclLambdaValidParams) -> Self {
+        facl.set_params(params.facl());
+        let traces = Traces::new(facl.num_rules(), facl.actor(), facl.critic());
+        Self {
+            facl,
+            params,
+            traces,
+        }
+    }
+
+    /// The inner one-step learner holding the FIS and the consequents, e.g. for
+    /// [`PolicyFile::of`](crate::PolicyFile::of) or [`Facl::save`] (which store the
+    /// one-step hyperparameters only: `lambda` and the trace kind are not saved).
+    pub fn facl(&self) -> &Facl<F> {
+        &self.facl
+    }
+
+    /// Takes the inner one-step learner out (the traces are dropped).
+    pub fn into_facl(self) -> Facl<F> {
+        self.facl
+    }
+
+    /// The fuzzy inference system shared by actor and critic.
+    pub fn fis(&self) -> &F {
+        self.facl.fis()
+    }
+
+    /// The hyperparameters.
+    pub fn params(&self) -> &FaclLambdaValidParams {
+        &self.params
+    }
+
+    /// Replaces the hyperparameters (e.g. to anneal `sigma` or `lambda`); consequents
+    /// and traces are kept, the new decay applies from the next step.
+    pub fn set_params(&mut self, params: FaclLambdaValidParams) {
+        self.facl.set_params(params.facl());
+        self.params = params;
+    }
+
+    /// Number of rules.
+    pub fn num_rules(&self) -> usize {
+        self.facl.num_rules()
+    }
+
+    /// The actor consequents `w_l` (eq. 5), one per rule.
+    pub fn actor(&self) -> &[f64] {
+        self.facl.actor()
+    }
+
+    /// The critic consequents `theta_l` (eq. 10), one per rule.
+    pub fn critic(&self) -> &[f64] {
+        self.facl.critic()
+    }
+
+    /// The actor traces `z_a`, one per rule (computed from the scaled storage, so
+    /// this allocates: for inspection, not for a hot loop).
+    pub fn actor_traces(&self) -> Vec<f64> {
+        self.traces.actor_values()
+    }
+
+    /// The critic traces `z_c`, one per rule (allocates, as
+    /// [`FaclLambda::actor_traces`]).
+    pub fn critic_traces(&self) -> Vec<f64> {
+        self.traces.critic_values()
+    }
+
+    /// Number of rules with a live trace (at most the rules fired since the traces
+    /// were last cleared; negligible traces are dropped, see [`TRACE_CUTOFF`]).
+    pub fn live_traces(&self) -> usize {
+        self.traces.active.len()
+    }
+
+    /// Replaces the actor consequents (the traces are kept).
+    ///
+    /// # Errors
+    /// As [`Facl::set_actor`].
+    pub fn set_actor(&mut self, actor: &[f64]) -> Result<(), Error> {
+        self.facl.set_actor(actor)?;
+        self.traces.bounds.actor = max_abs(self.facl.actor());
+        Ok(())
+    }
+
+    /// Replaces the critic consequents (the traces are kept).
+    ///
+    /// # Errors
+    /// As [`Facl::set_critic`].
+    pub fn set_critic(&mut self, critic: &[f64]) -> Result<(), Error> {
+        self.facl.set_critic(critic)?;
+        self.traces.bounds.critic = max_abs(self.facl.critic());
+        Ok(())
+    }
+
+    /// The actor's greedy action (eq. 5), as [`Facl::greedy`].
+    ///
+    /// # Errors
+    /// As [`Facl::greedy`].
+    pub fn greedy(&mut self, state: &[f64]) -> Result<f64, Error> {
+        self.facl.greedy(state)
+    }
+
+    /// The critic's value (eq. 10), as [`Facl::value`].
+    ///
+    /// # Errors
+    /// As [`Facl::value`].
+    pub fn value(&mut self, state: &[f64]) -> Result<f64, Error> {
+        self.facl.value(state)
+    }
+
+    /// Sets every trace to zero.
+    pub fn clear_traces(&mut self) {
+        self.traces.clear();
+        self.traces.tighten(self.facl.actor(), self.facl.critic());
+    }
+}
+
+impl FaclLambda<RuleGrid> {
+    /// The actor as a rule table, as [`Facl::rule_table`].
+    pub fn rule_table(&self) -> String {
+        self.facl.rule_table()
+    }
+}
+
+impl<F: FuzzyInference> Learner for FaclLambda<F> {
+    type Error = Error;
+
+    /// As [`Facl`]: eq. (5) and eq. (8), one standard-normal draw per call.
+    #[inline]
+    fn act<R: rand::Rng + ?Sized>(&mut self, state: &[f64], rng: &mut R) -> Result<Action, Error> {
+        self.facl.act(state, rng)
+    }
+
+    /// Eq. (4), then the traces and the updates of [`FaclLambda`]; a terminal
+    /// transition clears the traces afterwards.
+    #[inline]
+    fn learn(&mut self, t: &Transition<'_>) -> Result<f64, Error> {
+        let (delta, eps) = self.facl.td_error(t)?;
+        let one_step = self.params.facl();
+        let steps = Steps {
+            decay: self.params.decay(),
+            replacing: self.params.trace() == TraceKind::Replacing,
+            eps,
+            critic: one_step.critic_rate() * delta,
+            actor: one_step.actor_rate() * delta,
+            // The same expression as `Facl::update`, for bit-identical updates.
+            fresh_actor: one_step.actor_rate() * delta * eps,
+        };
+        let (firing, actor, critic) = self.facl.firing_and_consequents();
+        self.traces.update(firing, actor, critic, steps)?;
+        self.facl.advance(t);
+        if t.terminal {
+            self.clear_traces();
+        }
+        Ok(delta)
+    }
+
+    /// Clears the traces.
+    fn start_episode(&mut self) {
+        self.facl.start_episode();
+        self.clear_traces();
+    }
+}
+
+#[cfg(test)]
+#[allow(
+    clippy::float_cmp,
+    reason = "hand-computed values are exact dyadic rationals"
+)]
+mod tests {
+    use super::*;
+    use crate::{FaclLambdaParams, FaclParams};
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    /// Peaks -1, 0, 1.
+    fn grid1() -> RuleGrid {
+        RuleGrid::uniform(&[(-1.0, 1.0)], 3).unwrap()
+    }
+
+    /// alpha = 1/2, beta = 1/4, gamma = 1/2, lambda = 1/2: decay 1/4.
+    fn hand_params(trace: TraceKind) -> FaclLambdaValidParams {
+        FaclLambdaParams::default()
+            .with_facl(
+                FaclParams::default()
+                    .with_critic_rate(0.5)
+                    .with_actor_rate(0.25)
+                    .with_gamma(0.5),
+            )
+            .with_lambda(0.5)
+            .with_trace(trace)
+            .check()
+            .unwrap()
+    }
+
+    fn hand_learner(trace: TraceKind) -> FaclLambda {
+        let facl = Facl::with_consequents(
+            grid1(),
+            hand_params(trace).facl(),
+            &[0.5, 0.5, 0.5],
+            &[1.0, 2.0, 4.0],
+        )
+        .unwrap();
+        FaclLambda::from_facl(facl, hand_params(trace))
+    }
+
+    fn explore(eps: f64) -> Action {
+        Action {
+            greedy: 0.0,
+            explored: eps,
+        }
+    }
+
+    /// Step 1: s = 0.5 fires rules 1, 2 at 0.5 each; s' = -0.25 fires rule 0 at 0.25
+    /// and rule 1 at 0.75. V(s) = 0.5*2 + 0.5*4 = 3, V(s') = 0.25*1 + 0.75*2 = 1.75,
+    /// delta = 1 + 0.5*1.75 - 3 = -1.125, eps = 0.5. No history: z_c = (0, .5, .5),
+    /// z_a = eps z_c = (0, .25, .25); theta += 0.5*(-1.125)*z_c: -0.28125 on rules
+    /// 1, 2; w += 0.25*(-1.125)*z_a: -0.0703125 on rules 1, 2.
+    fn step_one(learner: &mut FaclLambda) {
+        let delta = learner
+            .learn(&Transition::new(&[0.5], explore(0.5), 1.0, &[-0.25], false))
+            .unwrap();
+        assert_eq!(delta, -1.125);
+        assert_eq!(learner.critic_traces(), &[0.0, 0.5, 0.5]);
+        assert_eq!(learner.actor_traces(), &[0.0, 0.25, 0.25]);
+        assert_eq!(learner.critic(), &[1.0, 1.71875, 3.71875]);
+        assert_eq!(learner.actor(), &[0.5, 0.4296875, 0.4296875]);
+    }
+
+    /// Step 2: s = -0.9375 fires rule 0 at 0.9375 and rule 1 at 0.0625; s'' = -1
+    /// fires rule 0 alone. V(s) = 0.9375*1 + 0.0625*1.71875 = 1.044921875,
+    /// V(s'') = 1, delta = 0.5 + 0.5*1 - 1.044921875 = -0.044921875, eps = -0.25.
+    /// Decayed history (x 1/4): z_c = 0.125 and z_a = 0.0625 on rules 1 and 2.
+    /// alpha delta = -0.0224609375, beta delta = -0.01123046875.
+    fn step_two(learner: &mut FaclLambda) -> f64 {
+        learner
+            .learn(&Transition::new(
+                &[-0.9375],
+                explore(-0.25),
+                0.5,
+                &[-1.0],
+                false,
+            ))
+            .unwrap()
+    }
+
+    #[test]
+    fn two_accumulating_steps_match_the_hand_computation() {
+        let mut learner = hand_learner(TraceKind::Accumulating);
+        step_one(&mut learner);
+        assert_eq!(step_two(&mut learner), -0.044921875);
+        // Rule 0, fresh: z_c = 0.9375, z_a = -0.25*0.9375 = -0.234375.
+        // Rule 1: z_c = 0.125 + 0.0625 = 0.1875, z_a = 0.0625 - 0.25*0.0625 = 0.046875.
+        // Rule 2, history only: z_c = 0.125, z_a = 0.0625.
+        assert_eq!(learner.critic_traces(), &[0.9375, 0.1875, 0.125]);
+        assert_eq!(learner.actor_traces(), &[-0.234375, 0.046875, 0.0625]);
+        // theta: 1 - 0.0224609375*0.9375, 1.71875 - 0.0224609375*0.1875,
+        // 3.71875 - 0.0224609375*0.125.
+        assert_eq!(
+            learner.critic(),
+            &[0.97894287109375, 1.71453857421875, 3.7159423828125]
+        );
+        // w: 0.5 + 0.01123046875*0.234375 = 65881/2^17, 0.4296875 - 0.01123046875*0.046875,
+        // 0.4296875 - 0.01123046875*0.0625.
+        assert_eq!(
+            learner.actor(),
+            &[65881.0 / 131072.0, 0.42916107177734375, 0.428985595703125]
+        );
+    }
+
+    #[test]
+    fn two_replacing_steps_match_the_hand_computation() {
+        let mut learner = hand_learner(TraceKind::Replacing);
+        step_one(&mut learner);
+        assert_eq!(step_two(&mut learner), -0.044921875);
+        // Rule 0: no history, replaced. Rule 1: phi = 0.0625 < 0.125, the history wins
+        // and both traces just decay. Rule 2: decays.
+        assert_eq!(learner.critic_traces(), &[0.9375, 0.125, 0.125]);
+        assert_eq!(learner.actor_traces(), &[-0.234375, 0.0625, 0.0625]);
+        assert_eq!(
+            learner.critic(),
+            &[0.97894287109375, 1.7159423828125, 3.7159423828125]
+        );
+        assert_eq!(
+            learner.actor(),
+            &[65881.0 / 131072.0, 0.428985595703125, 0.428985595703125]
+        );
+        // A third step at s = 0.5 fires rules 1, 2 at 0.5 > 0.25 * 0.125: both are
+        // replaced by the fresh eligibility, rule 0 decays.
+        learner
+            .learn(&Transition::new(&[0.5], explore(0.125), 0.0, &[0.5], false))
+            .unwrap();
+        assert_eq!(learner.critic_traces(), &[0.234375, 0.5, 0.5]);
+        assert_eq!(learner.actor_traces(), &[-0.05859375, 0.0625, 0.0625]);
+    }
+
+    #[test]
+    fn a_terminal_transition_ignores_the_next_state_and_clears_the_traces() {
+        let params = hand_params(TraceKind::Accumulating);
+        let mut learner = FaclLambda::from_facl(
+            Facl::with_consequents(grid1(), params.facl(), &[0.0; 3], &[5.0; 3]).unwrap(),
+            params,
+        );
+        // V(s') would be 5 if read; NaN would be an error if fuzzified.
+        let delta = learner
+            .learn(&Transition::new(
+                &[0.0],
+                explore(0.25),
+                2.0,
+                &[f64::NAN],
+                true,
+            ))
+            .unwrap();
+        assert_eq!(delta, 2.0 - 5.0);
+        // Rule 1 alone fires at s = 0: theta += 0.5*(-3), w += 0.25*(-3)*0.25.
+        assert_eq!(learner.critic(), &[5.0, 3.5, 5.0]);
+        assert_eq!(learner.actor(), &[0.0, -0.1875, 0.0]);
+        assert!(learner.critic_traces().iter().all(|&z| z == 0.0));
+        assert!(learner.actor_traces().iter().all(|&z| z == 0.0));
+        assert!(learner.traces.active.is_empty());
+        // A fresh episode starts without history: the next step is a one-step update.
+        learner
+            .learn(&Transition::new(&[0.0], explore(0.0), 0.0, &[0.0], false))
+            .unwrap();
+        assert_eq!(learner.critic_traces(), &[0.0, 1.0, 0.0]);
+    }
+
+    #[test]
+    fn start_episode_clears_the_traces_only() {
+        let mut learner = hand_learner(TraceKind::Accumulating);
+        step_one(&mut learner);
+        let (actor, critic) = (learner.actor().to_vec(), learner.critic().to_vec());
+        learner.start_episode();
+        assert_eq!(learner.critic_traces(), &[0.0; 3]);
+        assert_eq!(learner.actor_traces(), &[0.0; 3]);
+        assert_eq!(learner.actor(), actor.as_slice());
+        assert_eq!(learner.critic(), critic.as_slice());
+        assert!(learner.traces.active.is_empty() && learner.traces.slots.iter().all(|s| !s.live));
+        // Without history, step two is a pure one-step update: rule 1 keeps only its
+        // fresh trace 0.0625 and rule 2 is untouched.
+        step_two(&mut learner);
+        assert_eq!(learner.critic_traces(), &[0.9375, 0.0625, 0.0]);
+        assert_eq!(learner.critic()[2], 3.71875);
+    }
+
+    #[test]
+    fn negligible_traces_leave_the_active_set() {
+        let params = FaclLambdaParams::default()
+            .with_facl(FaclParams::default().with_gamma(0.5))
+            .with_lambda(0.5)
+            .check()
+            .unwrap();
+        let mut learner = FaclLambda::new(grid1(), params);
+        learner
+            .learn(&Transition::new(&[-1.0], explore(0.1), 1.0, &[1.0], false))
+            .unwrap();
+        assert_eq!(learner.traces.active, vec![0]);
+        // Rule 0's trace 1 decays by 1/4 per step while rule 2 fires. The scale,
+        // 4^-(k+1) (the first step decayed it too), drops below 2^-32 at k = 16 and
+        // is folded in (trace 2^-32 >= EPSILON = 2^-52: kept); 17 steps later, at
+        // k = 33, the trace 2^-66 is below the cut-off: dropped.
+        for k in 1..=40 {
+            learner
+                .learn(&Transition::new(&[1.0], explore(0.1), 0.0, &[1.0], false))
+                .unwrap();
+            let expected = if k < 33 { 0.25f64.powi(k) } else { 0.0 };
+            assert_eq!(learner.critic_traces()[0], expected, "step {k}");
+            assert_eq!(learner.traces.slots[0].live, k < 33, "step {k}");
+            if k == 16 || k == 33 {
+                assert_eq!(learner.traces.scale, 1.0, "step {k}");
+            }
+        }
+        assert_eq!(learner.traces.active, vec![2]);
+        assert_eq!(learner.actor_traces()[0], 0.0);
+        assert!(!learner.traces.slots[0].live);
+    }
+
+    /// A system that lists every fired rule twice, each with half its strength.
+    #[derive(Debug)]
+    struct Doubled(RuleGrid);
+
+    impl FuzzyInference for Doubled {
+        fn num_inputs(&self) -> usize {
+            self.0.num_inputs()
+        }
+        fn num_rules(&self) -> usize {
+            self.0.num_rules()
+        }
+        fn max_fired(&self) -> usize {
+            2 * self.0.max_fired()
+        }
+        fn fire(&self, inputs: &[f64], firing: &mut Firing) -> Result<(), skfacl_fuzzy::Error> {
+            let mut single = self.0.new_firing();
+            self.0.fire(inputs, &mut single)?;
+            firing.reset(self.0.num_rules());
+            for &(l, phi) in single.rules() {
+                firing.push(l, phi / 2.0)?;
+                firing.push(l, phi / 2.0)?;
+            }
+            Ok(())
+        }
+    }
+
+    #[test]
+    fn a_rule_listed_twice_counts_with_its_total_strength() {
+        for trace in [TraceKind::Accumulating, TraceKind::Replacing] {
+            let params = hand_params(trace);
+            let mut doubled = FaclLambda::from_facl(
+                Facl::with_consequents(
+                    Doubled(grid1()),
+                    params.facl(),
+                    &[0.5, 0.5, 0.5],
+                    &[1.0, 2.0, 4.0],
+                )
+                .unwrap(),
+                params,
+            );
+            let mut single = hand_learner(trace);
+            step_one(&mut single);
+            step_two(&mut single);
+            for (s, eps, r, s_next) in [(0.5, 0.5, 1.0, -0.25), (-0.9375, -0.25, 0.5, -1.0)] {
+                doubled
+                    .learn(&Transition::new(&[s], explore(eps), r, &[s_next], false))
+                    .unwrap();
+            }
+            // Halves of dyadic strengths sum exactly.
+            assert_eq!(doubled.critic_traces(), single.critic_traces(), "{trace:?}");
+            assert_eq!(doubled.actor_traces(), single.actor_traces(), "{trace:?}");
+            assert_eq!(doubled.critic(), single.critic(), "{trace:?}");
+            assert_eq!(doubled.actor(), single.actor(), "{trace:?}");
+        }
+    }
+
+    #[test]
+    fn an_overflowing_trace_is_an_error_and_nothing_changes() {
+        // gamma = lambda = 1: traces never decay. Critic zero and reward zero give
+        // delta = 0, so the consequents stay 0 while the actor trace grows by eps.
+        let params = FaclLambdaParams::default()
+            .with_facl(FaclParams::default().with_gamma(1.0))
+            .with_lambda(1.0)
+            .check()
+            .unwrap();
+        let mut learner = FaclLambda::new(grid1(), params);
+        let t = Transition::new(&[0.0], explore(1e308), 0.0, &[0.5], false);
+        learner.learn(&t).unwrap();
+        assert_eq!(learner.actor_traces(), &[0.0, 1e308, 0.0]);
+        let (traces, active) = (
+            learner.actor_traces().to_vec(),
+            learner.traces.active.clone(),
+        );
+        match learner.learn(&t) {
+            Err(Error::Diverged {
+                quantity: Quantity::ActorTrace,
+                index: Some(1),
+                value,
+            }) => assert_eq!(value, f64::INFINITY),
+            other => panic!("{other:?}"),
+        }
+        assert_eq!(learner.actor_traces(), traces.as_slice());
+        assert_eq!(learner.critic_traces(), &[0.0, 1.0, 0.0]);
+        assert_eq!(learner.actor(), &[0.0; 3]);
+        assert_eq!(learner.critic(), &[0.0; 3]);
+        assert_eq!(learner.traces.active, active);
+    }
+
+    #[test]
+    fn an_overflowing_consequent_restores_consequents_traces_and_active_set() {
+        let params = FaclLambdaParams::default()
+            .with_facl(
+                FaclParams::default()
+                    .with_critic_rate(0.5)
+                    .with_actor_rate(0.5),
+            )
+            .with_lambda(0.9)
+            .check()
+            .unwrap();
+        let mut learner = FaclLambda::from_facl(
+            Facl::with_consequents(grid1(), params.facl(), &[0.0, 0.0, 1.7e308], &[0.0; 3])
+                .unwrap(),
+            params,
+        );
+        // Build history on rules 1 and 2, then one on rule 0 only.
+        learner
+            .learn(&Transition::new(&[0.5], explore(1.0), 0.0, &[-1.0], false))
+            .unwrap();
+        learner
+            .learn(&Transition::new(&[-1.0], explore(0.0), 0.0, &[-1.0], false))
+            .unwrap();
+        let before = (
+            learner.actor().to_vec(),
+            learner.critic().to_vec(),
+            learner.actor_traces().to_vec(),
+            learner.critic_traces().to_vec(),
+        );
+        let mut active_before = learner.traces.active.clone();
+        active_before.sort_unstable();
+        assert_eq!(active_before, vec![0, 1, 2]);
+        // A huge delta on rule 0's state: rule 2's history (actor trace > 0) pushes
+        // w_2 = 1.7e308 past f64::MAX, while rule 0 (eps = 0) and rule 1 stay finite.
+        let err = learner
+            .learn(&Transition::new(
+                &[-1.0],
+                explore(0.0),
+                1e308,
+                &[-1.0],
+                true,
+            ))
+            .unwrap_err();
+        match err {
+            Error::Diverged {
+                quantity: Quantity::ActorConsequent,
+                index: Some(2),
+                value,
+            } => assert_eq!(value, f64::INFINITY),
+            other => panic!("{other:?}"),
+        }
+        let after = (
+            learner.actor().to_vec(),
+            learner.critic().to_vec(),
+            learner.actor_traces().to_vec(),
+            learner.critic_traces().to_vec(),
+        );
+        assert_eq!(after, before);
+        let mut active_after = learner.traces.active.clone();
+        active_after.sort_unstable();
+        assert_eq!(active_after, active_before);
+        assert!(learner.traces.slots.iter().all(|s| s.live));
+    }
+
+    #[test]
+    fn the_careful_path_computes_the_same_bits_as_the_fast_one() {
+        // Rule 0 never fires for states in [0, 1]; its critic consequent 1e308 keeps
+        // the bound above SAFE, so `careful` takes the checked, backed-up path on
+        // every step while `fast` never does.
+        for trace in [TraceKind::Accumulating, TraceKind::Replacing] {
+            let params = FaclLambdaParams::default()
+                .with_facl(
+                    FaclParams::default()
+                        .with_critic_rate(0.3)
+                        .with_actor_rate(0.2)
+                        .with_gamma(0.9),
+                )
+                .with_lambda(0.8)
+                .with_trace(trace)
+                .check()
+                .unwrap();
+            let learner = |theta0: f64| {
+                let facl = Facl::with_consequents(
+                    grid1(),
+                    params.facl(),
+                    &[0.0, 0.1, -0.1],
+                    &[theta0, 0.5, -0.5],
+                )
+                .unwrap();
+                FaclLambda::from_facl(facl, params)
+            };
+            let (mut careful, mut fast) = (learner(1e308), learner(0.0));
+            let mut rng = ChaCha8Rng::seed_from_u64(17);
+            let mut s = 0.3f64;
+            for i in 0..400 {
+                let next = (s + rng.random_range(-0.2..0.2)).clamp(0.0, 1.0);
+                let action = explore(rng.random_range(-0.3..0.3));
+                let r = rng.random_range(-1.0..1.0);
+                let (state, next_state) = ([s], [next]);
+                let t = Transition::new(&state, action, r, &next_state, i % 100 == 99);
+                let (a, b) = (careful.learn(&t).unwrap(), fast.learn(&t).unwrap());
+                assert_eq!(a.to_bits(), b.to_bits(), "step {i}");
+                s = next;
+            }
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&careful.actor()[1..]), bits(&fast.actor()[1..]));
+            assert_eq!(bits(&careful.critic()[1..]), bits(&fast.critic()[1..]));
+            assert_eq!(bits(&careful.actor_traces()), bits(&fast.actor_traces()));
+            assert_eq!(careful.critic()[0], 1e308);
+            assert!(careful.traces.bounds.critic >= 1e308);
+            assert!(fast.traces.bounds.critic < 1e3);
+        }
+    }
+
+    #[test]
+    fn buffers_are_not_reallocated_by_steps() {
+        let params = FaclLambdaParams::default()
+            .with_lambda(0.99)
+            .with_facl(FaclParams::default().with_gamma(0.99))
+            .check()
+            .unwrap();
+        for trace in [TraceKind::Accumulating, TraceKind::Replacing] {
+            let mut learner = FaclLambda::new(
+                RuleGrid::uniform(&[(-1.0, 1.0); 3], 7).unwrap(),
+                FaclLambdaValidParams::new(params.facl(), params.lambda(), trace).unwrap(),
+            );
+            let mut rng = ChaCha8Rng::seed_from_u64(5);
+            let pointers = |l: &FaclLambda| {
+                let t = &l.traces;
+                let b = &t.backup;
+                [
+                    t.stored.as_ptr() as usize,
+                    t.slots.as_ptr() as usize,
+                    t.active.as_ptr() as usize,
+                    t.fired.as_ptr() as usize,
+                    b.actor.as_ptr() as usize,
+                    b.critic.as_ptr() as usize,
+                    b.stored.as_ptr() as usize,
+                    b.slots.as_ptr() as usize,
+                    b.active.as_ptr() as usize,
+                ]
+            };
+            let before = pointers(&learner);
+            // Jumping states: most of the 343 rules get a live trace.
+            for i in 0..2000 {
+                let x = i as f64 * 0.7;
+                let s = [x.sin(), (1.3 * x).cos(), (0.7 * x).sin()];
+                let next = [
+                    (x + 0.7).sin(),
+                    (1.3 * x + 0.91).cos(),
+                    (0.7 * x + 0.49).sin(),
+                ];
+                let a = learner.act(&s, &mut rng).unwrap();
+                learner
+                    .learn(&Transition::new(&s, a, -s[0].abs(), &next, i % 500 == 100))
+                    .unwrap();
+            }
+            assert!(
+                learner.traces.active.len() > 100,
+                "{}",
+                learner.traces.active.len()
+            );
+            assert_eq!(pointers(&learner), before);
+        }
+    }
+
+    #[test]
+    fn lambda_zero_is_facl_bit_for_bit_on_the_paper_grid() {
+        for trace in [TraceKind::Accumulating, TraceKind::Replacing] {
+            let one_step = FaclParams::default()
+                .with_critic_rate(0.3)
+                .with_actor_rate(0.2)
+                .with_sigma(0.3)
+                .check()
+                .unwrap();
+            let mut facl = Facl::new(Facl::paper_grid(), one_step);
+            let mut lambda = FaclLambda::new(
+                Facl::paper_grid(),
+                FaclLambdaValidParams::new(one_step, 0.0, trace).unwrap(),
+            );
+            let (mut rng_a, mut rng_b) =
+                (ChaCha8Rng::seed_from_u64(3), ChaCha8Rng::seed_from_u64(3));
+            let mut s: [f64; 3] = [4.0, 0.3, -0.2];
+            for step in 0..500 {
+                let next = [s[0] - 0.05, (s[1] * 1.7).sin(), s[1] - s[2]];
+                let a = facl.act(&s, &mut rng_a).unwrap();
+                let b = lambda.act(&s, &mut rng_b).unwrap();
+                assert_eq!(a, b);
+                let r = -(a.explored - 0.1 * s[1]).powi(2);
+                let terminal = step % 50 == 49;
+                let da = facl
+                    .learn(&Transition::new(&s, a, r, &next, terminal))
+                    .unwrap();
+                let db = lambda
+                    .learn(&Transition::new(&s, b, r, &next, terminal))
+                    .unwrap();
+                assert_eq!(da.to_bits(), db.to_bits());
+                s = if terminal { [4.0, 0.3, -0.2] } else { next };
+            }
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(facl.actor()), bits(lambda.actor()), "{trace:?}");
+            assert_eq!(bits(facl.critic()), bits(lambda.critic()), "{trace:?}");
+        }
+    }
+}
