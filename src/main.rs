@@ -44,6 +44,67 @@ enum Command {
     /// The paper-faithful pipeline under every reading of eq. (25): Case 2, paper
     /// hyperparameters, KC / SK-FACL / FACL at several checkpoints and seeds.
     Study(StudyArgs),
+    /// Random search over learning rates, exploration, discount, traces, reward and
+    /// features, with the same budget for every method; writes a ranked table.
+    Tune(TuneArgs),
+    /// Issue 8's measurements with the default configuration: convergence and
+    /// stability, acceleration against pure FACL, Delta v = 0, generalisation.
+    Claims(ClaimsArgs),
+}
+
+#[derive(Debug, Args)]
+struct TuneArgs {
+    /// Output directory (tune.md, tune.csv, tune.json).
+    #[arg(long, default_value = "results/tune")]
+    out: PathBuf,
+    /// Random candidates (the paper's and the default configuration are added).
+    #[arg(long, default_value_t = 24)]
+    trials: usize,
+    /// Training episodes per candidate and seed.
+    #[arg(long, default_value_t = 3000, value_parser = clap::value_parser!(u64).range(1..))]
+    episodes: u64,
+    /// Seeds per candidate.
+    #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u64).range(1..=100))]
+    seeds: u64,
+    /// Seed of the search.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Run the single-factor ablations around the default instead of the search.
+    #[arg(long)]
+    ablation: bool,
+    /// No progress bar.
+    #[arg(long)]
+    quiet: bool,
+}
+
+#[derive(Debug, Args)]
+struct ClaimsArgs {
+    /// Output directory (claims.md, claims.json).
+    #[arg(long, default_value = "results/claims")]
+    out: PathBuf,
+    /// Seeds per method.
+    #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u64).range(1..=100))]
+    seeds: u64,
+    /// Episodes of the convergence check.
+    #[arg(long, default_value_t = 50_000, value_parser = clap::value_parser!(u64).range(1..))]
+    episodes: u64,
+    /// Episodes of the stability check.
+    #[arg(long, default_value_t = 200_000, value_parser = clap::value_parser!(u64).range(1..))]
+    long_episodes: u64,
+    /// Greedy evaluation period (must divide both episode counts).
+    #[arg(long, default_value_t = 500, value_parser = clap::value_parser!(u64).range(1..))]
+    eval_every: u64,
+    /// Held-out starts of the generalisation check.
+    #[arg(long, default_value_t = 100)]
+    held_out: usize,
+    /// `tune.json` of `skfacl tune`: each method then uses its best configuration
+    /// from that search (the same budget for every method); otherwise every method
+    /// uses the default configuration.
+    #[arg(long)]
+    tuned: Option<PathBuf>,
+    /// No progress bar.
+    #[arg(long)]
+    quiet: bool,
 }
 
 #[derive(Debug, Args)]
@@ -244,6 +305,8 @@ fn main() -> ExitCode {
         Command::Rules(a) => run_rules(&a),
         Command::Scenario(a) => run_scenario(&a),
         Command::Study(a) => run_study(&a),
+        Command::Tune(a) => run_tune(&a),
+        Command::Claims(a) => run_claims(&a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -606,6 +669,107 @@ fn run_study(a: &StudyArgs) -> Result<(), Failure> {
         rows.len(),
         start.elapsed().as_secs_f64(),
         a.out.join("eq25_study.md").display()
+    );
+    Ok(())
+}
+
+fn run_tune(a: &TuneArgs) -> Result<(), Failure> {
+    use skfacl_bench_harness::tune::{TuneOptions, tune};
+    let options = TuneOptions {
+        out: a.out.clone(),
+        methods: vec![
+            Method::SkFacl,
+            Method::Facl(FaclBase::LineOfSight),
+            Method::Facl(FaclBase::Absolute),
+        ],
+        trials: a.trials,
+        episodes: usize::try_from(a.episodes)?,
+        seeds: usize::try_from(a.seeds)?,
+        seed: a.seed,
+        scenario: Scenario::case2(),
+    };
+    let start = Instant::now();
+    if a.ablation {
+        let total = skfacl_bench_harness::tune::ablations().len() as u64 * a.seeds * a.episodes;
+        let bar = progress_bar(total, a.quiet, "ablation");
+        let rows = skfacl_bench_harness::tune::ablation(&options, &|n| bar.inc(n))?;
+        bar.finish_and_clear();
+        println!(
+            "{} ablations in {:.1} s: {}",
+            rows.len(),
+            start.elapsed().as_secs_f64(),
+            a.out.join("ablation.md").display()
+        );
+        return Ok(());
+    }
+    let total = (a.trials as u64 + 2) * 3 * a.seeds * a.episodes;
+    let bar = progress_bar(total, a.quiet, "tune");
+    let results = tune(&options, &|n| bar.inc(n))?;
+    bar.finish_and_clear();
+    println!(
+        "{} results in {:.1} s: {}",
+        results.len(),
+        start.elapsed().as_secs_f64(),
+        a.out.join("tune.md").display()
+    );
+    Ok(())
+}
+
+fn run_claims(a: &ClaimsArgs) -> Result<(), Failure> {
+    use skfacl_bench_harness::claims::{ClaimsOptions, claims};
+    if !a.episodes.is_multiple_of(a.eval_every) || !a.long_episodes.is_multiple_of(a.eval_every) {
+        return Err(format!(
+            "--eval-every {} must divide --episodes {} and --long-episodes {}",
+            a.eval_every, a.episodes, a.long_episodes
+        )
+        .into());
+    }
+    let best = |method: &str| -> Result<Option<LearningConfig>, Failure> {
+        let Some(path) = &a.tuned else {
+            return Ok(None);
+        };
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| format!("cannot read `{}`: {e}", path.display()))?;
+        let results: Value = serde_json::from_str(&text)
+            .map_err(|e| format!("`{}` is not JSON: {e}", path.display()))?;
+        let chosen = results
+            .as_array()
+            .into_iter()
+            .flatten()
+            .filter(|r| r["method"] == method)
+            .min_by(|x, y| {
+                let score = |r: &Value| r["score"].as_f64().unwrap_or(f64::INFINITY);
+                score(x).total_cmp(&score(y))
+            })
+            .ok_or_else(|| format!("`{}` has no result for {method}", path.display()))?;
+        Ok(Some(
+            serde_json::from_value(chosen["config"].clone())
+                .map_err(|e| format!("`{}`: bad config for {method}: {e}", path.display()))?,
+        ))
+    };
+    let defaults = ClaimsOptions::full();
+    let sk_config = best("sk-facl")?.unwrap_or(defaults.sk_config);
+    let facl_los_config = best("facl-los")?.unwrap_or(defaults.facl_los_config);
+    let facl_abs_config = best("facl-abs")?.unwrap_or(defaults.facl_abs_config);
+    let options = ClaimsOptions {
+        sk_config,
+        facl_los_config,
+        facl_abs_config,
+        seeds: usize::try_from(a.seeds)?,
+        episodes: usize::try_from(a.episodes)?,
+        long_episodes: usize::try_from(a.long_episodes)?,
+        eval_every: usize::try_from(a.eval_every)?,
+        held_out: a.held_out,
+    };
+    let total = a.seeds * (a.long_episodes + 3 * a.episodes) + 3 * a.episodes;
+    let bar = progress_bar(total, a.quiet, "claims");
+    let start = Instant::now();
+    claims(&a.out, &options, &|n| bar.inc(n))?;
+    bar.finish_and_clear();
+    println!(
+        "done in {:.1} s: {}",
+        start.elapsed().as_secs_f64(),
+        a.out.join("claims.md").display()
     );
     Ok(())
 }

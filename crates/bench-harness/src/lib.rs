@@ -38,10 +38,12 @@
 //! ```
 
 pub mod atomic;
+pub mod claims;
 mod error;
 pub mod plot;
 pub mod reproduce;
 pub mod study;
+pub mod tune;
 
 pub use error::Error;
 pub use plot::{

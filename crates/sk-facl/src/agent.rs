@@ -66,6 +66,8 @@ struct PursuerAgent<L, F, R> {
     next_state: Vec<f64>,
     guide_heading: f64,
     action: Action,
+    /// Still learning in this episode (see [`Reward::learning_over`]).
+    learning: bool,
 }
 
 /// The SK-FACL composition: pursuer `i` flies `theta_SK = theta_guide + a'`
@@ -121,6 +123,7 @@ where
                 next_state: vec![0.0; dim],
                 guide_heading: 0.0,
                 action: Action::greedy(0.0),
+                learning: true,
             })
             .collect::<Vec<_>>();
         let n = agents.len();
@@ -215,6 +218,7 @@ where
                 a.eval_rng = stream(env_seed, i);
             }
             a.learner.start_episode();
+            a.learning = true;
         }
         self.plan(obs, 0, mode)?;
 
@@ -227,14 +231,16 @@ where
             let obs = step.observation;
             for (i, a) in self.agents.iter_mut().enumerate() {
                 a.features.features(obs, i, &mut a.next_state);
-                if mode == Mode::Train {
+                if mode == Mode::Train && a.learning {
                     let reward = a.reward.reward(obs, i, done);
+                    let over = a.reward.learning_over();
+                    a.learning = !over;
                     let transition = Transition {
                         state: &a.state,
                         action: a.action,
                         reward,
                         next_state: &a.next_state,
-                        terminal,
+                        terminal: terminal || over,
                     };
                     a.learner.learn(&transition).map_err(|e| Error::Learner {
                         pursuer: i,

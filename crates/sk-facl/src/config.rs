@@ -7,7 +7,7 @@ use crate::guide::Guide;
 use crate::learners::{AnyLearner, NoLearning};
 use crate::reward::{AnyReward, RewardParams};
 use skfacl_apollonius::{Apollonius, Fixed};
-use skfacl_facl::{Facl, FaclParams};
+use skfacl_facl::{Facl, FaclLambda, FaclLambdaParams, FaclParams, TraceKind};
 
 /// The agent type every built-in method is an instance of.
 pub type Agent = SkFacl<Guide, AnyLearner, Features, AnyReward>;
@@ -53,12 +53,24 @@ impl Method {
     }
 }
 
+/// Eligibility traces (FACL(lambda)); beyond the paper, which uses one-step TD.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TraceParams {
+    /// Trace decay `lambda` in `[0, 1]`.
+    pub lambda: f64,
+    /// Accumulating or replacing traces.
+    pub kind: TraceKind,
+}
+
 /// Everything that defines how a learning method learns.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct LearningConfig {
     /// FACL hyperparameters.
     pub facl: FaclParams,
+    /// Eligibility traces; `None` is the paper's one-step FACL.
+    pub traces: Option<TraceParams>,
     /// State features.
     pub features: FeatureParams,
     /// Reward.
@@ -83,6 +95,7 @@ impl LearningConfig {
     pub fn paper() -> Self {
         Self {
             facl: FaclParams::paper(),
+            traces: None,
             features: FeatureParams::default(),
             reward: RewardParams::default(),
             replan: Replan::EveryStep,
@@ -94,16 +107,23 @@ impl LearningConfig {
     /// harness (see `docs/learning.md` for the search and the reasons).
     pub fn project_default() -> Self {
         Self {
+            // The paper's learning rates; a little more exploration and a longer
+            // horizon than the paper. With rates of 0.05 the policy reaches the same
+            // misses sooner but one pursuer drifts away after ~100k episodes.
             facl: FaclParams::paper()
-                .with_critic_rate(0.05)
-                .with_actor_rate(0.05)
+                .with_critic_rate(0.001)
+                .with_actor_rate(0.001)
                 .with_gamma(0.95)
                 .with_sigma(0.05),
+            traces: None,
             features: FeatureParams {
                 angle: crate::features::AngleFeature::LineOfSight,
                 ..FeatureParams::default()
             },
-            reward: RewardParams::ZemShaping { scale: 0.05 },
+            reward: RewardParams::ZemShaping {
+                scale: 0.05,
+                stop_at_pass: false,
+            },
             replan: Replan::EveryStep,
             bootstrap_truncated: false,
         }
@@ -132,13 +152,26 @@ impl LearningConfig {
             Method::Facl(FaclBase::LineOfSight) => Guide::PurePursuit,
             Method::Facl(FaclBase::Absolute) => Guide::Fixed(Fixed::zero()),
         };
-        let learners = (0..pursuers)
-            .map(|_| {
-                if method.learns() {
-                    AnyLearner::Facl(Facl::new(Facl::paper_grid(), params))
-                } else {
-                    AnyLearner::None(NoLearning)
+        let lambda_params = self
+            .traces
+            .map(|t| {
+                FaclLambdaParams {
+                    facl: self.facl,
+                    lambda: t.lambda,
+                    trace: t.kind,
                 }
+                .check()
+            })
+            .transpose()
+            .map_err(|e| Error::Learner {
+                pursuer: 0,
+                source: Box::new(e),
+            })?;
+        let learners = (0..pursuers)
+            .map(|_| match (method.learns(), lambda_params) {
+                (false, _) => AnyLearner::None(NoLearning),
+                (true, None) => AnyLearner::Facl(Facl::new(Facl::paper_grid(), params)),
+                (true, Some(p)) => AnyLearner::FaclLambda(FaclLambda::new(Facl::paper_grid(), p)),
             })
             .collect();
         Ok(SkFacl::new(guide, learners, features, reward, seed)

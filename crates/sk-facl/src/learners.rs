@@ -2,7 +2,7 @@
 //! runtime choice between them.
 
 use rand::Rng;
-use skfacl_facl::{Action, Facl, Learner, Transition};
+use skfacl_facl::{Action, Facl, FaclLambda, Learner, Transition};
 
 /// The learner that adds nothing and learns nothing: `SkFacl<G, NoLearning>` is
 /// knowledge control, the guide law alone.
@@ -38,13 +38,16 @@ pub enum AnyLearner {
     None(NoLearning),
     /// One-step fuzzy actor–critic (the paper's FACL).
     Facl(Facl),
+    /// Fuzzy actor–critic with eligibility traces, FACL(lambda).
+    FaclLambda(FaclLambda),
 }
 
 impl AnyLearner {
-    /// The FACL inside, if any.
+    /// The FACL consequents inside, if any (for FACL(lambda), its inner FACL).
     pub fn as_facl(&self) -> Option<&Facl> {
         match self {
             AnyLearner::Facl(f) => Some(f),
+            AnyLearner::FaclLambda(f) => Some(f.facl()),
             AnyLearner::None(_) => None,
         }
     }
@@ -58,6 +61,7 @@ impl Learner for AnyLearner {
         match self {
             AnyLearner::None(_) => Ok(Action::greedy(0.0)),
             AnyLearner::Facl(l) => l.act(state, rng),
+            AnyLearner::FaclLambda(l) => l.act(state, rng),
         }
     }
 
@@ -66,6 +70,7 @@ impl Learner for AnyLearner {
         match self {
             AnyLearner::None(_) => Ok(0.0),
             AnyLearner::Facl(l) => l.learn(transition),
+            AnyLearner::FaclLambda(l) => l.learn(transition),
         }
     }
 
@@ -73,6 +78,7 @@ impl Learner for AnyLearner {
         match self {
             AnyLearner::None(_) => {}
             AnyLearner::Facl(l) => l.start_episode(),
+            AnyLearner::FaclLambda(l) => l.start_episode(),
         }
     }
 }

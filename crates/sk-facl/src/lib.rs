@@ -46,7 +46,7 @@ mod reward;
 mod train;
 
 pub use agent::{EpisodeOutcome, Mode, Replan, SkFacl};
-pub use config::{Agent, FaclBase, LearningConfig, Method, apollonius};
+pub use config::{Agent, FaclBase, LearningConfig, Method, TraceParams, apollonius};
 pub use error::Error;
 pub use features::{
     ANGLE_UNIVERSE, AngleFeature, DISTANCE_UNIVERSE, FeatureMap, FeatureParams, Features,

@@ -5,7 +5,7 @@ use crate::Error;
 use crate::config::{Agent, LearningConfig, Method};
 use crate::guide::Guide;
 use crate::learners::AnyLearner;
-use skfacl_facl::{Facl, PolicyFile};
+use skfacl_facl::{Facl, FaclLambda, PolicyFile};
 use std::io::Write as _;
 use std::path::Path;
 
@@ -202,7 +202,12 @@ impl TeamPolicy {
             file.check_grid(&Facl::paper_grid(), path).map_err(wrap)?;
             let facl = file.into_facl(None).map_err(wrap)?;
             if let Some(slot) = agent.learner_mut(i) {
-                *slot = AnyLearner::Facl(facl);
+                *slot = match slot {
+                    AnyLearner::FaclLambda(l) => {
+                        AnyLearner::FaclLambda(FaclLambda::from_facl(facl, *l.params()))
+                    }
+                    _ => AnyLearner::Facl(facl),
+                };
             }
         }
         Ok(agent)

@@ -16,6 +16,13 @@ pub trait Reward {
     /// Reward `r_t` for the step that led to `obs`; `done` marks the episode's last
     /// step.
     fn reward(&mut self, obs: &Observation, pursuer: usize, done: bool) -> f64;
+
+    /// True once this pursuer's learning episode is over although the game goes on
+    /// (asked after every [`Reward::reward`]): its last transition is then terminal
+    /// and it learns nothing more until the next episode. Default: never.
+    fn learning_over(&self) -> bool {
+        false
+    }
 }
 
 /// Which way round the local term of eq. (25) is.
@@ -123,6 +130,12 @@ pub enum RewardParams {
     ZemShaping {
         /// Multiplies the potential difference.
         scale: f64,
+        /// End the pursuer's learning episode at its pass: the first step on which the
+        /// distance grows after it has fallen below half the start distance. The
+        /// return then telescopes to `ZEM_0 - ZEM_pass`, i.e. (up to a constant) minus
+        /// the miss, instead of to the ZEM at the horizon.
+        #[serde(default)]
+        stop_at_pass: bool,
     },
 }
 
@@ -168,9 +181,14 @@ impl RewardParams {
                 finite("reward.scale", *scale)?;
                 Ok(AnyReward::TerminalMiss(TerminalMiss::new(*scale, *miss)))
             }
-            RewardParams::ZemShaping { scale } => {
+            RewardParams::ZemShaping {
+                scale,
+                stop_at_pass,
+            } => {
                 finite("reward.scale", *scale)?;
-                Ok(AnyReward::Zem(ZemShaping::new(*scale)))
+                Ok(AnyReward::Zem(
+                    ZemShaping::new(*scale).with_stop_at_pass(*stop_at_pass),
+                ))
             }
         }
     }
@@ -355,18 +373,34 @@ impl Reward for TerminalMiss {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ZemShaping {
     scale: f64,
+    stop_at_pass: bool,
     tracker: Option<MissTracker>,
     previous_zem: Option<f64>,
+    start_distance: f64,
+    previous_distance: f64,
+    passed: bool,
 }
 
 impl ZemShaping {
-    /// A ZEM-shaping reward.
+    /// A ZEM-shaping reward over the whole episode.
     pub fn new(scale: f64) -> Self {
         Self {
             scale,
+            stop_at_pass: false,
             tracker: None,
             previous_zem: None,
+            start_distance: f64::INFINITY,
+            previous_distance: f64::INFINITY,
+            passed: false,
         }
+    }
+
+    /// Ends the learning episode at the pursuer's pass (see
+    /// [`RewardParams::ZemShaping`]).
+    #[must_use]
+    pub fn with_stop_at_pass(mut self, stop: bool) -> Self {
+        self.stop_at_pass = stop;
+        self
     }
 }
 
@@ -384,6 +418,9 @@ impl Reward for ZemShaping {
     fn start_episode(&mut self, obs: &Observation, pursuer: usize) {
         self.tracker = Some(MissTracker::start(obs, pursuer));
         self.previous_zem = None;
+        self.start_distance = obs.pursuers[pursuer].distance;
+        self.previous_distance = self.start_distance;
+        self.passed = false;
     }
 
     fn reward(&mut self, obs: &Observation, pursuer: usize, _done: bool) -> f64 {
@@ -399,7 +436,19 @@ impl Reward for ZemShaping {
             .previous_zem
             .map_or(0.0, |before| self.scale * (before - zem));
         self.previous_zem = Some(zem);
+        let distance = obs.pursuers[pursuer].distance;
+        if self.stop_at_pass
+            && distance > self.previous_distance
+            && self.previous_distance < 0.5 * self.start_distance
+        {
+            self.passed = true;
+        }
+        self.previous_distance = distance;
         r
+    }
+
+    fn learning_over(&self) -> bool {
+        self.passed
     }
 }
 
@@ -430,6 +479,14 @@ impl Reward for AnyReward {
             AnyReward::Paper(r) => r.reward(obs, pursuer, done),
             AnyReward::TerminalMiss(r) => r.reward(obs, pursuer, done),
             AnyReward::Zem(r) => r.reward(obs, pursuer, done),
+        }
+    }
+
+    fn learning_over(&self) -> bool {
+        match self {
+            AnyReward::Paper(r) => r.learning_over(),
+            AnyReward::TerminalMiss(r) => r.learning_over(),
+            AnyReward::Zem(r) => r.learning_over(),
         }
     }
 }

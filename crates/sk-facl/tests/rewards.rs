@@ -262,3 +262,26 @@ fn invalid_features_are_typed_errors() {
     let err = bad.check().expect_err("zero scale");
     assert!(err.to_string().contains("features.rate_scale"), "{err}");
 }
+
+#[test]
+fn zem_shaping_can_stop_learning_at_the_pass() {
+    // Approach from 1000 to 100, then recede: the pass is the first step that recedes.
+    let ds = [1000.0, 600.0, 300.0, 100.0, 150.0, 400.0];
+    for stop in [false, true] {
+        let mut r = ZemShaping::new(1.0).with_stop_at_pass(stop);
+        let o = at_distances(&ds);
+        r.start_episode(&o[0], 0);
+        let over: Vec<bool> = (1..o.len())
+            .map(|t| {
+                r.reward(&o[t], 0, t + 1 == o.len());
+                r.learning_over()
+            })
+            .collect();
+        let expected = if stop {
+            vec![false, false, false, true, true]
+        } else {
+            vec![false; 5]
+        };
+        assert_eq!(over, expected, "stop_at_pass = {stop}");
+    }
+}
