@@ -184,6 +184,42 @@ pub struct RuleGrid {
     inputs: Vec<Partition>,
     strides: Vec<usize>,
     num_rules: usize,
+    /// What [`RuleGrid::fire`] reads per input, packed together (derived from
+    /// `inputs` and `strides`, so it never disagrees with them).
+    axes: Vec<Axis>,
+}
+
+impl Axis {
+    /// `(i, frac)`: set `i` has membership `1 - frac` and set `i + 1` has `frac`,
+    /// with `0 <= frac < 1`, so one set fires exactly when `frac = 0` (a peak, or
+    /// saturated). The memberships are those of [`Partition::active`], except that
+    /// at the upper end set `n - 1` is reported with `frac = 0` instead of set
+    /// `n - 2` with `frac = 1`. `x` must not be NaN.
+    #[inline(always)]
+    fn locate(&self, p: &Partition, x: f64) -> (usize, f64) {
+        match self.uniform {
+            Some((lo, step, last)) => {
+                // `t` is not NaN and lies in `[0, n - 1]`, so the cast is exact and
+                // so is `t - i` (Sterbenz: `i <= t < 2 i` for `i >= 1`).
+                let t = ((x - lo) / step).clamp(0.0, last);
+                let i = t as i64;
+                (i as usize, t - i as f64)
+            }
+            None => match p.active_unchecked_nan(x) {
+                [(i, _), (_, frac)] if frac < 1.0 => (i, frac),
+                [_, (j, _)] => (j, 0.0),
+            },
+        }
+    }
+}
+
+/// The per-input data of the firing loop: stride and, for evenly spaced peaks, the
+/// O(1) lookup, without the labels and names of the [`Partition`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Axis {
+    stride: usize,
+    /// `Some((lo, step, n - 1))` for evenly spaced peaks.
+    uniform: Option<(f64, f64, f64)>,
 }
 
 /// The serialisable description of a [`RuleGrid`]: its partitions, validated on load.
@@ -233,10 +269,21 @@ impl RuleGrid {
         if inputs.len() >= usize::BITS as usize {
             return Err(Error::TooManyRules);
         }
+        let axes = inputs
+            .iter()
+            .zip(&strides)
+            .map(|(p, &stride)| Axis {
+                stride,
+                uniform: p
+                    .uniform_lookup()
+                    .map(|(lo, step)| (lo, step, (p.len() - 1) as f64)),
+            })
+            .collect();
         Ok(Self {
             inputs,
             strides,
             num_rules,
+            axes,
         })
     }
 
@@ -358,6 +405,7 @@ impl RuleGrid {
             .collect())
     }
 
+    #[inline]
     fn check_inputs(&self, inputs: &[f64]) -> Result<(), Error> {
         if inputs.len() != self.inputs.len() {
             return Err(Error::InputCount {
@@ -394,28 +442,166 @@ impl FuzzyInference for RuleGrid {
             firing.rules.resize(max, (0, 0.0));
         }
         firing.num_rules = self.num_rules;
-        let buf = &mut firing.rules[..];
+        let buf = &mut firing.rules[..max];
+        firing.len = match self.axes.len() {
+            1 => self.fire_small::<1, 2>(inputs, buf),
+            2 => self.fire_small::<2, 4>(inputs, buf),
+            3 => self.fire_small::<3, 8>(inputs, buf),
+            4 => self.fire_small::<4, 16>(inputs, buf),
+            _ => self.fire_any(inputs, buf),
+        };
+        Ok(())
+    }
+}
+
+impl RuleGrid {
+    /// Firing for `K` inputs (`N = 2^K`) without a data-dependent branch: the rules
+    /// are expanded as if every input split (input `q` picks bit `q` of the slot),
+    /// and the slots of inputs that fire a single set are then dropped. The kept
+    /// slots come out in the order [`RuleGrid::fire_any`] produces, with the same
+    /// products, bit for bit: an input with one set multiplies by exactly 1.
+    #[inline(always)]
+    fn fire_small<const K: usize, const N: usize>(
+        &self,
+        inputs: &[f64],
+        buf: &mut [(usize, f64)],
+    ) -> usize {
+        let (axes, partitions, inputs, buf) = (
+            &self.axes[..K],
+            &self.inputs[..K],
+            &inputs[..K],
+            &mut buf[..N],
+        );
+        buf[0] = (0, 1.0);
+        // Bit `q` set: input `q` fires one set, so slots with bit `q` are dropped.
+        let mut single = 0usize;
+        for q in 0..K {
+            let axis = &axes[q];
+            let (i, frac) = axis.locate(&partitions[q], inputs[q]);
+            let low = i * axis.stride;
+            let high = low + axis.stride;
+            let mu_low = 1.0 - frac;
+            let width = 1 << q;
+            for e in 0..width {
+                let (rule, strength) = buf[e];
+                buf[e] = (rule + low, strength * mu_low);
+                buf[e + width] = (rule + high, strength * frac);
+            }
+            single |= usize::from(frac == 0.0) << q;
+        }
+        // Compact in place (`kept <= e`), keeping the order.
+        let mut kept = 0;
+        for e in 0..N {
+            buf[kept] = buf[e];
+            kept += usize::from(e & single == 0);
+        }
+        kept
+    }
+
+    /// Firing for any number of inputs: the fired rules double at every input that
+    /// splits between two sets.
+    fn fire_any(&self, inputs: &[f64], buf: &mut [(usize, f64)]) -> usize {
         buf[0] = (0, 1.0);
         let mut m = 1;
-        for ((p, &stride), &x) in self.inputs.iter().zip(&self.strides).zip(inputs) {
-            let [(i, mu_i), (j, mu_j)] = p.active_unchecked_nan(x);
-            if mu_j == 0.0 || mu_i == 0.0 {
-                // Exactly one set is active (on a peak or saturated): no split.
-                let offset = if mu_j == 0.0 { i } else { j } * stride;
-                for entry in &mut buf[..m] {
-                    entry.0 += offset;
-                }
-            } else {
-                let (head, tail) = buf.split_at_mut(m);
-                for (low, high) in head.iter_mut().zip(tail.iter_mut()) {
-                    let (rule, strength) = *low;
-                    *low = (rule + i * stride, strength * mu_i);
-                    *high = (rule + j * stride, strength * mu_j);
-                }
-                m *= 2;
+        for ((axis, p), &x) in self.axes.iter().zip(&self.inputs).zip(inputs) {
+            let (i, frac) = axis.locate(p, x);
+            let low = i * axis.stride;
+            let high = low + axis.stride;
+            let mu_low = 1.0 - frac;
+            // Both halves are written whether or not the input splits: without a
+            // split `mu_low = 1` (the product is unchanged, exactly) and the upper
+            // half is scratch, overwritten later or never read. Before input `q`,
+            // `m <= 2^q <= max / 2`.
+            let (head, tail) = buf.split_at_mut(m);
+            for (lower, upper) in head.iter_mut().zip(tail.iter_mut()) {
+                let (rule, strength) = *lower;
+                *lower = (rule + low, strength * mu_low);
+                *upper = (rule + high, strength * frac);
             }
+            m <<= usize::from(frac != 0.0);
         }
-        firing.len = m;
-        Ok(())
+        m
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// The firing of the straightforward doubling loop, for a grid of any size.
+    fn general(grid: &RuleGrid, x: &[f64]) -> Vec<(u64, u64)> {
+        let mut buf = vec![(0, 0.0); 1 << grid.num_inputs()];
+        let len = grid.fire_any(x, &mut buf);
+        buf[..len]
+            .iter()
+            .map(|&(l, s)| (l as u64, s.to_bits()))
+            .collect()
+    }
+
+    fn fired(grid: &RuleGrid, x: &[f64]) -> Vec<(u64, u64)> {
+        let mut firing = grid.new_firing();
+        grid.fire(x, &mut firing).unwrap();
+        firing
+            .rules()
+            .iter()
+            .map(|&(l, s)| (l as u64, s.to_bits()))
+            .collect()
+    }
+
+    /// An input value that often sits on a peak, an end, or just beside one.
+    fn input(p: &Partition) -> impl Strategy<Value = f64> + use<> {
+        let peaks = p.peaks().to_vec();
+        let (lo, hi) = (p.lo(), p.hi());
+        prop_oneof![
+            (0..peaks.len()).prop_map(move |i| peaks[i]),
+            (lo - 1.0)..(hi + 1.0),
+            prop_oneof![Just(lo), Just(hi), Just(f64::INFINITY), Just(f64::MIN)],
+        ]
+    }
+
+    fn partition() -> impl Strategy<Value = Partition> {
+        prop_oneof![
+            (-5.0..5.0f64, 0.1..10.0f64, 2usize..=6)
+                .prop_map(|(lo, w, n)| Partition::uniform(lo, lo + w, n).unwrap()),
+            prop::collection::vec(0.1..3.0f64, 1..5).prop_map(|gaps| {
+                let peaks = gaps
+                    .iter()
+                    .scan(0.0, |at, g| {
+                        *at += g;
+                        Some(*at)
+                    })
+                    .collect::<Vec<_>>();
+                Partition::from_peaks([vec![0.0], peaks].concat()).unwrap()
+            }),
+        ]
+    }
+
+    fn grid_and_input() -> impl Strategy<Value = (RuleGrid, Vec<f64>)> {
+        prop::collection::vec(partition(), 1..=4).prop_flat_map(|parts| {
+            let inputs: Vec<_> = parts.iter().map(input).collect();
+            (Just(RuleGrid::new(parts).unwrap()), inputs)
+        })
+    }
+
+    proptest! {
+        #[test]
+        fn small_grids_fire_exactly_as_the_general_loop((grid, x) in grid_and_input()) {
+            prop_assert_eq!(fired(&grid, &x), general(&grid, &x));
+        }
+    }
+
+    #[test]
+    fn peaks_and_ends_fire_one_set() {
+        let grid = RuleGrid::uniform(&[(-10.0, 10.0), (-1.0, 1.0), (-1.0, 1.0)], 3).unwrap();
+        // Upper end, interior peak, lower end: one rule, the (2, 1, 0) corner.
+        let one = fired(&grid, &[10.0, 0.0, -1.0]);
+        assert_eq!(one, vec![(21, 1.0f64.to_bits())]);
+        assert_eq!(one, general(&grid, &[10.0, 0.0, -1.0]));
+        // Saturated beyond the ends too.
+        assert_eq!(fired(&grid, &[1e300, 0.0, -7.0]), one);
+        // One input between sets: two rules, lower set first.
+        let two = fired(&grid, &[10.0, 0.25, -1.0]);
+        assert_eq!(two, vec![(21, 0.75f64.to_bits()), (24, 0.25f64.to_bits())]);
     }
 }

@@ -155,6 +155,11 @@ impl Partition {
         (even && step.is_finite() && step > 0.0).then_some((lo, step))
     }
 
+    /// `Some((lo, step))` when the peaks are evenly spaced (the O(1) lookup).
+    pub(crate) fn uniform_lookup(&self) -> Option<(f64, f64)> {
+        self.uniform
+    }
+
     /// Replaces the labels (one per set).
     ///
     /// # Errors
