@@ -1,0 +1,163 @@
+//! The whole pipeline, piece by piece and end to end (issue 7):
+//! fuzzy firing, one guide heading, one environment step, one FACL act + learn, one
+//! full two-pursuer SK-FACL training step, and scaling in pursuers (1-16) and sets
+//! per input (3-11). Run: `cargo bench -p skfacl-bench-harness --bench pipeline`.
+
+use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use sk_facl::{LearningConfig, Method, Mode, SkFacl, apollonius, engagement};
+use skfacl_apollonius::{Apollonius, GuideLaw};
+use skfacl_facl::{Facl, FaclParams, Learner, RuleGrid, Transition};
+use skfacl_fuzzy::FuzzyInference;
+use skfacl_pursuit_game::{Environment, PursuerSpec, PursuitGame, Scenario};
+use std::hint::black_box;
+
+fn states() -> Vec<[f64; 3]> {
+    (0..64)
+        .map(|i| {
+            let x = f64::from(i);
+            [
+                (x * 0.37).sin() * 12.0,
+                (x * 0.11).cos(),
+                (x * 0.23).sin() * 1.1,
+            ]
+        })
+        .collect()
+}
+
+fn pieces(c: &mut Criterion) {
+    let mut g = c.benchmark_group("pieces");
+    let grid = Facl::paper_grid();
+    let mut firing = grid.new_firing();
+    let w: Vec<f64> = (0..grid.num_rules()).map(|l| (l as f64).sin()).collect();
+    let xs = states();
+    let mut i = 0;
+    g.bench_function("fuzzy_fire_tsk_3x3", |b| {
+        b.iter(|| {
+            i = (i + 1) % xs.len();
+            grid.fire(black_box(&xs[i]), &mut firing).expect("fire");
+            black_box(firing.output(&w).expect("output"))
+        });
+    });
+
+    let game = PursuitGame::new(Scenario::case2()).expect("valid");
+    let e = engagement(game.observation(), 0);
+    let law = Apollonius::default();
+    g.bench_function("apollonius_heading", |b| {
+        b.iter(|| black_box(law.heading(black_box(&e)).expect("finite")));
+    });
+
+    let mut game = PursuitGame::new(Scenario::case2()).expect("valid");
+    let actions = [0.3, -2.0];
+    g.bench_function("environment_step_2", |b| {
+        b.iter(|| {
+            if game.is_done() {
+                game.reset(0).expect("reset");
+            }
+            black_box(game.step(black_box(&actions)).expect("step").distances[0])
+        });
+    });
+
+    let params = FaclParams::paper().check().expect("valid");
+    let mut facl = Facl::new(Facl::paper_grid(), params);
+    let mut rng = ChaCha8Rng::seed_from_u64(1);
+    let mut k = 0;
+    g.bench_function("facl_act_learn_3x3", |b| {
+        b.iter(|| {
+            let (s, s2) = (&xs[k], &xs[(k + 1) % xs.len()]);
+            k = (k + 1) % xs.len();
+            let action = facl.act(s, &mut rng).expect("act");
+            let t = Transition::new(s, action, -0.1, s2, false);
+            black_box(facl.learn(&t).expect("learn"))
+        });
+    });
+    g.finish();
+}
+
+fn training_step(c: &mut Criterion) {
+    let mut g = c.benchmark_group("training_step");
+    let scenario = Scenario::case2();
+    g.throughput(Throughput::Elements(scenario.num_steps() as u64));
+    for (name, config) in [
+        ("sk_facl_paper_config", LearningConfig::paper()),
+        ("sk_facl_default_config", LearningConfig::project_default()),
+    ] {
+        let mut game = PursuitGame::new(scenario.clone()).expect("valid");
+        let mut agent = config
+            .build(Method::SkFacl, apollonius(), 2, 1)
+            .expect("valid");
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                black_box(
+                    agent
+                        .run_episode(&mut game, 0, Mode::Train)
+                        .expect("episode"),
+                )
+            });
+        });
+    }
+    g.finish();
+}
+
+fn scaling(c: &mut Criterion) {
+    let mut g = c.benchmark_group("scaling_pursuers");
+    for n in [1usize, 2, 4, 8, 16] {
+        let mut scenario = Scenario::case2();
+        let template = scenario.pursuers[0].clone();
+        scenario.pursuers = (0..n)
+            .map(|i| PursuerSpec {
+                position: template.position
+                    + skfacl_pursuit_game::Vector2::new(0.0, 150.0 * i as f64),
+                ..template.clone()
+            })
+            .collect();
+        g.throughput(Throughput::Elements(scenario.num_steps() as u64));
+        let mut game = PursuitGame::new(scenario).expect("valid");
+        let mut agent = LearningConfig::project_default()
+            .build(Method::SkFacl, apollonius(), n, 1)
+            .expect("valid");
+        g.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, _| {
+            b.iter(|| {
+                black_box(
+                    agent
+                        .run_episode(&mut game, 0, Mode::Train)
+                        .expect("episode"),
+                )
+            });
+        });
+    }
+    g.finish();
+
+    let mut g = c.benchmark_group("scaling_sets_per_input");
+    for sets in [3usize, 5, 7, 11] {
+        let scenario = Scenario::case2();
+        g.throughput(Throughput::Elements(scenario.num_steps() as u64));
+        let config = LearningConfig::project_default();
+        let grid =
+            RuleGrid::uniform(&[(-10.0, 10.0), (-1.0, 1.0), (-1.0, 1.0)], sets).expect("valid");
+        let params = config.facl.check().expect("valid");
+        let learners = (0..2).map(|_| Facl::new(grid.clone(), params)).collect();
+        let mut agent = SkFacl::new(
+            apollonius(),
+            learners,
+            config.features.check().expect("valid"),
+            config.reward.check().expect("valid"),
+            1,
+        );
+        let mut game = PursuitGame::new(scenario).expect("valid");
+        g.bench_with_input(BenchmarkId::from_parameter(sets), &sets, |b, _| {
+            b.iter(|| {
+                black_box(
+                    agent
+                        .run_episode(&mut game, 0, Mode::Train)
+                        .expect("episode"),
+                )
+            });
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, pieces, training_step, scaling);
+criterion_main!(benches);
