@@ -25,7 +25,20 @@ pub fn wrap_angle(a: f64) -> f64 {
     }
     // rem_euclid lies in [0, TAU] (it may round up to TAU itself), which maps to
     // (-pi, pi] below; TAU maps to 0.
-    let r = a.rem_euclid(TAU);
+    let r = if a > -TAU && a < 2.0 * TAU {
+        // What `rem_euclid` computes, without the `fmod` call: the remainder of `a`
+        // by TAU is `a` (for |a| < TAU) or `a - TAU` (for TAU <= a < 2 TAU, exact by
+        // Sterbenz), then a negative remainder gets TAU added, rounded as there.
+        if a >= TAU {
+            a - TAU
+        } else if a < 0.0 {
+            a + TAU
+        } else {
+            a
+        }
+    } else {
+        a.rem_euclid(TAU)
+    };
     if r > PI { r - TAU } else { r }
 }
 
@@ -86,5 +99,31 @@ mod tests {
     fn difference_is_shortest_turn() {
         assert!((angle_difference(PI - 0.1, -PI + 0.1) + 0.2).abs() < 1e-12);
         assert!((angle_difference(0.3, 0.1) - 0.2).abs() < 1e-12);
+    }
+
+    #[test]
+    fn shortcut_matches_rem_euclid_bit_for_bit() {
+        let reference = |a: f64| {
+            let r = a.rem_euclid(TAU);
+            if r > PI { r - TAU } else { r }
+        };
+        let mut points = vec![-2.0 * TAU, -TAU, -PI, PI, TAU, 2.0 * TAU, 3.0 * PI];
+        for k in -400..=400 {
+            points.push(f64::from(k) * 0.037);
+        }
+        for p in points.clone() {
+            let (mut up, mut down) = (p, p);
+            for _ in 0..8 {
+                up = up.next_up();
+                down = down.next_down();
+                points.extend([up, down]);
+            }
+        }
+        for a in points {
+            if a > -PI && a <= PI {
+                continue;
+            }
+            assert_eq!(wrap_angle(a).to_bits(), reference(a).to_bits(), "{a}");
+        }
     }
 }

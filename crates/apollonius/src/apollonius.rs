@@ -127,6 +127,23 @@ impl Apollonius {
     /// See the type-level documentation: [`Error::NonFinite`], [`Error::Negative`],
     /// [`Error::ZeroSpeed`] (`"pursuer_speed"`), [`Error::Overflow`].
     pub fn solve(&self, e: &Engagement) -> Result<ApolloniusSolution, Error> {
+        let course = self.course(e)?;
+        let (v_p, v_e) = (e.pursuer_speed, e.evader_speed);
+        // Eq. (17) for zeta < 1; this reading's pi for zeta >= 1.
+        let alpha_max = if v_p < v_e { (v_p / v_e).asin() } else { PI };
+        Ok(ApolloniusSolution {
+            heading: course.heading,
+            branch: course.branch,
+            line_of_sight: course.line_of_sight,
+            alpha: course.alpha,
+            alpha_max,
+        })
+    }
+
+    /// Eq. (24) without `alpha_max`, which the branch test does not need: the
+    /// heading, branch, `beta` and `alpha` of [`Apollonius::solve`].
+    #[inline]
+    fn course(&self, e: &Engagement) -> Result<Course, Error> {
         e.check()?;
         let v_p = e.pursuer_speed;
         let v_e = e.evader_speed;
@@ -136,21 +153,20 @@ impl Apollonius {
                 value: v_p,
             });
         }
-        // Eq. (17) for zeta < 1; this reading's pi for zeta >= 1.
-        let alpha_max = if v_p < v_e { (v_p / v_e).asin() } else { PI };
-        let Some(sight) = e.sight()? else {
-            return Ok(ApolloniusSolution {
+        let Some(sight) = e.bearing()? else {
+            return Ok(Course {
                 heading: wrap_angle(e.evader_heading),
                 branch: Branch::Coincident,
                 line_of_sight: 0.0,
                 alpha: 0.0,
-                alpha_max,
             });
         };
         let beta = sight.beta;
         let alpha = wrap_angle(beta + PI - e.evader_heading);
         let (sin_alpha, cos_alpha) = alpha.sin_cos();
-        let (phi, branch) = if alpha.abs() <= alpha_max {
+        // `|alpha| <= alpha_max`; for zeta >= 1 `alpha_max = pi` holds every `alpha`.
+        let intercept = v_p >= v_e || in_capture_cone(alpha, sin_alpha, cos_alpha, v_p / v_e);
+        let (phi, branch) = if intercept {
             // Eq. (21): sin(phi) = sin(alpha) / zeta.
             let ratio = (v_e * sin_alpha / v_p).clamp(-1.0, 1.0);
             (ratio.asin(), Branch::Intercept)
@@ -161,18 +177,52 @@ impl Apollonius {
             let phi = if s == 0.0 {
                 0.0
             } else {
-                sin_alpha.atan2(sight.distance / s - cos_alpha)
+                sin_alpha.atan2(sight.distance() / s - cos_alpha)
             };
             (phi, Branch::Escape)
         };
-        Ok(ApolloniusSolution {
+        Ok(Course {
             heading: wrap_angle(beta + phi),
             branch,
             line_of_sight: beta,
             alpha,
-            alpha_max,
         })
     }
+}
+
+/// What [`Apollonius::course`] computes.
+#[derive(Debug, Clone, Copy)]
+struct Course {
+    heading: f64,
+    branch: Branch,
+    line_of_sight: f64,
+    alpha: f64,
+}
+
+/// `|alpha| <= asin(zeta)` for `zeta < 1`, exactly as that comparison evaluates in
+/// floating point, but without the `asin` unless `alpha` is within about `1e-9` of
+/// the cone's edge.
+///
+/// On `|alpha| < pi / 2` the test is `|sin alpha| <= zeta`, and `sin` and `asin`
+/// are both within an ulp of the truth, so a margin of `1e-9` on the sine (and
+/// `asin' >= 1`) leaves no doubt about which side of `asin(zeta)` the angle lies.
+/// Beyond `pi / 2` (by the same margin on the cosine) the angle is outside, as
+/// `asin(zeta) < pi / 2 - 1e-8` for every `zeta < 1`.
+#[inline]
+fn in_capture_cone(alpha: f64, sin_alpha: f64, cos_alpha: f64, zeta: f64) -> bool {
+    const MARGIN: f64 = 1e-9;
+    if cos_alpha > MARGIN {
+        let sine = sin_alpha.abs();
+        if sine < zeta - MARGIN {
+            return true;
+        }
+        if sine > zeta + MARGIN {
+            return false;
+        }
+    } else if cos_alpha < -MARGIN {
+        return false;
+    }
+    alpha.abs() <= zeta.asin()
 }
 
 impl GuideLaw for Apollonius {
@@ -180,8 +230,9 @@ impl GuideLaw for Apollonius {
     ///
     /// # Errors
     /// As [`Apollonius::solve`].
+    #[inline]
     fn heading(&self, e: &Engagement) -> Result<f64, Error> {
-        self.solve(e).map(|s| s.heading)
+        self.course(e).map(|c| c.heading)
     }
 }
 
@@ -190,6 +241,7 @@ impl GuideLaw for Apollonius {
 mod tests {
     use super::*;
     use nalgebra::Point2;
+    use std::f64::consts::FRAC_PI_2;
 
     /// P at the origin, E at (d, 0): beta = 0.
     fn on_axis(d: f64, evader_heading: f64, v_p: f64, v_e: f64) -> Engagement {
@@ -368,5 +420,116 @@ mod tests {
             Apollonius::with_lead_time(0.0).unwrap().lead_time(),
             Some(0.0)
         );
+    }
+
+    #[test]
+    fn cone_test_agrees_with_asin_at_the_edge() {
+        // Angles within a few ulps of asin(zeta), of pi / 2 and of 0, where the
+        // shortcut must hand over to the exact comparison.
+        let mut checked = 0;
+        for zeta in [1e-300, 1e-9, 0.1, 0.5, 0.9, 0.999_999, 1.0 - f64::EPSILON / 2.0] {
+            let edge = f64::asin(zeta);
+            for center in [edge, FRAC_PI_2, 0.0, 1.0] {
+                for k in -40i32..=40 {
+                    let mut a = center;
+                    for _ in 0..k.unsigned_abs() {
+                        a = if k < 0 { a.next_down() } else { a.next_up() };
+                    }
+                    for alpha in [a, -a, a + f64::from(k) * 1e-10] {
+                        let alpha = wrap_angle(alpha);
+                        let (s, c) = alpha.sin_cos();
+                        assert_eq!(
+                            in_capture_cone(alpha, s, c, zeta),
+                            alpha.abs() <= zeta.asin(),
+                            "zeta {zeta}, alpha {alpha}"
+                        );
+                        checked += 1;
+                    }
+                }
+            }
+        }
+        assert!(checked > 2000);
+    }
+
+    /// Eq. (24) evaluated the plain way: `alpha_max` by `asin`, the distance by
+    /// `hypot` up front.
+    fn plain_eq24(law: &Apollonius, e: &Engagement) -> Result<f64, Error> {
+        e.check()?;
+        let (v_p, v_e) = (e.pursuer_speed, e.evader_speed);
+        if v_p == 0.0 {
+            return Err(Error::ZeroSpeed {
+                field: "pursuer_speed",
+                value: v_p,
+            });
+        }
+        let alpha_max = if v_p < v_e { (v_p / v_e).asin() } else { PI };
+        let Some(sight) = e.sight()? else {
+            return Ok(wrap_angle(e.evader_heading));
+        };
+        let alpha = wrap_angle(sight.beta + PI - e.evader_heading);
+        let (sin_alpha, cos_alpha) = alpha.sin_cos();
+        let phi = if alpha.abs() <= alpha_max {
+            (v_e * sin_alpha / v_p).clamp(-1.0, 1.0).asin()
+        } else {
+            let s = v_e * law.lead_time.unwrap_or(e.dt);
+            if s == 0.0 {
+                0.0
+            } else {
+                sin_alpha.atan2(sight.distance / s - cos_alpha)
+            }
+        };
+        Ok(wrap_angle(sight.beta + phi))
+    }
+
+    #[test]
+    fn heading_is_plain_eq24_bit_for_bit() {
+        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let laws = [Apollonius::new(), Apollonius::with_lead_time(4.0).unwrap()];
+        let mut branches = [0usize; 3];
+        for k in 0..40_000 {
+            let mut e = Engagement {
+                pursuer: Point2::new(4000.0 * next(), 4000.0 * next()),
+                pursuer_heading: 7.0 * next(),
+                evader: Point2::new(4000.0 * next(), 4000.0 * next()),
+                evader_heading: 7.0 * next(),
+                pursuer_speed: 60.0 * (next() + 0.5),
+                evader_speed: 60.0 * (next() + 0.5),
+                dt: next() + 0.5,
+            };
+            match k % 8 {
+                0 => e.evader = e.pursuer,
+                1 => e.pursuer_speed = e.evader_speed,
+                2 => e.evader_speed = 0.0,
+                // On the cone's edge: |alpha| = asin(zeta).
+                3 if e.pursuer_speed < e.evader_speed => {
+                    let edge = (e.pursuer_speed / e.evader_speed).asin();
+                    let beta = e.line_of_sight();
+                    e.evader_heading = wrap_angle(beta + PI - edge.copysign(next()));
+                }
+                4 => e.pursuer = Point2::new(1e300 * next(), 1e308),
+                _ => {}
+            }
+            let law = laws[k % 2];
+            let solution = law.solve(&e);
+            assert_eq!(
+                law.heading(&e).map(f64::to_bits),
+                plain_eq24(&law, &e).map(f64::to_bits),
+                "{e:?}"
+            );
+            assert_eq!(
+                solution.as_ref().map(|s| s.heading.to_bits()).map_err(Clone::clone),
+                plain_eq24(&law, &e).map(f64::to_bits)
+            );
+            if let Ok(s) = solution {
+                branches[s.branch as usize] += 1;
+            }
+        }
+        assert!(branches.iter().all(|&n| n > 1000), "{branches:?}");
     }
 }

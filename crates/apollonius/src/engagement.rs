@@ -57,7 +57,26 @@ impl Engagement {
     /// `"pursuer.y"`, `"pursuer_heading"`, `"evader.x"`, `"evader.y"`,
     /// `"evader_heading"`, `"pursuer_speed"`, `"evader_speed"`, `"dt"`), then
     /// [`Error::Negative`] for a negative speed or `dt`.
+    #[inline]
     pub fn check(&self) -> Result<(), Error> {
+        // One test for the common case: `v * 0` is `+-0` for a finite `v` and NaN for
+        // NaN or an infinity, so the sum is zero exactly when every field is finite
+        // (NaN fails every comparison below as well). The field-by-field pass only
+        // runs to name the offending field.
+        let probe = (self.pursuer.x * 0.0 + self.pursuer.y * 0.0)
+            + (self.pursuer_heading * 0.0 + self.evader.x * 0.0)
+            + (self.evader.y * 0.0 + self.evader_heading * 0.0)
+            + (self.pursuer_speed * 0.0 + self.evader_speed * 0.0)
+            + self.dt * 0.0;
+        if probe == 0.0 && self.pursuer_speed >= 0.0 && self.evader_speed >= 0.0 && self.dt >= 0.0 {
+            return Ok(());
+        }
+        self.check_fields()
+    }
+
+    /// [`check`](Self::check), one field at a time, in the documented order.
+    #[cold]
+    fn check_fields(&self) -> Result<(), Error> {
         let fields = [
             ("pursuer.x", self.pursuer.x),
             ("pursuer.y", self.pursuer.y),
@@ -168,7 +187,7 @@ impl Engagement {
     /// `E - P` overflows.
     pub fn can_intercept(&self) -> Result<bool, Error> {
         let cone = self.capture_cone()?;
-        Ok(match self.sight()? {
+        Ok(match self.bearing()? {
             None => true,
             Some(sight) => cone.contains_alpha(wrap_angle(sight.beta + PI - self.evader_heading)),
         })
@@ -264,6 +283,20 @@ impl Engagement {
 
     /// The line of sight of a checked engagement; `None` when the positions coincide.
     pub(crate) fn sight(&self) -> Result<Option<Sight>, Error> {
+        Ok(self.bearing()?.map(|bearing| {
+            let distance = bearing.distance();
+            Sight {
+                unit: bearing.relative / distance,
+                distance,
+                beta: bearing.beta,
+            }
+        }))
+    }
+
+    /// As [`sight`](Self::sight), without the distance and the unit vector (and so
+    /// without `hypot` unless the distance may overflow); the same errors.
+    #[inline]
+    pub(crate) fn bearing(&self) -> Result<Option<Bearing>, Error> {
         let r = self.relative_position();
         if !r.x.is_finite() {
             return Err(Error::Overflow {
@@ -277,22 +310,43 @@ impl Engagement {
                 value: r.y,
             });
         }
-        let distance = r.x.hypot(r.y);
-        if distance == 0.0 {
+        // For finite components, `hypot` is 0 exactly when both are.
+        if r.x == 0.0 && r.y == 0.0 {
             return Ok(None);
         }
-        if !distance.is_finite() {
-            return Err(Error::Overflow {
-                quantity: "|evader - pursuer|",
-                value: distance,
-            });
+        // Below `f64::MAX / 2` per component the norm is at most `0.71 f64::MAX`.
+        if r.x.abs().max(r.y.abs()) > f64::MAX / 2.0 {
+            let distance = r.x.hypot(r.y);
+            if !distance.is_finite() {
+                return Err(Error::Overflow {
+                    quantity: "|evader - pursuer|",
+                    value: distance,
+                });
+            }
         }
-        Ok(Some(Sight {
-            unit: r / distance,
-            distance,
+        Ok(Some(Bearing {
+            relative: r,
             // atan2 can return -pi itself (y = -0 or y/x below the rounding of pi).
             beta: wrap_angle(r.y.atan2(r.x)),
         }))
+    }
+}
+
+/// The line of sight of a checked engagement with distinct positions whose distance
+/// fits in an `f64`, before the distance is computed.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Bearing {
+    /// `E - P`, finite and not zero.
+    pub relative: Vector2<f64>,
+    /// `beta`, the angle of `relative`.
+    pub beta: f64,
+}
+
+impl Bearing {
+    /// `|PE|`, finite and > 0 (`hypot`, as [`Engagement::distance`]).
+    #[inline]
+    pub fn distance(&self) -> f64 {
+        self.relative.x.hypot(self.relative.y)
     }
 }
 
@@ -350,6 +404,52 @@ mod tests {
             })
         );
         assert_eq!(sample().check(), Ok(()));
+    }
+
+    #[test]
+    fn check_names_every_field() {
+        type Field = (&'static str, fn(&mut Engagement) -> &mut f64);
+        let fields: [Field; 9] = [
+            ("pursuer.x", |e| &mut e.pursuer.x),
+            ("pursuer.y", |e| &mut e.pursuer.y),
+            ("pursuer_heading", |e| &mut e.pursuer_heading),
+            ("evader.x", |e| &mut e.evader.x),
+            ("evader.y", |e| &mut e.evader.y),
+            ("evader_heading", |e| &mut e.evader_heading),
+            ("pursuer_speed", |e| &mut e.pursuer_speed),
+            ("evader_speed", |e| &mut e.evader_speed),
+            ("dt", |e| &mut e.dt),
+        ];
+        for (name, field) in fields {
+            for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                let mut e = sample();
+                *field(&mut e) = bad;
+                match e.check() {
+                    Err(Error::NonFinite { field, value }) => {
+                        assert_eq!(field, name);
+                        assert_eq!(value.to_bits(), bad.to_bits());
+                    }
+                    other => panic!("{name} = {bad}: {other:?}"),
+                }
+            }
+            // Huge and negative finite values.
+            let mut e = sample();
+            *field(&mut e) = -f64::MAX;
+            let signed = ["pursuer_speed", "evader_speed", "dt"].contains(&name);
+            assert_eq!(
+                e.check().is_err(),
+                signed,
+                "{name} = -MAX: {:?}",
+                e.check()
+            );
+            *field(&mut e) = -0.0;
+            assert_eq!(e.check(), Ok(()), "{name} = -0");
+        }
+        // A NaN before a negative speed is reported first, as documented.
+        let mut e = sample();
+        e.pursuer_speed = -1.0;
+        e.dt = f64::NAN;
+        assert!(matches!(e.check(), Err(Error::NonFinite { field: "dt", .. })));
     }
 
     #[test]

@@ -79,7 +79,7 @@ impl GuideLaw for PurePursuit {
     /// [`Engagement::check`]'s errors; [`Error::Overflow`] when `E - P` overflows.
     fn heading(&self, e: &Engagement) -> Result<f64, Error> {
         e.check()?;
-        Ok(match e.sight()? {
+        Ok(match e.bearing()? {
             Some(sight) => sight.beta,
             None => wrap_angle(e.evader_heading),
         })
