@@ -21,7 +21,16 @@ pub fn wrap_angle(angle: f64) -> f64 {
     if angle > -PI && angle <= PI {
         return angle;
     }
-    let wrapped = angle - TAU * (angle / TAU).round();
+    // Within 2.5 pi of zero, `(angle / TAU).round()` is +-1 (`|angle / TAU|` lies in
+    // [0.5, 1.25]), so the `round` call is skipped; the arithmetic is the same.
+    let turns = if angle > PI && angle <= 2.5 * PI {
+        1.0
+    } else if (-2.5 * PI..=-PI).contains(&angle) {
+        -1.0
+    } else {
+        (angle / TAU).round()
+    };
+    let wrapped = angle - TAU * turns;
     if wrapped <= -PI {
         wrapped + TAU
     } else if wrapped > PI {
@@ -146,6 +155,9 @@ pub struct PursuitGame {
     metrics: EpisodeMetrics,
     trajectory: Option<Trajectory>,
     ended: bool,
+    /// The evader's last heading (its bits) and unit direction: an evader that keeps
+    /// its heading costs no `sin_cos` per step.
+    evader_direction: Option<(u64, Vector2<f64>)>,
 }
 
 impl fmt::Debug for PursuitGame {
@@ -222,6 +234,7 @@ impl PursuitGame {
             behaviour,
             trajectory: None,
             ended: false,
+            evader_direction: None,
         };
         match game.reset_state(0) {
             Ok(()) | Err(Error::CapturedAtStart { .. }) => Ok(game),
@@ -377,7 +390,15 @@ impl PursuitGame {
         let step = obs.step + 1;
         let t1 = step as f64 * dt;
         let evader_heading = wrap_angle(evader_heading);
-        let evader_velocity = heading_vector(evader_heading) * obs.evader.speed;
+        let direction = match self.evader_direction {
+            Some((bits, direction)) if bits == evader_heading.to_bits() => direction,
+            _ => {
+                let direction = heading_vector(evader_heading);
+                self.evader_direction = Some((evader_heading.to_bits(), direction));
+                direction
+            }
+        };
+        let evader_velocity = direction * obs.evader.speed;
         let e0 = obs.evader.position;
         let e1 = e0 + evader_velocity * dt;
         let capture = self.scenario.capture_distance;
@@ -542,6 +563,56 @@ mod tests {
             assert!(((a - w) / TAU - ((a - w) / TAU).round()).abs() < 1e-12);
         }
         assert_eq!(wrap_angle(-PI), PI);
+    }
+
+    #[test]
+    fn wrap_angle_shortcut_is_the_rounding_formula_bit_for_bit() {
+        let reference = |angle: f64| {
+            let wrapped = angle - TAU * (angle / TAU).round();
+            if wrapped <= -PI {
+                wrapped + TAU
+            } else if wrapped > PI {
+                wrapped - TAU
+            } else {
+                wrapped
+            }
+        };
+        let mut points = vec![PI, -PI, 2.5 * PI, -2.5 * PI, TAU, -TAU, 3.0 * PI];
+        points.extend((-300..=300).map(|k| f64::from(k) * 0.031));
+        for p in points.clone() {
+            let (mut up, mut down) = (p, p);
+            for _ in 0..8 {
+                up = up.next_up();
+                down = down.next_down();
+                points.extend([up, down]);
+            }
+        }
+        for a in points {
+            if a > -PI && a <= PI {
+                continue;
+            }
+            assert_eq!(wrap_angle(a).to_bits(), reference(a).to_bits(), "{a}");
+        }
+    }
+
+    #[test]
+    fn evader_turns_are_flown_at_once() {
+        // The evader's direction is cached between steps; a new heading must not
+        // reuse the old one.
+        let mut g = PursuitGame::with_evader_behaviour(
+            head_on(None, CaptureCheck::Sampled),
+            Box::new(|o: &Observation| if o.step < 2 { 0.0 } else { PI / 2.0 }),
+        )
+        .unwrap();
+        for _ in 0..4 {
+            g.step(&[PI]).unwrap();
+        }
+        // Two steps along +x at 20, then two along +y.
+        let e = g.observation().evader.position;
+        assert!((e.x - 40.0).abs() < 1e-12 && (e.y - 40.0).abs() < 1e-12, "{e:?}");
+        g.reset(0).unwrap();
+        g.step(&[PI]).unwrap();
+        assert_eq!(g.observation().evader.position, Point2::new(20.0, 0.0));
     }
 
     #[test]
