@@ -10,7 +10,10 @@
 //! - `episode_act_learn`: both learners on a smooth 200-step episode (distance
 //!   closing from 10 to -10, angles oscillating), the shape of a pursuit episode,
 //!   with `start_episode` and a terminal step at the end: the training step of the
-//!   application.
+//!   application (on average 18 of 27 and 74 of 343 rules live).
+//!
+//! On a shared machine, compare learners with `benches/interleaved.rs`, which runs
+//! them round-robin instead of one after another.
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use rand::SeedableRng;

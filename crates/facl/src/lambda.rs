@@ -61,8 +61,9 @@ pub const TRACE_CUTOFF: f64 = f64::EPSILON;
 /// them is one multiplication; a rule with a live trace that does not fire costs two
 /// multiply-adds (its consequents' updates). Only live rules are visited
 /// ([`FaclLambda::live_traces`], see [`TRACE_CUTOFF`]): a step costs the rules fired
-/// in the episode so far (at most the grid), not the grid. Nothing is allocated per
-/// step. The consequents live in an inner [`Facl`] ([`FaclLambda::facl`]), so
+/// in the episode so far (at most the grid), not the grid; once a quarter of the
+/// grid is live (always on the paper's 27 rules) one contiguous, vectorised pass over
+/// all rules replaces the indexed one. Nothing is allocated per step. The consequents live in an inner [`Facl`] ([`FaclLambda::facl`]), so
 /// policy files, the rule table and the firing cache (each state fuzzified once) are
 /// [`Facl`]'s.
 ///
@@ -111,9 +112,10 @@ pub struct FaclLambda<F: FuzzyInference = RuleGrid> {
 /// into the stored values and the negligible traces are dropped.
 #[derive(Debug, Clone)]
 struct Traces {
-    /// `[z_a, z_c] / scale`, one per rule; zero unless live. The only per-rule data
-    /// the rules that just decay touch.
-    stored: Vec<[f64; 2]>,
+    /// `z_a / scale` and `z_c / scale`, one per rule; zero unless live. The only
+    /// per-rule data the rules that just decay touch.
+    stored_actor: Vec<f64>,
+    stored_critic: Vec<f64>,
     /// One per rule.
     slots: Vec<Slot>,
     scale: f64,
@@ -155,7 +157,8 @@ struct Bounds {
 struct Backup {
     actor: Vec<f64>,
     critic: Vec<f64>,
-    stored: Vec<[f64; 2]>,
+    stored_actor: Vec<f64>,
+    stored_critic: Vec<f64>,
     slots: Vec<Slot>,
     active: Vec<usize>,
     scale: f64,
@@ -194,7 +197,8 @@ const NO_HISTORY: f64 = 2.409_919_865_102_884e-181;
 impl Traces {
     fn new(rules: usize, actor: &[f64], critic: &[f64]) -> Self {
         Self {
-            stored: vec![[0.0; 2]; rules],
+            stored_actor: vec![0.0; rules],
+            stored_critic: vec![0.0; rules],
             slots: vec![Slot::default(); rules],
             scale: 1.0,
             // Each rule enters `active` and `fired` at most once, so these
@@ -211,7 +215,8 @@ impl Traces {
             backup: Backup {
                 actor: vec![0.0; rules],
                 critic: vec![0.0; rules],
-                stored: vec![[0.0; 2]; rules],
+                stored_actor: vec![0.0; rules],
+                stored_critic: vec![0.0; rules],
                 slots: vec![Slot::default(); rules],
                 active: Vec::with_capacity(rules),
                 scale: 1.0,
@@ -222,17 +227,18 @@ impl Traces {
 
     /// The true actor traces.
     fn actor_values(&self) -> Vec<f64> {
-        self.stored.iter().map(|z| self.scale * z[0]).collect()
+        self.stored_actor.iter().map(|z| self.scale * z).collect()
     }
 
     /// The true critic traces.
     fn critic_values(&self) -> Vec<f64> {
-        self.stored.iter().map(|z| self.scale * z[1]).collect()
+        self.stored_critic.iter().map(|z| self.scale * z).collect()
     }
 
     fn clear(&mut self) {
         for &l in &self.active {
-            self.stored[l] = [0.0; 2];
+            self.stored_actor[l] = 0.0;
+            self.stored_critic[l] = 0.0;
             self.slots[l].live = false;
         }
         self.active.clear();
@@ -272,6 +278,8 @@ impl Traces {
         } else {
             (decayed_scale, steps.decay)
         };
+        // Divided early: the division overlaps with the history pass.
+        let unscale = 1.0 / scale;
         let bound = |bounds: &Bounds| {
             let actor_trace = decay * bounds.actor_trace + steps.eps.abs() * total_strength;
             let critic_trace = decay * bounds.critic_trace + total_strength;
@@ -287,10 +295,8 @@ impl Traces {
         };
         let safe = |b: &Bounds| {
             // Stored traces are the true ones divided by `scale` (>= 2^-600 here).
-            b.actor < SAFE
-                && b.critic < SAFE
-                && b.actor_trace / scale < SAFE
-                && b.critic_trace / scale < SAFE
+            let stored = SAFE * scale;
+            b.actor < SAFE && b.critic < SAFE && b.actor_trace < stored && b.critic_trace < stored
         };
         let mut next = bound(&self.bounds);
         if !safe(&next) {
@@ -299,13 +305,13 @@ impl Traces {
             next = bound(&self.bounds);
         }
         if safe(&next) {
-            self.passes::<false>(firing, actor, critic, steps, scale, no_history);
+            self.passes::<false>(firing, actor, critic, steps, [scale, unscale], no_history);
             self.bounds = next;
             self.renormalise_if_small();
             return Ok(());
         }
         self.save(actor, critic);
-        if self.passes::<true>(firing, actor, critic, steps, scale, no_history) {
+        if self.passes::<true>(firing, actor, critic, steps, [scale, unscale], no_history) {
             self.bounds = next;
             self.tighten(actor, critic);
             self.renormalise_if_small();
@@ -316,8 +322,9 @@ impl Traces {
         Err(error)
     }
 
-    /// Decays the traces to `scale` and applies the step; returns whether every new
-    /// value is finite (always true when not `CAREFUL`, which checks nothing).
+    /// Decays the traces to `scale` (`unscale = 1 / scale`) and applies the step;
+    /// returns whether every new value is finite (always true when not `CAREFUL`,
+    /// which checks nothing).
     ///
     /// A fired rule without history takes exactly [`Facl`]'s one-step update
     /// (`w + (beta delta eps) phi`), which makes `lambda = 0` bit-identical to it.
@@ -328,7 +335,7 @@ impl Traces {
         actor: &mut [f64],
         critic: &mut [f64],
         steps: Steps,
-        scale: f64,
+        [scale, unscale]: [f64; 2],
         no_history: bool,
     ) -> bool {
         if no_history {
@@ -336,16 +343,63 @@ impl Traces {
         }
         self.scale = scale;
         if steps.replacing {
-            self.replacing::<CAREFUL>(firing, actor, critic, steps)
+            self.replacing::<CAREFUL>(firing, actor, critic, steps, unscale)
         } else {
-            self.accumulating::<CAREFUL>(firing, actor, critic, steps)
+            self.accumulating::<CAREFUL>(firing, actor, critic, steps, unscale)
         }
     }
 
+    /// Every live rule takes its history's step, `step * scale * stored` (fired
+    /// rules too: their fresh part follows). The stored traces do not change.
+    ///
+    /// When at least a quarter of the rules are live (always on the paper's grid,
+    /// where 8 of 27 fire), one contiguous, vectorised pass over all rules is
+    /// cheaper than the indexed pass over the live ones; the others have stored
+    /// traces of zero, so their consequents keep their values.
+    #[inline]
+    fn history<const CAREFUL: bool>(
+        &self,
+        actor: &mut [f64],
+        critic: &mut [f64],
+        steps: Steps,
+    ) -> bool {
+        let mut finite = true;
+        let (actor_step, critic_step) = (steps.actor * self.scale, steps.critic * self.scale);
+        // `Facl::td_error` evaluated the critic on this firing, so both consequent
+        // vectors have one entry per rule, as the stored traces. One length for all
+        // four lets the compiler check each index once.
+        let rules = self.stored_actor.len();
+        let (actor, critic) = (&mut actor[..rules], &mut critic[..rules]);
+        let (stored_actor, stored_critic) =
+            (&self.stored_actor[..rules], &self.stored_critic[..rules]);
+        if 4 * self.active.len() >= rules {
+            let consequents = actor.iter_mut().zip(critic.iter_mut());
+            let traces = stored_actor.iter().zip(stored_critic);
+            for ((w, theta), (za, zc)) in consequents.zip(traces) {
+                *w += actor_step * za;
+                *theta += critic_step * zc;
+                if CAREFUL {
+                    finite &= w.is_finite() & theta.is_finite();
+                }
+            }
+            return finite;
+        }
+        for &l in &self.active {
+            let w = actor[l] + actor_step * stored_actor[l];
+            let theta = critic[l] + critic_step * stored_critic[l];
+            actor[l] = w;
+            critic[l] = theta;
+            if CAREFUL {
+                finite &= w.is_finite() & theta.is_finite();
+            }
+        }
+        finite
+    }
+
     /// Accumulating traces: the step of rule `l` is `step * (history + fresh)`,
-    /// applied as its two parts. The history part goes to every live rule (fired or
-    /// not); the fresh part `phi_l` (`eps phi_l`) to the fired rules, in `Facl`'s
-    /// order. Repeated entries of a rule simply add.
+    /// applied as its two parts: the history part by [`Traces::history`], the fresh
+    /// part `phi_l` (`eps phi_l`) to the fired rules, in `Facl`'s order. Repeated
+    /// entries of a rule simply add.
     #[inline]
     fn accumulating<const CAREFUL: bool>(
         &mut self,
@@ -353,32 +407,19 @@ impl Traces {
         actor: &mut [f64],
         critic: &mut [f64],
         steps: Steps,
+        unscale: f64,
     ) -> bool {
-        let mut finite = true;
-        let (actor_step, critic_step) = (steps.actor * self.scale, steps.critic * self.scale);
-        // `Facl::td_error` evaluated the critic on this firing, so every fired rule
-        // indexes the per-rule vectors; `active` holds rule indices.
-        for &l in &self.active {
-            let [za, zc] = self.stored[l];
-            let w = actor[l] + actor_step * za;
-            let theta = critic[l] + critic_step * zc;
-            actor[l] = w;
-            critic[l] = theta;
-            if CAREFUL {
-                finite &= w.is_finite() & theta.is_finite();
-            }
-        }
-        let unscale = 1.0 / self.scale;
+        let mut finite = self.history::<CAREFUL>(actor, critic, steps);
         for &(l, phi) in firing.rules() {
             let w = actor[l] + steps.fresh_actor * phi;
             let theta = critic[l] + steps.critic * phi;
-            let z = &mut self.stored[l];
-            z[0] += steps.eps * phi * unscale;
-            z[1] += phi * unscale;
+            let (za, zc) = (&mut self.stored_actor[l], &mut self.stored_critic[l]);
+            *za += steps.eps * phi * unscale;
+            *zc += phi * unscale;
             actor[l] = w;
             critic[l] = theta;
             if CAREFUL {
-                finite &= w.is_finite() & theta.is_finite() & z[0].is_finite() & z[1].is_finite();
+                finite &= w.is_finite() & theta.is_finite() & za.is_finite() & zc.is_finite();
             }
             let slot = &mut self.slots[l];
             if !slot.live {
@@ -389,9 +430,11 @@ impl Traces {
         finite
     }
 
-    /// Replacing traces: each fired rule (with its total strength) either takes the
-    /// fresh trace or keeps its decayed history; then the other live rules take
-    /// their history's step.
+    /// Replacing traces: every live rule takes its history's step (as for
+    /// accumulating traces); then each fired rule, with its total strength, either
+    /// keeps that decayed history or has its traces replaced by the fresh ones, its
+    /// step becoming `step * fresh` (the history part taken back as
+    /// `step * (fresh - history)`; without history, exactly `Facl`'s update).
     #[inline]
     fn replacing<const CAREFUL: bool>(
         &mut self,
@@ -399,6 +442,7 @@ impl Traces {
         actor: &mut [f64],
         critic: &mut [f64],
         steps: Steps,
+        unscale: f64,
     ) -> bool {
         let (step, scale) = (self.step, self.scale);
         self.fired.clear();
@@ -412,47 +456,38 @@ impl Traces {
                 self.fired.push(l);
             }
         }
-        let mut finite = true;
-        let unscale = 1.0 / scale;
+        let mut finite = self.history::<CAREFUL>(actor, critic, steps);
         for &l in &self.fired {
             let slot = &mut self.slots[l];
-            let z = &mut self.stored[l];
             let phi = slot.fresh;
-            let (history_a, history_c) = (scale * z[0], scale * z[1]);
-            let (w, theta) = if !slot.live || phi >= history_c {
-                // A fresh trace: eq. (12)'s one-step update, in `Facl`'s order.
-                *z = [steps.eps * phi * unscale, phi * unscale];
+            let (history_a, history_c) =
+                (scale * self.stored_actor[l], scale * self.stored_critic[l]);
+            if slot.live && phi < history_c {
+                // The decayed history stays, and so does the step it took.
+                continue;
+            }
+            let fresh_a = steps.eps * phi;
+            let (w, theta) = if slot.live {
+                (
+                    actor[l] + steps.actor * (fresh_a - history_a),
+                    critic[l] + steps.critic * (phi - history_c),
+                )
+            } else {
+                // No history: eq. (12)'s one-step update, in `Facl`'s order.
+                slot.live = true;
+                self.active.push(l);
                 (
                     actor[l] + steps.fresh_actor * phi,
                     critic[l] + steps.critic * phi,
                 )
-            } else {
-                (
-                    actor[l] + steps.actor * history_a,
-                    critic[l] + steps.critic * history_c,
-                )
             };
+            let (za, zc) = (fresh_a * unscale, phi * unscale);
+            self.stored_actor[l] = za;
+            self.stored_critic[l] = zc;
             actor[l] = w;
             critic[l] = theta;
             if CAREFUL {
-                finite &= w.is_finite() & theta.is_finite() & z[0].is_finite() & z[1].is_finite();
-            }
-            if !slot.live {
-                slot.live = true;
-                self.active.push(l);
-            }
-        }
-        let (actor_step, critic_step) = (steps.actor * scale, steps.critic * scale);
-        for &l in &self.active {
-            if self.slots[l].stamp != step {
-                let [za, zc] = self.stored[l];
-                let w = actor[l] + actor_step * za;
-                let theta = critic[l] + critic_step * zc;
-                actor[l] = w;
-                critic[l] = theta;
-                if CAREFUL {
-                    finite &= w.is_finite() & theta.is_finite();
-                }
+                finite &= w.is_finite() & theta.is_finite() & za.is_finite() & zc.is_finite();
             }
         }
         finite
@@ -469,14 +504,15 @@ impl Traces {
         let mut kept = 0;
         for i in 0..self.active.len() {
             let l = self.active[i];
-            let [za, zc] = self.stored[l];
-            let (za, zc) = (scale * za, scale * zc);
+            let (za, zc) = (scale * self.stored_actor[l], scale * self.stored_critic[l]);
             if za.abs() < TRACE_CUTOFF && zc.abs() < TRACE_CUTOFF {
-                self.stored[l] = [0.0; 2];
+                self.stored_actor[l] = 0.0;
+                self.stored_critic[l] = 0.0;
                 self.slots[l].live = false;
                 continue;
             }
-            self.stored[l] = [za, zc];
+            self.stored_actor[l] = za;
+            self.stored_critic[l] = zc;
             actor_max = actor_max.max(za.abs());
             critic_max = critic_max.max(zc.abs());
             self.active[kept] = l;
@@ -493,7 +529,8 @@ impl Traces {
         let b = &mut self.backup;
         b.actor.copy_from_slice(actor);
         b.critic.copy_from_slice(critic);
-        b.stored.copy_from_slice(&self.stored);
+        b.stored_actor.copy_from_slice(&self.stored_actor);
+        b.stored_critic.copy_from_slice(&self.stored_critic);
         b.slots.copy_from_slice(&self.slots);
         b.active.clear();
         b.active.extend_from_slice(&self.active);
@@ -506,7 +543,8 @@ impl Traces {
         let b = &self.backup;
         actor.copy_from_slice(&b.actor);
         critic.copy_from_slice(&b.critic);
-        self.stored.copy_from_slice(&b.stored);
+        self.stored_actor.copy_from_slice(&b.stored_actor);
+        self.stored_critic.copy_from_slice(&b.stored_critic);
         self.slots.copy_from_slice(&b.slots);
         self.active.clear();
         self.active.extend_from_slice(&b.active);
@@ -516,10 +554,10 @@ impl Traces {
 
     /// The first non-finite value in rule order, trace before consequent.
     fn first_bad(&self, actor: &[f64], critic: &[f64]) -> Error {
-        let first_bad = self.stored.iter().enumerate().find_map(|(l, z)| {
+        let first_bad = (0..actor.len()).find_map(|l| {
             [
-                (Quantity::ActorTrace, self.scale * z[0]),
-                (Quantity::CriticTrace, self.scale * z[1]),
+                (Quantity::ActorTrace, self.scale * self.stored_actor[l]),
+                (Quantity::CriticTrace, self.scale * self.stored_critic[l]),
                 (Quantity::ActorConsequent, actor[l]),
                 (Quantity::CriticConsequent, critic[l]),
             ]
@@ -1144,13 +1182,15 @@ mod tests {
                 let t = &l.traces;
                 let b = &t.backup;
                 [
-                    t.stored.as_ptr() as usize,
+                    t.stored_actor.as_ptr() as usize,
+                    t.stored_critic.as_ptr() as usize,
                     t.slots.as_ptr() as usize,
                     t.active.as_ptr() as usize,
                     t.fired.as_ptr() as usize,
                     b.actor.as_ptr() as usize,
                     b.critic.as_ptr() as usize,
-                    b.stored.as_ptr() as usize,
+                    b.stored_actor.as_ptr() as usize,
+                    b.stored_critic.as_ptr() as usize,
                     b.slots.as_ptr() as usize,
                     b.active.as_ptr() as usize,
                 ]

@@ -1,0 +1,117 @@
+//! FACL(lambda) against one-step FACL, interleaved: the same `act` + `learn` loops
+//! as `step.rs`, run round-robin in chunks of 5,000 steps, keeping each learner's
+//! fastest chunk (nanoseconds per step) and the ratios.
+//!
+//! Criterion measures one benchmark after another, so on a shared machine two
+//! medians can see different loads; here every learner sees the same moments, and
+//! the minimum over 300 chunks of about a millisecond is a chunk that ran without
+//! preemption. Run with `cargo bench -p skfacl-facl --bench interleaved`.
+
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use skfacl_facl::{
+    Facl, FaclLambda, FaclLambdaParams, FaclValidParams, Learner, RuleGrid, TraceKind, Transition,
+};
+use std::hint::black_box;
+use std::time::Instant;
+
+const CHUNK: usize = 5_000;
+const ROUNDS: usize = 300;
+
+/// A learner in the middle of its loop over `states`.
+struct Loop<L> {
+    learner: L,
+    rng: ChaCha8Rng,
+    next: usize,
+}
+
+impl<L: Learner> Loop<L>
+where
+    L::Error: std::fmt::Debug,
+{
+    fn new(learner: L) -> Self {
+        Self {
+            learner,
+            rng: ChaCha8Rng::seed_from_u64(1),
+            next: 0,
+        }
+    }
+
+    /// `CHUNK` steps; returns nanoseconds per step.
+    fn chunk(&mut self, states: &[[f64; 3]], episodic: bool) -> f64 {
+        let start = Instant::now();
+        for _ in 0..CHUNK {
+            let i = self.next;
+            if episodic && i == 0 {
+                self.learner.start_episode();
+            }
+            let terminal = episodic && i + 1 == states.len();
+            let (s, next) = (&states[i], &states[(i + 1) % states.len()]);
+            self.next = (i + 1) % states.len();
+            let action = self.learner.act(black_box(s), &mut self.rng).expect("act");
+            let reward = match (episodic, terminal) {
+                (true, true) => -next[0].abs(),
+                (true, false) => 0.0,
+                (false, _) => -0.01 * next[0].abs(),
+            };
+            let t = Transition::new(s, action, reward, black_box(next), terminal);
+            black_box(self.learner.learn(&t).expect("learn"));
+        }
+        start.elapsed().as_nanos() as f64 / CHUNK as f64
+    }
+}
+
+/// `step.rs`'s scattered cycle of 64 states.
+fn cycle() -> Vec<[f64; 3]> {
+    (0..64)
+        .map(|i| {
+            let x = i as f64 * 0.7;
+            [11.0 * x.sin(), 1.1 * (1.3 * x).cos(), 1.1 * (0.7 * x).sin()]
+        })
+        .collect()
+}
+
+/// `step.rs`'s smooth episode of 200 states.
+fn episode() -> Vec<[f64; 3]> {
+    (0..200)
+        .map(|t| {
+            let t = t as f64;
+            [
+                10.0 - 0.1 * t,
+                0.8 * (t / 25.0).sin(),
+                0.8 * (t / 17.0).cos(),
+            ]
+        })
+        .collect()
+}
+
+fn main() {
+    println!("ns per act + learn step, fastest of {ROUNDS} interleaved chunks of {CHUNK}");
+    for (name, states, episodic) in [("cycle", cycle(), false), ("episode", episode(), true)] {
+        for sets in [3usize, 7] {
+            let grid = RuleGrid::uniform(&[(-10.0, 10.0), (-1.0, 1.0), (-1.0, 1.0)], sets)
+                .expect("valid grid");
+            let traced = |trace| {
+                let params = FaclLambdaParams::default().with_trace(trace).check();
+                FaclLambda::new(grid.clone(), params.expect("valid"))
+            };
+            let mut facl = Loop::new(Facl::new(grid.clone(), FaclValidParams::default()));
+            let mut accumulating = Loop::new(traced(TraceKind::Accumulating));
+            let mut replacing = Loop::new(traced(TraceKind::Replacing));
+            let mut best = [f64::INFINITY; 3];
+            for _ in 0..ROUNDS {
+                best[0] = best[0].min(facl.chunk(&states, episodic));
+                best[1] = best[1].min(accumulating.chunk(&states, episodic));
+                best[2] = best[2].min(replacing.chunk(&states, episodic));
+            }
+            println!(
+                "{name:7} 3x{sets}: facl {:6.1}  accumulating {:6.1} ({:.2}x)  replacing {:6.1} ({:.2}x)",
+                best[0],
+                best[1],
+                best[1] / best[0],
+                best[2],
+                best[2] / best[0]
+            );
+        }
+    }
+}
