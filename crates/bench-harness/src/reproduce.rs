@@ -65,13 +65,13 @@ pub struct ReproduceOptions {
 }
 
 impl ReproduceOptions {
-    /// The full reproduction: 50,000 episodes, 3 seeds, 5 sweep seeds.
+    /// The full reproduction: 50,000 episodes, 3 seeds, 3 sweep seeds.
     pub fn full(out: impl Into<PathBuf>) -> Self {
         Self {
             out: out.into(),
             episodes: 50_000,
             seeds: 3,
-            sweep_seeds: 5,
+            sweep_seeds: 3,
             evaluations: 100,
         }
     }
