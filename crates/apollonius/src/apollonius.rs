@@ -427,7 +427,15 @@ mod tests {
         // Angles within a few ulps of asin(zeta), of pi / 2 and of 0, where the
         // shortcut must hand over to the exact comparison.
         let mut checked = 0;
-        for zeta in [1e-300, 1e-9, 0.1, 0.5, 0.9, 0.999_999, 1.0 - f64::EPSILON / 2.0] {
+        for zeta in [
+            1e-300,
+            1e-9,
+            0.1,
+            0.5,
+            0.9,
+            0.999_999,
+            1.0 - f64::EPSILON / 2.0,
+        ] {
             let edge = f64::asin(zeta);
             for center in [edge, FRAC_PI_2, 0.0, 1.0] {
                 for k in -40i32..=40 {
@@ -523,7 +531,10 @@ mod tests {
                 "{e:?}"
             );
             assert_eq!(
-                solution.as_ref().map(|s| s.heading.to_bits()).map_err(Clone::clone),
+                solution
+                    .as_ref()
+                    .map(|s| s.heading.to_bits())
+                    .map_err(Clone::clone),
                 plain_eq24(&law, &e).map(f64::to_bits)
             );
             if let Ok(s) = solution {

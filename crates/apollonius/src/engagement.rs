@@ -436,12 +436,7 @@ mod tests {
             let mut e = sample();
             *field(&mut e) = -f64::MAX;
             let signed = ["pursuer_speed", "evader_speed", "dt"].contains(&name);
-            assert_eq!(
-                e.check().is_err(),
-                signed,
-                "{name} = -MAX: {:?}",
-                e.check()
-            );
+            assert_eq!(e.check().is_err(), signed, "{name} = -MAX: {:?}", e.check());
             *field(&mut e) = -0.0;
             assert_eq!(e.check(), Ok(()), "{name} = -0");
         }
@@ -449,7 +444,10 @@ mod tests {
         let mut e = sample();
         e.pursuer_speed = -1.0;
         e.dt = f64::NAN;
-        assert!(matches!(e.check(), Err(Error::NonFinite { field: "dt", .. })));
+        assert!(matches!(
+            e.check(),
+            Err(Error::NonFinite { field: "dt", .. })
+        ));
     }
 
     #[test]

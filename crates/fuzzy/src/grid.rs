@@ -562,8 +562,12 @@ mod tests {
 
     fn partition() -> impl Strategy<Value = Partition> {
         prop_oneof![
-            (-5.0..5.0f64, 0.1..10.0f64, 2usize..=6)
-                .prop_map(|(lo, w, n)| Partition::uniform(lo, lo + w, n).unwrap()),
+            (-5.0..5.0f64, 0.1..10.0f64, 2usize..=6).prop_map(|(lo, w, n)| Partition::uniform(
+                lo,
+                lo + w,
+                n
+            )
+            .unwrap()),
             prop::collection::vec(0.1..3.0f64, 1..5).prop_map(|gaps| {
                 let peaks = gaps
                     .iter()

@@ -609,7 +609,10 @@ mod tests {
         }
         // Two steps along +x at 20, then two along +y.
         let e = g.observation().evader.position;
-        assert!((e.x - 40.0).abs() < 1e-12 && (e.y - 40.0).abs() < 1e-12, "{e:?}");
+        assert!(
+            (e.x - 40.0).abs() < 1e-12 && (e.y - 40.0).abs() < 1e-12,
+            "{e:?}"
+        );
         g.reset(0).unwrap();
         g.step(&[PI]).unwrap();
         assert_eq!(g.observation().evader.position, Point2::new(20.0, 0.0));
