@@ -26,7 +26,7 @@ fn bench_sets(c: &mut Criterion) {
         group.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, _| {
             let mut i = 0;
             b.iter(|| {
-                i = (i + 1) % xs.len();
+                i = (i + 1) & 63; // 64 states: a mask, not a division
                 grid.fire(black_box(&xs[i]), &mut firing).expect("fire");
                 black_box(firing.output(&w).expect("output"))
             });
@@ -45,7 +45,7 @@ fn bench_inputs(c: &mut Criterion) {
         group.bench_with_input(BenchmarkId::from_parameter(k), &k, |b, _| {
             let mut i = 0;
             b.iter(|| {
-                i = (i + 1) % xs.len();
+                i = (i + 1) & 63; // 64 states: a mask, not a division
                 grid.fire(black_box(&xs[i]), &mut firing).expect("fire");
                 black_box(firing.output(&w).expect("output"))
             });
