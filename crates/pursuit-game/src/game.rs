@@ -17,6 +17,7 @@ use crate::trajectory::{Pose, Trajectory};
 
 /// Wraps an angle into `(-pi, pi]`. Idempotent: angles already in range are
 /// returned unchanged (bit for bit).
+#[inline]
 pub fn wrap_angle(angle: f64) -> f64 {
     if angle > -PI && angle <= PI {
         return angle;
@@ -418,11 +419,17 @@ impl PursuitGame {
             let p1 = p.position + velocity * dt;
             let d1 = (p1 - e1).norm();
 
-            let (s, d_segment) = closest_approach(dp, dv, dt);
-            if d_segment < m.min_distance_exact {
-                m.min_distance_exact = d_segment;
-                // `t0 + dt` may round above `t1 = (k + 1) dt`.
-                m.time_of_min_exact = (t0 + s).min(t1);
+            // Moving apart (or level) over the step, `dp . dv >= 0`: the segment is
+            // closest at its start, `|dp|`, which is the previous sample bit for bit
+            // (the same difference) and so not below the running minimum. The
+            // division and the square root are only needed when closing.
+            if dp.dot(&dv) < 0.0 {
+                let (s, d_segment) = closest_approach(dp, dv, dt);
+                if d_segment < m.min_distance_exact {
+                    m.min_distance_exact = d_segment;
+                    // `t0 + dt` may round above `t1 = (k + 1) dt`.
+                    m.time_of_min_exact = (t0 + s).min(t1);
+                }
             }
             // The end point is part of the segment; taking it from the sampled value
             // too keeps `exact <= sampled` even under rounding.
@@ -465,6 +472,7 @@ impl PursuitGame {
     }
 }
 
+#[inline]
 fn heading_vector(heading: f64) -> Vector2<f64> {
     let (s, c) = heading.sin_cos();
     Vector2::new(c, s)

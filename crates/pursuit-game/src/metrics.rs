@@ -19,6 +19,7 @@ use serde::{Deserialize, Serialize};
 /// let (s, d) = closest_approach(Vector2::new(10.0, 0.0), Vector2::new(-4.0, 0.0), 5.0);
 /// assert_eq!((s, d), (2.5, 0.0));
 /// ```
+#[inline]
 pub fn closest_approach(dp: Vector2<f64>, dv: Vector2<f64>, dt: f64) -> (f64, f64) {
     let speed2 = dv.norm_squared();
     let s = if speed2 > 0.0 {
@@ -32,6 +33,7 @@ pub fn closest_approach(dp: Vector2<f64>, dv: Vector2<f64>, dt: f64) -> (f64, f6
 /// First time `s in [0, dt]` at which `|dp + s dv| <= radius`, if any (the smaller
 /// root of `|dv|^2 s^2 + 2 dp.dv s + |dp|^2 - radius^2 = 0`, or 0 when already
 /// within `radius`).
+#[inline]
 pub fn first_contact(dp: Vector2<f64>, dv: Vector2<f64>, dt: f64, radius: f64) -> Option<f64> {
     let c = dp.norm_squared() - radius * radius;
     if c <= 0.0 {
