@@ -18,7 +18,6 @@ use std::f64::consts::{PI, TAU};
 /// assert!((wrap_angle(3.0 * PI / 2.0) + PI / 2.0).abs() < 1e-12);
 /// assert!(wrap_angle(f64::NAN).is_nan());
 /// ```
-#[inline]
 #[must_use]
 pub fn wrap_angle(a: f64) -> f64 {
     if a > -PI && a <= PI {

@@ -293,46 +293,6 @@ impl Engagement {
         }))
     }
 
-    /// As [`sight`](Self::sight), without the angle: the unit vector and the distance,
-    /// which is `sqrt(x^2 + y^2)` where that can neither overflow nor lose precision
-    /// to underflow (components up to `1e150` in size, the larger at least `1e-150`),
-    /// and `hypot` otherwise. The same errors.
-    #[inline]
-    pub(crate) fn separation(&self) -> Result<Option<Separation>, Error> {
-        let r = self.relative_position();
-        if !r.x.is_finite() {
-            return Err(Error::Overflow {
-                quantity: "evader.x - pursuer.x",
-                value: r.x,
-            });
-        }
-        if !r.y.is_finite() {
-            return Err(Error::Overflow {
-                quantity: "evader.y - pursuer.y",
-                value: r.y,
-            });
-        }
-        if r.x == 0.0 && r.y == 0.0 {
-            return Ok(None);
-        }
-        let larger = r.x.abs().max(r.y.abs());
-        let distance = if (1e-150..=1e150).contains(&larger) {
-            (r.x * r.x + r.y * r.y).sqrt()
-        } else {
-            r.x.hypot(r.y)
-        };
-        if !distance.is_finite() {
-            return Err(Error::Overflow {
-                quantity: "|evader - pursuer|",
-                value: distance,
-            });
-        }
-        Ok(Some(Separation {
-            unit: r / distance,
-            distance,
-        }))
-    }
-
     /// As [`sight`](Self::sight), without the distance and the unit vector (and so
     /// without `hypot` unless the distance may overflow); the same errors.
     #[inline]
@@ -372,16 +332,6 @@ impl Engagement {
     }
 }
 
-/// `E - P` of a checked engagement with distinct positions, as a unit vector and a
-/// distance (no angle).
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct Separation {
-    /// Unit vector from pursuer to evader.
-    pub unit: Vector2<f64>,
-    /// `|PE|`, finite and > 0.
-    pub distance: f64,
-}
-
 /// The line of sight of a checked engagement with distinct positions whose distance
 /// fits in an `f64`, before the distance is computed.
 #[derive(Debug, Clone, Copy)]
@@ -401,7 +351,6 @@ impl Bearing {
 }
 
 /// The unit vector `(cos theta, sin theta)`.
-#[inline]
 #[must_use]
 pub fn heading_vector(theta: f64) -> Vector2<f64> {
     let (s, c) = theta.sin_cos();
