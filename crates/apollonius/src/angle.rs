@@ -18,6 +18,7 @@ use std::f64::consts::{PI, TAU};
 /// assert!((wrap_angle(3.0 * PI / 2.0) + PI / 2.0).abs() < 1e-12);
 /// assert!(wrap_angle(f64::NAN).is_nan());
 /// ```
+#[inline]
 #[must_use]
 pub fn wrap_angle(a: f64) -> f64 {
     if a > -PI && a <= PI {
@@ -37,9 +38,17 @@ pub fn wrap_angle(a: f64) -> f64 {
             a
         }
     } else {
-        a.rem_euclid(TAU)
+        remainder_far(a)
     };
     if r > PI { r - TAU } else { r }
+}
+
+/// `a.rem_euclid(TAU)`, out of line: kept as a call, the `fmod` is not hoisted out
+/// of a caller's loop and evaluated speculatively for angles that never need it.
+#[cold]
+#[inline(never)]
+fn remainder_far(a: f64) -> f64 {
+    a.rem_euclid(TAU)
 }
 
 /// Signed difference `a - b` wrapped to `(-pi, pi]`: how far to turn from `b` to `a`.

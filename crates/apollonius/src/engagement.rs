@@ -106,6 +106,7 @@ impl Engagement {
     }
 
     /// `E - P`, the line-of-sight vector.
+    #[inline]
     #[must_use]
     pub fn relative_position(&self) -> Vector2<f64> {
         self.evader - self.pursuer
@@ -351,6 +352,7 @@ impl Bearing {
 }
 
 /// The unit vector `(cos theta, sin theta)`.
+#[inline]
 #[must_use]
 pub fn heading_vector(theta: f64) -> Vector2<f64> {
     let (s, c) = theta.sin_cos();

@@ -87,21 +87,25 @@ impl Firing {
     }
 
     /// The fired rules.
+    #[inline]
     pub fn rules(&self) -> &[(usize, f64)] {
         &self.rules[..self.len]
     }
 
     /// Number of fired rules.
+    #[inline]
     pub fn len(&self) -> usize {
         self.len
     }
 
     /// True when nothing has been fired yet.
+    #[inline]
     pub fn is_empty(&self) -> bool {
         self.len == 0
     }
 
     /// Rule count of the system that filled the buffer.
+    #[inline]
     pub fn num_rules(&self) -> usize {
         self.num_rules
     }

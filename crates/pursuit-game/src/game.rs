@@ -29,7 +29,7 @@ pub fn wrap_angle(angle: f64) -> f64 {
     } else if (-2.5 * PI..=-PI).contains(&angle) {
         -1.0
     } else {
-        (angle / TAU).round()
+        turns_far(angle)
     };
     let wrapped = angle - TAU * turns;
     if wrapped <= -PI {
@@ -39,6 +39,14 @@ pub fn wrap_angle(angle: f64) -> f64 {
     } else {
         wrapped
     }
+}
+
+/// `(angle / TAU).round()`, out of line: kept as a call, the `round` is not hoisted
+/// out of a caller's loop and evaluated speculatively for angles that never need it.
+#[cold]
+#[inline(never)]
+fn turns_far(angle: f64) -> f64 {
+    (angle / TAU).round()
 }
 
 /// Position, heading and (true) speed of an agent.
