@@ -70,6 +70,10 @@ pub struct Facl<F: FuzzyInference = RuleGrid> {
     next_state: Vec<f64>,
     /// `(rule, w_l, theta_l)` before an update, to restore on divergence.
     undo: Vec<(usize, f64, f64)>,
+    /// `V(s)` of the cached state under the current critic, computed by `act`
+    /// together with the greedy action and used by the `learn` that follows.
+    /// Cleared whenever the firing or the critic changes.
+    value: Option<f64>,
 }
 
 /// Same length and same bits (so `-0.0 != 0.0` and NaN never matches by accident).
@@ -109,6 +113,7 @@ impl<F: FuzzyInference> Facl<F> {
             cached: false,
             next_state: Vec::with_capacity(inputs),
             undo: vec![(0, 0.0, 0.0); max_fired],
+            value: None,
         }
     }
 
@@ -177,6 +182,7 @@ impl<F: FuzzyInference> Facl<F> {
     pub fn set_critic(&mut self, critic: &[f64]) -> Result<(), Error> {
         check_consequents("critic", critic, self.fis.num_rules())?;
         self.critic.copy_from_slice(critic);
+        self.value = None;
         Ok(())
     }
 
@@ -220,6 +226,7 @@ impl<F: FuzzyInference> Facl<F> {
         }
         // A failed `fire` may leave the buffer half written.
         self.cached = false;
+        self.value = None;
         self.fis
             .fire(state, &mut self.firing)
             .map_err(|source| Error::State { which, source })?;
@@ -263,7 +270,10 @@ impl<F: FuzzyInference> Facl<F> {
                 })?;
             self.next_firing.output(&self.critic)?
         };
-        let value = self.firing.output(&self.critic)?;
+        let value = match self.value.take() {
+            Some(value) => value,
+            None => self.firing.output(&self.critic)?,
+        };
         let delta = t.reward + self.params.gamma() * value_next - value;
         if !delta.is_finite() {
             return Err(Error::Diverged {
@@ -279,9 +289,14 @@ impl<F: FuzzyInference> Facl<F> {
     /// state, so the next `act` does not fuzzify it.
     #[inline]
     pub(crate) fn advance(&mut self, t: &Transition<'_>) {
+        self.value = None;
         if !t.terminal {
-            self.next_state.clear();
-            self.next_state.extend_from_slice(t.next_state);
+            if self.next_state.len() == t.next_state.len() {
+                self.next_state.copy_from_slice(t.next_state);
+            } else {
+                self.next_state.clear();
+                self.next_state.extend_from_slice(t.next_state);
+            }
             std::mem::swap(&mut self.firing, &mut self.next_firing);
             std::mem::swap(&mut self.cached_state, &mut self.next_state);
         }
@@ -291,6 +306,7 @@ impl<F: FuzzyInference> Facl<F> {
     /// an update that is not eq. (12)'s.
     #[inline]
     pub(crate) fn firing_and_consequents(&mut self) -> (&Firing, &mut [f64], &mut [f64]) {
+        self.value = None;
         (&self.firing, &mut self.actor, &mut self.critic)
     }
 
@@ -363,7 +379,9 @@ impl<F: FuzzyInference> Learner for Facl<F> {
     #[inline]
     fn act<R: rand::Rng + ?Sized>(&mut self, state: &[f64], rng: &mut R) -> Result<Action, Error> {
         self.fire_cached(state, "state")?;
-        let greedy = self.firing.output(&self.actor)?;
+        // V(s) comes in the same pass, for the `learn` that usually follows.
+        let (greedy, value) = self.firing.output_pair(&self.actor, &self.critic)?;
+        self.value = Some(value);
         let z: f64 = StandardNormal.sample(rng);
         let explored = greedy + self.params.sigma() * z;
         for value in [greedy, explored] {
@@ -560,6 +578,40 @@ mod tests {
         assert_eq!(delta, -1.125);
         assert_eq!(facl.actor(), &[0.1, 0.2 - 0.0703125, 0.3 - 0.0703125]);
         assert_eq!(facl.critic(), &[1.0, 1.71875, 3.71875]);
+    }
+
+    #[test]
+    fn the_value_kept_by_act_follows_critic_and_state_changes() {
+        let params = FaclParams::default()
+            .with_critic_rate(0.5)
+            .with_actor_rate(0.25)
+            .with_gamma(0.5)
+            .check()
+            .unwrap();
+        let mut rng = ChaCha8Rng::seed_from_u64(9);
+        let mut facl =
+            Facl::with_consequents(grid1(), params, &[0.1, 0.2, 0.3], &[1.0, 2.0, 4.0]).unwrap();
+        // act at 0.5 keeps V(0.5) = 3 under the critic [1, 2, 4] ...
+        let action = facl.act(&[0.5], &mut rng).unwrap();
+        // ... which a new critic makes stale: V(0.5) = 6, V(-0.25) = 2 under
+        // [2, 2, 10], so delta = 1 + 0.5 * 2 - 6 (the stale V would give -1).
+        facl.set_critic(&[2.0, 2.0, 10.0]).unwrap();
+        let t = Transition::new(&[0.5], action, 1.0, &[-0.25], false);
+        assert_eq!(facl.learn(&t).unwrap(), -4.0);
+        // act at one state, learn from another: V of the learned-from state is used.
+        let mut other =
+            Facl::with_consequents(grid1(), params, &[0.1, 0.2, 0.3], &[1.0, 2.0, 4.0]).unwrap();
+        let _ = other.act(&[-0.25], &mut rng).unwrap();
+        let t = Transition::new(&[0.5], action, 1.0, &[-0.25], false);
+        // V(0.5) = 3, V(-0.25) = 1.75: delta = 1 + 0.875 - 3.
+        assert_eq!(other.learn(&t).unwrap(), -1.125);
+        // The same step through `act` at the learned-from state gives the same delta.
+        let mut via_act =
+            Facl::with_consequents(grid1(), params, &[0.1, 0.2, 0.3], &[1.0, 2.0, 4.0]).unwrap();
+        let _ = via_act.act(&[0.5], &mut rng).unwrap();
+        assert_eq!(via_act.learn(&t).unwrap(), -1.125);
+        assert_eq!(via_act.critic(), other.critic());
+        assert_eq!(via_act.actor(), other.actor());
     }
 
     #[test]

@@ -126,11 +126,48 @@ impl Firing {
         if self.len == 0 {
             return Err(Error::EmptyFiring);
         }
-        Ok(self
-            .rules()
-            .iter()
-            .map(|&(l, phi)| phi * consequents[l])
-            .sum())
+        // In order, as `iter().sum()` would add (from -0.0), four terms per pass to
+        // spend fewer instructions on the loop itself.
+        let rules = self.rules();
+        let mut sum = -0.0;
+        let mut quads = rules.chunks_exact(4);
+        for q in &mut quads {
+            sum += q[0].1 * consequents[q[0].0];
+            sum += q[1].1 * consequents[q[1].0];
+            sum += q[2].1 * consequents[q[2].0];
+            sum += q[3].1 * consequents[q[3].0];
+        }
+        for &(l, phi) in quads.remainder() {
+            sum += phi * consequents[l];
+        }
+        Ok(sum)
+    }
+
+    /// Two zero-order TSK outputs over the same firing in one pass, for example the
+    /// actor (eq. 5) and the critic (eq. 10) of FACL; each is added in the same order
+    /// as [`Firing::output`], so the results are bit-identical to two calls.
+    ///
+    /// # Errors
+    /// As [`Firing::output`], for either vector.
+    #[inline]
+    pub fn output_pair(&self, first: &[f64], second: &[f64]) -> Result<(f64, f64), Error> {
+        for consequents in [first, second] {
+            if consequents.len() != self.num_rules {
+                return Err(Error::ConsequentLength {
+                    expected: self.num_rules,
+                    got: consequents.len(),
+                });
+            }
+        }
+        if self.len == 0 {
+            return Err(Error::EmptyFiring);
+        }
+        let (mut a, mut b) = (-0.0, -0.0);
+        for &(l, phi) in self.rules() {
+            a += phi * first[l];
+            b += phi * second[l];
+        }
+        Ok((a, b))
     }
 
     /// Adds `scale * phi_l` to `target[l]` for every fired rule: the gradient step of
@@ -191,6 +228,9 @@ pub struct RuleGrid {
     /// What [`RuleGrid::fire`] reads per input, packed together (derived from
     /// `inputs` and `strides`, so it never disagrees with them).
     axes: Vec<Axis>,
+    /// Every partition has evenly spaced peaks: the firing loop needs no per-input
+    /// branch.
+    all_uniform: bool,
 }
 
 impl Axis {
@@ -200,19 +240,27 @@ impl Axis {
     /// at the upper end set `n - 1` is reported with `frac = 0` instead of set
     /// `n - 2` with `frac = 1`. `x` must not be NaN.
     #[inline(always)]
-    fn locate(&self, p: &Partition, x: f64) -> (usize, f64) {
-        match self.uniform {
-            Some((lo, step, last)) => {
-                // `t` is not NaN and lies in `[0, n - 1]`, so the cast is exact and
-                // so is `t - i` (Sterbenz: `i <= t < 2 i` for `i >= 1`).
-                let t = ((x - lo) / step).clamp(0.0, last);
-                let i = t as i64;
-                (i as usize, t - i as f64)
-            }
-            None => match p.active_unchecked_nan(x) {
+    fn locate<const UNIFORM: bool>(&self, p: &Partition, x: f64) -> (usize, f64) {
+        if UNIFORM || self.uniform {
+            // `t` is not NaN and lies in `[0, n - 1]`, so the cast is exact and
+            // so is `t - i` (Sterbenz: `i <= t < 2 i` for `i >= 1`).
+            // Dividing by a power of two is multiplying by its reciprocal, exactly;
+            // any other `step` is divided by, so hand-computable values (6 / 10 =
+            // 0.6) come out exact.
+            let offset = x - self.lo;
+            let scaled = if self.pow2 {
+                offset * self.inv_step
+            } else {
+                offset / self.step
+            };
+            let t = scaled.max(0.0).min(self.last);
+            let i = t as i64;
+            (i as usize, t - i as f64)
+        } else {
+            match p.active_unchecked_nan(x) {
                 [(i, _), (_, frac)] if frac < 1.0 => (i, frac),
                 [_, (j, _)] => (j, 0.0),
-            },
+            }
         }
     }
 }
@@ -222,8 +270,27 @@ impl Axis {
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Axis {
     stride: usize,
-    /// `Some((lo, step, n - 1))` for evenly spaced peaks.
-    uniform: Option<(f64, f64, f64)>,
+    /// Evenly spaced peaks: `lo`, `step` and `last = n - 1` give the O(1) lookup
+    /// (unused, and zero, otherwise).
+    uniform: bool,
+    lo: f64,
+    step: f64,
+    last: f64,
+    /// `step` is a power of two whose reciprocal `inv_step` is a normal number, so
+    /// `x * inv_step == x / step` for every `x` (both are the correctly rounded
+    /// `x 2^-k`), and the slow division can be skipped.
+    pow2: bool,
+    inv_step: f64,
+}
+
+/// True when `step` is a power of two with a normal reciprocal.
+fn exact_reciprocal(step: f64) -> bool {
+    const MANTISSA: u64 = (1 << 52) - 1;
+    let inv = 1.0 / step;
+    step.is_normal()
+        && step.to_bits() & MANTISSA == 0
+        && inv.is_normal()
+        && inv.to_bits() & MANTISSA == 0
 }
 
 /// The serialisable description of a [`RuleGrid`]: its partitions, validated on load.
@@ -276,18 +343,29 @@ impl RuleGrid {
         let axes = inputs
             .iter()
             .zip(&strides)
-            .map(|(p, &stride)| Axis {
-                stride,
-                uniform: p
-                    .uniform_lookup()
-                    .map(|(lo, step)| (lo, step, (p.len() - 1) as f64)),
+            .map(|(p, &stride)| {
+                let (lo, step, last) = p.uniform_lookup().map_or((0.0, 0.0, 0.0), |(lo, step)| {
+                    (lo, step, (p.len() - 1) as f64)
+                });
+                let pow2 = exact_reciprocal(step);
+                Axis {
+                    stride,
+                    uniform: p.uniform_lookup().is_some(),
+                    lo,
+                    step,
+                    last,
+                    pow2,
+                    inv_step: if pow2 { 1.0 / step } else { 0.0 },
+                }
             })
-            .collect();
+            .collect::<Vec<Axis>>();
+        let all_uniform = axes.iter().all(|a| a.uniform);
         Ok(Self {
             inputs,
             strides,
             num_rules,
             axes,
+            all_uniform,
         })
     }
 
@@ -409,6 +487,19 @@ impl RuleGrid {
             .collect())
     }
 
+    /// The error [`RuleGrid::check_inputs`] reports for `inputs` (out of line: only
+    /// called once an input is known to be bad).
+    #[cold]
+    #[inline(never)]
+    fn input_error(&self, inputs: &[f64]) -> Error {
+        self.check_inputs(inputs)
+            .err()
+            .unwrap_or(Error::InputCount {
+                expected: self.inputs.len(),
+                got: inputs.len(),
+            })
+    }
+
     #[inline]
     fn check_inputs(&self, inputs: &[f64]) -> Result<(), Error> {
         if inputs.len() != self.inputs.len() {
@@ -439,7 +530,9 @@ impl FuzzyInference for RuleGrid {
 
     #[inline]
     fn fire(&self, inputs: &[f64], firing: &mut Firing) -> Result<(), Error> {
-        self.check_inputs(inputs)?;
+        if inputs.len() != self.inputs.len() {
+            return Err(self.input_error(inputs));
+        }
         let max = 1usize << self.inputs.len();
         if firing.rules.len() < max {
             // A buffer not made by `new_firing`: grow once, then never again.
@@ -447,13 +540,23 @@ impl FuzzyInference for RuleGrid {
         }
         firing.num_rules = self.num_rules;
         let buf = &mut firing.rules[..max];
-        firing.len = match self.axes.len() {
-            1 => self.fire_small::<1, 2>(inputs, buf),
-            2 => self.fire_small::<2, 4>(inputs, buf),
-            3 => self.fire_small::<3, 8>(inputs, buf),
-            4 => self.fire_small::<4, 16>(inputs, buf),
-            _ => self.fire_any(inputs, buf),
+        // The NaN test is inside each path (unrolled for small grids); on a NaN the
+        // buffer is left empty.
+        let fired = match (self.axes.len(), self.all_uniform) {
+            (1, true) => self.fire_small::<1, 2, true>(inputs, buf),
+            (2, true) => self.fire_small::<2, 4, true>(inputs, buf),
+            (3, true) => self.fire_small::<3, 8, true>(inputs, buf),
+            (4, true) => self.fire_small::<4, 16, true>(inputs, buf),
+            (1, false) => self.fire_small::<1, 2, false>(inputs, buf),
+            (2, false) => self.fire_small::<2, 4, false>(inputs, buf),
+            (3, false) => self.fire_small::<3, 8, false>(inputs, buf),
+            (4, false) => self.fire_small::<4, 16, false>(inputs, buf),
+            _ => (!inputs.iter().any(|x| x.is_nan())).then(|| self.fire_any(inputs, buf)),
         };
+        firing.len = fired.unwrap_or(0);
+        if fired.is_none() {
+            return Err(self.input_error(inputs));
+        }
         Ok(())
     }
 }
@@ -465,41 +568,58 @@ impl RuleGrid {
     /// slots come out in the order [`RuleGrid::fire_any`] produces, with the same
     /// products, bit for bit: an input with one set multiplies by exactly 1.
     #[inline(always)]
-    fn fire_small<const K: usize, const N: usize>(
+    fn fire_small<const K: usize, const N: usize, const UNIFORM: bool>(
         &self,
         inputs: &[f64],
         buf: &mut [(usize, f64)],
-    ) -> usize {
+    ) -> Option<usize> {
         let (axes, partitions, inputs, buf) = (
             &self.axes[..K],
             &self.inputs[..K],
             &inputs[..K],
             &mut buf[..N],
         );
-        buf[0] = (0, 1.0);
+        // One test for all inputs (`K` is a constant, so this unrolls); `buf` is
+        // untouched when an input is NaN.
+        if inputs.iter().fold(false, |nan, x| nan | x.is_nan()) {
+            return None;
+        }
+        // The expansion lives in locals (registers once unrolled), not in `buf`.
+        let mut rules = [0usize; N];
+        let mut strengths = [0.0f64; N];
+        strengths[0] = 1.0;
         // Bit `q` set: input `q` fires one set, so slots with bit `q` are dropped.
         let mut single = 0usize;
         for q in 0..K {
             let axis = &axes[q];
-            let (i, frac) = axis.locate(&partitions[q], inputs[q]);
+            let (i, frac) = axis.locate::<UNIFORM>(&partitions[q], inputs[q]);
             let low = i * axis.stride;
             let high = low + axis.stride;
             let mu_low = 1.0 - frac;
             let width = 1 << q;
             for e in 0..width {
-                let (rule, strength) = buf[e];
-                buf[e] = (rule + low, strength * mu_low);
-                buf[e + width] = (rule + high, strength * frac);
+                let (rule, strength) = (rules[e], strengths[e]);
+                rules[e] = rule + low;
+                strengths[e] = strength * mu_low;
+                rules[e + width] = rule + high;
+                strengths[e + width] = strength * frac;
             }
             single |= usize::from(frac == 0.0) << q;
         }
-        // Compact in place (`kept <= e`), keeping the order.
+        if single == 0 {
+            // Every input splits (the usual case inside the universes): all slots fire.
+            for e in 0..N {
+                buf[e] = (rules[e], strengths[e]);
+            }
+            return Some(N);
+        }
+        // Compact, keeping the order.
         let mut kept = 0;
         for e in 0..N {
-            buf[kept] = buf[e];
+            buf[kept] = (rules[e], strengths[e]);
             kept += usize::from(e & single == 0);
         }
-        kept
+        Some(kept)
     }
 
     /// Firing for any number of inputs: the fired rules double at every input that
@@ -508,7 +628,7 @@ impl RuleGrid {
         buf[0] = (0, 1.0);
         let mut m = 1;
         for ((axis, p), &x) in self.axes.iter().zip(&self.inputs).zip(inputs) {
-            let (i, frac) = axis.locate(p, x);
+            let (i, frac) = axis.locate::<false>(p, x);
             let low = i * axis.stride;
             let high = low + axis.stride;
             let mu_low = 1.0 - frac;
@@ -597,6 +717,42 @@ mod tests {
         fn small_grids_fire_exactly_as_the_general_loop((grid, x) in grid_and_input()) {
             prop_assert_eq!(fired(&grid, &x), general(&grid, &x));
         }
+    }
+
+    proptest! {
+        /// The multiplication that replaces the division for power-of-two steps is
+        /// exact: the same bits as `offset / step`, over the whole exponent range.
+        #[test]
+        fn power_of_two_steps_multiply_exactly(
+            exponent in -1000i32..1000,
+            offset in prop_oneof![-1e3..1e3f64, any::<f64>().prop_filter("finite", |x| x.is_finite())],
+        ) {
+            let step = 2f64.powi(exponent);
+            prop_assert!(exact_reciprocal(step));
+            prop_assert_eq!((offset * (1.0 / step)).to_bits(), (offset / step).to_bits());
+        }
+    }
+
+    #[test]
+    fn only_powers_of_two_with_normal_reciprocals_skip_the_division() {
+        for step in [1.0, 0.5, 2.0, 1024.0, 2f64.powi(-1000), 2f64.powi(1000)] {
+            assert!(exact_reciprocal(step), "{step}");
+        }
+        for step in [
+            10.0,
+            0.1,
+            3.0,
+            1.5,
+            f64::MIN_POSITIVE / 2.0,
+            2f64.powi(1023),
+            f64::INFINITY,
+        ] {
+            assert!(!exact_reciprocal(step), "{step}");
+        }
+        // The paper's grid: s1 (step 10) divides, s2 and s3 (step 1) multiply.
+        let grid = RuleGrid::uniform(&[(-10.0, 10.0), (-1.0, 1.0), (-1.0, 1.0)], 3).unwrap();
+        let pow2: Vec<bool> = grid.axes.iter().map(|a| a.pow2).collect();
+        assert_eq!(pow2, [false, true, true]);
     }
 
     #[test]

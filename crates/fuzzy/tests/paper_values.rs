@@ -185,3 +185,24 @@ fn grids_round_trip_and_invalid_specs_are_rejected() {
     let bad = json.replacen("-10.0", "20.0", 1);
     assert!(serde_json::from_str::<RuleGrid>(&bad).is_err());
 }
+
+#[test]
+fn a_nan_names_its_input_and_empties_the_buffer_for_every_grid_size() {
+    // 1 to 4 inputs take the unrolled paths, 5 and 6 the general loop.
+    for k in 1..=6 {
+        let grid = RuleGrid::uniform(&vec![(-1.0, 1.0); k], 3).expect("valid grid");
+        let mut firing = grid.new_firing();
+        for bad in 0..k {
+            grid.fire(&vec![0.3; k], &mut firing).expect("finite input");
+            assert_eq!(firing.len(), 1 << k);
+            let mut x = vec![0.3; k];
+            x[bad] = f64::NAN;
+            assert_eq!(
+                grid.fire(&x, &mut firing),
+                Err(Error::NanInput { index: bad }),
+                "{k} inputs, NaN at {bad}"
+            );
+            assert!(firing.is_empty(), "{k} inputs: stale rules after an error");
+        }
+    }
+}
