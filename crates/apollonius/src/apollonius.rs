@@ -158,6 +158,7 @@ impl Apollonius {
                 heading: wrap_angle(e.evader_heading),
                 branch: Branch::Coincident,
                 line_of_sight: 0.0,
+                raw_line_of_sight: None,
                 alpha: 0.0,
             });
         };
@@ -185,6 +186,7 @@ impl Apollonius {
             heading: wrap_angle(beta + phi),
             branch,
             line_of_sight: beta,
+            raw_line_of_sight: Some(sight.raw_beta),
             alpha,
         })
     }
@@ -196,6 +198,8 @@ struct Course {
     heading: f64,
     branch: Branch,
     line_of_sight: f64,
+    /// `atan2` before wrapping (`None` when the positions coincide).
+    raw_line_of_sight: Option<f64>,
     alpha: f64,
 }
 
@@ -233,6 +237,13 @@ impl GuideLaw for Apollonius {
     #[inline]
     fn heading(&self, e: &Engagement) -> Result<f64, Error> {
         self.course(e).map(|c| c.heading)
+    }
+
+    /// # Errors
+    /// As [`Apollonius::solve`].
+    #[inline]
+    fn heading_and_line_of_sight(&self, e: &Engagement) -> Result<(f64, Option<f64>), Error> {
+        self.course(e).map(|c| (c.heading, c.raw_line_of_sight))
     }
 }
 

@@ -325,10 +325,12 @@ impl Engagement {
                 });
             }
         }
+        let raw_beta = r.y.atan2(r.x);
         Ok(Some(Bearing {
             relative: r,
             // atan2 can return -pi itself (y = -0 or y/x below the rounding of pi).
-            beta: wrap_angle(r.y.atan2(r.x)),
+            beta: wrap_angle(raw_beta),
+            raw_beta,
         }))
     }
 }
@@ -339,8 +341,10 @@ impl Engagement {
 pub(crate) struct Bearing {
     /// `E - P`, finite and not zero.
     pub relative: Vector2<f64>,
-    /// `beta`, the angle of `relative`.
+    /// `beta`, the angle of `relative`, in `(-pi, pi]`.
     pub beta: f64,
+    /// `atan2` itself, which may be `-pi` (what `heading_and_line_of_sight` reports).
+    pub raw_beta: f64,
 }
 
 impl Bearing {

@@ -38,6 +38,24 @@ pub trait GuideLaw {
     /// # Errors
     /// Whatever the law documents; at least the errors of [`Engagement::check`].
     fn heading(&self, engagement: &Engagement) -> Result<f64, Error>;
+
+    /// The heading, and the line-of-sight angle `beta = atan2(y_E - y_P, x_E - x_P)`
+    /// when the law computed it on the way (`None` otherwise, and when the positions
+    /// coincide), so that a caller that needs `beta` too does not compute it again.
+    /// `beta` is the raw `atan2` value, which may be `-pi`.
+    ///
+    /// The default calls [`GuideLaw::heading`] and returns `None`; laws that compute
+    /// the line of sight override it. The heading is always that of
+    /// [`GuideLaw::heading`], bit for bit.
+    ///
+    /// # Errors
+    /// As [`GuideLaw::heading`].
+    fn heading_and_line_of_sight(
+        &self,
+        engagement: &Engagement,
+    ) -> Result<(f64, Option<f64>), Error> {
+        self.heading(engagement).map(|heading| (heading, None))
+    }
 }
 
 impl<F: Fn(&Engagement) -> Result<f64, Error>> GuideLaw for F {
@@ -58,11 +76,25 @@ impl GuideLaw for Box<dyn GuideLaw + '_> {
     fn heading(&self, engagement: &Engagement) -> Result<f64, Error> {
         (**self).heading(engagement)
     }
+
+    fn heading_and_line_of_sight(
+        &self,
+        engagement: &Engagement,
+    ) -> Result<(f64, Option<f64>), Error> {
+        (**self).heading_and_line_of_sight(engagement)
+    }
 }
 
 impl GuideLaw for Box<dyn GuideLaw + Send + Sync + '_> {
     fn heading(&self, engagement: &Engagement) -> Result<f64, Error> {
         (**self).heading(engagement)
+    }
+
+    fn heading_and_line_of_sight(
+        &self,
+        engagement: &Engagement,
+    ) -> Result<(f64, Option<f64>), Error> {
+        (**self).heading_and_line_of_sight(engagement)
     }
 }
 
@@ -78,10 +110,17 @@ impl GuideLaw for PurePursuit {
     /// # Errors
     /// [`Engagement::check`]'s errors; [`Error::Overflow`] when `E - P` overflows.
     fn heading(&self, e: &Engagement) -> Result<f64, Error> {
+        self.heading_and_line_of_sight(e)
+            .map(|(heading, _)| heading)
+    }
+
+    /// # Errors
+    /// As [`PurePursuit::heading`](GuideLaw::heading).
+    fn heading_and_line_of_sight(&self, e: &Engagement) -> Result<(f64, Option<f64>), Error> {
         e.check()?;
         Ok(match e.bearing()? {
-            Some(sight) => sight.beta,
-            None => wrap_angle(e.evader_heading),
+            Some(sight) => (sight.beta, Some(sight.raw_beta)),
+            None => (wrap_angle(e.evader_heading), None),
         })
     }
 }

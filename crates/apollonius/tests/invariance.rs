@@ -117,3 +117,46 @@ fn fixed_law_is_absolute() {
     );
     assert_eq!(law.heading(&mirrored(&e)), Ok(0.7));
 }
+
+proptest! {
+    /// `heading_and_line_of_sight` is `heading` plus, for the laws that compute it,
+    /// the raw `atan2` of `E - P`, bit for bit (through `Box<dyn GuideLaw>` too).
+    #[test]
+    fn line_of_sight_comes_with_the_same_heading(e in engagement()) {
+        let r = e.evader - e.pursuer;
+        let raw = r.y.atan2(r.x);
+        for (name, law) in all_laws() {
+            let heading = law.heading(&e);
+            let both = law.heading_and_line_of_sight(&e);
+            match (heading, both) {
+                (Ok(h), Ok((h2, sight))) => {
+                    prop_assert_eq!(h.to_bits(), h2.to_bits(), "{}", name);
+                    if let Some(beta) = sight {
+                        prop_assert_eq!(beta.to_bits(), raw.to_bits(), "{}", name);
+                    }
+                    let computes = name.starts_with("apollonius") || name == "pure pursuit";
+                    prop_assert_eq!(sight.is_some(), computes && (r.x != 0.0 || r.y != 0.0), "{}", name);
+                }
+                (Err(a), Err(b)) => prop_assert_eq!(a, b, "{}", name),
+                (a, b) => prop_assert!(false, "{}: {:?} vs {:?}", name, a, b),
+            }
+        }
+    }
+}
+
+#[test]
+fn coincident_positions_have_no_line_of_sight() {
+    let e = Engagement {
+        pursuer: Point2::new(3.0, 4.0),
+        pursuer_heading: 0.0,
+        evader: Point2::new(3.0, 4.0),
+        evader_heading: 1.0,
+        pursuer_speed: 45.0,
+        evader_speed: 50.0,
+        dt: 0.1,
+    };
+    for (name, law) in all_laws() {
+        let (_, sight) = law.heading_and_line_of_sight(&e).expect(name);
+        assert_eq!(sight, None, "{name}");
+    }
+}

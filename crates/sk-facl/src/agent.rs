@@ -65,6 +65,8 @@ struct PursuerAgent<L, F, R> {
     state: Vec<f64>,
     next_state: Vec<f64>,
     guide_heading: f64,
+    /// The guide's line of sight at the current observation, if it computed one.
+    line_of_sight: Option<f64>,
     action: Action,
     /// Still learning in this episode (see [`Reward::learning_over`]).
     learning: bool,
@@ -122,6 +124,7 @@ where
                 state: vec![0.0; dim],
                 next_state: vec![0.0; dim],
                 guide_heading: 0.0,
+                line_of_sight: None,
                 action: Action::greedy(0.0),
                 learning: true,
             })
@@ -203,15 +206,22 @@ where
                 pursuers: obs.pursuers.len(),
             });
         }
+        if let Some(a) = self
+            .agents
+            .iter()
+            .find(|a| a.state.len() != a.features.dim())
+        {
+            return Err(Error::FeatureDimension {
+                expected: a.state.len(),
+                got: a.features.dim(),
+            });
+        }
+        // The guide runs before the features, so that they can reuse its line of sight.
+        self.run_guide(obs, 0)?;
         for (i, a) in self.agents.iter_mut().enumerate() {
-            if a.state.len() != a.features.dim() {
-                return Err(Error::FeatureDimension {
-                    expected: a.state.len(),
-                    got: a.features.dim(),
-                });
-            }
             a.features.reset(obs, i);
-            a.features.features(obs, i, &mut a.state);
+            a.features
+                .features_with_line_of_sight(obs, i, a.line_of_sight, &mut a.state);
             if mode == Mode::Train {
                 a.reward.start_episode(obs, i);
             } else {
@@ -220,7 +230,7 @@ where
             a.learner.start_episode();
             a.learning = true;
         }
-        self.plan(obs, 0, mode)?;
+        self.act(mode)?;
 
         let mut steps = 0;
         loop {
@@ -229,8 +239,13 @@ where
             let done = step.terminated || step.truncated;
             let terminal = step.terminated || (step.truncated && !self.bootstrap_truncated);
             let obs = step.observation;
+            if !done {
+                self.run_guide(obs, steps)?;
+            }
             for (i, a) in self.agents.iter_mut().enumerate() {
-                a.features.features(obs, i, &mut a.next_state);
+                let line_of_sight = if done { None } else { a.line_of_sight };
+                a.features
+                    .features_with_line_of_sight(obs, i, line_of_sight, &mut a.next_state);
                 if mode == Mode::Train && a.learning {
                     let reward = a.reward.reward(obs, i, done);
                     let over = a.reward.learning_over();
@@ -255,21 +270,36 @@ where
                     terminated: step.terminated,
                 });
             }
-            self.plan(obs, steps, mode)?;
+            self.act(mode)?;
         }
     }
 
-    /// Guide heading and learner action for every pursuer, into `self.headings`.
+    /// Guide heading of every pursuer at `obs` when a re-plan is due at `step`,
+    /// keeping the line of sight the guide computed on the way (for the features).
     #[inline]
-    fn plan(&mut self, obs: &Observation, step: usize, mode: Mode) -> Result<(), Error> {
-        let replan = self.replan.due(step);
-        for (i, (a, heading)) in self.agents.iter_mut().zip(&mut self.headings).enumerate() {
-            if replan {
-                a.guide_heading = self
-                    .guide
-                    .heading(&engagement(obs, i))
-                    .map_err(|source| Error::Guide { pursuer: i, source })?;
+    fn run_guide(&mut self, obs: &Observation, step: usize) -> Result<(), Error> {
+        if !self.replan.due(step) {
+            for a in &mut self.agents {
+                a.line_of_sight = None;
             }
+            return Ok(());
+        }
+        for (i, a) in self.agents.iter_mut().enumerate() {
+            let (heading, line_of_sight) = self
+                .guide
+                .heading_and_line_of_sight(&engagement(obs, i))
+                .map_err(|source| Error::Guide { pursuer: i, source })?;
+            a.guide_heading = heading;
+            a.line_of_sight = line_of_sight;
+        }
+        Ok(())
+    }
+
+    /// Learner action of every pursuer and the commanded headings (guide heading plus
+    /// correction), into `self.headings`.
+    #[inline]
+    fn act(&mut self, mode: Mode) -> Result<(), Error> {
+        for (i, (a, heading)) in self.agents.iter_mut().zip(&mut self.headings).enumerate() {
             let rng = if mode == Mode::Train {
                 &mut a.rng
             } else {

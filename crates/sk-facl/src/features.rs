@@ -18,6 +18,21 @@ pub trait FeatureMap {
     ///
     /// [`dim`]: FeatureMap::dim
     fn features(&mut self, obs: &Observation, pursuer: usize, out: &mut [f64]);
+
+    /// As [`FeatureMap::features`], given the line-of-sight angle
+    /// `atan2(y_E - y_P, x_E - x_P)` at `obs` when the guide law already computed it
+    /// (see `GuideLaw::heading_and_line_of_sight`). The result must be that of
+    /// [`FeatureMap::features`], bit for bit; the default ignores the hint.
+    fn features_with_line_of_sight(
+        &mut self,
+        obs: &Observation,
+        pursuer: usize,
+        line_of_sight: Option<f64>,
+        out: &mut [f64],
+    ) {
+        let _ = line_of_sight;
+        self.features(obs, pursuer, out);
+    }
 }
 
 /// Which angle `s2` measures.
@@ -130,16 +145,38 @@ impl Features {
         &self.params
     }
 
-    fn angle(&self, obs: &Observation, pursuer: usize) -> f64 {
+    /// The angle of `s2` before scaling; `line_of_sight` is `atan2` of `E - P` when
+    /// the caller has it (the same bits as computing it here).
+    #[inline]
+    fn angle(&self, obs: &Observation, pursuer: usize, line_of_sight: Option<f64>) -> f64 {
         let p = &obs.pursuers[pursuer];
         let reference = match self.params.angle {
             AngleFeature::Heading => p.heading,
-            AngleFeature::LineOfSight => {
+            AngleFeature::LineOfSight => line_of_sight.unwrap_or_else(|| {
                 let los = obs.evader.position - p.position;
                 los.y.atan2(los.x)
-            }
+            }),
         };
         wrap_angle(reference - obs.evader.heading)
+    }
+
+    #[inline]
+    fn fill(
+        &mut self,
+        obs: &Observation,
+        pursuer: usize,
+        line_of_sight: Option<f64>,
+        out: &mut [f64],
+    ) {
+        let p = &self.params;
+        let distance = obs.pursuers[pursuer].distance;
+        let angle = self.angle(obs, pursuer, line_of_sight);
+        let rate = wrap_angle(angle - self.previous_angle);
+        self.previous_angle = angle;
+        out[0] = ((distance - p.distance_offset) / p.distance_scale)
+            .clamp(DISTANCE_UNIVERSE.0, DISTANCE_UNIVERSE.1);
+        out[1] = (angle / PI).clamp(ANGLE_UNIVERSE.0, ANGLE_UNIVERSE.1);
+        out[2] = (rate / p.rate_scale).clamp(ANGLE_UNIVERSE.0, ANGLE_UNIVERSE.1);
     }
 }
 
@@ -149,19 +186,23 @@ impl FeatureMap for Features {
     }
 
     fn reset(&mut self, obs: &Observation, pursuer: usize) {
-        self.previous_angle = self.angle(obs, pursuer);
+        self.previous_angle = self.angle(obs, pursuer, None);
     }
 
     #[inline]
     fn features(&mut self, obs: &Observation, pursuer: usize, out: &mut [f64]) {
-        let p = &self.params;
-        let distance = obs.pursuers[pursuer].distance;
-        let angle = self.angle(obs, pursuer);
-        let rate = wrap_angle(angle - self.previous_angle);
-        self.previous_angle = angle;
-        out[0] = ((distance - p.distance_offset) / p.distance_scale)
-            .clamp(DISTANCE_UNIVERSE.0, DISTANCE_UNIVERSE.1);
-        out[1] = (angle / PI).clamp(ANGLE_UNIVERSE.0, ANGLE_UNIVERSE.1);
-        out[2] = (rate / p.rate_scale).clamp(ANGLE_UNIVERSE.0, ANGLE_UNIVERSE.1);
+        self.fill(obs, pursuer, None, out);
+    }
+
+    /// Uses the guide's line of sight instead of a second `atan2`.
+    #[inline]
+    fn features_with_line_of_sight(
+        &mut self,
+        obs: &Observation,
+        pursuer: usize,
+        line_of_sight: Option<f64>,
+        out: &mut [f64],
+    ) {
+        self.fill(obs, pursuer, line_of_sight, out);
     }
 }

@@ -70,4 +70,15 @@ impl GuideLaw for Guide {
             Guide::Fixed(g) => g.heading(e),
         }
     }
+
+    #[inline]
+    fn heading_and_line_of_sight(&self, e: &Engagement) -> Result<(f64, Option<f64>), GuideError> {
+        match self {
+            Guide::Apollonius(g) => g.heading_and_line_of_sight(e),
+            Guide::PurePursuit => PurePursuit.heading_and_line_of_sight(e),
+            Guide::Parallel => ParallelNavigation.heading_and_line_of_sight(e),
+            Guide::Proportional(g) => g.heading_and_line_of_sight(e),
+            Guide::Fixed(g) => g.heading_and_line_of_sight(e),
+        }
+    }
 }

@@ -285,3 +285,35 @@ fn zem_shaping_can_stop_learning_at_the_pass() {
         assert_eq!(over, expected, "stop_at_pass = {stop}");
     }
 }
+
+proptest::proptest! {
+    /// The guide's line of sight gives the features computed without it, bit for bit,
+    /// for both readings of s2 and over consecutive steps (the rate uses the previous
+    /// angle).
+    #[test]
+    fn the_guides_line_of_sight_gives_the_same_features(
+        steps in proptest::collection::vec(
+            ((-3e3..3e3f64, -3e3..3e3f64), -4.0..4.0f64, (-3e3..3e3f64, -3e3..3e3f64), -4.0..4.0f64),
+            1..6,
+        ),
+        line_of_sight in proptest::bool::ANY,
+    ) {
+        use skfacl_apollonius::GuideLaw;
+        let angle = if line_of_sight { AngleFeature::LineOfSight } else { AngleFeature::Heading };
+        let params = FeatureParams { angle, ..FeatureParams::default() };
+        let (mut plain, mut hinted) = (params.check().expect("valid"), params.check().expect("valid"));
+        let first = obs(steps[0].0, steps[0].1, steps[0].2, steps[0].3);
+        plain.reset(&first, 0);
+        hinted.reset(&first, 0);
+        for &(p, hp, e, he) in &steps {
+            let o = obs(p, hp, e, he);
+            let (_, sight) = sk_facl::apollonius()
+                .heading_and_line_of_sight(&sk_facl::engagement(&o, 0))
+                .expect("finite engagement");
+            let (mut a, mut b) = ([0.0; 3], [0.0; 3]);
+            plain.features(&o, 0, &mut a);
+            hinted.features_with_line_of_sight(&o, 0, sight, &mut b);
+            proptest::prop_assert_eq!(a.map(f64::to_bits), b.map(f64::to_bits));
+        }
+    }
+}
