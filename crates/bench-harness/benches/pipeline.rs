@@ -1,7 +1,8 @@
 //! The whole pipeline, piece by piece and end to end (issue 7):
 //! fuzzy firing, one guide heading, one environment step, one FACL act + learn, one
 //! full two-pursuer SK-FACL training step, and scaling in pursuers (1-16) and sets
-//! per input (3-11). Run: `cargo bench -p skfacl-bench-harness --bench pipeline`.
+//! per input (3-11); and, for scale, the C library's trigonometry of one step.
+//! Run: `cargo bench -p skfacl-bench-harness --bench pipeline`.
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use rand::SeedableRng;
@@ -70,6 +71,39 @@ fn pieces(c: &mut Criterion) {
             let action = facl.act(s, &mut rng).expect("act");
             let t = Transition::new(s, action, -0.1, s2, false);
             black_box(facl.learn(&t).expect("learn"))
+        });
+    });
+
+    // The floor set by the C library: the trigonometry of one two-pursuer Case 2 step
+    // on the escape branch (the usual one for slower pursuers), per pursuer: the line
+    // of sight (atan2), sin/cos of alpha, the lead bearing of eq. (23) (atan2 and
+    // hypot), and the environment's sin/cos of the flown heading.
+    let mut j = 0;
+    let scenes: Vec<(f64, f64, f64)> = (0..64)
+        .map(|i| {
+            let x = f64::from(i);
+            (
+                900.0 * (0.3 * x).cos(),
+                700.0 * (0.7 * x).sin(),
+                0.05 * x - 1.6,
+            )
+        })
+        .collect();
+    g.bench_function("libm_calls_of_a_two_pursuer_step", |b| {
+        b.iter(|| {
+            j = (j + 1) & 63;
+            let (x, y, heading) = black_box(scenes[j]);
+            let mut sum = 0.0;
+            for p in [0.0, 150.0] {
+                let (dx, dy) = (x - p, y + p);
+                let beta = dy.atan2(dx);
+                let (sin_alpha, cos_alpha) = (beta - heading).sin_cos();
+                let distance = dx.hypot(dy);
+                let phi = sin_alpha.atan2(distance / 5.0 - cos_alpha);
+                let (s, c) = (beta + phi).sin_cos();
+                sum += phi + s + c;
+            }
+            black_box(sum)
         });
     });
     g.finish();

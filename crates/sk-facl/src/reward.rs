@@ -320,6 +320,19 @@ impl MissTracker {
         (moved_p / dt, moved_e / dt)
     }
 
+    /// The velocities of [`MissTracker::advance`] without the minima (for a reward
+    /// that never reads them): the same bits, without the closest-approach solve.
+    #[inline]
+    fn velocities(&mut self, obs: &Observation, pursuer: usize) -> (Vector2<f64>, Vector2<f64>) {
+        let p = &obs.pursuers[pursuer];
+        let moved_p = p.position - self.pursuer;
+        let moved_e = obs.evader.position - self.evader;
+        let dt = obs.dt;
+        self.pursuer = p.position;
+        self.evader = obs.evader.position;
+        (moved_p / dt, moved_e / dt)
+    }
+
     fn miss(&self, measure: MissMeasure) -> f64 {
         match measure {
             MissMeasure::Sampled => self.sampled,
@@ -427,7 +440,8 @@ impl Reward for ZemShaping {
         let tracker = self
             .tracker
             .get_or_insert_with(|| MissTracker::start(obs, pursuer));
-        let (vp, ve) = tracker.advance(obs, pursuer);
+        // Only the velocities: this reward never reads the minima.
+        let (vp, ve) = tracker.velocities(obs, pursuer);
         let zem = zero_effort_miss(
             obs.pursuers[pursuer].position - obs.evader.position,
             vp - ve,
@@ -487,6 +501,56 @@ impl Reward for AnyReward {
             AnyReward::Paper(r) => r.learning_over(),
             AnyReward::TerminalMiss(r) => r.learning_over(),
             AnyReward::Zem(r) => r.learning_over(),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+    use skfacl_pursuit_game::{AgentState, PursuerObservation};
+
+    fn obs(p: (f64, f64), e: (f64, f64), dt: f64) -> Observation {
+        let (pp, ee) = (Point2::new(p.0, p.1), Point2::new(e.0, e.1));
+        Observation {
+            step: 0,
+            time: 0.0,
+            dt,
+            evader: AgentState {
+                position: ee,
+                heading: 0.0,
+                speed: 50.0,
+            },
+            pursuers: vec![PursuerObservation {
+                position: pp,
+                heading: 0.0,
+                true_speed: 45.0,
+                believed_speed: 45.0,
+                believed_evader_speed: 50.0,
+                distance: (pp - ee).norm(),
+            }],
+        }
+    }
+
+    proptest! {
+        /// The shortcut ZEM shaping uses gives the velocities of the full tracker,
+        /// bit for bit, step after step.
+        #[test]
+        fn velocities_are_those_of_advance(
+            points in prop::collection::vec(((-1e4..1e4f64, -1e4..1e4f64), (-1e4..1e4f64, -1e4..1e4f64)), 2..8),
+            dt in 0.01..5.0f64,
+        ) {
+            let first = obs(points[0].0, points[0].1, dt);
+            let (mut full, mut short) = (MissTracker::start(&first, 0), MissTracker::start(&first, 0));
+            for &(p, e) in &points[1..] {
+                let o = obs(p, e, dt);
+                let (a, b) = (full.advance(&o, 0), short.velocities(&o, 0));
+                prop_assert_eq!(
+                    [a.0.x, a.0.y, a.1.x, a.1.y].map(f64::to_bits),
+                    [b.0.x, b.0.y, b.1.x, b.1.y].map(f64::to_bits)
+                );
+            }
         }
     }
 }
