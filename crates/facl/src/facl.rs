@@ -76,6 +76,32 @@ pub struct Facl<F: FuzzyInference = RuleGrid> {
     value: Option<f64>,
 }
 
+/// The error for a transition with a non-finite reward or action: the first bad
+/// field, in the order reward, greedy, explored, `explored - greedy`.
+#[cold]
+#[inline(never)]
+fn invalid_transition(t: &Transition<'_>) -> Error {
+    let eps = t.action.exploration();
+    if !t.reward.is_finite() {
+        Error::InvalidReward { value: t.reward }
+    } else if !t.action.greedy.is_finite() {
+        Error::InvalidAction {
+            field: "greedy",
+            value: t.action.greedy,
+        }
+    } else if !t.action.explored.is_finite() {
+        Error::InvalidAction {
+            field: "explored",
+            value: t.action.explored,
+        }
+    } else {
+        Error::InvalidAction {
+            field: "explored - greedy",
+            value: eps,
+        }
+    }
+}
+
 /// Same length and same bits (so `-0.0 != 0.0` and NaN never matches by accident).
 #[inline]
 fn same_bits(a: &[f64], b: &[f64]) -> bool {
@@ -243,20 +269,14 @@ impl<F: FuzzyInference> Facl<F> {
     /// caches change; a non-finite `delta` is an [`Error::Diverged`].
     #[inline]
     pub(crate) fn td_error(&mut self, t: &Transition<'_>) -> Result<(f64, f64), Error> {
-        if !t.reward.is_finite() {
-            return Err(Error::InvalidReward { value: t.reward });
-        }
-        for (field, value) in [("greedy", t.action.greedy), ("explored", t.action.explored)] {
-            if !value.is_finite() {
-                return Err(Error::InvalidAction { field, value });
-            }
-        }
         let eps = t.action.exploration();
-        if !eps.is_finite() {
-            return Err(Error::InvalidAction {
-                field: "explored - greedy",
-                value: eps,
-            });
+        // One branch for the usual case; the error names the first bad field.
+        if !(t.reward.is_finite()
+            & t.action.greedy.is_finite()
+            & t.action.explored.is_finite()
+            & eps.is_finite())
+        {
+            return Err(invalid_transition(t));
         }
         self.fire_cached(t.state, "state")?;
         let value_next = if t.terminal {
