@@ -438,6 +438,16 @@ mod tests {
     use rand::SeedableRng;
     use rand_chacha::ChaCha8Rng;
 
+    /// The rates and discount of the hand-computed steps (exact dyadic values).
+    fn hand_params() -> FaclValidParams {
+        FaclParams::default()
+            .with_critic_rate(0.5)
+            .with_actor_rate(0.25)
+            .with_gamma(0.5)
+            .check()
+            .unwrap()
+    }
+
     fn grid1() -> RuleGrid {
         RuleGrid::uniform(&[(-1.0, 1.0)], 3).unwrap()
     }
@@ -494,12 +504,7 @@ mod tests {
 
     #[test]
     fn repeated_rules_update_and_restore_correctly() {
-        let params = FaclParams::default()
-            .with_critic_rate(0.5)
-            .with_actor_rate(0.25)
-            .with_gamma(0.5)
-            .check()
-            .unwrap();
+        let params = hand_params();
         let (actor, critic) = ([0.1, 0.2, 0.3], [1.0, 2.0, 4.0]);
         let mut single = Facl::with_consequents(grid1(), params, &actor, &critic).unwrap();
         let mut doubled =
@@ -579,12 +584,7 @@ mod tests {
     /// critic step 0.5*(-1.125) = -0.5625 times 0.5: -0.28125.
     #[test]
     fn one_update_step_matches_the_hand_computation() {
-        let params = FaclParams::default()
-            .with_critic_rate(0.5)
-            .with_actor_rate(0.25)
-            .with_gamma(0.5)
-            .check()
-            .unwrap();
+        let params = hand_params();
         let mut facl =
             Facl::with_consequents(grid1(), params, &[0.1, 0.2, 0.3], &[1.0, 2.0, 4.0]).unwrap();
         assert_eq!(facl.greedy(&[0.5]).unwrap(), 0.25);
@@ -602,15 +602,13 @@ mod tests {
 
     #[test]
     fn the_value_kept_by_act_follows_critic_and_state_changes() {
-        let params = FaclParams::default()
-            .with_critic_rate(0.5)
-            .with_actor_rate(0.25)
-            .with_gamma(0.5)
-            .check()
-            .unwrap();
+        // The learner of `one_update_step_matches_the_hand_computation`.
+        let learner = || {
+            Facl::with_consequents(grid1(), hand_params(), &[0.1, 0.2, 0.3], &[1.0, 2.0, 4.0])
+                .unwrap()
+        };
         let mut rng = ChaCha8Rng::seed_from_u64(9);
-        let mut facl =
-            Facl::with_consequents(grid1(), params, &[0.1, 0.2, 0.3], &[1.0, 2.0, 4.0]).unwrap();
+        let mut facl = learner();
         // act at 0.5 keeps V(0.5) = 3 under the critic [1, 2, 4] ...
         let action = facl.act(&[0.5], &mut rng).unwrap();
         // ... which a new critic makes stale: V(0.5) = 6, V(-0.25) = 2 under
@@ -619,15 +617,13 @@ mod tests {
         let t = Transition::new(&[0.5], action, 1.0, &[-0.25], false);
         assert_eq!(facl.learn(&t).unwrap(), -4.0);
         // act at one state, learn from another: V of the learned-from state is used.
-        let mut other =
-            Facl::with_consequents(grid1(), params, &[0.1, 0.2, 0.3], &[1.0, 2.0, 4.0]).unwrap();
+        let mut other = learner();
         let _ = other.act(&[-0.25], &mut rng).unwrap();
         let t = Transition::new(&[0.5], action, 1.0, &[-0.25], false);
         // V(0.5) = 3, V(-0.25) = 1.75: delta = 1 + 0.875 - 3.
         assert_eq!(other.learn(&t).unwrap(), -1.125);
         // The same step through `act` at the learned-from state gives the same delta.
-        let mut via_act =
-            Facl::with_consequents(grid1(), params, &[0.1, 0.2, 0.3], &[1.0, 2.0, 4.0]).unwrap();
+        let mut via_act = learner();
         let _ = via_act.act(&[0.5], &mut rng).unwrap();
         assert_eq!(via_act.learn(&t).unwrap(), -1.125);
         assert_eq!(via_act.critic(), other.critic());

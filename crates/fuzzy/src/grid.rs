@@ -110,6 +110,19 @@ impl Firing {
         self.num_rules
     }
 
+    /// [`Error::ConsequentLength`] unless `values` has one entry per rule.
+    #[inline]
+    fn check_length(&self, values: &[f64]) -> Result<(), Error> {
+        if values.len() == self.num_rules {
+            Ok(())
+        } else {
+            Err(Error::ConsequentLength {
+                expected: self.num_rules,
+                got: values.len(),
+            })
+        }
+    }
+
     /// Zero-order TSK output `sum_l phi_l w_l` over the fired rules (eqs. 5 and 10).
     ///
     /// # Errors
@@ -117,12 +130,7 @@ impl Firing {
     /// [`Error::EmptyFiring`] if nothing has been fired.
     #[inline]
     pub fn output(&self, consequents: &[f64]) -> Result<f64, Error> {
-        if consequents.len() != self.num_rules {
-            return Err(Error::ConsequentLength {
-                expected: self.num_rules,
-                got: consequents.len(),
-            });
-        }
+        self.check_length(consequents)?;
         if self.len == 0 {
             return Err(Error::EmptyFiring);
         }
@@ -151,14 +159,8 @@ impl Firing {
     /// As [`Firing::output`], for either vector.
     #[inline]
     pub fn output_pair(&self, first: &[f64], second: &[f64]) -> Result<(f64, f64), Error> {
-        for consequents in [first, second] {
-            if consequents.len() != self.num_rules {
-                return Err(Error::ConsequentLength {
-                    expected: self.num_rules,
-                    got: consequents.len(),
-                });
-            }
-        }
+        self.check_length(first)?;
+        self.check_length(second)?;
         if self.len == 0 {
             return Err(Error::EmptyFiring);
         }
@@ -177,12 +179,7 @@ impl Firing {
     /// [`Error::ConsequentLength`] unless `target` has one entry per rule.
     #[inline]
     pub fn accumulate(&self, target: &mut [f64], scale: f64) -> Result<(), Error> {
-        if target.len() != self.num_rules {
-            return Err(Error::ConsequentLength {
-                expected: self.num_rules,
-                got: target.len(),
-            });
-        }
+        self.check_length(target)?;
         for &(l, phi) in self.rules() {
             target[l] += scale * phi;
         }
@@ -562,11 +559,14 @@ impl FuzzyInference for RuleGrid {
 }
 
 impl RuleGrid {
-    /// Firing for `K` inputs (`N = 2^K`) without a data-dependent branch: the rules
-    /// are expanded as if every input split (input `q` picks bit `q` of the slot),
-    /// and the slots of inputs that fire a single set are then dropped. The kept
+    /// Firing for `K` inputs (`N = 2^K`) with no data-dependent branch in the
+    /// expansion: the rules are expanded as if every input split (input `q` picks
+    /// bit `q` of the slot); when some input fires a single set, its slots are then
+    /// dropped (one predictable branch skips this when every input splits). The kept
     /// slots come out in the order [`RuleGrid::fire_any`] produces, with the same
     /// products, bit for bit: an input with one set multiplies by exactly 1.
+    /// `UNIFORM` (every partition evenly spaced) removes the per-input branch
+    /// between the O(1) lookup and the search. `None` for a NaN input.
     #[inline(always)]
     fn fire_small<const K: usize, const N: usize, const UNIFORM: bool>(
         &self,
