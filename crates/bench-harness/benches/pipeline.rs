@@ -4,7 +4,7 @@
 //! per input (3-11); and, for scale, the C library's trigonometry of one step.
 //! Run: `cargo bench -p skfacl-bench-harness --bench pipeline`.
 
-use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+use criterion::{Bencher, BenchmarkId, Criterion, criterion_group, criterion_main};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use sk_facl::{LearningConfig, Method, Mode, SkFacl, apollonius, engagement};
@@ -13,6 +13,23 @@ use skfacl_facl::{Facl, FaclParams, Learner, RuleGrid, Transition};
 use skfacl_fuzzy::FuzzyInference;
 use skfacl_pursuit_game::{Environment, PursuerSpec, PursuitGame, Scenario};
 use std::hint::black_box;
+use std::time::{Duration, Instant};
+
+/// Times whole training episodes and reports the time **per environment step**:
+/// runs episodes until at least `iters` steps are done and scales the time to
+/// exactly `iters` steps. Episodes end early on capture, so dividing an episode's
+/// time by the horizon would flatter a learner that captures.
+fn per_step(b: &mut Bencher<'_>, mut episode: impl FnMut() -> usize) {
+    b.iter_custom(|iters| {
+        let mut steps = 0u64;
+        let start = Instant::now();
+        while steps < iters {
+            steps += episode().max(1) as u64;
+        }
+        let elapsed = start.elapsed();
+        Duration::from_secs_f64(elapsed.as_secs_f64() * iters as f64 / steps as f64)
+    });
+}
 
 fn states() -> Vec<[f64; 3]> {
     (0..64)
@@ -112,7 +129,6 @@ fn pieces(c: &mut Criterion) {
 fn training_step(c: &mut Criterion) {
     let mut g = c.benchmark_group("training_step");
     let scenario = Scenario::case2();
-    g.throughput(Throughput::Elements(scenario.num_steps() as u64));
     for (name, config) in [
         ("sk_facl_paper_config", LearningConfig::paper()),
         ("sk_facl_default_config", LearningConfig::project_default()),
@@ -122,12 +138,11 @@ fn training_step(c: &mut Criterion) {
             .build(Method::SkFacl, apollonius(), 2, 1)
             .expect("valid");
         g.bench_function(name, |b| {
-            b.iter(|| {
-                black_box(
-                    agent
-                        .run_episode(&mut game, 0, Mode::Train)
-                        .expect("episode"),
-                )
+            per_step(b, || {
+                agent
+                    .run_episode(&mut game, 0, Mode::Train)
+                    .expect("episode")
+                    .steps
             });
         });
     }
@@ -146,18 +161,16 @@ fn scaling(c: &mut Criterion) {
                 ..template.clone()
             })
             .collect();
-        g.throughput(Throughput::Elements(scenario.num_steps() as u64));
         let mut game = PursuitGame::new(scenario).expect("valid");
         let mut agent = LearningConfig::project_default()
             .build(Method::SkFacl, apollonius(), n, 1)
             .expect("valid");
         g.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, _| {
-            b.iter(|| {
-                black_box(
-                    agent
-                        .run_episode(&mut game, 0, Mode::Train)
-                        .expect("episode"),
-                )
+            per_step(b, || {
+                agent
+                    .run_episode(&mut game, 0, Mode::Train)
+                    .expect("episode")
+                    .steps
             });
         });
     }
@@ -166,7 +179,6 @@ fn scaling(c: &mut Criterion) {
     let mut g = c.benchmark_group("scaling_sets_per_input");
     for sets in [3usize, 5, 7, 11] {
         let scenario = Scenario::case2();
-        g.throughput(Throughput::Elements(scenario.num_steps() as u64));
         let config = LearningConfig::project_default();
         let grid =
             RuleGrid::uniform(&[(-10.0, 10.0), (-1.0, 1.0), (-1.0, 1.0)], sets).expect("valid");
@@ -181,12 +193,11 @@ fn scaling(c: &mut Criterion) {
         );
         let mut game = PursuitGame::new(scenario).expect("valid");
         g.bench_with_input(BenchmarkId::from_parameter(sets), &sets, |b, _| {
-            b.iter(|| {
-                black_box(
-                    agent
-                        .run_episode(&mut game, 0, Mode::Train)
-                        .expect("episode"),
-                )
+            per_step(b, || {
+                agent
+                    .run_episode(&mut game, 0, Mode::Train)
+                    .expect("episode")
+                    .steps
             });
         });
     }

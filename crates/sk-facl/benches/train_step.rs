@@ -1,17 +1,15 @@
 //! One full training step for two pursuers: environment step, and for each pursuer
-//! guide, features, act, learn and reward. Measured as whole 200-step episodes
-//! divided by 200 (criterion reports the episode; the step is the episode / 200).
+//! guide, features, act, learn and reward. Measured over whole episodes and reported
+//! per step actually taken (episodes end early on capture).
 
-use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use criterion::{Criterion, criterion_group, criterion_main};
 use sk_facl::{LearningConfig, Method, Mode, apollonius};
 use skfacl_pursuit_game::{PursuitGame, Scenario};
-use std::hint::black_box;
+use std::time::{Duration, Instant};
 
 fn bench_training(c: &mut Criterion) {
     let mut group = c.benchmark_group("training_step_2_pursuers");
     let scenario = Scenario::case2();
-    let steps = scenario.num_steps() as u64;
-    group.throughput(Throughput::Elements(steps));
     for method in [Method::KnowledgeControl, Method::SkFacl] {
         let mut game = PursuitGame::new(scenario.clone()).expect("valid scenario");
         let mut agent = LearningConfig::paper()
@@ -23,7 +21,17 @@ fn bench_training(c: &mut Criterion) {
             Mode::Greedy
         };
         group.bench_function(method.name(), |b| {
-            b.iter(|| black_box(agent.run_episode(&mut game, 0, mode).expect("episode")));
+            // Whole episodes until `iters` steps are done, scaled to exactly `iters`.
+            b.iter_custom(|iters| {
+                let mut steps = 0u64;
+                let start = Instant::now();
+                while steps < iters {
+                    let outcome = agent.run_episode(&mut game, 0, mode).expect("episode");
+                    steps += outcome.steps.max(1) as u64;
+                }
+                let elapsed = start.elapsed().as_secs_f64();
+                Duration::from_secs_f64(elapsed * iters as f64 / steps as f64)
+            });
         });
     }
     group.finish();
