@@ -7,7 +7,7 @@
 use criterion::{Bencher, BenchmarkId, Criterion, criterion_group, criterion_main};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
-use sk_facl::{LearningConfig, Method, Mode, SkFacl, apollonius, engagement};
+use sk_facl::{FeatureMap, LearningConfig, Method, Mode, Reward, SkFacl, apollonius, engagement};
 use skfacl_apollonius::{Apollonius, GuideLaw};
 use skfacl_facl::{Facl, FaclParams, Learner, RuleGrid, Transition};
 use skfacl_fuzzy::FuzzyInference;
@@ -19,12 +19,19 @@ use std::time::{Duration, Instant};
 /// runs episodes until at least `iters` steps are done and scales the time to
 /// exactly `iters` steps. Episodes end early on capture, so dividing an episode's
 /// time by the horizon would flatter a learner that captures.
-fn per_step(b: &mut Bencher<'_>, mut episode: impl FnMut() -> usize) {
+fn per_step<G, L, F, R>(b: &mut Bencher<'_>, agent: &mut SkFacl<G, L, F, R>, game: &mut PursuitGame)
+where
+    G: GuideLaw,
+    L: Learner,
+    F: FeatureMap + Clone,
+    R: Reward + Clone,
+{
     b.iter_custom(|iters| {
         let mut steps = 0u64;
         let start = Instant::now();
         while steps < iters {
-            steps += episode().max(1) as u64;
+            let outcome = agent.run_episode(game, 0, Mode::Train).expect("episode");
+            steps += outcome.steps.max(1) as u64;
         }
         let elapsed = start.elapsed();
         Duration::from_secs_f64(elapsed.as_secs_f64() * iters as f64 / steps as f64)
@@ -138,12 +145,7 @@ fn training_step(c: &mut Criterion) {
             .build(Method::SkFacl, apollonius(), 2, 1)
             .expect("valid");
         g.bench_function(name, |b| {
-            per_step(b, || {
-                agent
-                    .run_episode(&mut game, 0, Mode::Train)
-                    .expect("episode")
-                    .steps
-            });
+            per_step(b, &mut agent, &mut game);
         });
     }
     g.finish();
@@ -166,12 +168,7 @@ fn scaling(c: &mut Criterion) {
             .build(Method::SkFacl, apollonius(), n, 1)
             .expect("valid");
         g.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, _| {
-            per_step(b, || {
-                agent
-                    .run_episode(&mut game, 0, Mode::Train)
-                    .expect("episode")
-                    .steps
-            });
+            per_step(b, &mut agent, &mut game);
         });
     }
     g.finish();
@@ -193,12 +190,7 @@ fn scaling(c: &mut Criterion) {
         );
         let mut game = PursuitGame::new(scenario).expect("valid");
         g.bench_with_input(BenchmarkId::from_parameter(sets), &sets, |b, _| {
-            per_step(b, || {
-                agent
-                    .run_episode(&mut game, 0, Mode::Train)
-                    .expect("episode")
-                    .steps
-            });
+            per_step(b, &mut agent, &mut game);
         });
     }
     g.finish();
