@@ -80,7 +80,13 @@ fn pieces(c: &mut Criterion) {
             if game.is_done() {
                 game.reset(0).expect("reset");
             }
-            black_box(game.step(black_box(&actions)).expect("step").distances[0])
+            black_box(
+                game.step(black_box(&actions))
+                    .expect("step")
+                    .observation
+                    .pursuers[0]
+                    .distance,
+            )
         });
     });
 

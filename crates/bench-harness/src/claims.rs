@@ -95,7 +95,7 @@ fn misses(m: &EpisodeMetrics) -> (Vec<f64>, Vec<f64>) {
 fn kc_misses(scenario: &Scenario) -> Result<Vec<(f64, f64)>, Error> {
     let wrap = |source: sk_facl::Error| Error::Experiment {
         id: "claims-kc".into(),
-        source,
+        source: Box::new(source),
     };
     let mut game = PursuitGame::new(scenario.clone()).map_err(|e| wrap(e.into()))?;
     let mut kc = LearningConfig::paper()
@@ -127,7 +127,7 @@ fn run_task(t: &Task, eval_every: usize) -> Result<ClaimRun, Error> {
     let id = format!("claims-{}-{}-s{}", t.experiment, t.method.name(), t.seed);
     let wrap = |source: sk_facl::Error| Error::Experiment {
         id: id.clone(),
-        source,
+        source: Box::new(source),
     };
     let mut game = PursuitGame::new(t.scenario.clone()).map_err(|e| wrap(e.into()))?;
     let mut agent = t
@@ -259,7 +259,7 @@ pub fn claims(
             |&(name, method, config)| -> Result<(String, f64, f64, f64, f64), Error> {
                 let wrap = |source: sk_facl::Error| Error::Experiment {
                     id: format!("claims-generalisation-{name}"),
-                    source,
+                    source: Box::new(source),
                 };
                 let mut game = PursuitGame::new(noisy.clone()).map_err(|e| wrap(e.into()))?;
                 let mut agent = config.build(method, apollonius(), 2, 0).map_err(wrap)?;

@@ -23,9 +23,9 @@ pub enum Error {
     Experiment {
         /// The run's id.
         id: String,
-        /// Why it failed.
+        /// Why it failed (boxed: a run's error is large and rare).
         #[source]
-        source: sk_facl::Error,
+        source: Box<sk_facl::Error>,
     },
     /// A result could not be serialised to JSON.
     #[error("serialising results to JSON: {0}")]

@@ -190,7 +190,7 @@ const CURVE_POINTS: usize = 500;
 pub fn run_job(job: &Job, progress: &(dyn Fn(u64) + Sync)) -> Result<RunResult, Error> {
     let wrap = |source: sk_facl::Error| Error::Experiment {
         id: job.id.clone(),
-        source,
+        source: Box::new(source),
     };
     let mut game = PursuitGame::new(job.scenario.clone()).map_err(|e| wrap(e.into()))?;
     let config = job.config.unwrap_or(ConfigName::Paper).config();

@@ -104,17 +104,17 @@ pub fn eq25_study(
     // Knowledge control does not learn: one row per checkpoint is the same number.
     let mut game = PursuitGame::new(scenario.clone()).map_err(|e| Error::Experiment {
         id: "eq25-kc".into(),
-        source: e.into(),
+        source: Box::new(e.into()),
     })?;
     let mut kc = LearningConfig::paper()
         .build(Method::KnowledgeControl, apollonius(), 2, 0)
         .map_err(|source| Error::Experiment {
             id: "eq25-kc".into(),
-            source,
+            source: Box::new(source),
         })?;
     let m = evaluate(&mut kc, &mut game, 0, Mode::Greedy).map_err(|source| Error::Experiment {
         id: "eq25-kc".into(),
-        source,
+        source: Box::new(source),
     })?;
     rows.push(StudyRow {
         reading: "-".into(),
@@ -130,7 +130,7 @@ pub fn eq25_study(
             let id = format!("eq25-{}-{}-s{seed}", reading_name(&reading), method.name());
             let wrap = |source: sk_facl::Error| Error::Experiment {
                 id: id.clone(),
-                source,
+                source: Box::new(source),
             };
             let mut config = LearningConfig::paper();
             config.reward = RewardParams::Paper(reading);

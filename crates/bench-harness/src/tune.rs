@@ -121,7 +121,7 @@ fn evaluate_candidate(
 ) -> Result<TuneResult, Error> {
     let wrap = |source: sk_facl::Error| Error::Experiment {
         id: format!("tune-{}-{index}", method.name()),
-        source,
+        source: Box::new(source),
     };
     let mut finals = Vec::new();
     let mut finals_exact = Vec::new();

@@ -48,7 +48,7 @@ fn bench_step(c: &mut Criterion) {
                         game.reset(seed).expect("reset");
                     }
                     let step = game.step(black_box(&actions)).expect("step");
-                    black_box(step.distances[0])
+                    black_box(step.observation.pursuers[0].distance)
                 });
             });
         }

@@ -4,7 +4,7 @@
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use crate::env::Environment;
+use crate::env::{Environment, Misses};
 use crate::game::Observation;
 
 /// An observation that can be written out as a flat list of numbers, so the
@@ -181,15 +181,19 @@ pub enum ConformanceError {
         /// The value.
         got: f64,
     },
-    /// A reported distance is negative or not finite.
-    #[error("seed {seed}, step {step}: distances[{index}] = {got} is not finite and >= 0")]
-    InvalidDistance {
+    /// A miss distance of the metrics is negative or not finite.
+    #[error(
+        "seed {seed}, step {step}: agent {agent}'s {which} miss = {got} is not finite and >= 0"
+    )]
+    InvalidMiss {
         /// The seed.
         seed: u64,
         /// Step count.
         step: usize,
-        /// Index in the distances slice.
-        index: usize,
+        /// The agent.
+        agent: usize,
+        /// `"sampled"` ([`Misses::miss`]) or `"exact"` ([`Misses::miss_exact`]).
+        which: &'static str,
         /// The value.
         got: f64,
     },
@@ -250,7 +254,7 @@ pub enum ConformanceError {
 struct Record {
     actions: Vec<f64>,
     observation: Vec<f64>,
-    distances: Vec<f64>,
+    misses: Vec<f64>,
     terminated: bool,
     truncated: bool,
 }
@@ -272,10 +276,10 @@ fn first_difference<O: Flatten>(obs: &O, a: &[f64], b: &[f64]) -> Option<Differe
 ///
 /// For each seed of `config`:
 /// 1. reset, then step with random valid actions until the episode ends, checking
-///    that observations are finite and distances finite and `>= 0`, and that it
+///    that observations are finite and the metrics' misses finite and `>= 0`, and that it
 ///    ends within `max_steps`; then check that one more step is an error;
 /// 2. reset with the same seed: the observation must be bit-identical, and
-///    replaying the recorded actions must reproduce observations, distances and
+///    replaying the recorded actions must reproduce observations, misses and
 ///    flags bit for bit;
 /// 3. reset again and offer rejected inputs first (`num_actions() +- 1` and 0
 ///    actions, and a NaN action if `expect_nan_rejected`): each must be an error,
@@ -297,13 +301,14 @@ pub fn check_env<E>(
 where
     E: Environment,
     E::Observation: Flatten,
+    E::Metrics: Misses,
 {
     let mut report = ConformanceReport {
         episodes: 0,
         steps: 0,
         checks: vec![
             "observations finite",
-            "distances finite and non-negative",
+            "misses finite and non-negative",
             "episode ends within max_steps",
             "step after the end is an error",
             "reset is deterministic for a seed",
@@ -361,27 +366,29 @@ where
             let mut flat = Vec::new();
             step.observation.flatten_into(&mut flat);
             check_finite(step.observation, &flat, seed, k + 1)?;
-            if let Some((index, &got)) = step
-                .distances
+            let (terminated, truncated) = (step.terminated, step.truncated);
+            let misses = misses(env.metrics());
+            if let Some((index, &got)) = misses
                 .iter()
                 .enumerate()
                 .find(|(_, d)| !(d.is_finite() && **d >= 0.0))
             {
-                return Err(ConformanceError::InvalidDistance {
+                return Err(ConformanceError::InvalidMiss {
                     seed,
                     step: k + 1,
-                    index,
+                    agent: index / 2,
+                    which: if index % 2 == 0 { "sampled" } else { "exact" },
                     got,
                 });
             }
-            let done = step.terminated || step.truncated;
+            let done = terminated || truncated;
             if k < config.replay_steps {
                 records.push(Record {
                     actions,
                     observation: flat,
-                    distances: step.distances.to_vec(),
-                    terminated: step.terminated,
-                    truncated: step.truncated,
+                    misses,
+                    terminated,
+                    truncated,
                 });
             }
             if done {
@@ -468,6 +475,14 @@ where
     Ok(report)
 }
 
+/// Every agent's sampled and exact miss, in that order per agent.
+fn misses<M: Misses>(metrics: &M) -> Vec<f64> {
+    (0..metrics.num_agents())
+        .flat_map(|i| [metrics.miss(i), metrics.miss_exact(i)])
+        .map(|d| d.unwrap_or(f64::NAN))
+        .collect()
+}
+
 fn check_finite<O: Flatten>(
     obs: &O,
     flat: &[f64],
@@ -492,6 +507,7 @@ fn replay<E>(env: &mut E, records: &[Record], steps: &mut usize) -> Result<(), (
 where
     E: Environment,
     E::Observation: Flatten,
+    E::Metrics: Misses,
 {
     let mut flat = Vec::new();
     for (k, r) in records.iter().enumerate() {
@@ -504,29 +520,35 @@ where
         if let Some(d) = first_difference(step.observation, &r.observation, &flat) {
             return Err((k + 1, d));
         }
-        if let Some(i) = (0..r.distances.len().max(step.distances.len())).find(|&i| {
-            r.distances.get(i).map(|d| d.to_bits()) != step.distances.get(i).map(|d| d.to_bits())
-        }) {
-            let get = |d: &[f64]| d.get(i).copied().unwrap_or(f64::NAN);
-            return Err((
-                k + 1,
-                (
-                    format!("distances[{i}]"),
-                    get(&r.distances),
-                    get(step.distances),
-                ),
-            ));
-        }
-        for (name, a, b) in [
+        let flags = [
             ("terminated", r.terminated, step.terminated),
             ("truncated", r.truncated, step.truncated),
-        ] {
+        ];
+        for (name, a, b) in flags {
             if a != b {
                 return Err((
                     k + 1,
                     (name.into(), f64::from(u8::from(a)), f64::from(u8::from(b))),
                 ));
             }
+        }
+        let misses = misses(env.metrics());
+        if let Some(i) = (0..r.misses.len().max(misses.len()))
+            .find(|&i| r.misses.get(i).map(|d| d.to_bits()) != misses.get(i).map(|d| d.to_bits()))
+        {
+            let get = |d: &[f64]| d.get(i).copied().unwrap_or(f64::NAN);
+            return Err((
+                k + 1,
+                (
+                    format!(
+                        "agent {}'s {} miss",
+                        i / 2,
+                        if i % 2 == 0 { "sampled" } else { "exact" }
+                    ),
+                    get(&r.misses),
+                    get(&misses),
+                ),
+            ));
         }
     }
     Ok(())

@@ -4,10 +4,14 @@
 ///
 /// The conventions are Gymnasium's, with PettingZoo's parallel API for several
 /// agents: [`reset`](Environment::reset) starts an episode from a seed and returns
-/// the first observation; [`step`](Environment::step) takes all actions at once,
-/// advances one time step and returns the next observation with the `terminated`
-/// and `truncated` flags. Observations are borrowed, so an implementation can
-/// reuse one buffer for the whole episode.
+/// the first observation; [`step`](Environment::step) takes one action per agent at
+/// once (`actions[i]` is agent `i`'s), advances one time step and returns the next
+/// observation with the `terminated` and `truncated` flags. Observations are
+/// borrowed, so an implementation can reuse one buffer for the whole episode.
+///
+/// What an episode achieved so far is reported by [`metrics`](Environment::metrics)
+/// (for [`PursuitGame`](crate::PursuitGame), the [`EpisodeMetrics`](crate::EpisodeMetrics)
+/// of every pursuer); a learning curve records it through [`Misses`].
 ///
 /// Contract (checked by [`check_env`](crate::check_env)):
 /// - `reset(seed)` is deterministic: the same seed gives the same observation and,
@@ -15,14 +19,18 @@
 /// - `step` with `actions.len() != num_actions()` is an error and changes nothing;
 /// - `step` after an episode ended (`terminated || truncated`) is an error until the
 ///   next `reset`;
-/// - observations and distances are finite.
+/// - observations are finite, and the metrics' misses finite and `>= 0`.
 pub trait Environment {
     /// What the agents see after each reset and step.
     type Observation;
+    /// What the current episode achieved so far (reset by `reset`).
+    type Metrics;
     /// Why a reset or step failed.
     type Error: std::error::Error + Send + Sync + 'static;
 
-    /// Number of actions `step` expects (one commanded heading per pursuer here).
+    /// Number of actions `step` expects: one per controlled agent (for
+    /// [`PursuitGame`](crate::PursuitGame), one commanded heading per pursuer, then
+    /// the evader's when the scenario lets it be controlled).
     fn num_actions(&self) -> usize;
 
     /// Starts a new episode; the seed drives every random choice of the episode.
@@ -30,6 +38,17 @@ pub trait Environment {
 
     /// Applies one action per agent and advances one time step.
     fn step(&mut self, actions: &[f64]) -> Result<Step<'_, Self::Observation>, Self::Error>;
+
+    /// The current episode's metrics (after a reset: those of its first instant).
+    fn metrics(&self) -> &Self::Metrics;
+
+    /// Turns recording of the episode (for plots) on or off and returns the previous
+    /// setting. A trainer switches it off while it trains. Default: the environment
+    /// records nothing, and this returns `false`.
+    fn set_recording(&mut self, on: bool) -> bool {
+        let _ = on;
+        false
+    }
 }
 
 /// The result of one [`Environment::step`].
@@ -44,14 +63,39 @@ pub struct Step<'a, O> {
     /// [`PursuitGame`](crate::PursuitGame): a capture on the last step is a
     /// termination.
     pub truncated: bool,
-    /// Per agent distance to the target after the step (here: pursuer `i` to the
-    /// evader).
-    pub distances: &'a [f64],
 }
 
 impl<O> Step<'_, O> {
     /// `terminated || truncated`: the episode has ended.
     pub fn done(&self) -> bool {
         self.terminated || self.truncated
+    }
+}
+
+/// Per-agent closest approach of the episode so far: what a learning curve records
+/// (the minimum distances of the paper's Fig. 15) and what
+/// [`check_env`](crate::check_env) checks to be finite and `>= 0`.
+///
+/// ```
+/// use skfacl_pursuit_game::{Environment, Misses, PursuitGame, Scenario};
+///
+/// let mut game = PursuitGame::new(Scenario::case2())?;
+/// game.reset(0)?;
+/// let metrics = game.metrics();
+/// assert_eq!(metrics.num_agents(), 2);
+/// assert_eq!(metrics.miss(0), Some(game.distances()[0]));
+/// assert_eq!(metrics.miss(2), None);
+/// # Ok::<(), skfacl_pursuit_game::Error>(())
+/// ```
+pub trait Misses {
+    /// Number of agents that have a miss distance.
+    fn num_agents(&self) -> usize;
+    /// Agent `agent`'s smallest distance to its target, sampled at the step instants;
+    /// `None` past [`Misses::num_agents`].
+    fn miss(&self, agent: usize) -> Option<f64>;
+    /// The exact closest approach between the step instants where the environment
+    /// computes one; default: [`Misses::miss`].
+    fn miss_exact(&self, agent: usize) -> Option<f64> {
+        self.miss(agent)
     }
 }

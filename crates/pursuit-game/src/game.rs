@@ -288,9 +288,10 @@ impl PursuitGame {
 
     /// Switches trajectory recording on or off. Switching it on mid-episode starts
     /// the record at the current instant; every reset restarts it at `t = 0`.
-    /// Switching it off drops the record.
-    pub fn set_recording(&mut self, on: bool) {
-        match (on, self.trajectory.is_some()) {
+    /// Switching it off drops the record. Returns the previous setting.
+    pub fn set_recording(&mut self, on: bool) -> bool {
+        let was = self.trajectory.is_some();
+        match (on, was) {
             (true, false) => {
                 let instants = (self.num_steps.saturating_add(1)).min(MAX_PREALLOCATED_INSTANTS);
                 let mut t = Trajectory::with_capacity(self.observation.pursuers.len(), instants);
@@ -300,6 +301,7 @@ impl PursuitGame {
             (false, true) => self.trajectory = None,
             _ => {}
         }
+        was
     }
 
     /// The recorded trajectory, if recording is on.
@@ -502,6 +504,7 @@ fn push_pose(t: &mut Trajectory, obs: &Observation) {
 
 impl Environment for PursuitGame {
     type Observation = Observation;
+    type Metrics = EpisodeMetrics;
     type Error = Error;
 
     fn num_actions(&self) -> usize {
@@ -524,8 +527,15 @@ impl Environment for PursuitGame {
             observation: &self.observation,
             terminated,
             truncated,
-            distances: &self.distances,
         })
+    }
+
+    fn metrics(&self) -> &EpisodeMetrics {
+        &self.metrics
+    }
+
+    fn set_recording(&mut self, on: bool) -> bool {
+        PursuitGame::set_recording(self, on)
     }
 }
 

@@ -62,7 +62,7 @@ mod scenario;
 mod trajectory;
 
 pub use check::{BoxError, CheckConfig, ConformanceError, ConformanceReport, Flatten, check_env};
-pub use env::{Environment, Step};
+pub use env::{Environment, Misses, Step};
 pub use error::Error;
 pub use evader::{
     BehaviourSpec, EvaderBehaviour, HeadingChange, Scripted, SmartEvader, SmartEvaderParams,

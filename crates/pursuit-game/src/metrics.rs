@@ -108,6 +108,21 @@ impl EpisodeMetrics {
     }
 }
 
+/// Pursuer `i`'s sampled and exact minimum distances to the evader.
+impl crate::env::Misses for EpisodeMetrics {
+    fn num_agents(&self) -> usize {
+        self.pursuers.len()
+    }
+
+    fn miss(&self, agent: usize) -> Option<f64> {
+        self.pursuers.get(agent).map(|p| p.min_distance)
+    }
+
+    fn miss_exact(&self, agent: usize) -> Option<f64> {
+        self.pursuers.get(agent).map(|p| p.min_distance_exact)
+    }
+}
+
 #[cfg(test)]
 // Exact equality is the property under test: values are copied through or exactly
 // representable.

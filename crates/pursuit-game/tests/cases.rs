@@ -194,7 +194,6 @@ fn any_number_of_pursuers() {
         let mut game = PursuitGame::new(s).unwrap();
         assert_eq!(game.num_actions(), n);
         let step = game.step(&vec![0.0; n]).unwrap();
-        assert_eq!(step.distances.len(), n);
         assert_eq!(step.observation.pursuers.len(), n);
         assert_eq!(game.metrics().pursuers.len(), n);
     }
@@ -218,8 +217,9 @@ fn buffers_are_reused_in_place() {
         let step = game.step(&actions).unwrap();
         assert!(std::ptr::eq(step.observation, observation));
         assert_eq!(step.observation.pursuers.as_ptr(), pursuers);
-        assert_eq!(step.distances.as_ptr(), distances);
-        if step.done() {
+        let done = step.done();
+        assert_eq!(game.distances().as_ptr(), distances);
+        if done {
             break;
         }
     }

@@ -1,8 +1,8 @@
 //! `check_env` passes on the real game and fails on deliberately broken doubles.
 
 use skfacl_pursuit_game::{
-    CaptureCheck, CheckConfig, ConformanceError, Environment, Error, Flatten, Point2, PursuerSpec,
-    PursuitGame, Scenario, StartNoise, Step, check_env,
+    CaptureCheck, CheckConfig, ConformanceError, Environment, EpisodeMetrics, Error, Flatten,
+    Point2, PursuerSpec, PursuitGame, Scenario, StartNoise, Step, check_env,
 };
 
 fn crowded() -> Scenario {
@@ -105,7 +105,12 @@ impl Broken {
 
 impl Environment for Broken {
     type Observation = Vec<f64>;
+    type Metrics = EpisodeMetrics;
     type Error = Error;
+
+    fn metrics(&self) -> &EpisodeMetrics {
+        self.inner.metrics()
+    }
 
     fn num_actions(&self) -> usize {
         self.inner.num_actions()
@@ -164,7 +169,6 @@ impl Environment for Broken {
             observation: &self.obs,
             terminated,
             truncated,
-            distances: self.inner.distances(),
         })
     }
 }
@@ -225,7 +229,11 @@ fn the_real_game_behind_the_double_conforms() {
     struct Clean(Broken);
     impl Environment for Clean {
         type Observation = Vec<f64>;
+        type Metrics = EpisodeMetrics;
         type Error = Error;
+        fn metrics(&self) -> &EpisodeMetrics {
+            self.0.inner.metrics()
+        }
         fn num_actions(&self) -> usize {
             self.0.num_actions()
         }
@@ -244,7 +252,6 @@ fn the_real_game_behind_the_double_conforms() {
                 observation: &self.0.obs,
                 terminated,
                 truncated,
-                distances: self.0.inner.distances(),
             })
         }
     }

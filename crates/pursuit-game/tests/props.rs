@@ -36,7 +36,7 @@ proptest! {
                 prop_assert!((d - expected).norm() <= tol(after.pursuers[i].position),
                     "pursuer {i}: moved {d:?}, expected {expected:?}");
                 prop_assert!(angle_diff(after.pursuers[i].heading, actions[i]) < 1e-12);
-                prop_assert!((step.distances[i] - (after.pursuers[i].position - after.evader.position).norm()).abs() < 1e-9);
+                prop_assert!((after.pursuers[i].distance - (after.pursuers[i].position - after.evader.position).norm()).abs() < 1e-9);
             }
             let d = after.evader.position - before.evader.position;
             prop_assert!((d.norm() - ve * dt).abs() <= tol(after.evader.position));

@@ -2,13 +2,13 @@
 
 use crate::Error;
 use crate::features::{FeatureMap, Features};
-use crate::guide::engagement;
+use crate::guide::Engagements;
 use crate::reward::{AnyReward, Reward};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use skfacl_apollonius::{Engagement, GuideLaw};
 use skfacl_facl::{Action, Learner, Transition};
-use skfacl_pursuit_game::{Environment, Observation, wrap_angle};
+use skfacl_pursuit_game::{Environment, wrap_angle};
 
 /// How often the guide heading is recomputed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
@@ -90,12 +90,15 @@ struct PursuerAgent<L, F, R> {
 pub struct SkFacl<G, L, F = Features, R = AnyReward> {
     guide: G,
     agents: Vec<PursuerAgent<L, F, R>>,
+    first_agent: usize,
     replan: Replan,
     bootstrap_truncated: bool,
     headings: Vec<f64>,
     /// Scratch for the guide's batch: one engagement and one result per pursuer.
     engagements: Vec<Engagement>,
     guided: Vec<(f64, Option<f64>)>,
+    /// Steps of the current episode.
+    steps: usize,
 }
 
 fn stream(seed: u64, pursuer: usize) -> ChaCha8Rng {
@@ -108,13 +111,14 @@ impl<G, L, F, R> SkFacl<G, L, F, R>
 where
     G: GuideLaw,
     L: Learner,
-    F: FeatureMap + Clone,
-    R: Reward + Clone,
 {
     /// One learner per pursuer (in scenario order), the guide law, a feature map and a
     /// reward (each cloned per pursuer), and the seed of the exploration noise.
-    pub fn new(guide: G, learners: Vec<L>, features: F, reward: R, seed: u64) -> Self {
-        let dim = features.dim();
+    pub fn new(guide: G, learners: Vec<L>, features: F, reward: R, seed: u64) -> Self
+    where
+        F: Clone,
+        R: Clone,
+    {
         let agents = learners
             .into_iter()
             .enumerate()
@@ -124,8 +128,8 @@ where
                 reward: reward.clone(),
                 rng: stream(seed, i),
                 eval_rng: stream(seed, i),
-                state: vec![0.0; dim],
-                next_state: vec![0.0; dim],
+                state: Vec::new(),
+                next_state: Vec::new(),
                 guide_heading: 0.0,
                 line_of_sight: None,
                 action: Action::greedy(0.0),
@@ -136,11 +140,13 @@ where
         Self {
             guide,
             agents,
+            first_agent: 0,
             replan: Replan::EveryStep,
             bootstrap_truncated: false,
             headings: vec![0.0; n],
             engagements: Vec::with_capacity(n),
             guided: vec![(0.0, None); n],
+            steps: 0,
         }
     }
 
@@ -160,6 +166,17 @@ where
         self
     }
 
+    /// Makes the learners control agents `first, first + 1, ...` of the
+    /// environment (default 0): the observation's engagements, the features, the
+    /// rewards and the action slots of those agents. With several teams in one
+    /// environment (pursuers and a controlled evader, say), each team is an `SkFacl`
+    /// with its own first agent, run together by [`run_teams`](crate::run_teams).
+    #[must_use]
+    pub fn with_first_agent(mut self, first: usize) -> Self {
+        self.first_agent = first;
+        self
+    }
+
     /// The guide law.
     pub fn guide(&self) -> &G {
         &self.guide
@@ -170,31 +187,42 @@ where
         self.replan
     }
 
-    /// Number of pursuers (learners).
+    /// Number of agents (learners).
     pub fn num_pursuers(&self) -> usize {
         self.agents.len()
     }
 
-    /// Pursuer `i`'s learner.
+    /// The first agent of the environment that the learners control.
+    pub fn first_agent(&self) -> usize {
+        self.first_agent
+    }
+
+    /// Learner `i` (agent `first_agent() + i`).
     pub fn learner(&self, i: usize) -> Option<&L> {
         self.agents.get(i).map(|a| &a.learner)
     }
 
-    /// Pursuer `i`'s learner, mutably (to load a policy, say).
+    /// Learner `i`, mutably (to load a policy, say).
     pub fn learner_mut(&mut self, i: usize) -> Option<&mut L> {
         self.agents.get_mut(i).map(|a| &mut a.learner)
     }
 
-    /// The headings commanded for the coming step (after a reset or a step).
+    /// The headings commanded for the coming step (after a reset or a step), one per
+    /// learner.
     pub fn headings(&self) -> &[f64] {
         &self.headings
     }
 
-    /// Runs one episode of `env` from `reset(env_seed)`.
+    /// Runs one episode of `env` from `reset(env_seed)`; the learners control every
+    /// action of the environment.
+    ///
+    /// Any [`Environment`] works whose observation gives each agent's engagement
+    /// ([`Engagements`]) and that the feature map and the reward read.
     ///
     /// # Errors
-    /// [`Error::LearnerCount`] if the environment has another number of pursuers;
-    /// the environment's, the guide's and the learners' errors, naming the pursuer.
+    /// [`Error::LearnerCount`] if the observation has another number of agents,
+    /// [`Error::ActionCount`] if the environment expects another number of actions;
+    /// the environment's, the guide's and the learners' errors, naming the agent.
     pub fn run_episode<E>(
         &mut self,
         env: &mut E,
@@ -202,106 +230,163 @@ where
         mode: Mode,
     ) -> Result<EpisodeOutcome, Error>
     where
-        E: Environment<Observation = Observation>,
+        E: Environment,
+        E::Observation: Engagements,
+        F: FeatureMap<E::Observation>,
+        R: Reward<E::Observation>,
     {
+        let n = self.agents.len();
+        let expected = env.num_actions();
         let obs = env.reset(env_seed).map_err(Error::env)?;
-        if obs.pursuers.len() != self.agents.len() {
+        if obs.num_agents() != self.first_agent + n {
             return Err(Error::LearnerCount {
-                learners: self.agents.len(),
-                pursuers: obs.pursuers.len(),
+                learners: n,
+                first: self.first_agent,
+                agents: obs.num_agents(),
             });
         }
-        if let Some(a) = self
-            .agents
-            .iter()
-            .find(|a| a.state.len() != a.features.dim())
-        {
-            return Err(Error::FeatureDimension {
-                expected: a.state.len(),
-                got: a.features.dim(),
+        if expected != n {
+            return Err(Error::ActionCount {
+                expected,
+                agents: n,
             });
         }
+        self.begin_episode(obs, env_seed, mode)?;
+        loop {
+            let step = env.step(&self.headings).map_err(Error::env)?;
+            let (terminated, truncated) = (step.terminated, step.truncated);
+            self.after_step(step.observation, terminated, truncated, mode)?;
+            if terminated || truncated {
+                return Ok(EpisodeOutcome {
+                    steps: self.steps,
+                    terminated,
+                });
+            }
+        }
+    }
+
+    /// Starts an episode at its first observation: guide, features, rewards and the
+    /// first actions (then in [`SkFacl::headings`]). The building block of
+    /// [`SkFacl::run_episode`] and [`run_teams`](crate::run_teams).
+    ///
+    /// # Errors
+    /// [`Error::LearnerCount`] if the observation has fewer agents than
+    /// `first_agent() + learners`; the guide's and the learners' errors.
+    pub fn begin_episode<O>(&mut self, obs: &O, env_seed: u64, mode: Mode) -> Result<(), Error>
+    where
+        O: Engagements + ?Sized,
+        F: FeatureMap<O>,
+        R: Reward<O>,
+    {
+        let n = self.agents.len();
+        if self.first_agent + n > obs.num_agents() {
+            return Err(Error::LearnerCount {
+                learners: n,
+                first: self.first_agent,
+                agents: obs.num_agents(),
+            });
+        }
+        self.steps = 0;
         // The guide runs before the features, so that they can reuse its line of sight.
         self.run_guide(obs, 0)?;
+        let first = self.first_agent;
         for (i, a) in self.agents.iter_mut().enumerate() {
-            a.features.reset(obs, i);
+            let dim = a.features.dim();
+            a.state.resize(dim, 0.0);
+            a.next_state.resize(dim, 0.0);
+            a.features.reset(obs, first + i);
             a.features
-                .features_with_line_of_sight(obs, i, a.line_of_sight, &mut a.state);
+                .features_with_line_of_sight(obs, first + i, a.line_of_sight, &mut a.state);
             if mode == Mode::Train {
-                a.reward.start_episode(obs, i);
+                a.reward.start_episode(obs, first + i);
             } else {
                 a.eval_rng = stream(env_seed, i);
             }
             a.learner.start_episode();
             a.learning = true;
         }
-        self.act(mode)?;
-
-        let mut steps = 0;
-        loop {
-            let step = env.step(&self.headings).map_err(Error::env)?;
-            steps += 1;
-            let done = step.terminated || step.truncated;
-            let terminal = step.terminated || (step.truncated && !self.bootstrap_truncated);
-            let obs = step.observation;
-            if !done {
-                self.run_guide(obs, steps)?;
-            }
-            for (i, a) in self.agents.iter_mut().enumerate() {
-                let line_of_sight = if done { None } else { a.line_of_sight };
-                a.features
-                    .features_with_line_of_sight(obs, i, line_of_sight, &mut a.next_state);
-                if mode == Mode::Train && a.learning {
-                    let reward = a.reward.reward(obs, i, done);
-                    let over = a.reward.learning_over();
-                    a.learning = !over;
-                    let transition = Transition {
-                        state: &a.state,
-                        action: a.action,
-                        reward,
-                        next_state: &a.next_state,
-                        terminal: terminal || over,
-                    };
-                    a.learner.learn(&transition).map_err(|e| Error::Learner {
-                        pursuer: i,
-                        source: Box::new(e),
-                    })?;
-                }
-                std::mem::swap(&mut a.state, &mut a.next_state);
-            }
-            if done {
-                return Ok(EpisodeOutcome {
-                    steps,
-                    terminated: step.terminated,
-                });
-            }
-            self.act(mode)?;
-        }
+        self.act(mode)
     }
 
-    /// Guide heading of every pursuer at `obs` when a re-plan is due at `step`,
+    /// Learns from the step that led to `obs` (in [`Mode::Train`]) and, unless the
+    /// episode ended, chooses the next actions (then in [`SkFacl::headings`]).
+    ///
+    /// # Errors
+    /// The guide's and the learners' errors, naming the agent.
+    pub fn after_step<O>(
+        &mut self,
+        obs: &O,
+        terminated: bool,
+        truncated: bool,
+        mode: Mode,
+    ) -> Result<(), Error>
+    where
+        O: Engagements + ?Sized,
+        F: FeatureMap<O>,
+        R: Reward<O>,
+    {
+        self.steps += 1;
+        let done = terminated || truncated;
+        let terminal = terminated || (truncated && !self.bootstrap_truncated);
+        if !done {
+            self.run_guide(obs, self.steps)?;
+        }
+        let first = self.first_agent;
+        for (i, a) in self.agents.iter_mut().enumerate() {
+            let line_of_sight = if done { None } else { a.line_of_sight };
+            a.features.features_with_line_of_sight(
+                obs,
+                first + i,
+                line_of_sight,
+                &mut a.next_state,
+            );
+            if mode == Mode::Train && a.learning {
+                let reward = a.reward.reward(obs, first + i, done);
+                let over = a.reward.learning_over();
+                a.learning = !over;
+                let transition = Transition {
+                    state: &a.state,
+                    action: a.action,
+                    reward,
+                    next_state: &a.next_state,
+                    terminal: terminal || over,
+                };
+                a.learner
+                    .learn(&transition)
+                    .map_err(|e| Error::learner(first + i, e))?;
+            }
+            std::mem::swap(&mut a.state, &mut a.next_state);
+        }
+        if done { Ok(()) } else { self.act(mode) }
+    }
+
+    /// Guide heading of every agent at `obs` when a re-plan is due at `step`,
     /// keeping the line of sight the guide computed on the way (for the features).
     #[inline]
-    fn run_guide(&mut self, obs: &Observation, step: usize) -> Result<(), Error> {
+    fn run_guide<O: Engagements + ?Sized>(&mut self, obs: &O, step: usize) -> Result<(), Error> {
         if !self.replan.due(step) {
             for a in &mut self.agents {
                 a.line_of_sight = None;
             }
             return Ok(());
         }
-        // One batch, so that the guide can share work between the pursuers.
+        // One batch, so that the guide can share work between the agents.
         // Slots are overwritten in place (no growth checks in the loop).
         let n = self.agents.len();
+        let first = self.first_agent;
         if self.engagements.len() != n {
-            self.engagements.resize(n, engagement(obs, 0));
+            self.engagements.resize(n, obs.engagement(first));
             self.guided.resize(n, (0.0, None));
         }
         for (i, slot) in self.engagements.iter_mut().enumerate() {
-            *slot = engagement(obs, i);
+            *slot = obs.engagement(first + i);
         }
         self.guide
             .headings_and_lines_of_sight(&self.engagements, &mut self.guided)
-            .map_err(|(pursuer, source)| Error::Guide { pursuer, source })?;
+            .map_err(|(i, source)| Error::Guide {
+                agent: first + i,
+                source,
+            })?;
         for (a, &(heading, line_of_sight)) in self.agents.iter_mut().zip(&self.guided) {
             a.guide_heading = heading;
             a.line_of_sight = line_of_sight;
@@ -309,20 +394,21 @@ where
         Ok(())
     }
 
-    /// Learner action of every pursuer and the commanded headings (guide heading plus
+    /// Learner action of every agent and the commanded headings (guide heading plus
     /// correction), into `self.headings`.
     #[inline]
     fn act(&mut self, mode: Mode) -> Result<(), Error> {
+        let first = self.first_agent;
         for (i, (a, heading)) in self.agents.iter_mut().zip(&mut self.headings).enumerate() {
             let rng = if mode == Mode::Train {
                 &mut a.rng
             } else {
                 &mut a.eval_rng
             };
-            a.action = a.learner.act(&a.state, rng).map_err(|e| Error::Learner {
-                pursuer: i,
-                source: Box::new(e),
-            })?;
+            a.action = a
+                .learner
+                .act(&a.state, rng)
+                .map_err(|e| Error::learner(first + i, e))?;
             let correction = match mode {
                 Mode::Greedy => a.action.greedy,
                 Mode::Train | Mode::Explore => a.action.explored,

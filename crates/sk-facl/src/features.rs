@@ -4,20 +4,24 @@ use crate::Error;
 use skfacl_pursuit_game::{Observation, wrap_angle};
 use std::f64::consts::PI;
 
-/// Maps an observation to one pursuer's learner state.
+/// Maps an observation to one agent's learner state.
 ///
-/// One instance per pursuer; it may keep what it needs from the previous step (for
+/// One instance per agent; it may keep what it needs from the previous step (for
 /// example, the previous angle for a rate). [`FeatureMap::reset`] is called with the
 /// first observation of every episode.
-pub trait FeatureMap {
+///
+/// `O` is the environment's observation type; the built-in [`Features`] read the
+/// pursuit game's [`Observation`], and a user's feature map can read any other.
+/// The `pursuer` argument is the index of the agent in the observation.
+pub trait FeatureMap<O: ?Sized = Observation> {
     /// Length of the state vector.
     fn dim(&self) -> usize;
     /// Starts an episode at `obs` for pursuer `pursuer`.
-    fn reset(&mut self, obs: &Observation, pursuer: usize);
+    fn reset(&mut self, obs: &O, pursuer: usize);
     /// Writes pursuer `pursuer`'s state at `obs` into `out` (length [`dim`]).
     ///
     /// [`dim`]: FeatureMap::dim
-    fn features(&mut self, obs: &Observation, pursuer: usize, out: &mut [f64]);
+    fn features(&mut self, obs: &O, pursuer: usize, out: &mut [f64]);
 
     /// As [`FeatureMap::features`], given the line-of-sight angle
     /// `atan2(y_E - y_P, x_E - x_P)` at `obs` when the guide law already computed it
@@ -25,7 +29,7 @@ pub trait FeatureMap {
     /// [`FeatureMap::features`], bit for bit; the default ignores the hint.
     fn features_with_line_of_sight(
         &mut self,
-        obs: &Observation,
+        obs: &O,
         pursuer: usize,
         line_of_sight: Option<f64>,
         out: &mut [f64],

@@ -22,6 +22,31 @@ pub fn engagement(obs: &Observation, pursuer: usize) -> Engagement {
     }
 }
 
+/// An observation from which each agent's [`Engagement`] can be read: what
+/// [`SkFacl`](crate::SkFacl) needs of an environment's observation to run a guide
+/// law for every agent it controls.
+///
+/// The pursuit game's [`Observation`] implements it (agent `i` is pursuer `i`, with
+/// its believed speeds); a user's environment implements it for its own observation
+/// type to be trained with [`train`](crate::train).
+pub trait Engagements {
+    /// Number of agents the observation describes.
+    fn num_agents(&self) -> usize;
+    /// Agent `agent`'s engagement as it believes it (`agent < num_agents()`).
+    fn engagement(&self, agent: usize) -> Engagement;
+}
+
+impl Engagements for Observation {
+    fn num_agents(&self) -> usize {
+        self.pursuers.len()
+    }
+
+    #[inline]
+    fn engagement(&self, agent: usize) -> Engagement {
+        engagement(self, agent)
+    }
+}
+
 /// Every built-in guide law, chosen at run time (from a configuration file or the
 /// command line). Any other [`GuideLaw`] composes with [`SkFacl`](crate::SkFacl)
 /// directly.

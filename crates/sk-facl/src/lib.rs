@@ -49,11 +49,11 @@ pub use agent::{EpisodeOutcome, Mode, Replan, SkFacl};
 pub use config::{
     Agent, FaclBase, LearningConfig, Method, TraceParams, ValidLearningConfig, apollonius,
 };
-pub use error::Error;
+pub use error::{EnvironmentError, Error, LearnerError};
 pub use features::{
     ANGLE_UNIVERSE, AngleFeature, DISTANCE_UNIVERSE, FeatureMap, FeatureParams, Features,
 };
-pub use guide::{Guide, engagement};
+pub use guide::{Engagements, Guide, engagement};
 pub use learners::{AnyLearner, NoLearning};
 pub use policy::{PolicyError, TEAM_POLICY_FORMAT, TEAM_POLICY_VERSION, TeamPolicy};
 pub use reward::{

@@ -4,18 +4,21 @@
 use crate::Error;
 use skfacl_pursuit_game::{Observation, Point2, Vector2, closest_approach};
 
-/// A per-pursuer reward. One instance per pursuer; it keeps whatever memory it needs
+/// A per-agent reward. One instance per agent; it keeps whatever memory it needs
 /// (eq. 25 compares with the previous episode).
+///
+/// `O` is the environment's observation type (the pursuit game's [`Observation`]
+/// for the built-in rewards); `pursuer` is the agent's index in it.
 ///
 /// The trainer calls [`Reward::start_episode`] after every reset and
 /// [`Reward::reward`] after every step, with `done` set on the last step of the
 /// episode. Evaluation never calls it, so evaluation does not disturb the memory.
-pub trait Reward {
+pub trait Reward<O: ?Sized = Observation> {
     /// Starts an episode at its first observation.
-    fn start_episode(&mut self, obs: &Observation, pursuer: usize);
+    fn start_episode(&mut self, obs: &O, pursuer: usize);
     /// Reward `r_t` for the step that led to `obs`; `done` marks the episode's last
     /// step.
-    fn reward(&mut self, obs: &Observation, pursuer: usize, done: bool) -> f64;
+    fn reward(&mut self, obs: &O, pursuer: usize, done: bool) -> f64;
 
     /// True once this pursuer's learning episode is over although the game goes on
     /// (asked after every [`Reward::reward`]): its last transition is then terminal

@@ -3,10 +3,11 @@
 use crate::Error;
 use crate::agent::{Mode, SkFacl};
 use crate::features::FeatureMap;
+use crate::guide::Engagements;
 use crate::reward::Reward;
 use skfacl_apollonius::GuideLaw;
 use skfacl_facl::Learner;
-use skfacl_pursuit_game::{EpisodeMetrics, PursuitGame, Trajectory};
+use skfacl_pursuit_game::{Environment, EpisodeMetrics, Misses, PursuitGame, Trajectory};
 
 /// How to train.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -34,32 +35,34 @@ impl Default for TrainConfig {
     }
 }
 
-/// Per-episode, per-pursuer minimum distances of the training episodes (with
-/// exploration): the learning curve of Fig. 15.
+/// Per-episode, per-agent minimum distances of the training episodes (with
+/// exploration), as the environment's [`Misses`] report them: the learning curve of
+/// Fig. 15.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct LearningCurve {
-    /// `min_distance[i][k]`: sampled minimum distance of pursuer `i` in episode `k`.
+    /// `min_distance[i][k]`: sampled minimum distance of learner `i`'s agent in
+    /// episode `k` ([`Misses::miss`]).
     pub min_distance: Vec<Vec<f64>>,
-    /// `min_distance_exact[i][k]`: exact closest approach.
+    /// `min_distance_exact[i][k]`: exact closest approach ([`Misses::miss_exact`]).
     pub min_distance_exact: Vec<Vec<f64>>,
 }
 
 /// A greedy evaluation made during training.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Evaluation {
+pub struct Evaluation<M = EpisodeMetrics> {
     /// Training episodes completed before this evaluation.
     pub episode: usize,
     /// The greedy episode's metrics.
-    pub metrics: EpisodeMetrics,
+    pub metrics: M,
 }
 
-/// What [`train`] returns.
+/// What [`train`] returns; `M` is the environment's metrics type.
 #[derive(Debug, Clone, Default, PartialEq)]
-pub struct TrainReport {
+pub struct TrainReport<M = EpisodeMetrics> {
     /// Training-episode learning curve.
     pub curve: LearningCurve,
     /// Greedy evaluations (when [`TrainConfig::eval_every`] is set).
-    pub evaluations: Vec<Evaluation>,
+    pub evaluations: Vec<Evaluation<M>>,
     /// Environment steps taken by the training episodes (not the evaluations); each
     /// step moves every pursuer once.
     pub steps: usize,
@@ -83,25 +86,34 @@ pub fn episode_seed(seed: u64, episode: usize) -> u64 {
     z ^ (z >> 31)
 }
 
-/// Trains `agent` for `config.episodes` episodes of `game`, each restarting from the
-/// scenario's initial state (section 5.2), and records the learning curve.
+/// Trains `agent` for `config.episodes` episodes of `env`, each from
+/// `reset(episode_seed(config.env_seed, k))` (for the pursuit game without start
+/// noise: the scenario's initial state, section 5.2), and records the learning curve
+/// from the environment's [`Misses`].
 ///
-/// `progress` is called after every episode; the library itself prints nothing.
+/// Any [`Environment`] trains whose observation gives the agents' engagements and
+/// whose metrics report their misses; the pursuit game is one. Recording (see
+/// [`Environment::set_recording`]) is off while training and restored on every
+/// return, errors included. `progress` is called after every episode; the library
+/// itself prints nothing.
 ///
 /// # Errors
 /// Whatever [`SkFacl::run_episode`] returns; training stops at the first error (for
-/// example a diverged learner), naming the pursuer.
-pub fn train<G, L, F, R>(
+/// example a diverged learner), naming the agent.
+pub fn train<E, G, L, F, R>(
     agent: &mut SkFacl<G, L, F, R>,
-    game: &mut PursuitGame,
+    env: &mut E,
     config: &TrainConfig,
     mut progress: impl FnMut(Progress),
-) -> Result<TrainReport, Error>
+) -> Result<TrainReport<E::Metrics>, Error>
 where
+    E: Environment,
+    E::Observation: Engagements,
+    E::Metrics: Misses + Clone,
     G: GuideLaw,
     L: Learner,
-    F: FeatureMap + Clone,
-    R: Reward + Clone,
+    F: FeatureMap<E::Observation>,
+    R: Reward<E::Observation>,
 {
     let n = agent.num_pursuers();
     let mut report = TrainReport {
@@ -119,22 +131,25 @@ where
     };
     // Trajectories are not recorded while training (they would grow without end);
     // the caller's setting is restored on every return, errors included.
-    let recording = game.trajectory().is_some();
-    game.set_recording(false);
+    let recording = env.set_recording(false);
+    let first = agent.first_agent();
     let result = (|| -> Result<(), Error> {
         for k in 0..config.episodes {
             if evaluate_now(k) {
-                let metrics = evaluate(agent, game, config.eval_seed, Mode::Greedy)?;
+                let metrics = evaluate(agent, env, config.eval_seed, Mode::Greedy)?;
                 report.evaluations.push(Evaluation {
                     episode: k,
                     metrics,
                 });
             }
-            let outcome = agent.run_episode(game, episode_seed(config.env_seed, k), Mode::Train)?;
+            let outcome = agent.run_episode(env, episode_seed(config.env_seed, k), Mode::Train)?;
             report.steps += outcome.steps;
-            for (i, m) in game.metrics().pursuers.iter().enumerate() {
-                report.curve.min_distance[i].push(m.min_distance);
-                report.curve.min_distance_exact[i].push(m.min_distance_exact);
+            let metrics = env.metrics();
+            for i in 0..n {
+                let miss = metrics.miss(first + i).unwrap_or(f64::NAN);
+                let exact = metrics.miss_exact(first + i).unwrap_or(f64::NAN);
+                report.curve.min_distance[i].push(miss);
+                report.curve.min_distance_exact[i].push(exact);
             }
             progress(Progress {
                 done: k + 1,
@@ -142,7 +157,7 @@ where
             });
         }
         if evaluate_now(config.episodes) {
-            let metrics = evaluate(agent, game, config.eval_seed, Mode::Greedy)?;
+            let metrics = evaluate(agent, env, config.eval_seed, Mode::Greedy)?;
             report.evaluations.push(Evaluation {
                 episode: config.episodes,
                 metrics,
@@ -150,7 +165,7 @@ where
         }
         Ok(())
     })();
-    game.set_recording(recording);
+    env.set_recording(recording);
     result.map(|()| report)
 }
 
@@ -159,25 +174,28 @@ where
 ///
 /// # Errors
 /// As [`SkFacl::run_episode`].
-pub fn evaluate<G, L, F, R>(
+pub fn evaluate<E, G, L, F, R>(
     agent: &mut SkFacl<G, L, F, R>,
-    game: &mut PursuitGame,
+    env: &mut E,
     env_seed: u64,
     mode: Mode,
-) -> Result<EpisodeMetrics, Error>
+) -> Result<E::Metrics, Error>
 where
+    E: Environment,
+    E::Observation: Engagements,
+    E::Metrics: Clone,
     G: GuideLaw,
     L: Learner,
-    F: FeatureMap + Clone,
-    R: Reward + Clone,
+    F: FeatureMap<E::Observation>,
+    R: Reward<E::Observation>,
 {
     let mode = if mode == Mode::Train {
         Mode::Greedy
     } else {
         mode
     };
-    agent.run_episode(game, env_seed, mode)?;
-    Ok(game.metrics().clone())
+    agent.run_episode(env, env_seed, mode)?;
+    Ok(env.metrics().clone())
 }
 
 /// As [`evaluate`], also returning the recorded trajectory.
@@ -193,15 +211,14 @@ pub fn evaluate_with_trajectory<G, L, F, R>(
 where
     G: GuideLaw,
     L: Learner,
-    F: FeatureMap + Clone,
-    R: Reward + Clone,
+    F: FeatureMap,
+    R: Reward,
 {
-    let recording = game.trajectory().is_some();
-    game.set_recording(true);
-    let metrics = evaluate(agent, game, env_seed, mode)?;
+    let recording = game.set_recording(true);
+    let result = evaluate(agent, game, env_seed, mode);
     let trajectory = game.take_trajectory().unwrap_or_default();
     game.set_recording(recording);
-    Ok((metrics, trajectory))
+    Ok((result?, trajectory))
 }
 
 #[cfg(test)]
@@ -228,7 +245,8 @@ mod tests {
                 result,
                 Err(Error::LearnerCount {
                     learners: 1,
-                    pursuers: 2
+                    first: 0,
+                    agents: 2
                 })
             ),
             "{result:?}"

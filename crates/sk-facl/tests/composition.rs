@@ -145,7 +145,19 @@ fn a_wrong_number_of_learners_is_an_error() {
         .expect("valid");
     let err = evaluate(&mut agent, &mut game, 0, Mode::Greedy).expect_err("3 vs 2");
     assert!(
-        err.to_string().contains("3 learners for 2 pursuers"),
+        matches!(
+            err,
+            sk_facl::Error::LearnerCount {
+                learners: 3,
+                first: 0,
+                agents: 2
+            }
+        ),
+        "{err:?}"
+    );
+    assert!(
+        err.to_string()
+            .contains("3 learners (agents 0 on) for an observation of 2 agents"),
         "{err}"
     );
 }
