@@ -99,6 +99,8 @@ pub struct SkFacl<G, L, F = Features, R = AnyReward> {
     guided: Vec<(f64, Option<f64>)>,
     /// Steps of the current episode.
     steps: usize,
+    /// Seed of the exploration noise.
+    seed: u64,
 }
 
 fn stream(seed: u64, pursuer: usize) -> ChaCha8Rng {
@@ -147,6 +149,7 @@ where
             engagements: Vec::with_capacity(n),
             guided: vec![(0.0, None); n],
             steps: 0,
+            seed,
         }
     }
 
@@ -172,8 +175,14 @@ where
     /// environment (pursuers and a controlled evader, say), each team is an `SkFacl`
     /// with its own first agent, run together by [`run_teams`](crate::run_teams).
     #[must_use]
+    ///
+    /// Learner `i` draws its exploration noise from stream `first + i` of the seed,
+    /// so a team split in two draws what it drew as one.
     pub fn with_first_agent(mut self, first: usize) -> Self {
         self.first_agent = first;
+        for (i, a) in self.agents.iter_mut().enumerate() {
+            a.rng = stream(self.seed, first + i);
+        }
         self
     }
 
@@ -300,7 +309,7 @@ where
             if mode == Mode::Train {
                 a.reward.start_episode(obs, first + i);
             } else {
-                a.eval_rng = stream(env_seed, i);
+                a.eval_rng = stream(env_seed, first + i);
             }
             a.learner.start_episode();
             a.learning = true;

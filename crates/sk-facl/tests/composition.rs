@@ -230,3 +230,139 @@ fn boxed_learners_train_like_concrete_ones() {
     assert_eq!(bits(&boxed_curve), bits(&curve));
     assert_eq!(boxed_metrics, metrics);
 }
+
+/// Two teams of one pursuer each, stepped together by `run_teams`, train exactly as
+/// one agent with two learners: the action vector is assembled from the teams'
+/// slots and each learner keeps its noise stream.
+#[test]
+fn two_teams_train_as_one_agent() {
+    use sk_facl::{Entry, episode_seed, run_teams};
+    let config = LearningConfig::project_default();
+    let mut game = PursuitGame::new(Scenario::case2()).expect("valid");
+    let mut whole = config
+        .build(Method::SkFacl, apollonius(), 2, 7)
+        .expect("valid");
+    let episodes = 20;
+    train(
+        &mut whole,
+        &mut game,
+        &TrainConfig {
+            episodes,
+            ..TrainConfig::default()
+        },
+        |_| {},
+    )
+    .expect("train");
+    let expected = evaluate(&mut whole, &mut game, 0, Mode::Greedy).expect("evaluate");
+
+    let mut first = config
+        .build(Method::SkFacl, apollonius(), 1, 7)
+        .expect("valid");
+    let mut second = config
+        .build(Method::SkFacl, apollonius(), 1, 7)
+        .expect("valid")
+        .with_first_agent(1);
+    for k in 0..episodes {
+        run_teams(
+            &mut game,
+            &mut [
+                Entry {
+                    team: &mut second,
+                    mode: Mode::Train,
+                },
+                Entry {
+                    team: &mut first,
+                    mode: Mode::Train,
+                },
+            ],
+            episode_seed(0, k),
+        )
+        .expect("episode");
+    }
+    let untrained = config
+        .build(Method::SkFacl, apollonius(), 1, 7)
+        .expect("valid");
+    let untrained = untrained
+        .learner(0)
+        .and_then(|l| l.as_facl())
+        .expect("facl");
+    let bits = |xs: &[f64]| xs.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    for (i, team) in [&first, &second].into_iter().enumerate() {
+        let got = team.learner(0).and_then(|l| l.as_facl()).expect("facl");
+        let want = whole.learner(i).and_then(|l| l.as_facl()).expect("facl");
+        assert_ne!(
+            bits(got.actor()),
+            bits(untrained.actor()),
+            "pursuer {i} learned"
+        );
+        assert_eq!(bits(got.actor()), bits(want.actor()), "pursuer {i}");
+        assert_eq!(bits(got.critic()), bits(want.critic()), "pursuer {i}");
+    }
+    let outcome = run_teams(
+        &mut game,
+        &mut [
+            Entry {
+                team: &mut first,
+                mode: Mode::Greedy,
+            },
+            Entry {
+                team: &mut second,
+                mode: Mode::Greedy,
+            },
+        ],
+        0,
+    )
+    .expect("greedy");
+    assert!(outcome.steps > 0);
+    assert_eq!(game.metrics(), &expected);
+}
+
+/// Teams that leave an action uncovered, or cover one twice, are an error before
+/// anything runs.
+#[test]
+fn teams_must_cover_every_action_once() {
+    use sk_facl::{Entry, Error, run_teams};
+    let config = LearningConfig::project_default();
+    let mut game = PursuitGame::new(Scenario::case2()).expect("valid");
+    let mut a = config
+        .build(Method::KnowledgeControl, apollonius(), 1, 0)
+        .expect("valid");
+    let mut b = config
+        .build(Method::KnowledgeControl, apollonius(), 1, 0)
+        .expect("valid");
+    let err = run_teams(
+        &mut game,
+        &mut [
+            Entry {
+                team: &mut a,
+                mode: Mode::Greedy,
+            },
+            Entry {
+                team: &mut b,
+                mode: Mode::Greedy,
+            },
+        ],
+        0,
+    )
+    .expect_err("both at agent 0");
+    assert!(
+        matches!(
+            err,
+            Error::ActionCount {
+                expected: 2,
+                agents: 2
+            }
+        ),
+        "{err:?}"
+    );
+    let err = run_teams(
+        &mut game,
+        &mut [Entry {
+            team: &mut a,
+            mode: Mode::Greedy,
+        }],
+        0,
+    )
+    .expect_err("one of two");
+    assert!(matches!(err, Error::ActionCount { .. }), "{err:?}");
+}

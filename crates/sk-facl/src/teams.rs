@@ -1,0 +1,163 @@
+//! Several teams of agents in one environment: pursuers and a controlled evader,
+//! each with its own guide, learners and mode (one learns, the other is frozen).
+
+use crate::Error;
+use crate::agent::{EpisodeOutcome, Mode, SkFacl};
+use crate::features::FeatureMap;
+use crate::guide::Engagements;
+use crate::reward::Reward;
+use skfacl_apollonius::GuideLaw;
+use skfacl_facl::Learner;
+use skfacl_pursuit_game::Environment;
+
+/// A group of consecutive agents acting in an environment beside other groups: what
+/// [`run_teams`] steps. [`SkFacl`] is a team; any other controller implements the
+/// five methods (the actions of agents `first_agent()..first_agent() + num_agents()`).
+pub trait Team<O: ?Sized> {
+    /// Index of the team's first agent in the observation and the action vector.
+    fn first_agent(&self) -> usize;
+    /// Number of agents in the team.
+    fn num_agents(&self) -> usize;
+    /// Starts an episode at its first observation and chooses the first actions.
+    ///
+    /// # Errors
+    /// The team's own errors (guide, learners), naming the agent.
+    fn begin_episode(&mut self, obs: &O, env_seed: u64, mode: Mode) -> Result<(), Error>;
+    /// The actions chosen for the coming step, one per agent of the team.
+    fn actions(&self) -> &[f64];
+    /// Learns from the step that led to `obs` (when training) and, unless the episode
+    /// ended, chooses the next actions.
+    ///
+    /// # Errors
+    /// The team's own errors, naming the agent.
+    fn after_step(
+        &mut self,
+        obs: &O,
+        terminated: bool,
+        truncated: bool,
+        mode: Mode,
+    ) -> Result<(), Error>;
+}
+
+impl<O, G, L, F, R> Team<O> for SkFacl<G, L, F, R>
+where
+    O: Engagements + ?Sized,
+    G: GuideLaw,
+    L: Learner,
+    F: FeatureMap<O>,
+    R: Reward<O>,
+{
+    fn first_agent(&self) -> usize {
+        SkFacl::first_agent(self)
+    }
+
+    fn num_agents(&self) -> usize {
+        self.num_pursuers()
+    }
+
+    fn begin_episode(&mut self, obs: &O, env_seed: u64, mode: Mode) -> Result<(), Error> {
+        SkFacl::begin_episode(self, obs, env_seed, mode)
+    }
+
+    fn actions(&self) -> &[f64] {
+        self.headings()
+    }
+
+    fn after_step(
+        &mut self,
+        obs: &O,
+        terminated: bool,
+        truncated: bool,
+        mode: Mode,
+    ) -> Result<(), Error> {
+        SkFacl::after_step(self, obs, terminated, truncated, mode)
+    }
+}
+
+/// One team and the mode it runs in for an episode of [`run_teams`].
+pub struct Entry<'a, O: ?Sized> {
+    /// The team.
+    pub team: &'a mut dyn Team<O>,
+    /// Train (explore and learn), greedy or explore.
+    pub mode: Mode,
+}
+
+impl<O: ?Sized> std::fmt::Debug for Entry<'_, O> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Entry")
+            .field("first_agent", &self.team.first_agent())
+            .field("num_agents", &self.team.num_agents())
+            .field("mode", &self.mode)
+            .finish()
+    }
+}
+
+/// Runs one episode of `env` from `reset(env_seed)` with several teams, each
+/// controlling its own agents in its own mode; their actions are gathered into one
+/// action vector per step (PettingZoo's parallel API).
+///
+/// The teams must cover the environment's actions exactly once:
+/// `[0, num_actions())` split into the teams' consecutive ranges, in any order.
+///
+/// # Errors
+/// [`Error::ActionCount`] if the teams do not cover the actions exactly once
+/// ([`Error::LearnerCount`] if a team reaches past the observation's agents); the
+/// environment's and the teams' errors.
+pub fn run_teams<E>(
+    env: &mut E,
+    teams: &mut [Entry<'_, E::Observation>],
+    env_seed: u64,
+) -> Result<EpisodeOutcome, Error>
+where
+    E: Environment,
+{
+    let n = env.num_actions();
+    let mut covered = vec![0_usize; n];
+    let mut total = 0;
+    for entry in teams.iter() {
+        let (first, count) = (entry.team.first_agent(), entry.team.num_agents());
+        total += count;
+        for slot in covered.iter_mut().skip(first).take(count) {
+            *slot += 1;
+        }
+        if first + count > n {
+            total = usize::MAX;
+        }
+    }
+    if total != n || covered.iter().any(|&c| c != 1) {
+        return Err(Error::ActionCount {
+            expected: n,
+            agents: teams.iter().map(|e| e.team.num_agents()).sum(),
+        });
+    }
+    let mut actions = vec![0.0; n];
+    let obs = env.reset(env_seed).map_err(Error::env)?;
+    for entry in teams.iter_mut() {
+        entry.team.begin_episode(obs, env_seed, entry.mode)?;
+    }
+    let mut steps = 0;
+    loop {
+        for entry in teams.iter() {
+            let (first, count) = (entry.team.first_agent(), entry.team.num_agents());
+            let chosen = entry.team.actions();
+            if chosen.len() != count {
+                return Err(Error::ActionCount {
+                    expected: count,
+                    agents: chosen.len(),
+                });
+            }
+            actions[first..first + count].copy_from_slice(chosen);
+        }
+        let step = env.step(&actions).map_err(Error::env)?;
+        steps += 1;
+        let (terminated, truncated) = (step.terminated, step.truncated);
+        for entry in teams.iter_mut() {
+            entry
+                .team
+                .after_step(step.observation, terminated, truncated, entry.mode)?;
+        }
+        if terminated || truncated {
+            return Ok(EpisodeOutcome { steps, terminated });
+        }
+    }
+}
