@@ -15,6 +15,9 @@
 //! | [`sk`] | `sk-facl` | guide + learner composition, rewards, training |
 //! | [`harness`] | `skfacl-bench-harness` | reproduction, figures, result files |
 //!
+//! [`report`] builds what the command line reports (`simulate --json`, `train
+//! --json`, `rules`), for any front end that should report the same.
+//!
 //! ```
 //! use skfacl::game::{PursuitGame, Scenario};
 //! use skfacl::sk::{LearningConfig, Method, Mode, apollonius, evaluate};
@@ -25,6 +28,8 @@
 //! assert_eq!(metrics.pursuers.len(), 2);
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
+
+pub mod report;
 
 pub use sk_facl as sk;
 pub use skfacl_apollonius as apollonius;

@@ -3,11 +3,12 @@
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use serde_json::{Value, json};
+use serde_json::Value;
 use sk_facl::{
     Agent, FaclBase, Guide, LearningConfig, Method, Mode, TeamPolicy, TrainConfig, TrainReport,
     apollonius, evaluate_with_trajectory, train,
 };
+use skfacl::report::{TrainSummary, guide_used, simulate_json, team_rules, train_json};
 use skfacl_apollonius::ProportionalNavigation;
 use skfacl_bench_harness::atomic::{AtomicWriteError, write_atomic};
 use skfacl_bench_harness::reproduce::{self, ReproduceOptions};
@@ -664,23 +665,6 @@ fn method_of(choice: &MethodChoice) -> Result<(Method, Guide, LearningConfig), F
     Ok((method, guide, config))
 }
 
-fn pursuers_json(m: &EpisodeMetrics) -> Value {
-    Value::Array(
-        m.pursuers
-            .iter()
-            .map(|p| {
-                json!({
-                    "min_distance": p.min_distance,
-                    "min_distance_exact": p.min_distance_exact,
-                    "time_of_min": p.time_of_min,
-                    "time_of_min_exact": p.time_of_min_exact,
-                    "captured_at": p.captured_at,
-                })
-            })
-            .collect(),
-    )
-}
-
 fn metrics_text(m: &EpisodeMetrics) -> String {
     let mut text = String::new();
     for (i, p) in m.pursuers.iter().enumerate() {
@@ -883,12 +867,7 @@ fn run_simulate(a: &SimulateArgs) -> Result<(), Failure> {
         )?;
     }
     if a.json {
-        let object = json!({
-            "scenario": name,
-            "method": method.name(),
-            "guide": guide_used(method, &guide),
-            "pursuers": pursuers_json(&metrics),
-        });
+        let object = simulate_json(&name, method, &guide, &metrics);
         out(&format!("{object}\n"))
     } else {
         out(&format!(
@@ -896,15 +875,6 @@ fn run_simulate(a: &SimulateArgs) -> Result<(), Failure> {
             method_label(method, &guide),
             metrics_text(&metrics)
         ))
-    }
-}
-
-/// The guide law `method` steers with: none for pure FACL, whose heading is its
-/// base plus the learned action.
-fn guide_used(method: Method, guide: &Guide) -> Option<&'static str> {
-    match method {
-        Method::Facl(_) => None,
-        Method::KnowledgeControl | Method::SkFacl => Some(guide.name()),
     }
 }
 
@@ -1007,24 +977,16 @@ fn run_train(a: &TrainArgs) -> Result<(), Failure> {
         wrote(path);
     }
     if a.json {
-        let mut object = json!({
-            "scenario": name,
-            "method": method.name(),
-            "guide": guide_used(method, &guide),
-            "episodes": episodes,
-            "steps": report.steps,
-            "seed": a.seed,
-            "pursuers": pursuers_json(&metrics),
+        let object = train_json(&TrainSummary {
+            scenario: &name,
+            method,
+            guide: &guide,
+            episodes,
+            seed: a.seed,
+            report: &report,
+            metrics: &metrics,
+            evaluations: a.eval_every.is_some(),
         });
-        if a.eval_every.is_some() {
-            object["evaluations"] = Value::Array(
-                report
-                    .evaluations
-                    .iter()
-                    .map(|e| json!({"episode": e.episode, "pursuers": pursuers_json(&e.metrics)}))
-                    .collect(),
-            );
-        }
         out(&format!("{object}\n"))
     } else {
         out(&format!(
@@ -1049,27 +1011,7 @@ fn run_rules(a: &RulesArgs) -> Result<(), Failure> {
         return out(&facl.rule_table());
     }
     let policy = TeamPolicy::load(&a.policy)?;
-    let pursuers = policy.pursuers.len();
-    let path = a.policy.clone();
-    let method = policy.method;
-    let guide = policy.guide;
-    let agent = policy.into_agent(pursuers, 0, &path)?;
-    let mut text = match guide_used(method, &guide) {
-        Some(g) => format!(
-            "# {} over {g} guide; consequents are heading corrections in radians\n",
-            method.name()
-        ),
-        None => format!(
-            "# {}; consequents are heading corrections to its base, in radians\n",
-            method.name()
-        ),
-    };
-    for i in 0..pursuers {
-        if let Some(facl) = agent.learner(i).and_then(sk_facl::AnyLearner::as_facl) {
-            let _ = write!(text, "\n## P{i}\n{}", facl.rule_table());
-        }
-    }
-    out(&text)
+    out(&team_rules(policy, &a.policy)?)
 }
 
 fn run_scenario(a: &ScenarioArgs) -> Result<(), Failure> {
