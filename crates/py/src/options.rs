@@ -1,0 +1,394 @@
+//! The options of the Python functions, as typed Rust values, checked here with
+//! errors that name the option as the caller spells it.
+
+use crate::error::Error;
+use sk_facl::{FaclBase, Guide, LearningConfig, Method, RewardParams, apollonius};
+use skfacl_apollonius::ProportionalNavigation;
+use skfacl_pursuit_game::{DvReading, PRESETS, Scenario};
+use std::path::PathBuf;
+
+/// At most this many steps per episode (`horizon / dt`), as on the command line.
+pub const MAX_EPISODE_STEPS: f64 = 1e7;
+
+/// Which scenario to play: a preset or a TOML file, with the command line's
+/// overrides (`--dv`, `--dv-reading`, `--dt`).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ScenarioOptions {
+    /// A preset name (default `case2`).
+    pub preset: Option<String>,
+    /// A scenario file (TOML); excludes `preset`.
+    pub scenario: Option<PathBuf>,
+    /// Speed error as a fraction of `v_p`.
+    pub dv: Option<f64>,
+    /// Which speed `dv` perturbs: `actuation`, `estimate-own`, `estimate-evader`.
+    pub dv_reading: Option<String>,
+    /// Time step (s).
+    pub dt: Option<f64>,
+}
+
+/// A scenario ready to play, with the name the reports give it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NamedScenario {
+    /// The preset's name or the file as given (what `skfacl simulate --json` calls
+    /// `scenario`).
+    pub name: String,
+    /// The validated scenario.
+    pub scenario: Scenario,
+}
+
+impl ScenarioOptions {
+    /// The scenario, overridden and validated as `skfacl simulate` does it.
+    ///
+    /// # Errors
+    /// [`Error::Option`] naming `preset`, `scenario`, `dv`, `dv_reading` or `dt`.
+    pub fn load(&self) -> Result<NamedScenario, Error> {
+        let (name, mut scenario, source) = match (&self.scenario, &self.preset) {
+            (Some(_), Some(_)) => {
+                return Err(Error::option(
+                    "scenario",
+                    "give either a preset or a scenario file, not both",
+                ));
+            }
+            (Some(path), None) => {
+                let scenario =
+                    Scenario::load(path).map_err(|e| Error::option("scenario", e.to_string()))?;
+                (path.display().to_string(), scenario, "scenario")
+            }
+            (None, preset) => {
+                let name = preset.as_deref().unwrap_or("case2");
+                let scenario = Scenario::preset(name).map_err(|_| {
+                    Error::option(
+                        "preset",
+                        format!(
+                            "unknown preset {name:?}; the presets are {} (the two-sided \
+                             duel, with a controlled evader, is not there yet)",
+                            PRESETS.join(", ")
+                        ),
+                    )
+                })?;
+                (name.to_owned(), scenario, "preset")
+            }
+        };
+        if self.dv.is_some() || self.dv_reading.is_some() {
+            let reading = match self.dv_reading.as_deref() {
+                None => scenario.delta_v.reading,
+                Some(text) => dv_reading(text)?,
+            };
+            let fraction = self.dv.unwrap_or(scenario.delta_v.fraction);
+            scenario = scenario.with_speed_error(reading, fraction);
+        }
+        if let Some(dt) = self.dt {
+            scenario = scenario.with_dt(dt);
+        }
+        let blame = if self.dt.is_some() {
+            "dt"
+        } else if self.dv.is_some() {
+            "dv"
+        } else {
+            source
+        };
+        scenario
+            .validate()
+            .map_err(|e| Error::option(blame, e.to_string()))?;
+        let ratio = scenario.horizon / scenario.dt;
+        if ratio.is_nan() || ratio > MAX_EPISODE_STEPS {
+            return Err(Error::option(
+                blame,
+                format!(
+                    "horizon = {} s at dt = {} s is {ratio:.1e} steps per episode; the limit \
+                     is 1e7",
+                    scenario.horizon, scenario.dt
+                ),
+            ));
+        }
+        Ok(NamedScenario { name, scenario })
+    }
+}
+
+fn dv_reading(text: &str) -> Result<DvReading, Error> {
+    match text.replace('_', "-").as_str() {
+        "actuation" => Ok(DvReading::Actuation),
+        "estimate-own" => Ok(DvReading::EstimateOwn),
+        "estimate-evader" => Ok(DvReading::EstimateEvader),
+        _ => Err(Error::option(
+            "dv_reading",
+            format!("unknown reading {text:?}; use actuation, estimate-own or estimate-evader"),
+        )),
+    }
+}
+
+/// A guide law by its command-line name.
+///
+/// # Errors
+/// [`Error::Option`] naming `option` for an unknown name.
+pub fn guide(option: &str, name: &str) -> Result<Guide, Error> {
+    match name {
+        "apollonius" => Ok(apollonius()),
+        "pure-pursuit" | "pure_pursuit" => Ok(Guide::PurePursuit),
+        "parallel" => Ok(Guide::Parallel),
+        "pn" => ProportionalNavigation::new(3.0)
+            .map(Guide::Proportional)
+            .map_err(Error::engine),
+        _ => Err(Error::option(
+            option,
+            format!("unknown guide law {name:?}; use apollonius, pure-pursuit, parallel or pn"),
+        )),
+    }
+}
+
+/// The method, guide and learning configuration a training asks for, checked as
+/// `skfacl train` checks its flags.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct MethodOptions {
+    /// `kc`, `sk-facl` (default), `facl`, or `facl-los` / `facl-abs`.
+    pub method: Option<String>,
+    /// Guide law of `kc` and `sk-facl` (default `apollonius`).
+    pub guide: Option<String>,
+    /// Base of pure FACL: `los` (default) or `abs`.
+    pub facl_base: Option<String>,
+    /// `default`, `paper`, or a configuration as JSON text.
+    pub config: Option<String>,
+}
+
+impl MethodOptions {
+    /// The method, its guide and configuration.
+    ///
+    /// # Errors
+    /// [`Error::Option`] naming `method`, `guide`, `facl_base` or `config`.
+    pub fn resolve(&self) -> Result<(Method, Guide, LearningConfig), Error> {
+        let base = |text: &str| match text {
+            "los" => Ok(FaclBase::LineOfSight),
+            "abs" => Ok(FaclBase::Absolute),
+            _ => Err(Error::option(
+                "facl_base",
+                format!("unknown base {text:?}; use los or abs"),
+            )),
+        };
+        let method = match self.method.as_deref().unwrap_or("sk-facl") {
+            "kc" => Method::KnowledgeControl,
+            "sk-facl" | "sk_facl" => Method::SkFacl,
+            "facl" => Method::Facl(base(self.facl_base.as_deref().unwrap_or("los"))?),
+            "facl-los" => Method::Facl(FaclBase::LineOfSight),
+            "facl-abs" => Method::Facl(FaclBase::Absolute),
+            other => {
+                return Err(Error::option(
+                    "method",
+                    format!(
+                        "unknown method {other:?}; use kc, sk-facl, facl, facl-los or facl-abs"
+                    ),
+                ));
+            }
+        };
+        if let (Method::Facl(_), Some(_)) = (method, &self.guide) {
+            return Err(Error::option(
+                "guide",
+                "pure FACL uses no guide law; its base is facl_base",
+            ));
+        }
+        if self.facl_base.is_some() && self.method.as_deref() != Some("facl") {
+            return Err(Error::option(
+                "facl_base",
+                format!(
+                    "only method=\"facl\" takes a base; method {:?} has {}",
+                    method.name(),
+                    if matches!(method, Method::Facl(_)) {
+                        "its base in its name"
+                    } else {
+                        "a guide law"
+                    }
+                ),
+            ));
+        }
+        let guide = guide("guide", self.guide.as_deref().unwrap_or("apollonius"))?;
+        let config = learning_config("config", self.config.as_deref())?;
+        Ok((method, guide, config))
+    }
+}
+
+/// `default` (the project's configuration, the default), `paper`, or a
+/// [`LearningConfig`] as JSON (unknown fields are errors), checked.
+///
+/// # Errors
+/// [`Error::Option`] naming `option` and the field.
+pub fn learning_config(option: &str, text: Option<&str>) -> Result<LearningConfig, Error> {
+    let config = match text.unwrap_or("default") {
+        "default" => LearningConfig::project_default(),
+        "paper" => LearningConfig::paper(),
+        json if json.trim_start().starts_with('{') => serde_json::from_str(json)
+            .map_err(|e| Error::option(option, format!("not a learning configuration: {e}")))?,
+        other => {
+            return Err(Error::option(
+                option,
+                format!("unknown configuration {other:?}; use \"default\", \"paper\" or a dict"),
+            ));
+        }
+    };
+    config
+        .check()
+        .map_err(|e| Error::option(option, e.to_string()))?;
+    Ok(config)
+}
+
+/// `default` (the project's reward), `paper` (eq. 25), or a [`RewardParams`] as JSON
+/// (`{"kind": "terminal-miss", "scale": 1.0, "miss": "exact"}`), checked.
+///
+/// # Errors
+/// [`Error::Option`] naming `reward`.
+pub fn reward(text: Option<&str>) -> Result<RewardParams, Error> {
+    let params = match text.unwrap_or("default") {
+        "default" => LearningConfig::project_default().reward,
+        "paper" => LearningConfig::paper().reward,
+        json if json.trim_start().starts_with('{') => serde_json::from_str(json)
+            .map_err(|e| Error::option("reward", format!("not a reward: {e}")))?,
+        other => {
+            return Err(Error::option(
+                "reward",
+                format!("unknown reward {other:?}; use \"default\", \"paper\" or a dict"),
+            ));
+        }
+    };
+    params
+        .check()
+        .map_err(|e| Error::option("reward", e.to_string()))?;
+    Ok(params)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn option_of(e: Error) -> String {
+        match e {
+            Error::Option { option, .. } => option,
+            other => panic!("not an option error: {other}"),
+        }
+    }
+
+    #[test]
+    fn scenario_defaults_to_case2_and_applies_overrides() {
+        let s = ScenarioOptions::default().load().unwrap();
+        assert_eq!(s.name, "case2");
+        assert_eq!(s.scenario, Scenario::case2());
+        let s = ScenarioOptions {
+            preset: Some("case1".into()),
+            dv: Some(0.1),
+            dv_reading: Some("estimate_own".into()),
+            dt: Some(0.5),
+            ..Default::default()
+        }
+        .load()
+        .unwrap();
+        assert_eq!(
+            s.scenario,
+            Scenario::case1()
+                .with_speed_error(DvReading::EstimateOwn, 0.1)
+                .with_dt(0.5)
+        );
+    }
+
+    #[test]
+    fn bad_scenario_options_name_the_option() {
+        let load = |o: ScenarioOptions| option_of(o.load().unwrap_err());
+        let preset = |p: &str| ScenarioOptions {
+            preset: Some(p.into()),
+            ..Default::default()
+        };
+        assert_eq!(load(preset("duel")), "preset");
+        let err = preset("nope").load().unwrap_err().to_string();
+        assert!(err.contains("case1, case2, case3"), "{err}");
+        assert_eq!(
+            load(ScenarioOptions {
+                dt: Some(-1.0),
+                ..Default::default()
+            }),
+            "dt"
+        );
+        assert_eq!(
+            load(ScenarioOptions {
+                dt: Some(1e-9),
+                ..Default::default()
+            }),
+            "dt"
+        );
+        assert_eq!(
+            load(ScenarioOptions {
+                dv: Some(f64::NAN),
+                ..Default::default()
+            }),
+            "dv"
+        );
+        assert_eq!(
+            load(ScenarioOptions {
+                dv_reading: Some("sideways".into()),
+                ..Default::default()
+            }),
+            "dv_reading"
+        );
+        assert_eq!(
+            load(ScenarioOptions {
+                scenario: Some("/nonexistent/s.toml".into()),
+                ..Default::default()
+            }),
+            "scenario"
+        );
+    }
+
+    #[test]
+    fn methods_follow_the_command_line_rules() {
+        let resolve = |method: &str, guide: Option<&str>, base: Option<&str>| {
+            MethodOptions {
+                method: Some(method.into()),
+                guide: guide.map(Into::into),
+                facl_base: base.map(Into::into),
+                config: None,
+            }
+            .resolve()
+        };
+        let (m, g, c) = resolve("sk-facl", None, None).unwrap();
+        assert_eq!((m, g), (Method::SkFacl, apollonius()));
+        assert_eq!(c, LearningConfig::project_default());
+        let (m, ..) = resolve("facl", None, Some("abs")).unwrap();
+        assert_eq!(m, Method::Facl(FaclBase::Absolute));
+        let (m, ..) = resolve("facl-los", None, None).unwrap();
+        assert_eq!(m, Method::Facl(FaclBase::LineOfSight));
+        let (_, g, _) = resolve("kc", Some("pn"), None).unwrap();
+        assert_eq!(g.name(), "pn");
+        let option = |r: Result<_, Error>| option_of(r.unwrap_err());
+        assert_eq!(option(resolve("facl", Some("apollonius"), None)), "guide");
+        assert_eq!(option(resolve("sk-facl", None, Some("los"))), "facl_base");
+        assert_eq!(option(resolve("facl", None, Some("up"))), "facl_base");
+        assert_eq!(option(resolve("ppo", None, None)), "method");
+        assert_eq!(option(resolve("kc", Some("magic"), None)), "guide");
+    }
+
+    #[test]
+    fn configurations_and_rewards_parse_and_check() {
+        assert_eq!(
+            learning_config("config", Some("paper")).unwrap(),
+            LearningConfig::paper()
+        );
+        let err = learning_config("config", Some(r#"{"facl": {"critic_rate": 2.0}}"#));
+        let text = err.unwrap_err().to_string();
+        assert!(
+            text.starts_with("config: ") && text.contains("critic_rate"),
+            "{text}"
+        );
+        let err = learning_config("config", Some(r#"{"colour": 1}"#)).unwrap_err();
+        assert!(err.to_string().contains("colour"), "{err}");
+        assert_eq!(
+            option_of(learning_config("config", Some("best")).unwrap_err()),
+            "config"
+        );
+
+        assert_eq!(reward(Some("paper")).unwrap(), RewardParams::default());
+        let r = reward(Some(
+            r#"{"kind": "terminal-miss", "scale": 2.0, "miss": "exact"}"#,
+        ));
+        assert!(
+            matches!(r, Ok(RewardParams::TerminalMiss { scale, .. }) if scale.to_bits() == 2f64.to_bits())
+        );
+        let err = reward(Some(r#"{"kind": "zem-shaping", "scale": 1e400}"#)).unwrap_err();
+        assert_eq!(option_of(err), "reward");
+        assert_eq!(option_of(reward(Some("dense")).unwrap_err()), "reward");
+    }
+}

@@ -1,0 +1,664 @@
+//! The PyO3 module `skfacl._skfacl`: thin classes over the Rust layer. The
+//! Python package wraps them in PettingZoo and Gymnasium classes.
+//!
+//! Conventions: options arrive as keyword arguments and are checked by [`Options`]
+//! (an unknown option or a value of the wrong type is a `TypeError`, a bad value a
+//! `ValueError`, each naming the option); engine failures are `RuntimeError`s. No
+//! Rust panic is expected here, and PyO3 turns one into a Python exception.
+
+use crate::env::{ActionMode, AgentEnv, EnvConfig, OBS_DIM, OBSERVATION_FIELDS};
+use crate::error::Error;
+use crate::options::{self, MethodOptions, ScenarioOptions};
+use crate::policy::PolicyActor;
+use crate::render;
+use crate::trainer::{TrainOptions, TrainRun, train_run};
+use crate::vector::VectorEnv;
+use numpy::{PyArray1, PyArray2, PyArray3, PyArrayMethods, PyReadonlyArrayDyn};
+use pyo3::exceptions::{PyRuntimeError, PyTypeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyInt, PyString};
+use skfacl_pursuit_game::PRESETS;
+use std::path::PathBuf;
+
+/// `(observations, rewards, terminated, truncated)` of one step.
+type StepResult<'py> = (
+    Bound<'py, PyArray2<f64>>,
+    Bound<'py, PyArray1<f64>>,
+    bool,
+    bool,
+);
+
+/// `(distance, min_distance, min_distance_exact, captured_at)` per pursuer.
+type MetricsResult<'py> = (
+    Bound<'py, PyArray1<f64>>,
+    Bound<'py, PyArray1<f64>>,
+    Bound<'py, PyArray1<f64>>,
+    Vec<Option<f64>>,
+);
+
+/// Two arrays of the same shape.
+type Pair<'py, A> = (Bound<'py, A>, Bound<'py, A>);
+
+fn py_err(e: Error) -> PyErr {
+    match e {
+        Error::Option { .. } => PyValueError::new_err(e.to_string()),
+        Error::State(_) | Error::Engine(_) => PyRuntimeError::new_err(e.to_string()),
+    }
+}
+
+/// Keyword options of one call, taken one by one; what is left is an error.
+struct Options<'py> {
+    function: &'static str,
+    dict: Option<Bound<'py, PyDict>>,
+    known: Vec<&'static str>,
+}
+
+impl<'py> Options<'py> {
+    fn new(function: &'static str, dict: Option<&Bound<'py, PyDict>>) -> Self {
+        Self {
+            function,
+            dict: dict.cloned(),
+            known: Vec::new(),
+        }
+    }
+
+    /// The option `name`, if given and not `None`.
+    fn take<T: for<'a> FromPyObject<'a, 'py>>(
+        &mut self,
+        name: &'static str,
+    ) -> PyResult<Option<T>> {
+        self.known.push(name);
+        let Some(value) = self.raw(name)? else {
+            return Ok(None);
+        };
+        match value.extract::<T>() {
+            Ok(v) => Ok(Some(v)),
+            Err(_) if value.is_instance_of::<PyInt>() => Err(PyValueError::new_err(format!(
+                "{name}: {value} is out of range"
+            ))),
+            Err(_) => Err(PyTypeError::new_err(format!(
+                "{name}: expected {}, got {}",
+                std::any::type_name::<T>()
+                    .rsplit("::")
+                    .next()
+                    .unwrap_or("another type")
+                    .replace("String", "str")
+                    .replace("PathBuf", "a path")
+                    .replace("f64", "a number")
+                    .replace("u64", "an integer >= 0")
+                    .replace("bool", "True or False"),
+                value.get_type().name()?
+            ))),
+        }
+    }
+
+    /// The option `name` as text: a string as given, a dict as JSON.
+    fn take_text_or_dict(&mut self, name: &'static str) -> PyResult<Option<String>> {
+        self.known.push(name);
+        let Some(value) = self.raw(name)? else {
+            return Ok(None);
+        };
+        if let Ok(text) = value.cast::<PyString>() {
+            return Ok(Some(text.extract::<String>()?));
+        }
+        if value.is_instance_of::<PyDict>() {
+            let json = value.py().import("json")?;
+            let text = json.call_method1("dumps", (value,)).map_err(|e| {
+                PyTypeError::new_err(format!("{name}: the dict is not JSON data: {e}"))
+            })?;
+            return Ok(Some(text.extract()?));
+        }
+        Err(PyTypeError::new_err(format!(
+            "{name}: expected a name or a dict, got {}",
+            value.get_type().name()?
+        )))
+    }
+
+    fn raw(&self, name: &str) -> PyResult<Option<Bound<'py, PyAny>>> {
+        Ok(match &self.dict {
+            Some(d) => d.get_item(name)?.filter(|v| !v.is_none()),
+            None => None,
+        })
+    }
+
+    /// Errors for options nobody asked for.
+    fn finish(self) -> PyResult<()> {
+        let Some(dict) = &self.dict else {
+            return Ok(());
+        };
+        for key in dict.keys() {
+            let key: String = key.extract()?;
+            if !self.known.contains(&key.as_str()) {
+                let mut known = self.known.clone();
+                known.sort_unstable();
+                return Err(PyTypeError::new_err(format!(
+                    "{}() got an unexpected option {key:?}; its options are {}",
+                    self.function,
+                    known.join(", ")
+                )));
+            }
+        }
+        Ok(())
+    }
+
+    fn scenario(&mut self) -> PyResult<ScenarioOptions> {
+        Ok(ScenarioOptions {
+            preset: self.take("preset")?,
+            scenario: self.take::<PathBuf>("scenario")?,
+            dv: self.take("dv")?,
+            dv_reading: self.take("dv_reading")?,
+            dt: self.take("dt")?,
+        })
+    }
+
+    fn env_config(&mut self) -> PyResult<(EnvConfig, (u32, u32))> {
+        let scenario = self.scenario()?;
+        let action: Option<String> = self.take("action")?;
+        let max_correction: Option<f64> = self.take("max_correction")?;
+        let guide: Option<String> = self.take("guide")?;
+        let reward = self.take_text_or_dict("reward")?;
+        let record: Option<bool> = self.take("record")?;
+        let size: Option<(u32, u32)> = self.take("render_size")?;
+        let config = EnvConfig {
+            scenario: scenario.load().map_err(py_err)?,
+            action: ActionMode::parse(action.as_deref().unwrap_or("correction"), max_correction)
+                .map_err(py_err)?,
+            guide: options::guide("guide", guide.as_deref().unwrap_or("apollonius"))
+                .map_err(py_err)?,
+            reward: options::reward(reward.as_deref()).map_err(py_err)?,
+            record: record.unwrap_or(false),
+        };
+        let size = render::check_size(size.unwrap_or((600, 520))).map_err(py_err)?;
+        Ok((config, size))
+    }
+}
+
+fn values<'a>(array: &'a PyReadonlyArrayDyn<'_, f64>, name: &str) -> PyResult<&'a [f64]> {
+    array
+        .as_slice()
+        .map_err(|e| PyValueError::new_err(format!("{name}: {e}")))
+}
+
+fn bounds<'py>(
+    py: Python<'py>,
+    env: &AgentEnv,
+) -> (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>) {
+    let (low, high) = env.observation_bounds();
+    (
+        PyArray1::from_slice(py, low),
+        PyArray1::from_slice(py, high),
+    )
+}
+
+fn rows<'py>(py: Python<'py>, data: &[f64], columns: usize) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    PyArray1::from_slice(py, data).reshape([data.len() / columns.max(1), columns])
+}
+
+/// The pursuit game for one learner or a team of learners (see `skfacl.parallel_env`).
+#[pyclass(module = "skfacl._skfacl", name = "Env")]
+struct PyEnv {
+    env: AgentEnv,
+    size: (u32, u32),
+}
+
+#[pymethods]
+impl PyEnv {
+    #[new]
+    #[pyo3(signature = (**options))]
+    fn new(options: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
+        let mut opts = Options::new("Env", options);
+        let (config, size) = opts.env_config()?;
+        opts.finish()?;
+        Ok(Self {
+            env: AgentEnv::new(config).map_err(py_err)?,
+            size,
+        })
+    }
+
+    /// The scenario's name.
+    #[getter]
+    fn name(&self) -> &str {
+        self.env.name()
+    }
+
+    /// Agents in action order.
+    #[getter]
+    fn agents(&self) -> Vec<String> {
+        self.env.agent_names()
+    }
+
+    /// Number of pursuers.
+    #[getter]
+    fn num_pursuers(&self) -> usize {
+        self.env.num_pursuers()
+    }
+
+    /// Steps of an episode that runs to the horizon.
+    #[getter]
+    fn num_steps(&self) -> usize {
+        self.env.game().num_steps()
+    }
+
+    /// Time step (s).
+    #[getter]
+    fn dt(&self) -> f64 {
+        self.env.game().scenario().dt
+    }
+
+    /// `("correction", max_correction)` or `("heading", None)`.
+    #[getter]
+    fn action(&self) -> (&'static str, Option<f64>) {
+        match self.env.action_mode() {
+            ActionMode::Correction { max_correction } => ("correction", Some(max_correction)),
+            ActionMode::Heading => ("heading", None),
+        }
+    }
+
+    /// The guide law's name.
+    #[getter]
+    fn guide(&self) -> &'static str {
+        self.env.guide().name()
+    }
+
+    /// Bounds `(low, high)` of one pursuer's observation.
+    fn observation_bounds<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>) {
+        bounds(py, &self.env)
+    }
+
+    /// Starts an episode; returns the observations `(num_pursuers, OBS_DIM)`.
+    #[pyo3(signature = (seed, fresh=true))]
+    fn reset<'py>(
+        &mut self,
+        py: Python<'py>,
+        seed: u64,
+        fresh: bool,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        self.env.reset(seed, fresh).map_err(py_err)?;
+        rows(py, self.env.observations(), OBS_DIM)
+    }
+
+    /// One step with normalised actions; returns `(observations, rewards,
+    /// terminated, truncated)`.
+    fn step<'py>(
+        &mut self,
+        py: Python<'py>,
+        actions: PyReadonlyArrayDyn<'_, f64>,
+    ) -> PyResult<StepResult<'py>> {
+        let end = self
+            .env
+            .step(values(&actions, "actions")?)
+            .map_err(py_err)?;
+        Ok((
+            rows(py, self.env.observations(), OBS_DIM)?,
+            PyArray1::from_slice(py, self.env.rewards()),
+            end.terminated,
+            end.truncated,
+        ))
+    }
+
+    /// One step flying the given headings (rad).
+    fn step_headings<'py>(
+        &mut self,
+        py: Python<'py>,
+        headings: PyReadonlyArrayDyn<'_, f64>,
+    ) -> PyResult<StepResult<'py>> {
+        let end = self
+            .env
+            .step_headings(values(&headings, "headings")?)
+            .map_err(py_err)?;
+        Ok((
+            rows(py, self.env.observations(), OBS_DIM)?,
+            PyArray1::from_slice(py, self.env.rewards()),
+            end.terminated,
+            end.truncated,
+        ))
+    }
+
+    /// Per pursuer: `(distance, min_distance, min_distance_exact, captured_at)` of
+    /// the episode so far.
+    fn metrics<'py>(&self, py: Python<'py>) -> MetricsResult<'py> {
+        let m = &self.env.metrics().pursuers;
+        let distance: Vec<f64> = self.env.game().distances().to_vec();
+        let min: Vec<f64> = m.iter().map(|p| p.min_distance).collect();
+        let exact: Vec<f64> = m.iter().map(|p| p.min_distance_exact).collect();
+        (
+            PyArray1::from_vec(py, distance),
+            PyArray1::from_vec(py, min),
+            PyArray1::from_vec(py, exact),
+            m.iter().map(|p| p.captured_at).collect(),
+        )
+    }
+
+    /// The trajectories so far as an RGB frame `(height, width, 3)`; needs
+    /// `record=True`.
+    fn render<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray3<u8>>> {
+        let t = self.env.trajectory().ok_or_else(|| {
+            PyRuntimeError::new_err("render: the environment was made without record=True")
+        })?;
+        let dt = self.env.game().scenario().dt;
+        let title = format!(
+            "{}, t = {} s",
+            self.env.name(),
+            self.env.game().observation().time
+        );
+        let f = py
+            .detach(|| render::frame(t, dt, &title, self.size))
+            .map_err(py_err)?;
+        PyArray1::from_vec(py, f.rgb).reshape([f.height as usize, f.width as usize, 3])
+    }
+}
+
+/// Many environments stepped in one call (see `skfacl.PursuitVectorEnv`).
+#[pyclass(module = "skfacl._skfacl", name = "VectorEnv")]
+struct PyVectorEnv {
+    vector: VectorEnv,
+    actions: Vec<f64>,
+}
+
+#[pymethods]
+impl PyVectorEnv {
+    #[new]
+    #[pyo3(signature = (num_envs, **options))]
+    fn new(num_envs: usize, options: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
+        let mut opts = Options::new("VectorEnv", options);
+        let (config, _) = opts.env_config()?;
+        opts.finish()?;
+        Ok(Self {
+            vector: VectorEnv::new(&config, num_envs).map_err(py_err)?,
+            actions: Vec::new(),
+        })
+    }
+
+    /// Number of environments.
+    #[getter]
+    fn num_envs(&self) -> usize {
+        self.vector.num_envs()
+    }
+
+    /// Pursuers per environment.
+    #[getter]
+    fn num_pursuers(&self) -> usize {
+        self.vector.num_pursuers()
+    }
+
+    /// Bounds `(low, high)` of one pursuer's observation.
+    fn observation_bounds<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>) {
+        bounds(py, self.vector.first())
+    }
+
+    /// Resets environment `k` with `seeds[k]`; returns the observations
+    /// `(num_envs, num_pursuers * OBS_DIM)`.
+    fn reset<'py>(
+        &mut self,
+        py: Python<'py>,
+        seeds: Vec<u64>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        self.vector.reset(&seeds).map_err(py_err)?;
+        rows(
+            py,
+            self.vector.observations(),
+            self.vector.num_pursuers() * OBS_DIM,
+        )
+    }
+
+    /// One step of every environment with actions `(num_envs, num_pursuers)`;
+    /// returns `(observations, rewards, terminated, truncated, min_distance,
+    /// min_distance_exact)`.
+    #[allow(clippy::type_complexity)]
+    fn step<'py>(
+        &mut self,
+        py: Python<'py>,
+        actions: PyReadonlyArrayDyn<'_, f64>,
+    ) -> PyResult<(
+        Bound<'py, PyArray2<f64>>,
+        Bound<'py, PyArray1<f64>>,
+        Bound<'py, PyArray1<bool>>,
+        Bound<'py, PyArray1<bool>>,
+        Bound<'py, PyArray2<f64>>,
+        Bound<'py, PyArray2<f64>>,
+    )> {
+        self.actions.clear();
+        self.actions.extend_from_slice(values(&actions, "actions")?);
+        let Self { vector, actions } = self;
+        py.detach(|| vector.step(actions)).map_err(py_err)?;
+        let n = vector.num_pursuers();
+        Ok((
+            rows(py, vector.observations(), n * OBS_DIM)?,
+            PyArray1::from_slice(py, vector.rewards()),
+            PyArray1::from_slice(py, vector.terminated()),
+            PyArray1::from_slice(py, vector.truncated()),
+            rows(py, vector.min_distance(), n)?,
+            rows(py, vector.min_distance_exact(), n)?,
+        ))
+    }
+}
+
+/// A saved team policy acting on observations (see `skfacl.load_policy`).
+#[pyclass(module = "skfacl._skfacl", name = "Policy")]
+struct PyPolicy {
+    actor: PolicyActor,
+    out: Vec<f64>,
+}
+
+#[pymethods]
+impl PyPolicy {
+    #[new]
+    fn new(path: PathBuf) -> PyResult<Self> {
+        Ok(Self {
+            actor: PolicyActor::load(&path).map_err(py_err)?,
+            out: Vec::new(),
+        })
+    }
+
+    /// The method it was trained as.
+    #[getter]
+    fn method(&self) -> &'static str {
+        self.actor.method().name()
+    }
+
+    /// Number of pursuers.
+    #[getter]
+    fn num_pursuers(&self) -> usize {
+        self.actor.num_pursuers()
+    }
+
+    /// The policy file's JSON text.
+    fn to_json(&self) -> PyResult<String> {
+        serde_json::to_string(self.actor.policy())
+            .map_err(|e| PyRuntimeError::new_err(e.to_string()))
+    }
+
+    /// Forgets the memory of every row.
+    fn reset(&mut self) {
+        self.actor.reset();
+    }
+
+    /// Headings (rad) for observations `(..., num_pursuers * OBS_DIM)`.
+    fn headings<'py>(
+        &mut self,
+        py: Python<'py>,
+        obs: PyReadonlyArrayDyn<'_, f64>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        self.actor
+            .headings(values(&obs, "obs")?, &mut self.out)
+            .map_err(py_err)?;
+        Ok(PyArray1::from_slice(py, &self.out))
+    }
+
+    /// Normalised actions for observations, for `action` and `max_correction` as
+    /// in the environments.
+    #[pyo3(signature = (obs, action="correction", max_correction=None))]
+    fn actions<'py>(
+        &mut self,
+        py: Python<'py>,
+        obs: PyReadonlyArrayDyn<'_, f64>,
+        action: &str,
+        max_correction: Option<f64>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let mode = ActionMode::parse(action, max_correction).map_err(py_err)?;
+        self.actor
+            .actions(values(&obs, "obs")?, mode, &mut self.out)
+            .map_err(py_err)?;
+        Ok(PyArray1::from_slice(py, &self.out))
+    }
+
+    /// `skfacl simulate --policy FILE --json` as JSON text.
+    #[pyo3(signature = (seed=0, **options))]
+    fn simulate(
+        &self,
+        py: Python<'_>,
+        seed: u64,
+        options: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<String> {
+        let mut opts = Options::new("simulate", options);
+        let scenario = opts.scenario()?.load().map_err(py_err)?;
+        opts.finish()?;
+        let actor = &self.actor;
+        let value = py
+            .detach(|| actor.simulate(&scenario, seed))
+            .map_err(py_err)?;
+        Ok(value.to_string())
+    }
+}
+
+/// A finished training run (see `skfacl.train`).
+#[pyclass(module = "skfacl._skfacl", name = "TrainRun")]
+struct PyTrainRun {
+    run: TrainRun,
+}
+
+#[pymethods]
+impl PyTrainRun {
+    /// `skfacl train --json` as JSON text.
+    fn summary(&self) -> String {
+        self.run.summary().to_string()
+    }
+
+    /// `(min_distance, min_distance_exact)`, each `(num_pursuers, episodes)`.
+    fn curve<'py>(&self, py: Python<'py>) -> PyResult<Pair<'py, PyArray2<f64>>> {
+        let curve = &self.run.report.curve;
+        let flat = |c: &[Vec<f64>]| c.concat();
+        let e = self.run.episodes;
+        Ok((
+            rows(py, &flat(&curve.min_distance), e)?,
+            rows(py, &flat(&curve.min_distance_exact), e)?,
+        ))
+    }
+
+    /// Training steps.
+    #[getter]
+    fn steps(&self) -> usize {
+        self.run.report.steps
+    }
+
+    /// `skfacl simulate --json` of the trained policy as JSON text.
+    #[pyo3(signature = (seed=None, **options))]
+    fn evaluate(
+        &self,
+        py: Python<'_>,
+        seed: Option<u64>,
+        options: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<String> {
+        let mut opts = Options::new("evaluate", options);
+        let scenario = opts.scenario()?;
+        opts.finish()?;
+        let scenario = if scenario == ScenarioOptions::default() {
+            None
+        } else {
+            Some(scenario.load().map_err(py_err)?)
+        };
+        let run = &self.run;
+        let value = py
+            .detach(|| run.evaluate(scenario.as_ref(), seed))
+            .map_err(py_err)?;
+        Ok(value.to_string())
+    }
+
+    /// Writes the policy file.
+    fn save(&self, path: PathBuf) -> PyResult<()> {
+        self.run.save(&path).map_err(py_err)
+    }
+
+    /// The text of `skfacl rules`.
+    fn rules(&self) -> PyResult<String> {
+        self.run.rules().map_err(py_err)
+    }
+
+    /// The trained policy as an actor.
+    fn policy(&self) -> PyResult<PyPolicy> {
+        Ok(PyPolicy {
+            actor: self.run.actor().map_err(py_err)?,
+            out: Vec::new(),
+        })
+    }
+}
+
+/// Trains as `skfacl train` does (see `skfacl.train`).
+#[pyfunction]
+#[pyo3(signature = (episodes, seed=0, progress=None, **options))]
+fn train(
+    py: Python<'_>,
+    episodes: u64,
+    seed: u64,
+    progress: Option<Py<PyAny>>,
+    options: Option<&Bound<'_, PyDict>>,
+) -> PyResult<PyTrainRun> {
+    let mut opts = Options::new("train", options);
+    let scenario = opts.scenario()?;
+    let method = MethodOptions {
+        method: opts.take("method")?,
+        guide: opts.take("guide")?,
+        facl_base: opts.take("facl_base")?,
+        config: opts.take_text_or_dict("config")?,
+    };
+    let eval_every = opts.take("eval_every")?;
+    opts.finish()?;
+    let train_options = TrainOptions {
+        scenario,
+        method,
+        episodes,
+        seed,
+        eval_every,
+    };
+    let mut callback_error = None;
+    let run = py.detach(|| {
+        train_run(&train_options, |done, total| {
+            if let (Some(f), None) = (&progress, &callback_error)
+                && (done % 100 == 0 || done == total)
+            {
+                Python::attach(|py| {
+                    if let Err(e) = f.call1(py, (done, total)) {
+                        callback_error = Some(e);
+                    }
+                });
+            }
+        })
+    });
+    if let Some(e) = callback_error {
+        return Err(e);
+    }
+    Ok(PyTrainRun {
+        run: run.map_err(py_err)?,
+    })
+}
+
+#[pymodule]
+#[pyo3(name = "_skfacl")]
+fn skfacl_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add("OBSERVATION_FIELDS", OBSERVATION_FIELDS.to_vec())?;
+    m.add("PRESETS", PRESETS.to_vec())?;
+    m.add("MAX_ENVS", crate::vector::MAX_ENVS)?;
+    m.add_class::<PyEnv>()?;
+    m.add_class::<PyVectorEnv>()?;
+    m.add_class::<PyPolicy>()?;
+    m.add_class::<PyTrainRun>()?;
+    m.add_function(wrap_pyfunction!(train, m)?)?;
+    Ok(())
+}

@@ -1,0 +1,164 @@
+"""The PettingZoo environments: ``parallel_env`` and its AEC version ``env``."""
+
+from __future__ import annotations
+
+import numpy as np
+from gymnasium import logger, spaces
+from gymnasium.utils import seeding
+from pettingzoo import ParallelEnv
+from pettingzoo.utils.conversions import parallel_to_aec
+
+from . import _skfacl
+from ._checks import integer, render_mode as check_render_mode
+
+
+class PursuitParallelEnv(ParallelEnv):
+    """The pursuit-evasion game of SK-FACL as a PettingZoo ``ParallelEnv``.
+
+    One agent per pursuer, ``pursuer_0``, ``pursuer_1``, ...; the evader flies the
+    scenario's behaviour (a controlled ``evader_0`` agent belongs to the two-sided
+    duel, which is not part of this version).
+
+    Each agent observes a ``Box`` of the 12 values of ``skfacl.OBSERVATION_FIELDS``
+    (float64, finite bounds from the scenario) and acts with a ``Box(-1, 1, (1,))``
+    whose meaning is set by ``action``: ``"correction"`` (default) flies
+    ``guide_heading + a * max_correction`` (``max_correction`` defaults to pi, so
+    every heading is reachable; ``a = 0`` is the guide law alone), ``"heading"``
+    flies the absolute heading ``a * pi``. Actions are clipped to ``[-1, 1]``.
+
+    See ``skfacl.parallel_env`` for the options and ``docs/python.md`` for the
+    details (rewards, seeds, infos).
+    """
+
+    metadata = {
+        "name": "skfacl_pursuit_v0",
+        "render_modes": ["rgb_array"],
+        "render_fps": 10,
+        "is_parallelizable": True,
+    }
+
+    def __init__(self, preset: str = "case2", render_mode: str | None = None, **options):
+        self.render_mode = check_render_mode(render_mode)
+        if "record" in options:
+            raise TypeError("parallel_env() got an unexpected option 'record'; use render_mode")
+        self._native = _skfacl.Env(
+            preset=preset, record=render_mode == "rgb_array", **options
+        )
+        self.possible_agents = list(self._native.agents)
+        self.agents = []
+        low, high = self._native.observation_bounds()
+        self._observation_spaces = {
+            a: spaces.Box(low, high, dtype=np.float64) for a in self.possible_agents
+        }
+        self._action_spaces = {
+            a: spaces.Box(-1.0, 1.0, shape=(1,), dtype=np.float64) for a in self.possible_agents
+        }
+        self._actions = np.zeros(len(self.possible_agents))
+        self._np_random = None
+        self.max_cycles = self._native.num_steps
+
+    def observation_space(self, agent):
+        return self._observation_spaces[agent]
+
+    def action_space(self, agent):
+        return self._action_spaces[agent]
+
+    def _infos(self):
+        distance, minimum, exact, captured = self._native.metrics()
+        return {
+            agent: {
+                "distance": d,
+                "min_distance": m,
+                "min_distance_exact": e,
+                "captured_at": c,
+            }
+            for agent, d, m, e, c in zip(
+                self.possible_agents, distance.tolist(), minimum.tolist(), exact.tolist(), captured
+            )
+        }
+
+    def reset(self, seed=None, options=None):
+        """Starts an episode.
+
+        ``reset(seed=s)`` starts the episode ``skfacl simulate --seed s`` plays and
+        restarts the rewards' memory, so it replays exactly; ``reset()`` draws the
+        next seed from the generator seeded by the last seeded reset, and the
+        rewards remember the previous episode (eq. 25 compares with it).
+        """
+        if seed is not None:
+            seed = integer("seed", seed)
+            self._np_random, _ = seeding.np_random(seed)
+            observations = self._native.reset(seed, True)
+        else:
+            if self._np_random is None:
+                self._np_random, _ = seeding.np_random()
+            episode = int(self._np_random.integers(2**63))
+            observations = self._native.reset(episode, False)
+        self.agents = self.possible_agents[:]
+        return dict(zip(self.agents, observations)), self._infos()
+
+    def step(self, actions):
+        """Applies one action per live agent; returns observations, rewards,
+        terminations, truncations and infos (``distance``, ``min_distance``,
+        ``min_distance_exact``, ``captured_at``)."""
+        if not self.agents:
+            raise RuntimeError("step: the episode is over; call reset() first")
+        buffer = self._actions
+        for i, agent in enumerate(self.possible_agents):
+            try:
+                action = actions[agent]
+            except (KeyError, TypeError):
+                raise ValueError(f"actions: no action for {agent}") from None
+            value = np.asarray(action, dtype=np.float64)
+            if value.size != 1:
+                raise ValueError(
+                    f"actions: the action of {agent} has shape {value.shape}; expected (1,)"
+                )
+            buffer[i] = value.reshape(())
+        observations, rewards, terminated, truncated = self._native.step(buffer)
+        agents = self.agents
+        obs = dict(zip(agents, observations))
+        rew = dict(zip(agents, rewards.tolist()))
+        terminations = dict.fromkeys(agents, terminated)
+        truncations = dict.fromkeys(agents, truncated)
+        infos = self._infos()
+        if terminated or truncated:
+            self.agents = []
+        return obs, rew, terminations, truncations, infos
+
+    def render(self):
+        """With ``render_mode="rgb_array"``, the trajectories so far as an RGB
+        array ``(height, width, 3)``."""
+        if self.render_mode is None:
+            logger.warn("render() was called without a render_mode; make the env with render_mode='rgb_array'")
+            return None
+        return self._native.render()
+
+    def close(self):
+        pass
+
+
+def parallel_env(preset: str = "case2", render_mode: str | None = None, **options):
+    """The pursuit game as a PettingZoo ``ParallelEnv`` (see ``PursuitParallelEnv``).
+
+    Options (all keywords; an unknown one is a ``TypeError``, a bad value a
+    ``ValueError``, each naming the option):
+
+    - ``preset``: ``"case1"``, ``"case2"`` (default) or ``"case3"``; or
+      ``scenario="path.toml"`` (``skfacl scenario`` writes a template).
+    - ``dv``, ``dv_reading``, ``dt``: as ``skfacl simulate --dv/--dv-reading/--dt``.
+    - ``action``: ``"correction"`` (default) or ``"heading"``; ``max_correction``
+      (rad, in (0, pi], default pi) for corrections.
+    - ``guide``: the guide law of ``guide_heading`` and of corrections:
+      ``"apollonius"`` (default), ``"pure-pursuit"``, ``"parallel"``, ``"pn"``.
+    - ``reward``: ``"default"`` (zero-effort-miss shaping, the project's default),
+      ``"paper"`` (eq. 25) or a dict, e.g.
+      ``{"kind": "terminal-miss", "scale": 0.01, "miss": "exact"}``.
+    - ``render_mode``: ``None`` or ``"rgb_array"``; ``render_size=(width, height)``.
+    """
+    return PursuitParallelEnv(preset=preset, render_mode=render_mode, **options)
+
+
+def env(preset: str = "case2", render_mode: str | None = None, **options):
+    """The AEC version of ``parallel_env`` (PettingZoo's ``parallel_to_aec``)."""
+    return parallel_to_aec(parallel_env(preset=preset, render_mode=render_mode, **options))

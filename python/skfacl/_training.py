@@ -1,0 +1,186 @@
+"""The trainer and saved policies: ``train``, ``TrainResult``, ``load_policy``, ``Policy``."""
+
+from __future__ import annotations
+
+import json
+import os
+
+import numpy as np
+
+from . import _skfacl
+from ._checks import integer
+
+OBS_DIM = len(_skfacl.OBSERVATION_FIELDS)
+
+
+class Policy:
+    """A saved team policy as a callable ``obs -> actions``.
+
+    Each pursuer steers as the trained agent does in greedy evaluation (its guide
+    law plus its learner's greedy correction, from the paper's features of the
+    observation), and the result is turned into the normalised actions of an
+    environment made with the same ``action`` and ``max_correction``:
+
+    - a PettingZoo observation dict ``{agent: obs}`` gives ``{agent: array([a])}``;
+    - a Gymnasium observation ``(12 * num_pursuers,)`` gives ``(num_pursuers,)``;
+    - a batch ``(num_envs, 12 * num_pursuers)`` gives ``(num_envs, num_pursuers)``.
+
+    The features remember the previous step, so the policy keeps one memory per
+    row; an observation at time 0 starts a new episode for its row. ``headings``
+    gives the headings (rad) themselves, which ``step_headings`` of the native
+    environment flies exactly.
+    """
+
+    def __init__(self, native, action: str = "correction", max_correction: float | None = None):
+        self._native = native
+        self.action = action
+        self.max_correction = max_correction
+        self.method = native.method
+        self.num_pursuers = native.num_pursuers
+        # Checks the action meaning now rather than at the first call.
+        native.actions(np.zeros(self.num_pursuers * OBS_DIM), action, max_correction)
+        native.reset()
+
+    def _rows(self, obs):
+        if isinstance(obs, dict):
+            agents = [f"pursuer_{i}" for i in range(self.num_pursuers)]
+            try:
+                rows = [np.asarray(obs[a], dtype=np.float64).reshape(-1) for a in agents]
+            except KeyError as e:
+                raise ValueError(f"obs: no observation for {e.args[0]}") from None
+            return np.concatenate(rows), agents
+        return np.ascontiguousarray(obs, dtype=np.float64), None
+
+    def __call__(self, obs):
+        flat, agents = self._rows(obs)
+        actions = self._native.actions(flat, self.action, self.max_correction)
+        if agents is not None:
+            return {a: actions[i : i + 1] for i, a in enumerate(agents)}
+        return actions.reshape(flat.shape[:-1] + (self.num_pursuers,))
+
+    def headings(self, obs):
+        """The headings (rad) the policy commands; shaped as ``__call__``'s result."""
+        flat, agents = self._rows(obs)
+        headings = self._native.headings(flat)
+        if agents is not None:
+            return {a: headings[i : i + 1] for i, a in enumerate(agents)}
+        return headings.reshape(flat.shape[:-1] + (self.num_pursuers,))
+
+    def reset(self):
+        """Forgets the memory of every row."""
+        self._native.reset()
+
+    def simulate(self, preset: str | None = None, seed: int = 0, **options) -> dict:
+        """The greedy episode of ``skfacl simulate --policy FILE --seed SEED --json``
+        (same dict); scenario options as for ``skfacl.parallel_env``."""
+        seed = integer("seed", seed)
+        return json.loads(self._native.simulate(seed, preset=preset, **options))
+
+    def to_dict(self) -> dict:
+        """The policy file's content."""
+        return json.loads(self._native.to_json())
+
+
+def load_policy(path, action: str = "correction", max_correction: float | None = None) -> Policy:
+    """Reads a team policy (``skfacl train --save`` or ``TrainResult.save``) as a
+    ``Policy`` that returns actions for ``action`` and ``max_correction`` (as given
+    to the environment)."""
+    return Policy(_skfacl.Policy(os.fspath(path)), action, max_correction)
+
+
+class TrainResult:
+    """A finished training run.
+
+    Attributes: ``min_distance`` and ``min_distance_exact``, the learning curve
+    ``(num_pursuers, episodes)`` (per training episode, with exploration);
+    ``episode`` (``1..episodes``); ``evaluations`` (the periodic greedy evaluations
+    with ``eval_every``: ``episode`` and ``pursuers`` each); ``summary`` (the dict
+    of ``skfacl train --json``); ``steps``; ``method``, ``seed``.
+    """
+
+    def __init__(self, native):
+        self._native = native
+        self.summary = json.loads(native.summary())
+        self.min_distance, self.min_distance_exact = native.curve()
+        self.episode = np.arange(1, self.min_distance.shape[1] + 1)
+        self.evaluations = self.summary.get("evaluations", [])
+        self.steps = native.steps
+        self.method = self.summary["method"]
+        self.seed = self.summary["seed"]
+
+    def __repr__(self):
+        return (
+            f"TrainResult(method={self.method!r}, scenario={self.summary['scenario']!r}, "
+            f"episodes={self.episode.size}, seed={self.seed})"
+        )
+
+    def evaluate(self, seed: int | None = None, **options) -> dict:
+        """The greedy episode of ``skfacl simulate --policy SAVED --seed SEED --json``
+        (same dict), on the training scenario or the one the scenario options
+        (``preset``, ``scenario``, ``dv``, ``dv_reading``, ``dt``) give; seed
+        defaults to the training seed."""
+        if seed is not None:
+            seed = integer("seed", seed)
+        return json.loads(self._native.evaluate(seed, **options))
+
+    def save(self, path) -> None:
+        """Writes the policy file of ``skfacl train --save`` (same bytes), atomically."""
+        self._native.save(os.fspath(path))
+
+    def rules(self) -> str:
+        """The learned rules as ``skfacl rules --policy`` prints them."""
+        return self._native.rules()
+
+    def policy(self, action: str = "correction", max_correction: float | None = None) -> Policy:
+        """The trained policy as a callable (see ``load_policy``)."""
+        return Policy(self._native.policy(), action, max_correction)
+
+
+def train(
+    preset: str = "case2",
+    method: str = "sk-facl",
+    episodes: int = 1000,
+    seed: int = 0,
+    config="default",
+    *,
+    guide: str | None = None,
+    facl_base: str | None = None,
+    eval_every: int | None = None,
+    progress=None,
+    **options,
+) -> TrainResult:
+    """Trains as ``skfacl train`` does: the same options and seed give the same
+    bits (learning curve, evaluations, policy file).
+
+    - ``preset`` / ``scenario=path``, ``dv``, ``dv_reading``, ``dt``: the scenario.
+    - ``method``: ``"sk-facl"`` (default), ``"kc"``, ``"facl"`` (with
+      ``facl_base="los"`` or ``"abs"``), ``"facl-los"``, ``"facl-abs"``.
+    - ``guide``: for ``kc`` and ``sk-facl``: ``"apollonius"`` (default),
+      ``"pure-pursuit"``, ``"parallel"``, ``"pn"``.
+    - ``config``: ``"default"`` (the project's), ``"paper"``, or a dict of the
+      learning configuration (as in a ``skfacl tune`` result).
+    - ``eval_every``: a greedy evaluation every this many episodes.
+    - ``progress``: called as ``progress(done, total)`` every 100 episodes.
+
+    The training runs in Rust without the interpreter lock; it cannot be
+    interrupted halfway.
+    """
+    episodes = integer("episodes", episodes, minimum=1)
+    seed = integer("seed", seed)
+    if eval_every is not None:
+        eval_every = integer("eval_every", eval_every, minimum=1)
+    if progress is not None and not callable(progress):
+        raise TypeError(f"progress: expected a callable, got {type(progress).__name__}")
+    native = _skfacl.train(
+        episodes,
+        seed,
+        progress,
+        preset=preset,
+        method=method,
+        config=config,
+        guide=guide,
+        facl_base=facl_base,
+        eval_every=eval_every,
+        **options,
+    )
+    return TrainResult(native)
