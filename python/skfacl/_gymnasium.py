@@ -42,7 +42,7 @@ class PursuitEnv(gymnasium.Env):
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 10}
 
-    def __init__(self, preset: str = "case2", render_mode: str | None = None, **options):
+    def __init__(self, preset: str | None = None, render_mode: str | None = None, **options):
         self.render_mode = check_render_mode(render_mode)
         if "record" in options:
             raise TypeError("PursuitEnv() got an unexpected option 'record'; use render_mode")
@@ -75,12 +75,18 @@ class PursuitEnv(gymnasium.Env):
         return observations.reshape(-1), self._info(np.zeros(self.num_pursuers))
 
     def step(self, action):
+        return self._advance(self._native.step, action, "actions")
+
+    def step_headings(self, headings):
+        """As ``step``, with one heading (rad) per pursuer flown as it is, whatever
+        ``action`` means (exact replays of ``Policy.headings``)."""
+        return self._advance(self._native.step_headings, headings, "headings")
+
+    def _advance(self, native_step, action, name):
         actions = np.asarray(action, dtype=np.float64)
         if actions.shape != self.action_space.shape:
-            raise ValueError(
-                f"actions: shape {actions.shape}; expected {self.action_space.shape}"
-            )
-        observations, rewards, terminated, truncated = self._native.step(actions)
+            raise ValueError(f"{name}: shape {actions.shape}; expected {self.action_space.shape}")
+        observations, rewards, terminated, truncated = native_step(actions)
         return (
             observations.reshape(-1),
             float(rewards.sum()),
@@ -112,7 +118,7 @@ class PursuitVectorEnv(VectorEnv):
 
     metadata = {"render_modes": [], "autoreset_mode": AutoresetMode.NEXT_STEP}
 
-    def __init__(self, num_envs: int = 1, preset: str = "case2", render_mode=None, **options):
+    def __init__(self, num_envs: int = 1, preset: str | None = None, render_mode=None, **options):
         num_envs = integer("num_envs", num_envs, minimum=1, limit=_skfacl.MAX_ENVS + 1)
         if render_mode is not None:
             raise ValueError("render_mode: the vector environment does not render; use None")

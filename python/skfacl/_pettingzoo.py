@@ -37,7 +37,7 @@ class PursuitParallelEnv(ParallelEnv):
         "is_parallelizable": True,
     }
 
-    def __init__(self, preset: str = "case2", render_mode: str | None = None, **options):
+    def __init__(self, preset: str | None = None, render_mode: str | None = None, **options):
         self.render_mode = check_render_mode(render_mode)
         if "record" in options:
             raise TypeError("parallel_env() got an unexpected option 'record'; use render_mode")
@@ -101,21 +101,30 @@ class PursuitParallelEnv(ParallelEnv):
         """Applies one action per live agent; returns observations, rewards,
         terminations, truncations and infos (``distance``, ``min_distance``,
         ``min_distance_exact``, ``captured_at``)."""
+        return self._advance(self._native.step, actions, "actions")
+
+    def step_headings(self, headings):
+        """As ``step``, with one heading (rad) per agent flown as it is, whatever
+        ``action`` means: exact replays of headings computed elsewhere (such as
+        ``Policy.headings``)."""
+        return self._advance(self._native.step_headings, headings, "headings")
+
+    def _advance(self, native_step, actions, name):
         if not self.agents:
             raise RuntimeError("step: the episode is over; call reset() first")
         buffer = self._actions
         for i, agent in enumerate(self.possible_agents):
             try:
                 action = actions[agent]
-            except (KeyError, TypeError):
-                raise ValueError(f"actions: no action for {agent}") from None
+            except (KeyError, TypeError, IndexError):
+                raise ValueError(f"{name}: no value for {agent}") from None
             value = np.asarray(action, dtype=np.float64)
             if value.size != 1:
                 raise ValueError(
-                    f"actions: the action of {agent} has shape {value.shape}; expected (1,)"
+                    f"{name}: the value for {agent} has shape {value.shape}; expected (1,)"
                 )
             buffer[i] = value.reshape(())
-        observations, rewards, terminated, truncated = self._native.step(buffer)
+        observations, rewards, terminated, truncated = native_step(buffer)
         agents = self.agents
         obs = dict(zip(agents, observations))
         rew = dict(zip(agents, rewards.tolist()))
@@ -138,14 +147,14 @@ class PursuitParallelEnv(ParallelEnv):
         pass
 
 
-def parallel_env(preset: str = "case2", render_mode: str | None = None, **options):
+def parallel_env(preset: str | None = None, render_mode: str | None = None, **options):
     """The pursuit game as a PettingZoo ``ParallelEnv`` (see ``PursuitParallelEnv``).
 
     Options (all keywords; an unknown one is a ``TypeError``, a bad value a
     ``ValueError``, each naming the option):
 
-    - ``preset``: ``"case1"``, ``"case2"`` (default) or ``"case3"``; or
-      ``scenario="path.toml"`` (``skfacl scenario`` writes a template).
+    - ``preset``: ``"case1"``, ``"case2"`` (the default) or ``"case3"``; or
+      ``scenario="path.toml"`` instead (``skfacl scenario`` writes a template).
     - ``dv``, ``dv_reading``, ``dt``: as ``skfacl simulate --dv/--dv-reading/--dt``.
     - ``action``: ``"correction"`` (default) or ``"heading"``; ``max_correction``
       (rad, in (0, pi], default pi) for corrections.
@@ -159,6 +168,6 @@ def parallel_env(preset: str = "case2", render_mode: str | None = None, **option
     return PursuitParallelEnv(preset=preset, render_mode=render_mode, **options)
 
 
-def env(preset: str = "case2", render_mode: str | None = None, **options):
+def env(preset: str | None = None, render_mode: str | None = None, **options):
     """The AEC version of ``parallel_env`` (PettingZoo's ``parallel_to_aec``)."""
     return parallel_to_aec(parallel_env(preset=preset, render_mode=render_mode, **options))

@@ -38,8 +38,7 @@ class Policy:
         self.method = native.method
         self.num_pursuers = native.num_pursuers
         # Checks the action meaning now rather than at the first call.
-        native.actions(np.zeros(self.num_pursuers * OBS_DIM), action, max_correction)
-        native.reset()
+        _skfacl.check_action(action, max_correction)
 
     def _rows(self, obs):
         if isinstance(obs, dict):
@@ -137,7 +136,7 @@ class TrainResult:
 
 
 def train(
-    preset: str = "case2",
+    preset: str | None = None,
     method: str = "sk-facl",
     episodes: int = 1000,
     seed: int = 0,

@@ -71,11 +71,14 @@ impl<'py> Options<'py> {
         let Some(value) = self.raw(name)? else {
             return Ok(None);
         };
+        let integer = ["u64", "u32", "usize"]
+            .iter()
+            .any(|t| std::any::type_name::<T>().contains(t));
         match value.extract::<T>() {
             Ok(v) => Ok(Some(v)),
-            Err(_) if value.is_instance_of::<PyInt>() => Err(PyValueError::new_err(format!(
-                "{name}: {value} is out of range"
-            ))),
+            Err(_) if integer && value.is_instance_of::<PyInt>() => Err(PyValueError::new_err(
+                format!("{name}: {value} is out of range"),
+            )),
             Err(_) => Err(PyTypeError::new_err(format!(
                 "{name}: expected {}, got {}",
                 std::any::type_name::<T>()
@@ -599,6 +602,15 @@ impl PyTrainRun {
     }
 }
 
+/// Checks an action meaning (`action`, `max_correction`) as the environments do.
+#[pyfunction]
+#[pyo3(signature = (action, max_correction=None))]
+fn check_action(action: &str, max_correction: Option<f64>) -> PyResult<()> {
+    ActionMode::parse(action, max_correction)
+        .map(|_| ())
+        .map_err(py_err)
+}
+
 /// Trains as `skfacl train` does (see `skfacl.train`).
 #[pyfunction]
 #[pyo3(signature = (episodes, seed=0, progress=None, **options))]
@@ -660,5 +672,6 @@ fn skfacl_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyPolicy>()?;
     m.add_class::<PyTrainRun>()?;
     m.add_function(wrap_pyfunction!(train, m)?)?;
+    m.add_function(wrap_pyfunction!(check_action, m)?)?;
     Ok(())
 }
