@@ -114,16 +114,27 @@ class PursuitVectorEnv(VectorEnv):
 
     Seeds: ``reset(seed=s)`` resets environment ``k`` with seed ``s + k`` (a list
     gives one seed each); its later automatic resets follow from that seed.
+
+    ``threads`` (default 1) steps the environments on that many threads, with the
+    interpreter lock released; the results do not depend on it.
     """
 
     metadata = {"render_modes": [], "autoreset_mode": AutoresetMode.NEXT_STEP}
 
-    def __init__(self, num_envs: int = 1, preset: str | None = None, render_mode=None, **options):
+    def __init__(
+        self,
+        num_envs: int = 1,
+        preset: str | None = None,
+        render_mode=None,
+        threads: int = 1,
+        **options,
+    ):
         num_envs = integer("num_envs", num_envs, minimum=1, limit=_skfacl.MAX_ENVS + 1)
+        threads = integer("threads", threads, minimum=1, limit=_skfacl.MAX_THREADS + 1)
         if render_mode is not None:
             raise ValueError("render_mode: the vector environment does not render; use None")
         self.render_mode = None
-        self._native = _skfacl.VectorEnv(num_envs, preset=preset, **options)
+        self._native = _skfacl.VectorEnv(num_envs, threads, preset=preset, **options)
         self.num_envs = num_envs
         self.single_observation_space, self.single_action_space = _spaces(self._native)
         self.observation_space = batch_space(self.single_observation_space, num_envs)

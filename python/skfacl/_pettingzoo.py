@@ -53,7 +53,6 @@ class PursuitParallelEnv(ParallelEnv):
         self._action_spaces = {
             a: spaces.Box(-1.0, 1.0, shape=(1,), dtype=np.float64) for a in self.possible_agents
         }
-        self._actions = np.zeros(len(self.possible_agents))
         self._np_random = None
         self.max_cycles = self._native.num_steps
 
@@ -62,20 +61,6 @@ class PursuitParallelEnv(ParallelEnv):
 
     def action_space(self, agent):
         return self._action_spaces[agent]
-
-    def _infos(self):
-        distance, minimum, exact, captured = self._native.metrics()
-        return {
-            agent: {
-                "distance": d,
-                "min_distance": m,
-                "min_distance_exact": e,
-                "captured_at": c,
-            }
-            for agent, d, m, e, c in zip(
-                self.possible_agents, distance.tolist(), minimum.tolist(), exact.tolist(), captured
-            )
-        }
 
     def reset(self, seed=None, options=None):
         """Starts an episode.
@@ -88,52 +73,34 @@ class PursuitParallelEnv(ParallelEnv):
         if seed is not None:
             seed = integer("seed", seed)
             self._np_random, _ = seeding.np_random(seed)
-            observations = self._native.reset(seed, True)
+            observations, infos = self._native.reset_agents(seed, True)
         else:
             if self._np_random is None:
                 self._np_random, _ = seeding.np_random()
             episode = int(self._np_random.integers(2**63))
-            observations = self._native.reset(episode, False)
+            observations, infos = self._native.reset_agents(episode, False)
         self.agents = self.possible_agents[:]
-        return dict(zip(self.agents, observations)), self._infos()
+        return observations, infos
 
     def step(self, actions):
         """Applies one action per live agent; returns observations, rewards,
         terminations, truncations and infos (``distance``, ``min_distance``,
         ``min_distance_exact``, ``captured_at``)."""
-        return self._advance(self._native.step, actions, "actions")
+        return self._advance(actions, False)
 
     def step_headings(self, headings):
         """As ``step``, with one heading (rad) per agent flown as it is, whatever
         ``action`` means: exact replays of headings computed elsewhere (such as
         ``Policy.headings``)."""
-        return self._advance(self._native.step_headings, headings, "headings")
+        return self._advance(headings, True)
 
-    def _advance(self, native_step, actions, name):
+    def _advance(self, values, headings):
         if not self.agents:
             raise RuntimeError("step: the episode is over; call reset() first")
-        buffer = self._actions
-        for i, agent in enumerate(self.possible_agents):
-            try:
-                action = actions[agent]
-            except (KeyError, TypeError, IndexError):
-                raise ValueError(f"{name}: no value for {agent}") from None
-            value = np.asarray(action, dtype=np.float64)
-            if value.size != 1:
-                raise ValueError(
-                    f"{name}: the value for {agent} has shape {value.shape}; expected (1,)"
-                )
-            buffer[i] = value.reshape(())
-        observations, rewards, terminated, truncated = native_step(buffer)
-        agents = self.agents
-        obs = dict(zip(agents, observations))
-        rew = dict(zip(agents, rewards.tolist()))
-        terminations = dict.fromkeys(agents, terminated)
-        truncations = dict.fromkeys(agents, truncated)
-        infos = self._infos()
-        if terminated or truncated:
+        result = self._native.step_agents(values, headings)
+        if result[2][self.agents[0]] or result[3][self.agents[0]]:
             self.agents = []
-        return obs, rew, terminations, truncations, infos
+        return result
 
     def render(self):
         """With ``render_mode="rgb_array"``, the trajectories so far as an RGB

@@ -61,4 +61,4 @@ pub use options::{
 };
 pub use policy::PolicyActor;
 pub use trainer::{MAX_TOTAL_STEPS, TrainOptions, TrainRun, train_run};
-pub use vector::{MAX_ENVS, VectorEnv};
+pub use vector::{MAX_ENVS, MAX_THREADS, VectorEnv};

@@ -16,7 +16,7 @@ use crate::vector::VectorEnv;
 use numpy::{PyArray1, PyArray2, PyArray3, PyArrayMethods, PyReadonlyArrayDyn};
 use pyo3::exceptions::{PyRuntimeError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyInt, PyString};
+use pyo3::types::{PyDict, PyFloat, PyInt, PyString};
 use skfacl_pursuit_game::PRESETS;
 use std::path::PathBuf;
 
@@ -202,6 +202,115 @@ fn rows<'py>(py: Python<'py>, data: &[f64], columns: usize) -> PyResult<Bound<'p
 struct PyEnv {
     env: AgentEnv,
     size: (u32, u32),
+    /// The agents' names as Python strings, made once.
+    names: Vec<Py<PyString>>,
+    values: Vec<f64>,
+}
+
+/// PettingZoo's `(observations, rewards, terminations, truncations, infos)`.
+type AgentStep<'py> = (
+    Bound<'py, PyDict>,
+    Bound<'py, PyDict>,
+    Bound<'py, PyDict>,
+    Bound<'py, PyDict>,
+    Bound<'py, PyDict>,
+);
+
+impl PyEnv {
+    /// One value per agent from a mapping `{agent: value}`; a value is a float or
+    /// an array of one element.
+    fn agent_values(
+        &mut self,
+        py: Python<'_>,
+        mapping: &Bound<'_, PyAny>,
+        what: &str,
+    ) -> PyResult<()> {
+        self.values.clear();
+        for name in &self.names {
+            let name = name.bind(py);
+            let value = mapping
+                .get_item(name)
+                .map_err(|_| PyValueError::new_err(format!("{what}: no value for {name}")))?;
+            let shape_error = |shape: String| {
+                PyValueError::new_err(format!(
+                    "{what}: the value for {name} has shape {shape}; expected (1,)"
+                ))
+            };
+            // The common cases first: an array of one float64, or a float.
+            let fast =
+                value
+                    .cast::<PyArray1<f64>>()
+                    .ok()
+                    .and_then(|a| match a.readonly().as_slice() {
+                        Ok([v]) => Some(*v),
+                        _ => None,
+                    });
+            let v = if let Some(v) = fast {
+                v
+            } else if value.is_instance_of::<PyFloat>() || value.is_instance_of::<PyInt>() {
+                value.extract::<f64>()?
+            } else {
+                let array = py
+                    .import("numpy")?
+                    .call_method1("asarray", (&value, "float64"))
+                    .map_err(|e| {
+                        PyTypeError::new_err(format!("{what}: the value for {name}: {e}"))
+                    })?;
+                let size: usize = array.getattr("size")?.extract()?;
+                if size != 1 {
+                    return Err(shape_error(array.getattr("shape")?.str()?.extract()?));
+                }
+                array.call_method0("item")?.extract()?
+            };
+            self.values.push(v);
+        }
+        Ok(())
+    }
+
+    /// `{agent: observation}` and `{agent: info}` of the current state.
+    fn agent_observations<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(Bound<'py, PyDict>, Bound<'py, PyDict>)> {
+        let observations = PyDict::new(py);
+        let infos = PyDict::new(py);
+        let distances = self.env.game().distances();
+        for (((name, row), m), d) in self
+            .names
+            .iter()
+            .zip(self.env.observations().chunks_exact(OBS_DIM))
+            .zip(&self.env.metrics().pursuers)
+            .zip(distances)
+        {
+            let name = name.bind(py);
+            observations.set_item(name, PyArray1::from_slice(py, row))?;
+            let info = PyDict::new(py);
+            info.set_item("distance", d)?;
+            info.set_item("min_distance", m.min_distance)?;
+            info.set_item("min_distance_exact", m.min_distance_exact)?;
+            info.set_item("captured_at", m.captured_at)?;
+            infos.set_item(name, info)?;
+        }
+        Ok((observations, infos))
+    }
+
+    fn agent_step<'py>(
+        &self,
+        py: Python<'py>,
+        end: crate::env::StepEnd,
+    ) -> PyResult<AgentStep<'py>> {
+        let (observations, infos) = self.agent_observations(py)?;
+        let rewards = PyDict::new(py);
+        let terminations = PyDict::new(py);
+        let truncations = PyDict::new(py);
+        for (name, r) in self.names.iter().zip(self.env.rewards()) {
+            let name = name.bind(py);
+            rewards.set_item(name, r)?;
+            terminations.set_item(name, end.terminated)?;
+            truncations.set_item(name, end.truncated)?;
+        }
+        Ok((observations, rewards, terminations, truncations, infos))
+    }
 }
 
 #[pymethods]
@@ -212,10 +321,51 @@ impl PyEnv {
         let mut opts = Options::new("Env", options);
         let (config, size) = opts.env_config()?;
         opts.finish()?;
+        let env = AgentEnv::new(config).map_err(py_err)?;
+        let names = Python::attach(|py| {
+            env.agent_names()
+                .iter()
+                .map(|n| PyString::intern(py, n).unbind())
+                .collect()
+        });
         Ok(Self {
-            env: AgentEnv::new(config).map_err(py_err)?,
+            env,
             size,
+            names,
+            values: Vec::new(),
         })
+    }
+
+    /// PettingZoo's reset: `({agent: observation}, {agent: info})`.
+    #[pyo3(signature = (seed, fresh=true))]
+    fn reset_agents<'py>(
+        &mut self,
+        py: Python<'py>,
+        seed: u64,
+        fresh: bool,
+    ) -> PyResult<(Bound<'py, PyDict>, Bound<'py, PyDict>)> {
+        self.env.reset(seed, fresh).map_err(py_err)?;
+        self.agent_observations(py)
+    }
+
+    /// PettingZoo's step with `{agent: action}` (normalised actions) or, with
+    /// `headings=True`, `{agent: heading}`.
+    #[pyo3(signature = (actions, headings=false))]
+    fn step_agents<'py>(
+        &mut self,
+        py: Python<'py>,
+        actions: &Bound<'py, PyAny>,
+        headings: bool,
+    ) -> PyResult<AgentStep<'py>> {
+        let what = if headings { "headings" } else { "actions" };
+        self.agent_values(py, actions, what)?;
+        let end = if headings {
+            self.env.step_headings(&self.values)
+        } else {
+            self.env.step(&self.values)
+        }
+        .map_err(py_err)?;
+        self.agent_step(py, end)
     }
 
     /// The scenario's name.
@@ -364,13 +514,13 @@ struct PyVectorEnv {
 #[pymethods]
 impl PyVectorEnv {
     #[new]
-    #[pyo3(signature = (num_envs, **options))]
-    fn new(num_envs: usize, options: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
+    #[pyo3(signature = (num_envs, threads=1, **options))]
+    fn new(num_envs: usize, threads: usize, options: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
         let mut opts = Options::new("VectorEnv", options);
         let (config, _) = opts.env_config()?;
         opts.finish()?;
         Ok(Self {
-            vector: VectorEnv::new(&config, num_envs).map_err(py_err)?,
+            vector: VectorEnv::new(&config, num_envs, threads).map_err(py_err)?,
             actions: Vec::new(),
         })
     }
@@ -667,6 +817,7 @@ fn skfacl_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("OBSERVATION_FIELDS", OBSERVATION_FIELDS.to_vec())?;
     m.add("PRESETS", PRESETS.to_vec())?;
     m.add("MAX_ENVS", crate::vector::MAX_ENVS)?;
+    m.add("MAX_THREADS", crate::vector::MAX_THREADS)?;
     m.add_class::<PyEnv>()?;
     m.add_class::<PyVectorEnv>()?;
     m.add_class::<PyPolicy>()?;

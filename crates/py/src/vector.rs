@@ -3,10 +3,14 @@
 
 use crate::env::{AgentEnv, EnvConfig, OBS_DIM};
 use crate::error::Error;
+use rayon::prelude::*;
 use sk_facl::episode_seed;
 
 /// At most this many environments in one vector.
 pub const MAX_ENVS: usize = 1 << 20;
+
+/// At most this many threads for one vector.
+pub const MAX_THREADS: usize = 256;
 
 /// At most this many draws of a new start when an automatic reset lands on a
 /// capture (possible only with start noise and a capture distance).
@@ -26,10 +30,9 @@ const START_DRAWS: usize = 64;
 /// from `episode_seed(s_k, j)`, so one seed per environment fixes everything.
 #[derive(Debug)]
 pub struct VectorEnv {
-    envs: Vec<AgentEnv>,
-    seeds: Vec<u64>,
-    autoresets: Vec<usize>,
-    pending_reset: Vec<bool>,
+    slots: Vec<Slot>,
+    /// The threads of a parallel vector (none: stepped on the caller's thread).
+    pool: Option<rayon::ThreadPool>,
     observations: Vec<f64>,
     rewards: Vec<f64>,
     terminated: Vec<bool>,
@@ -38,31 +41,135 @@ pub struct VectorEnv {
     min_distance_exact: Vec<f64>,
 }
 
+/// One environment and its reset schedule.
+#[derive(Debug)]
+struct Slot {
+    env: AgentEnv,
+    seed: u64,
+    autoresets: usize,
+    pending_reset: bool,
+    /// The error of the last step, if it failed (kept here so that a parallel step
+    /// reports the failure of the first environment, whatever the thread order).
+    error: Option<Error>,
+}
+
+/// One environment's part of the output buffers.
+struct Out<'a> {
+    observations: &'a mut [f64],
+    reward: &'a mut f64,
+    terminated: &'a mut bool,
+    truncated: &'a mut bool,
+    min_distance: &'a mut [f64],
+    min_distance_exact: &'a mut [f64],
+}
+
+impl Slot {
+    /// Steps (or, after the end of an episode, resets) the environment with `row`
+    /// and writes its part of the outputs.
+    fn step(&mut self, row: &[f64], out: Out<'_>) {
+        let result = if self.pending_reset {
+            self.autoreset().map(|()| (0.0, false, false))
+        } else {
+            self.env.step(row).map(|end| {
+                self.pending_reset = end.terminated || end.truncated;
+                (
+                    self.env.rewards().iter().sum(),
+                    end.terminated,
+                    end.truncated,
+                )
+            })
+        };
+        match result {
+            Ok((reward, terminated, truncated)) => {
+                *out.reward = reward;
+                *out.terminated = terminated;
+                *out.truncated = truncated;
+            }
+            Err(e) => self.error = Some(e),
+        }
+        self.collect(out);
+    }
+
+    fn autoreset(&mut self) -> Result<(), Error> {
+        self.pending_reset = false;
+        let mut last = None;
+        for _ in 0..START_DRAWS {
+            let seed = episode_seed(self.seed, self.autoresets);
+            self.autoresets += 1;
+            match self.env.reset(seed, false) {
+                Ok(()) => return Ok(()),
+                Err(e) => last = Some(e),
+            }
+        }
+        Err(last.unwrap_or_else(|| Error::State("no start could be drawn".to_owned())))
+    }
+
+    /// Copies the observation and metrics into the outputs.
+    #[inline]
+    fn collect(&self, out: Out<'_>) {
+        out.observations.copy_from_slice(self.env.observations());
+        for ((m, d), e) in self
+            .env
+            .metrics()
+            .pursuers
+            .iter()
+            .zip(out.min_distance)
+            .zip(out.min_distance_exact)
+        {
+            *d = m.min_distance;
+            *e = m.min_distance_exact;
+        }
+    }
+}
+
 impl VectorEnv {
-    /// `num_envs` environments of `config`, reset with seeds `0, 1, ...`.
+    /// `num_envs` environments of `config`, reset with seeds `0, 1, ...`, stepped
+    /// on `threads` threads (1: on the caller's thread). The results do not depend
+    /// on the number of threads: each environment is stepped alone.
     ///
     /// # Errors
-    /// [`Error::Option`] naming `num_envs` outside `1..=MAX_ENVS`; as
-    /// [`AgentEnv::new`].
-    pub fn new(config: &EnvConfig, num_envs: usize) -> Result<Self, Error> {
+    /// [`Error::Option`] naming `num_envs` outside `1..=MAX_ENVS` or `threads`
+    /// outside `1..=MAX_THREADS`; as [`AgentEnv::new`].
+    pub fn new(config: &EnvConfig, num_envs: usize, threads: usize) -> Result<Self, Error> {
         if !(1..=MAX_ENVS).contains(&num_envs) {
             return Err(Error::option(
                 "num_envs",
                 format!("{num_envs}; give 1 to {MAX_ENVS} environments"),
             ));
         }
+        if !(1..=MAX_THREADS).contains(&threads) {
+            return Err(Error::option(
+                "threads",
+                format!("{threads}; give 1 to {MAX_THREADS} threads"),
+            ));
+        }
+        let pool = if threads > 1 {
+            Some(
+                rayon::ThreadPoolBuilder::new()
+                    .num_threads(threads)
+                    .build()
+                    .map_err(|e| Error::option("threads", e.to_string()))?,
+            )
+        } else {
+            None
+        };
         let first = AgentEnv::new(config.clone())?;
         let n = first.num_pursuers();
-        let mut envs = Vec::with_capacity(num_envs);
-        envs.push(first);
+        let slot = |env| Slot {
+            env,
+            seed: 0,
+            autoresets: 0,
+            pending_reset: false,
+            error: None,
+        };
+        let mut slots = Vec::with_capacity(num_envs);
+        slots.push(slot(first));
         for _ in 1..num_envs {
-            envs.push(AgentEnv::new(config.clone())?);
+            slots.push(slot(AgentEnv::new(config.clone())?));
         }
         let mut vector = Self {
-            envs,
-            seeds: vec![0; num_envs],
-            autoresets: vec![0; num_envs],
-            pending_reset: vec![false; num_envs],
+            slots,
+            pool,
             observations: vec![0.0; num_envs * n * OBS_DIM],
             rewards: vec![0.0; num_envs],
             terminated: vec![false; num_envs],
@@ -77,17 +184,17 @@ impl VectorEnv {
 
     /// Number of environments.
     pub fn num_envs(&self) -> usize {
-        self.envs.len()
+        self.slots.len()
     }
 
     /// Pursuers per environment.
     pub fn num_pursuers(&self) -> usize {
-        self.envs[0].num_pursuers()
+        self.slots[0].env.num_pursuers()
     }
 
     /// The first environment (all have the same configuration).
     pub fn first(&self) -> &AgentEnv {
-        &self.envs[0]
+        &self.slots[0].env
     }
 
     /// Observations, `num_envs x num_pursuers x OBS_DIM`, row-major.
@@ -127,22 +234,27 @@ impl VectorEnv {
     /// [`Error::Option`] naming `seed` for a wrong number of seeds; as
     /// [`AgentEnv::reset`].
     pub fn reset(&mut self, seeds: &[u64]) -> Result<(), Error> {
-        if seeds.len() != self.envs.len() {
+        if seeds.len() != self.slots.len() {
             return Err(Error::option(
                 "seed",
-                format!("{} seeds for {} environments", seeds.len(), self.envs.len()),
+                format!(
+                    "{} seeds for {} environments",
+                    seeds.len(),
+                    self.slots.len()
+                ),
             ));
         }
         for (k, &seed) in seeds.iter().enumerate() {
-            self.seeds[k] = seed;
-            self.autoresets[k] = 0;
-            self.pending_reset[k] = false;
-            self.envs[k].reset(seed, true)?;
-            self.rewards[k] = 0.0;
-            self.terminated[k] = false;
-            self.truncated[k] = false;
-            self.collect(k);
+            let slot = &mut self.slots[k];
+            slot.seed = seed;
+            slot.autoresets = 0;
+            slot.pending_reset = false;
+            slot.env.reset(seed, true)?;
         }
+        self.rewards.fill(0.0);
+        self.terminated.fill(false);
+        self.truncated.fill(false);
+        self.step_with(&[], |slot, _, out| slot.collect(out));
         Ok(())
     }
 
@@ -151,17 +263,16 @@ impl VectorEnv {
     ///
     /// # Errors
     /// [`Error::Option`] naming `actions` for a wrong count or a NaN (nothing is
-    /// stepped then); a failing guide law.
+    /// stepped then); the first failing environment's error (a failing guide law).
     pub fn step(&mut self, actions: &[f64]) -> Result<(), Error> {
         let n = self.num_pursuers();
-        if actions.len() != self.envs.len() * n {
+        let envs = self.slots.len();
+        if actions.len() != envs * n {
             return Err(Error::option(
                 "actions",
                 format!(
-                    "{} actions for {} environments of {n} pursuers (shape ({}, {n}))",
-                    actions.len(),
-                    self.envs.len(),
-                    self.envs.len()
+                    "{} actions for {envs} environments of {n} pursuers (shape ({envs}, {n}))",
+                    actions.len()
                 ),
             ));
         }
@@ -176,50 +287,66 @@ impl VectorEnv {
                 ),
             ));
         }
-        for (k, row) in actions.chunks_exact(n).enumerate() {
-            if self.pending_reset[k] {
-                self.autoreset(k)?;
-                self.rewards[k] = 0.0;
-                self.terminated[k] = false;
-                self.truncated[k] = false;
-            } else {
-                let env = &mut self.envs[k];
-                let end = env.step(row)?;
-                self.rewards[k] = env.rewards().iter().sum();
-                self.terminated[k] = end.terminated;
-                self.truncated[k] = end.truncated;
-                self.pending_reset[k] = end.terminated || end.truncated;
-            }
-            self.collect(k);
+        self.step_with(actions, |slot, row, out| slot.step(row, out));
+        match self.slots.iter_mut().find_map(|s| s.error.take()) {
+            Some(e) => Err(e),
+            None => Ok(()),
         }
-        Ok(())
     }
 
-    fn autoreset(&mut self, k: usize) -> Result<(), Error> {
-        self.pending_reset[k] = false;
-        let mut last = None;
-        for _ in 0..START_DRAWS {
-            let seed = episode_seed(self.seeds[k], self.autoresets[k]);
-            self.autoresets[k] += 1;
-            match self.envs[k].reset(seed, false) {
-                Ok(()) => return Ok(()),
-                Err(e) => last = Some(e),
+    /// Calls `f(slot, its action row, its outputs)` for every environment, on the
+    /// vector's threads if it has any. Empty `actions` gives empty rows.
+    fn step_with<F>(&mut self, actions: &[f64], f: F)
+    where
+        F: Fn(&mut Slot, &[f64], Out<'_>) + Sync,
+    {
+        let n = self.num_pursuers();
+        let row_len = if actions.is_empty() { 0 } else { n };
+        let row = |k: usize| &actions[k * row_len..(k + 1) * row_len];
+        let out = |(
+            ((((observations, reward), terminated), truncated), min_distance),
+            min_distance_exact,
+        )| Out {
+            observations,
+            reward,
+            terminated,
+            truncated,
+            min_distance,
+            min_distance_exact,
+        };
+        let Some(pool) = &self.pool else {
+            let outputs = self
+                .observations
+                .chunks_exact_mut(n * OBS_DIM)
+                .zip(&mut self.rewards)
+                .zip(&mut self.terminated)
+                .zip(&mut self.truncated)
+                .zip(self.min_distance.chunks_exact_mut(n))
+                .zip(self.min_distance_exact.chunks_exact_mut(n));
+            for (k, (slot, o)) in self.slots.iter_mut().zip(outputs).enumerate() {
+                f(slot, row(k), out(o));
             }
-        }
-        Err(last.unwrap_or_else(|| Error::State("no start could be drawn".to_owned())))
-    }
-
-    /// Copies environment `k`'s observation and metrics into the buffers.
-    #[inline]
-    fn collect(&mut self, k: usize) {
-        let env = &self.envs[k];
-        let n = env.num_pursuers();
-        self.observations[k * n * OBS_DIM..(k + 1) * n * OBS_DIM]
-            .copy_from_slice(env.observations());
-        for (i, m) in env.metrics().pursuers.iter().enumerate() {
-            self.min_distance[k * n + i] = m.min_distance;
-            self.min_distance_exact[k * n + i] = m.min_distance_exact;
-        }
+            return;
+        };
+        pool.install(|| {
+            let outputs = self
+                .observations
+                .par_chunks_exact_mut(n * OBS_DIM)
+                .zip(self.rewards.par_iter_mut())
+                .zip(self.terminated.par_iter_mut())
+                .zip(self.truncated.par_iter_mut())
+                .zip(self.min_distance.par_chunks_exact_mut(n))
+                .zip(self.min_distance_exact.par_chunks_exact_mut(n));
+            // One piece per thread: the environments are alike, and a step costs
+            // less than splitting the work further.
+            let piece = self.slots.len().div_ceil(pool.current_num_threads().max(1));
+            self.slots
+                .par_iter_mut()
+                .zip(outputs)
+                .with_min_len(piece)
+                .enumerate()
+                .for_each(|(k, (slot, o))| f(slot, row(k), out(o)));
+        });
     }
 }
 
@@ -245,33 +372,40 @@ mod tests {
 
     #[test]
     fn each_environment_steps_as_a_single_one() {
-        let mut v = VectorEnv::new(&config(), 3).unwrap();
-        let mut singles: Vec<AgentEnv> = (0..3).map(|_| AgentEnv::new(config()).unwrap()).collect();
-        let action = |k: usize, t: usize| ((k * 7 + t * 13) % 21) as f64 / 10.0 - 1.0;
-        for t in 0..250 {
-            let actions: Vec<f64> = (0..3).flat_map(|k| [action(k, t), -action(k, t)]).collect();
-            v.step(&actions).unwrap();
-            for (k, single) in singles.iter_mut().enumerate() {
-                if t == 200 {
-                    // Both ended at step 200; the vector resets here, from
-                    // episode_seed(k, 0).
-                    assert!(!v.terminated()[k] && !v.truncated()[k]);
-                    assert_eq!(v.rewards()[k], 0.0);
-                    single.reset(episode_seed(k as u64, 0), false).unwrap();
-                } else {
-                    let end = single.step(&actions[2 * k..2 * k + 2]).unwrap();
-                    assert_eq!(v.truncated()[k], end.truncated);
-                    assert_eq!(v.rewards()[k], single.rewards().iter().sum::<f64>());
+        // Sequentially and on threads.
+        for (envs, threads) in [(3, 1), (5, 2), (67, 3)] {
+            let mut v = VectorEnv::new(&config(), envs, threads).unwrap();
+            let mut singles: Vec<AgentEnv> = (0..envs)
+                .map(|_| AgentEnv::new(config()).unwrap())
+                .collect();
+            let action = |k: usize, t: usize| ((k * 7 + t * 13) % 21) as f64 / 10.0 - 1.0;
+            for t in 0..250 {
+                let actions: Vec<f64> = (0..envs)
+                    .flat_map(|k| [action(k, t), -action(k, t)])
+                    .collect();
+                v.step(&actions).unwrap();
+                for (k, single) in singles.iter_mut().enumerate() {
+                    if t == 200 {
+                        // Every episode ended at step 200; the vector resets here,
+                        // from episode_seed(k, 0).
+                        assert!(!v.terminated()[k] && !v.truncated()[k]);
+                        assert_eq!(v.rewards()[k], 0.0);
+                        single.reset(episode_seed(k as u64, 0), false).unwrap();
+                    } else {
+                        let end = single.step(&actions[2 * k..2 * k + 2]).unwrap();
+                        assert_eq!(v.truncated()[k], end.truncated);
+                        assert_eq!(v.rewards()[k], single.rewards().iter().sum::<f64>());
+                    }
+                    assert_eq!(
+                        &v.observations()[k * 2 * OBS_DIM..(k + 1) * 2 * OBS_DIM],
+                        single.observations()
+                    );
+                    let m = &single.metrics().pursuers;
+                    assert_eq!(v.min_distance()[2 * k + 1], m[1].min_distance);
+                    assert_eq!(v.min_distance_exact()[2 * k], m[0].min_distance_exact);
                 }
-                assert_eq!(
-                    &v.observations()[k * 2 * OBS_DIM..(k + 1) * 2 * OBS_DIM],
-                    single.observations()
-                );
-                let m = &single.metrics().pursuers;
-                assert_eq!(v.min_distance()[2 * k + 1], m[1].min_distance);
-                assert_eq!(v.min_distance_exact()[2 * k], m[0].min_distance_exact);
+                assert_eq!(v.truncated().iter().all(|&t| t), t == 199);
             }
-            assert_eq!(v.truncated().iter().all(|&t| t), t == 199);
         }
     }
 
@@ -281,8 +415,15 @@ mod tests {
             Error::Option { option, .. } => option,
             other => panic!("{other}"),
         };
-        assert_eq!(name(VectorEnv::new(&config(), 0).unwrap_err()), "num_envs");
-        let mut v = VectorEnv::new(&config(), 2).unwrap();
+        assert_eq!(
+            name(VectorEnv::new(&config(), 0, 1).unwrap_err()),
+            "num_envs"
+        );
+        assert_eq!(
+            name(VectorEnv::new(&config(), 2, 0).unwrap_err()),
+            "threads"
+        );
+        let mut v = VectorEnv::new(&config(), 2, 1).unwrap();
         assert_eq!(name(v.step(&[0.0; 3]).unwrap_err()), "actions");
         let err = v.step(&[0.0, 0.0, f64::INFINITY, 0.0]).unwrap_err();
         assert!(
