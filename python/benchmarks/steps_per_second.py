@@ -12,7 +12,8 @@ spread (min-max). Measured:
   order wrappers), actions drawn beforehand: env-steps per second;
 - the vector environment of ``gymnasium.make_vec(..., vectorization_mode=
   "vector_entry_point")`` with 256 environments, a fresh random action array per
-  call: env-steps per second (one environment stepped once).
+  call: env-steps per second (one environment stepped once), on the caller's
+  thread and on two threads.
 """
 
 from __future__ import annotations
@@ -76,11 +77,11 @@ def gymnasium_single(deadline):
     return steps
 
 
-def vector(num_envs):
+def vector(num_envs, threads=1):
     def run(deadline):
         env = gymnasium.make_vec(
             skfacl.ENV_ID, num_envs=num_envs, vectorization_mode="vector_entry_point",
-            preset="case2",
+            preset="case2", threads=threads,
         )
         env.reset(seed=0)
         rng = np.random.default_rng(0)
@@ -104,6 +105,7 @@ def main():
         ("PettingZoo parallel, pre-drawn actions", "agent-steps/s", parallel_predrawn),
         ("Gymnasium make, pre-drawn actions", "env-steps/s", gymnasium_single),
         ("Gymnasium make_vec, 256 envs", "env-steps/s", vector(256)),
+        ("Gymnasium make_vec, 256 envs, threads=2", "env-steps/s", vector(256, threads=2)),
     ]
     for name, unit, run in cases:
         rates = measure(run, args.seconds, args.repeats)

@@ -127,3 +127,19 @@ def test_single_env_errors():
         env.unwrapped.reset(seed=2**64)
     with pytest.raises(ValueError, match="preset"):
         gymnasium.make(skfacl.ENV_ID, preset="duel")
+
+
+def test_threads_do_not_change_the_results(noisy_scenario):
+    runs = []
+    for threads in (1, 2):
+        vec = skfacl.PursuitVectorEnv(num_envs=9, threads=threads, scenario=str(noisy_scenario))
+        obs, _ = vec.reset(seed=3)
+        rng = np.random.default_rng(8)
+        trace = [obs]
+        for _ in range(230):
+            obs, rewards, terminations, truncations, _ = vec.step(rng.uniform(-1, 1, (9, 2)))
+            trace += [obs, rewards, terminations, truncations]
+        runs.append(trace)
+    assert all(np.array_equal(a, b) for a, b in zip(*runs))
+    with pytest.raises(ValueError, match="threads"):
+        skfacl.PursuitVectorEnv(num_envs=2, threads=0)
