@@ -294,6 +294,19 @@ impl PyEnv {
         Ok((observations, infos))
     }
 
+    fn step_result<'py>(
+        &self,
+        py: Python<'py>,
+        end: crate::env::StepEnd,
+    ) -> PyResult<StepResult<'py>> {
+        Ok((
+            rows(py, self.env.observations(), OBS_DIM)?,
+            PyArray1::from_slice(py, self.env.rewards()),
+            end.terminated,
+            end.truncated,
+        ))
+    }
+
     fn agent_step<'py>(
         &self,
         py: Python<'py>,
@@ -444,12 +457,7 @@ impl PyEnv {
             .env
             .step(values(&actions, "actions")?)
             .map_err(py_err)?;
-        Ok((
-            rows(py, self.env.observations(), OBS_DIM)?,
-            PyArray1::from_slice(py, self.env.rewards()),
-            end.terminated,
-            end.truncated,
-        ))
+        self.step_result(py, end)
     }
 
     /// One step flying the given headings (rad).
@@ -462,12 +470,7 @@ impl PyEnv {
             .env
             .step_headings(values(&headings, "headings")?)
             .map_err(py_err)?;
-        Ok((
-            rows(py, self.env.observations(), OBS_DIM)?,
-            PyArray1::from_slice(py, self.env.rewards()),
-            end.terminated,
-            end.truncated,
-        ))
+        self.step_result(py, end)
     }
 
     /// Per pursuer: `(distance, min_distance, min_distance_exact, captured_at)` of
