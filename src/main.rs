@@ -12,7 +12,9 @@ use skfacl_apollonius::ProportionalNavigation;
 use skfacl_bench_harness::atomic::{AtomicWriteError, write_atomic};
 use skfacl_bench_harness::reproduce::{self, ReproduceOptions};
 use skfacl_facl::Facl;
-use skfacl_pursuit_game::{DvReading, EpisodeMetrics, Pose, PursuerMetrics, PursuitGame, Scenario};
+use skfacl_pursuit_game::{
+    DvReading, EpisodeMetrics, Pose, PursuerMetrics, PursuitGame, Scenario, ValidScenario,
+};
 use std::error::Error as StdError;
 use std::fmt::Write as _;
 use std::io::{ErrorKind, IsTerminal, Write as _};
@@ -156,10 +158,18 @@ enum Preset {
     Case3,
 }
 
+/// The readings of Delta v. Scenario files write them `estimate_own` and
+/// `estimate_evader`; either spelling is accepted in both places.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 enum Reading {
+    /// The pursuer moves at (1 - dv) v_p and knows it not.
     Actuation,
+    /// The pursuer believes its speed is (1 + dv) v_p (also `estimate_own`).
+    #[value(alias = "estimate_own")]
     EstimateOwn,
+    /// The pursuer believes the evader's speed is v_e - dv v_p (also
+    /// `estimate_evader`).
+    #[value(alias = "estimate_evader")]
     EstimateEvader,
 }
 
@@ -316,10 +326,6 @@ estimated 2 GiB of recorded trajectories, curves and evaluations; beyond them a 
 fails with a one-line error naming the option. A closed standard output (`| head`) ends \
 any command quietly with exit status 0.";
 
-/// At most this many steps per episode, `horizon / dt`: 50,000 times the paper's
-/// 200 steps, a few seconds of one episode, 0.8 GB of its recorded trajectory.
-const MAX_EPISODE_STEPS: u64 = 10_000_000;
-
 /// At most this many simulated steps per command, training, evaluations and sweeps
 /// together: 14 to 33 times the defaults of `reproduce`, `study` and `claims`
 /// (3-8 * 10^8 steps), roughly half an hour on 2 cores at the measured rate.
@@ -466,14 +472,11 @@ fn main() -> ExitCode {
                 }
                 source = s.source();
             }
-            // One line: multi-line messages (TOML snippets) are folded.
-            let one_line: Vec<&str> = message
-                .lines()
-                .map(str::trim)
-                .filter(|l| !l.is_empty())
-                .collect();
+            // Printed as it is: a TOML error's snippet (the line, a caret under the
+            // offending value) only reads right on its own lines.
+            let message = message.trim_end();
             // A closed standard error leaves nothing to report to.
-            let _ = writeln!(std::io::stderr().lock(), "{}", one_line.join(" | "));
+            let _ = writeln!(std::io::stderr().lock(), "{message}");
             ExitCode::FAILURE
         }
     }
@@ -548,30 +551,35 @@ fn run_reproduce(a: &ReproduceArgs) -> Result<(), Failure> {
     ))
 }
 
-/// A scenario ready to run: its name, and its steps per episode within
-/// [`MAX_EPISODE_STEPS`].
+/// A checked scenario ready to run, with its name.
 #[derive(Debug)]
 struct Loaded {
     name: String,
-    scenario: Scenario,
-    /// Steps of an episode that runs to the horizon.
+    scenario: ValidScenario,
+    /// Steps of an episode that runs to the horizon (at most
+    /// [`MAX_EPISODE_STEPS`](skfacl_pursuit_game::MAX_EPISODE_STEPS)).
     steps: u128,
     /// The options that set the episode length, for an error message.
     source: String,
 }
 
+/// The scenario the options ask for: the file or preset, then `--dv`,
+/// `--dv-reading` and `--dt`, checked once. An error names the option its value
+/// came from.
 fn load_scenario(choice: &ScenarioChoice) -> Result<Loaded, Failure> {
-    let (name, mut scenario) = match (&choice.scenario, choice.preset) {
+    let (name, origin, mut scenario) = match (&choice.scenario, choice.preset) {
         (Some(path), _) => {
+            let origin = format!("--scenario {}", path.display());
             let scenario = Scenario::load(path).map_err(|e| {
                 let text = e.to_string();
-                if text.contains(&path.display().to_string()) {
-                    text
+                // An I/O error names the file already.
+                if text.starts_with(&path.display().to_string()) {
+                    format!("--scenario {text}")
                 } else {
-                    format!("{}: {text}", path.display())
+                    format!("{origin}: {text}")
                 }
             })?;
-            (path.display().to_string(), scenario)
+            (path.display().to_string(), origin, scenario)
         }
         (None, preset) => {
             let preset = preset.unwrap_or(Preset::Case2);
@@ -580,7 +588,11 @@ fn load_scenario(choice: &ScenarioChoice) -> Result<Loaded, Failure> {
                 Preset::Case2 => "case2",
                 Preset::Case3 => "case3",
             };
-            (name.to_owned(), Scenario::preset(name)?)
+            (
+                name.to_owned(),
+                format!("--preset {name}"),
+                Scenario::preset(name)?,
+            )
         }
     };
     if choice.dv.is_some() || choice.dv_reading.is_some() {
@@ -596,23 +608,13 @@ fn load_scenario(choice: &ScenarioChoice) -> Result<Loaded, Failure> {
     if let Some(dt) = choice.dt {
         scenario = scenario.with_dt(dt);
     }
-    scenario.validate()?;
-    let source = match (choice.dt, &choice.scenario) {
-        (Some(dt), _) => format!("--dt {dt}"),
-        (None, Some(path)) => format!("--scenario {}", path.display()),
-        (None, None) => format!("--preset {name}"),
+    let scenario = scenario
+        .check()
+        .map_err(|e| format!("{}: {e}", blame(&e, choice, &origin)))?;
+    let source = match choice.dt {
+        Some(dt) => format!("--dt {dt}"),
+        None => origin,
     };
-    // Checked here rather than left to the game: an episode of 10^12 steps would
-    // run for days, and its recorded trajectory would not fit in memory.
-    let ratio = scenario.horizon / scenario.dt;
-    if ratio.is_nan() || ratio > MAX_EPISODE_STEPS as f64 {
-        return Err(format!(
-            "{source}: horizon = {} s at dt = {} s is {ratio:.1e} steps per episode \
-             (horizon / dt); the limit is 1e7",
-            scenario.horizon, scenario.dt
-        )
-        .into());
-    }
     let steps = scenario.num_steps() as u128;
     Ok(Loaded {
         name,
@@ -620,6 +622,38 @@ fn load_scenario(choice: &ScenarioChoice) -> Result<Loaded, Failure> {
         steps,
         source,
     })
+}
+
+/// The options a failed scenario check is due to: `--dt` for the step and the
+/// episode length, `--dv` / `--dv-reading` for the speed error and the speeds it
+/// resolves to, when given; otherwise the file or preset (`origin`).
+fn blame(error: &skfacl_pursuit_game::Error, choice: &ScenarioChoice, origin: &str) -> String {
+    use skfacl_pursuit_game::Error as E;
+    let field = match error {
+        E::NotFinite { field, .. }
+        | E::NotPositive { field, .. }
+        | E::Negative { field, .. }
+        | E::OutOfRange { field, .. } => field.as_str(),
+        E::HorizonShorterThanStep { .. } | E::TooManySteps { .. } => "dt",
+        _ => "",
+    };
+    let mut speed_options = Vec::new();
+    if let Some(dv) = choice.dv {
+        speed_options.push(format!("--dv {dv}"));
+    }
+    if let Some(reading) = choice.dv_reading
+        && let Some(value) = reading.to_possible_value()
+    {
+        speed_options.push(format!("--dv-reading {}", value.get_name()));
+    }
+    match (field, choice.dt, choice.dv) {
+        ("dt", Some(dt), _) => format!("--dt {dt}"),
+        ("delta_v.fraction", _, Some(dv)) => format!("--dv {dv}"),
+        (f, _, _) if f.ends_with("_speed") && !speed_options.is_empty() => {
+            format!("{origin} with {}", speed_options.join(" "))
+        }
+        _ => origin.to_owned(),
+    }
 }
 
 /// The method, guide and configuration the flags ask for. A flag the method does not

@@ -180,6 +180,124 @@ fn train_saves_a_policy_that_simulate_and_rules_read() {
 }
 
 #[test]
+fn scenario_file_errors_keep_their_snippet_and_name_the_option() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let template = stdout(&skfacl(&["scenario", "--preset", "case2"]));
+    let file = |name: &str, text: &str| {
+        let path = dir.path().join(name);
+        std::fs::write(&path, text).expect("write");
+        path.to_str().expect("utf-8").to_owned()
+    };
+    // A TOML error: the snippet (the line, a caret under the value) on its own lines.
+    let bad = file("bad.toml", "dt = [oops\n");
+    let o = skfacl(&["simulate", "--scenario", &bad]);
+    assert_clean_failure(&o, "bad.toml");
+    let err = stderr(&o);
+    assert!(
+        err.starts_with(&format!("error: --scenario {bad}: ")),
+        "{err}"
+    );
+    assert!(
+        err.lines()
+            .any(|l| l.trim_start().starts_with("1 | dt = [oops")),
+        "{err}"
+    );
+    assert!(err.lines().any(|l| l.trim_end().ends_with('^')), "{err}");
+    assert!(!err.contains(" | | "), "folded onto one line: {err}");
+    // A position of three numbers says what it expects.
+    let three = file(
+        "three.toml",
+        &template.replacen(
+            "position = [2500.0, -1500.0]",
+            "position = [2500.0, -1500.0, 7.0]",
+            1,
+        ),
+    );
+    let o = skfacl(&["simulate", "--scenario", &three]);
+    assert_clean_failure(&o, "position: expected 2 numbers [x, y], got 3");
+    assert!(!stderr(&o).contains("matrix array"), "{}", stderr(&o));
+    // A bad value in the file names the file, the field and the value.
+    let slow = file(
+        "slow.toml",
+        &template.replacen("speed = 50.0", "speed = -2.0", 1),
+    );
+    let o = skfacl(&["simulate", "--scenario", &slow]);
+    assert_eq!(
+        stderr(&o).trim_end(),
+        format!("error: --scenario {slow}: evader.speed = -2: must be positive")
+    );
+    // The file's own value is blamed on the file, whatever else the options set.
+    let o = skfacl(&["simulate", "--scenario", &slow, "--dv", "0.1"]);
+    assert_eq!(
+        stderr(&o).trim_end(),
+        format!("error: --scenario {slow}: evader.speed = -2: must be positive")
+    );
+    // A bad override names its option, not the file.
+    let o = skfacl(&["simulate", "--preset", "case2", "--dv", "2"]);
+    assert_eq!(
+        stderr(&o).trim_end(),
+        "error: --dv 2: delta_v.fraction = 2: must lie in [0, 1)"
+    );
+    let o = skfacl(&["simulate", "--preset", "case2", "--dt=-1"]);
+    assert_eq!(
+        stderr(&o).trim_end(),
+        "error: --dt -1: dt = -1: must be positive"
+    );
+    // The step limit names --dt when it is given, the file otherwise.
+    let long = file(
+        "long.toml",
+        &template.replacen("horizon = 200.0", "horizon = 2e7", 1),
+    );
+    let o = skfacl(&["simulate", "--scenario", &long]);
+    assert_clean_failure(&o, &format!("--scenario {long}: horizon = 20000000 s"));
+    assert_clean_failure(&o, "the limit is 1e7");
+    let o = skfacl(&["simulate", "--scenario", &long, "--dt", "10"]);
+    assert!(o.status.success(), "2e6 steps are allowed: {}", stderr(&o));
+    let o = skfacl(&["simulate", "--scenario", &long, "--dt", "0.5"]);
+    assert_clean_failure(&o, "error: --dt 0.5: horizon = 20000000 s at dt = 0.5 s");
+}
+
+#[test]
+fn dv_readings_take_either_spelling_on_the_command_line_and_in_files() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let run = |args: &[&str]| {
+        let o = skfacl(args);
+        assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+        let v: Value = serde_json::from_str(&stdout(&o)).expect("json");
+        v["pursuers"].clone()
+    };
+    let base = ["simulate", "--preset", "case2", "--method", "kc", "--json"];
+    let kebab = run(&[&base[..], &["--dv-reading", "estimate-own"]].concat());
+    let snake = run(&[&base[..], &["--dv-reading", "estimate_own"]].concat());
+    assert_eq!(kebab, snake);
+    let actuation = run(&base);
+    assert_ne!(kebab, actuation, "the reading changes the chase");
+    // The same reading written both ways in a scenario file.
+    let template = stdout(&skfacl(&["scenario", "--preset", "case2"]));
+    for spelling in ["estimate_own", "estimate-own"] {
+        let path = dir.path().join(format!("{spelling}.toml"));
+        std::fs::write(
+            &path,
+            template.replacen(
+                "reading = \"actuation\"",
+                &format!("reading = \"{spelling}\""),
+                1,
+            ),
+        )
+        .expect("write");
+        let from_file = run(&[
+            "simulate",
+            "--scenario",
+            path.to_str().expect("utf-8"),
+            "--method",
+            "kc",
+            "--json",
+        ]);
+        assert_eq!(from_file, kebab, "{spelling}");
+    }
+}
+
+#[test]
 fn scenario_template_round_trips_through_simulate() {
     let dir = tempfile::tempdir().expect("temp dir");
     let file = dir.path().join("case2.toml");

@@ -52,6 +52,23 @@ pub enum Error {
         /// The time step that was given (s).
         dt: f64,
     },
+    /// An episode would last more than the limit of steps (`horizon / dt`), see
+    /// `MAX_EPISODE_STEPS`.
+    #[error(
+        "horizon = {horizon} s at dt = {dt} s is {steps:.1e} steps per episode (horizon / dt); \
+         the limit is {limit_steps:.0e}",
+        limit_steps = *limit as f64
+    )]
+    TooManySteps {
+        /// The horizon that was given (s).
+        horizon: f64,
+        /// The time step that was given (s).
+        dt: f64,
+        /// `horizon / dt`.
+        steps: f64,
+        /// The limit, `MAX_EPISODE_STEPS`.
+        limit: usize,
+    },
     /// The scenario has no pursuer.
     #[error("pursuers = []: a scenario needs at least one pursuer")]
     NoPursuers,
@@ -134,4 +151,12 @@ pub enum Error {
         /// Time at which it ended (s).
         time: f64,
     },
+}
+
+/// A [`ValidScenario`](crate::ValidScenario) converts to itself without a check;
+/// this lets [`PursuitGame::new`](crate::PursuitGame::new) take either kind.
+impl From<std::convert::Infallible> for Error {
+    fn from(never: std::convert::Infallible) -> Self {
+        match never {}
+    }
 }

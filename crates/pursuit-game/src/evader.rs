@@ -1,6 +1,7 @@
 //! Evader behaviours: straight line, scripted heading changes, and the smart evader.
 
 use std::f64::consts::FRAC_PI_3;
+use std::fmt;
 
 use rand::RngCore;
 use serde::{Deserialize, Serialize};
@@ -162,8 +163,11 @@ pub enum TurnRule {
 /// `trigger_distance`. Otherwise it keeps its heading. The distances it reacts to are
 /// the true ones. Every quantity is rotation- and translation-invariant, so a rotated
 /// scenario gives a rotated chase.
+///
+/// In a scenario file every field is optional and defaults to
+/// [`SmartEvaderParams::case3`]: `behaviour = { kind = "smart" }` is Case 3's evader.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, default)]
 pub struct SmartEvaderParams {
     /// Distance (same unit as positions) at which a pursuer triggers a turn; `> 0`.
     pub trigger_distance: f64,
@@ -379,9 +383,18 @@ impl BehaviourSpec {
     }
 
     /// Builds the behaviour.
+    ///
+    /// # Errors
+    /// As [`BehaviourSpec::validate`], naming the field under `behaviour`.
     pub fn build(&self) -> Result<Box<dyn EvaderBehaviour>, Error> {
         self.validate("behaviour")?;
-        Ok(match self {
+        Ok(self.build_checked())
+    }
+
+    /// Builds a behaviour whose spec has been validated (as part of a
+    /// [`Scenario::check`](crate::Scenario::check)).
+    pub(crate) fn build_checked(&self) -> Box<dyn EvaderBehaviour> {
+        match self {
             Self::Straight => Box::new(StraightLine),
             Self::Scripted { changes } => Box::new(Scripted {
                 changes: changes.clone(),
@@ -391,7 +404,53 @@ impl BehaviourSpec {
                 params: *params,
                 turn_times: Vec::with_capacity(params.max_turns.min(64)),
             }),
-        })
+        }
+    }
+}
+
+/// A sentence for people: `straight line`, `2 scripted heading changes (t = 5 s:
+/// 0.5 rad, ...)`, `smart: turns when a pursuer is within 1000, at most 2 times, at
+/// least 20 s apart, swerving by 1.047 rad (60 deg) away from the nearest pursuer`.
+impl fmt::Display for BehaviourSpec {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::Straight => f.write_str("straight line"),
+            Self::Scripted { changes } => {
+                write!(f, "{} scripted heading change", changes.len())?;
+                if changes.len() != 1 {
+                    f.write_str("s")?;
+                }
+                for (i, c) in changes.iter().enumerate() {
+                    let lead = if i == 0 { " (" } else { ", " };
+                    write!(f, "{lead}t = {} s: {} rad", c.time, c.heading)?;
+                }
+                if changes.is_empty() {
+                    Ok(())
+                } else {
+                    f.write_str(")")
+                }
+            }
+            Self::Smart(p) => write!(f, "smart: {p}"),
+        }
+    }
+}
+
+impl fmt::Display for SmartEvaderParams {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let times = if self.max_turns == 1 { "time" } else { "times" };
+        write!(
+            f,
+            "turns when a pursuer is within {}, at most {} {times}, at least {} s apart, ",
+            self.trigger_distance, self.max_turns, self.cooldown
+        )?;
+        match self.turn {
+            TurnRule::Flee => f.write_str("fleeing straight away from the nearest pursuer"),
+            TurnRule::Swerve { angle } => write!(
+                f,
+                "swerving by {angle:.3} rad ({:.0} deg) away from the nearest pursuer",
+                angle.to_degrees()
+            ),
+        }
     }
 }
 
@@ -528,6 +587,42 @@ mod tests {
         assert_eq!(
             straight.heading(&obs(0.0, (0.0, 0.0, 1.25), &[(1.0, 0.0)])),
             1.25
+        );
+    }
+
+    #[test]
+    fn behaviours_read_as_sentences() {
+        assert_eq!(BehaviourSpec::Straight.to_string(), "straight line");
+        let scripted = BehaviourSpec::Scripted {
+            changes: vec![
+                HeadingChange {
+                    time: 5.0,
+                    heading: 0.5,
+                },
+                HeadingChange {
+                    time: 7.5,
+                    heading: -1.0,
+                },
+            ],
+        };
+        assert_eq!(
+            scripted.to_string(),
+            "2 scripted heading changes (t = 5 s: 0.5 rad, t = 7.5 s: -1 rad)"
+        );
+        assert_eq!(
+            BehaviourSpec::Smart(SmartEvaderParams::case3()).to_string(),
+            "smart: turns when a pursuer is within 1000, at most 2 times, at least 20 s \
+             apart, swerving by 1.047 rad (60 deg) away from the nearest pursuer"
+        );
+        let flee = SmartEvaderParams {
+            max_turns: 1,
+            turn: TurnRule::Flee,
+            ..SmartEvaderParams::case3()
+        };
+        assert!(
+            flee.to_string()
+                .ends_with("at most 1 time, at least 20 s apart, fleeing straight away from the nearest pursuer"),
+            "{flee}"
         );
     }
 }

@@ -12,7 +12,7 @@ use crate::env::{Environment, Step};
 use crate::error::Error;
 use crate::evader::EvaderBehaviour;
 use crate::metrics::{EpisodeMetrics, PursuerMetrics, closest_approach, first_contact};
-use crate::scenario::{CaptureCheck, PursuerSpeeds, Scenario};
+use crate::scenario::{CaptureCheck, PursuerSpeeds, ValidScenario};
 use crate::trajectory::{Pose, Trajectory};
 
 /// Wraps an angle into `(-pi, pi]`. Idempotent: angles already in range are
@@ -155,8 +155,7 @@ impl Observation {
 /// # Ok::<(), skfacl_pursuit_game::Error>(())
 /// ```
 pub struct PursuitGame {
-    scenario: Scenario,
-    speeds: Vec<PursuerSpeeds>,
+    scenario: ValidScenario,
     num_steps: usize,
     behaviour: Box<dyn EvaderBehaviour>,
     observation: Observation,
@@ -173,7 +172,6 @@ impl fmt::Debug for PursuitGame {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.debug_struct("PursuitGame")
             .field("scenario", &self.scenario)
-            .field("speeds", &self.speeds)
             .field("num_steps", &self.num_steps)
             .field("observation", &self.observation)
             .field("metrics", &self.metrics)
@@ -188,26 +186,51 @@ impl fmt::Debug for PursuitGame {
 const MAX_PREALLOCATED_INSTANTS: usize = 1 << 16;
 
 impl PursuitGame {
-    /// A game for a validated scenario, with the evader behaviour built from
+    /// A game for `scenario`, with the evader behaviour built from
     /// `scenario.evader.behaviour`. The game is reset with seed 0, so
     /// [`observation`](PursuitGame::observation) is meaningful at once.
-    pub fn new(scenario: Scenario) -> Result<Self, Error> {
-        scenario.validate()?;
-        let behaviour = scenario.evader.behaviour.build()?;
-        Self::with_evader_behaviour(scenario, behaviour)
+    ///
+    /// `scenario` is a [`ValidScenario`], used as it is, or a
+    /// [`Scenario`](crate::Scenario), checked here ([`Scenario::check`](crate::Scenario::check)):
+    /// either way the scenario is checked exactly once.
+    ///
+    /// # Errors
+    /// The check's error, naming the field.
+    pub fn new<S>(scenario: S) -> Result<Self, Error>
+    where
+        S: TryInto<ValidScenario>,
+        Error: From<S::Error>,
+    {
+        let scenario: ValidScenario = scenario.try_into()?;
+        let behaviour = scenario.evader.behaviour.build_checked();
+        Self::from_valid(scenario, behaviour)
     }
 
     /// A game with a caller-supplied evader behaviour; `scenario.evader.behaviour` is
-    /// ignored (but still validated). Reset with seed 0, as for [`PursuitGame::new`].
+    /// ignored (but still checked). `scenario` is taken as by [`PursuitGame::new`].
+    /// Reset with seed 0, as for [`PursuitGame::new`].
     ///
     /// If the start drawn for seed 0 is already a capture (possible only with
     /// start noise), the game is returned ended: call `reset` with another seed.
-    pub fn with_evader_behaviour(
-        scenario: Scenario,
+    ///
+    /// # Errors
+    /// The check's error, naming the field.
+    pub fn with_evader_behaviour<S>(
+        scenario: S,
+        behaviour: Box<dyn EvaderBehaviour>,
+    ) -> Result<Self, Error>
+    where
+        S: TryInto<ValidScenario>,
+        Error: From<S::Error>,
+    {
+        Self::from_valid(scenario.try_into()?, behaviour)
+    }
+
+    fn from_valid(
+        scenario: ValidScenario,
         behaviour: Box<dyn EvaderBehaviour>,
     ) -> Result<Self, Error> {
-        scenario.validate()?;
-        let speeds = scenario.pursuer_speeds()?;
+        let speeds = scenario.pursuer_speeds();
         let n = scenario.pursuers.len();
         let num_steps = scenario.num_steps();
         let zero = Point2::origin();
@@ -238,7 +261,6 @@ impl PursuitGame {
                 pursuers: vec![PursuerMetrics::start(0.0); n],
             },
             scenario,
-            speeds,
             num_steps,
             behaviour,
             trajectory: None,
@@ -251,14 +273,14 @@ impl PursuitGame {
         }
     }
 
-    /// The scenario the game was built from.
-    pub fn scenario(&self) -> &Scenario {
+    /// The checked scenario the game was built from.
+    pub fn scenario(&self) -> &ValidScenario {
         &self.scenario
     }
 
     /// Resolved true and believed speeds of each pursuer.
     pub fn pursuer_speeds(&self) -> &[PursuerSpeeds] {
-        &self.speeds
+        self.scenario.pursuer_speeds()
     }
 
     /// Number of steps of an episode that runs to the horizon.
@@ -508,7 +530,7 @@ impl Environment for PursuitGame {
         self.observation.pursuers.len()
     }
 
-    /// Starts an episode. With [`Scenario::start_noise`] set, start positions and
+    /// Starts an episode. With [`Scenario::start_noise`](crate::Scenario::start_noise) set, start positions and
     /// headings are drawn from `ChaCha8Rng::seed_from_u64(seed)`; without it (and
     /// with a deterministic evader behaviour) the episode does not depend on the
     /// seed. Fails with [`Error::CapturedAtStart`] (and leaves the game ended) when a
@@ -540,7 +562,7 @@ impl Environment for PursuitGame {
 mod tests {
     use super::*;
     use crate::evader::BehaviourSpec;
-    use crate::scenario::{EvaderSpec, PursuerSpec};
+    use crate::scenario::{EvaderSpec, PursuerSpec, Scenario};
 
     fn head_on(capture: Option<f64>, check: CaptureCheck) -> Scenario {
         // Pursuer at (100, 0) flying -x at 10, evader at (0, 0) flying +x at 20:

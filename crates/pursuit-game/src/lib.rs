@@ -11,8 +11,9 @@
 //! [`Observation`]s.
 //!
 //! - [`Scenario`]: start states, speeds, horizon, capture distance, evader behaviour
-//!   and model error; presets for the paper's Cases 1-3, TOML files, validation
-//!   with errors that name the field.
+//!   and model error; presets for the paper's Cases 1-3 and TOML files.
+//!   [`Scenario::check`] turns it into the [`ValidScenario`] a game runs, with
+//!   errors that name the field and value.
 //! - Truth versus knowledge: each pursuer has a true speed (what moves) and believed
 //!   own and evader speeds (what its guide law is handed). The paper's
 //!   "`Delta v = 30 % v_p`" is a [`DeltaV`] with a [`DvReading`]; the default reading
@@ -59,6 +60,7 @@ mod evader;
 mod game;
 mod metrics;
 mod scenario;
+mod template;
 mod trajectory;
 
 pub use check::{BoxError, CheckConfig, ConformanceError, ConformanceReport, Flatten, check_env};
@@ -72,7 +74,8 @@ pub use game::{AgentState, Observation, PursuerObservation, PursuitGame, wrap_an
 pub use metrics::{EpisodeMetrics, PursuerMetrics, closest_approach, first_contact};
 pub use nalgebra::{Point2, Vector2};
 pub use scenario::{
-    CaptureCheck, DEFAULT_DT, DEFAULT_HORIZON, DeltaV, DvReading, EvaderSpec, ModelError, PRESETS,
-    PursuerSpec, PursuerSpeeds, Scenario, SpeedDistortion, StartNoise,
+    CaptureCheck, DEFAULT_DT, DEFAULT_HORIZON, DeltaV, DvReading, EvaderSpec, MAX_EPISODE_STEPS,
+    ModelError, PRESETS, PursuerSpec, PursuerSpeeds, Scenario, SpeedDistortion, StartNoise,
+    ValidScenario,
 };
 pub use trajectory::{Pose, Trajectory};

@@ -1,10 +1,14 @@
-//! Scenarios: start states, speeds, model error, horizon; presets, TOML and validation.
+//! Scenarios: start states, speeds, model error, horizon; presets, TOML and the
+//! check that turns a [`Scenario`] into a [`ValidScenario`].
 
+use std::fmt;
 use std::fs;
+use std::ops::Deref;
 use std::path::Path;
 
 use nalgebra::Point2;
-use serde::{Deserialize, Serialize};
+use serde::de::{self, SeqAccess, Visitor};
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 use crate::error::Error;
 use crate::evader::BehaviourSpec;
@@ -13,6 +17,11 @@ use crate::evader::BehaviourSpec;
 pub const DEFAULT_DT: f64 = 1.0;
 /// Default horizon (s): section 5.1, "the simulated time was set to 200 s".
 pub const DEFAULT_HORIZON: f64 = 200.0;
+/// At most this many steps per episode (`horizon / dt`), checked by
+/// [`Scenario::check`]: 50,000 times the paper's 200 steps, a few seconds of one
+/// episode and 0.8 GB of its recorded trajectory. Beyond it an episode would run for
+/// hours and its trajectory would not fit in memory.
+pub const MAX_EPISODE_STEPS: usize = 10_000_000;
 
 fn default_dt() -> f64 {
     DEFAULT_DT
@@ -26,7 +35,9 @@ fn default_horizon() -> f64 {
 /// A scenario is plain data: it is (de)serialised with serde (TOML files through
 /// [`Scenario::load`], [`Scenario::save`], [`Scenario::from_toml_str`] and
 /// [`Scenario::to_toml`]; unknown keys are rejected) and checked by
-/// [`Scenario::validate`], which [`PursuitGame::new`](crate::PursuitGame::new) calls.
+/// [`Scenario::check`], which returns the [`ValidScenario`] a
+/// [`PursuitGame`](crate::PursuitGame) runs. Loading only parses, so a scenario read
+/// from a file can still be edited before its one check.
 ///
 /// Truth and knowledge are kept apart. `speed` of a pursuer is its *nominal* speed
 /// `v_p`, the number the paper quotes; what the simulation really moves it at and
@@ -38,10 +49,11 @@ fn default_horizon() -> f64 {
 /// use skfacl_pursuit_game::{DvReading, Scenario};
 ///
 /// let s = Scenario::case1().with_speed_error(DvReading::EstimateOwn, 0.3);
-/// let speeds = s.pursuer_speeds()?;
+/// let valid = s.clone().check()?;
+/// let speeds = valid.pursuer_speeds();
 /// assert_eq!(speeds[0].true_speed, 45.0);
 /// assert!((speeds[0].believed_speed - 58.5).abs() < 1e-12); // (1 + 0.3) * 45
-/// let back = skfacl_pursuit_game::Scenario::from_toml_str(&s.to_toml()?)?;
+/// let back = Scenario::from_toml_str(&s.to_toml()?)?;
 /// assert_eq!(back, s);
 /// # Ok::<(), skfacl_pursuit_game::Error>(())
 /// ```
@@ -80,6 +92,7 @@ pub struct Scenario {
 #[serde(deny_unknown_fields)]
 pub struct EvaderSpec {
     /// Start position `(x_E0, y_E0)`, written `[x, y]` in TOML.
+    #[serde(with = "xy")]
     pub position: Point2<f64>,
     /// Start heading `theta_E0` (rad, counter-clockwise from +x).
     pub heading: f64,
@@ -96,6 +109,7 @@ pub struct EvaderSpec {
 #[serde(deny_unknown_fields)]
 pub struct PursuerSpec {
     /// Start position `(x_Pi, y_Pi)`, written `[x, y]` in TOML.
+    #[serde(with = "xy")]
     pub position: Point2<f64>,
     /// Start heading `theta_Pi` (rad).
     pub heading: f64,
@@ -125,6 +139,10 @@ pub enum CaptureCheck {
 ///
 /// Every reading makes the pursuer *optimistic*: it acts as if it were relatively
 /// faster than it is, so its Apollonius circle is too large.
+///
+/// Scenario files spell the readings `actuation`, `estimate_own` and
+/// `estimate_evader` (what [`Scenario::to_toml`] writes); the command line's
+/// spellings `estimate-own` and `estimate-evader` are accepted too.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum DvReading {
@@ -133,9 +151,11 @@ pub enum DvReading {
     #[default]
     Actuation,
     /// Own-speed estimate error: it moves at `v_p` but believes `(1 + dv) v_p`.
+    #[serde(alias = "estimate-own")]
     EstimateOwn,
     /// Evader-speed estimate error: it moves at and believes `v_p`, but believes the
     /// evader's speed is `v_e - dv * v_p`.
+    #[serde(alias = "estimate-evader")]
     EstimateEvader,
 }
 
@@ -254,14 +274,6 @@ pub struct StartNoise {
     pub heading: f64,
 }
 
-const TOML_HEADER: &str = "\
-# skfacl pursuit-game scenario. Positions in length units, speeds in units/s, times in s,
-# angles in rad (counter-clockwise from +x). Unknown keys are rejected.
-# delta_v.reading: actuation | estimate_own | estimate_evader; fraction in [0, 1).
-# capture_check: sampled | continuous.
-# evader.behaviour.kind: straight | scripted (changes = [{ time, heading }]) | smart.
-";
-
 /// Names accepted by [`Scenario::preset`].
 pub const PRESETS: [&str; 3] = ["case1", "case2", "case3"];
 
@@ -329,7 +341,7 @@ impl Scenario {
     }
 
     /// Sets the scenario-wide named speed error (`reading`, fraction `dv`). Checked
-    /// by [`Scenario::validate`], not here.
+    /// by [`Scenario::check`], not here.
     #[must_use]
     pub fn with_speed_error(mut self, reading: DvReading, fraction: f64) -> Self {
         self.delta_v = DeltaV { reading, fraction };
@@ -373,7 +385,7 @@ impl Scenario {
 
     /// Number of steps of an episode that is not ended early by a capture:
     /// `floor(horizon / dt)` with a tolerance of 1e-9 step. Meaningful for a valid
-    /// scenario only.
+    /// scenario only ([`ValidScenario::num_steps`]).
     pub fn num_steps(&self) -> usize {
         // Saturating float-to-int cast: an absurd ratio gives usize::MAX, not UB.
         (self.horizon / self.dt + 1e-9).floor() as usize
@@ -411,21 +423,49 @@ impl Scenario {
         Ok(speeds)
     }
 
-    /// Checks every field; the error names the first offending one.
+    /// Checks every field once and returns the scenario a
+    /// [`PursuitGame`](crate::PursuitGame) runs; the error names the first
+    /// offending field and its value (`pursuers[1].speed = -3: must be positive`).
     ///
     /// Rules: finite positions and headings; positive finite speeds (a pursuer faster
-    /// than the evader is allowed); `dt > 0`; `horizon >= dt`; capture distance, if
-    /// set, positive; `delta_v.fraction` in `[0, 1)`; model-error factors and offsets
-    /// finite and the resolved speeds positive; start noise finite and `>= 0`; at
-    /// least one pursuer; a valid evader behaviour; and no pursuer already within the
-    /// capture distance at the (unperturbed) start. NaN fails every rule.
-    pub fn validate(&self) -> Result<(), Error> {
+    /// than the evader is allowed); `dt > 0`; `horizon >= dt` and at most
+    /// [`MAX_EPISODE_STEPS`] steps per episode; capture distance, if set, positive;
+    /// `delta_v.fraction` in `[0, 1)`; model-error factors and offsets finite and
+    /// the resolved speeds positive; start noise finite and `>= 0`; at least one
+    /// pursuer; a valid evader behaviour; and no pursuer already within the capture
+    /// distance at the (unperturbed) start. NaN fails every rule.
+    ///
+    /// # Errors
+    /// [`Error::NotFinite`], [`Error::NotPositive`], [`Error::Negative`],
+    /// [`Error::OutOfRange`] or [`Error::NotIncreasing`] naming the field;
+    /// [`Error::HorizonShorterThanStep`], [`Error::TooManySteps`],
+    /// [`Error::NoPursuers`] or [`Error::CapturedAtStart`].
+    pub fn check(&self) -> Result<ValidScenario, Error> {
+        let speeds = self.checked_speeds()?;
+        Ok(ValidScenario {
+            scenario: self.clone(),
+            speeds,
+            num_steps: self.num_steps(),
+        })
+    }
+
+    /// The rules of [`Scenario::check`]; on success, the resolved speeds.
+    fn checked_speeds(&self) -> Result<Vec<PursuerSpeeds>, Error> {
         positive("dt", self.dt)?;
         positive("horizon", self.horizon)?;
         if self.horizon < self.dt {
             return Err(Error::HorizonShorterThanStep {
                 horizon: self.horizon,
                 dt: self.dt,
+            });
+        }
+        let steps = self.horizon / self.dt;
+        if steps > MAX_EPISODE_STEPS as f64 {
+            return Err(Error::TooManySteps {
+                horizon: self.horizon,
+                dt: self.dt,
+                steps,
+                limit: MAX_EPISODE_STEPS,
             });
         }
         if let Some(dc) = self.capture_distance {
@@ -450,6 +490,7 @@ impl Scenario {
         if self.pursuers.is_empty() {
             return Err(Error::NoPursuers);
         }
+        let mut speeds = Vec::with_capacity(self.pursuers.len());
         for (i, p) in self.pursuers.iter().enumerate() {
             let prefix = format!("pursuers[{i}]");
             point(&format!("{prefix}.position"), &p.position)?;
@@ -465,7 +506,7 @@ impl Scenario {
                     finite(&format!("{prefix}.model_error.{name}.offset"), d.offset)?;
                 }
             }
-            self.resolve_speeds(i, p)?;
+            speeds.push(self.resolve_speeds(i, p)?);
         }
         if let Some(dc) = self.capture_distance {
             for (i, p) in self.pursuers.iter().enumerate() {
@@ -479,44 +520,28 @@ impl Scenario {
                 }
             }
         }
-        Ok(())
+        Ok(speeds)
     }
 
-    /// Parses and validates a scenario from TOML text. Unknown keys are rejected.
+    /// Parses a scenario from TOML text. Unknown keys, wrong types and positions
+    /// that are not two numbers are errors here; the values are checked by
+    /// [`Scenario::check`] (or by [`PursuitGame::new`](crate::PursuitGame::new)).
     pub fn from_toml_str(text: &str) -> Result<Self, Error> {
-        let scenario: Self = toml::from_str(text)?;
-        scenario.validate()?;
-        Ok(scenario)
+        Ok(toml::from_str(text)?)
     }
 
-    /// The scenario as TOML text, e.g. to write a preset out as a template. Every
-    /// set field is written, defaults included; a comment header lists the optional
-    /// keys that are unset, so the file documents itself.
+    /// The scenario as a TOML template to edit: every set field, defaults included,
+    /// each explained in a comment above it (with its default where it has one);
+    /// the optional keys that are not set, commented out with their default or an
+    /// example; and, in place of the evader's behaviour, the other behaviours with
+    /// every field (the smart evader's with its defaults). It parses back to this
+    /// scenario.
     pub fn to_toml(&self) -> Result<String, Error> {
-        let mut text = String::from(TOML_HEADER);
-        if self.capture_distance.is_none() {
-            text.push_str(
-                "# capture_distance = 10.0   # optional: terminate when a pursuer is this close\n",
-            );
-        }
-        if self.start_noise.is_none() {
-            text.push_str(
-                "# start_noise = { position = 100.0, heading = 0.1 }   # optional: \
-                 perturb starts by reset(seed)\n",
-            );
-        }
-        if self.pursuers.iter().all(|p| p.model_error.is_none()) {
-            text.push_str(
-                "# per pursuer, optional, replaces delta_v: model_error = { actuation = \
-                 { factor = 0.7 }, own_estimate = { offset = 5.0 }, evader_estimate = {} }\n",
-            );
-        }
-        text.push('\n');
-        text.push_str(&toml::to_string(self)?);
-        Ok(text)
+        crate::template::template(self)
     }
 
-    /// Reads and validates a TOML scenario file.
+    /// Reads and parses a TOML scenario file (see [`Scenario::from_toml_str`]; the
+    /// values are checked by [`Scenario::check`]).
     pub fn load(path: impl AsRef<Path>) -> Result<Self, Error> {
         let path = path.as_ref();
         let text = fs::read_to_string(path).map_err(|source| Error::Io {
@@ -526,16 +551,98 @@ impl Scenario {
         Self::from_toml_str(&text)
     }
 
-    /// Validates the scenario and writes it as TOML, atomically: the text goes to a
-    /// temporary file in the same directory, is flushed to disk, then renamed over
-    /// `path`, so a reader never sees a half-written file.
+    /// Checks the scenario and writes it as TOML ([`Scenario::to_toml`]),
+    /// atomically: the text goes to a temporary file in the same directory, is
+    /// flushed to disk, then renamed over `path`, so a reader never sees a
+    /// half-written file and an invalid scenario writes nothing.
     pub fn save(&self, path: impl AsRef<Path>) -> Result<(), Error> {
-        self.validate()?;
+        self.checked_speeds()?;
         let path = path.as_ref();
         skfacl_io::write_atomic(path, self.to_toml()?.as_bytes()).map_err(|source| Error::Io {
             path: path.to_path_buf(),
             source,
         })
+    }
+}
+
+/// A [`Scenario`] that passed [`Scenario::check`], with the pursuers' resolved
+/// speeds and the episode length: the only kind a
+/// [`PursuitGame`](crate::PursuitGame) is built from.
+///
+/// It reads like the scenario it wraps (`valid.pursuers`, through `Deref`) but
+/// cannot be changed; [`ValidScenario::into_inner`] gives the scenario back for
+/// editing, and a further check. Serialises as [`Scenario`] and is checked again
+/// when deserialised.
+///
+/// ```
+/// use skfacl_pursuit_game::{PursuitGame, Scenario};
+///
+/// let valid = Scenario::case2().check()?;
+/// assert_eq!(valid.num_steps(), 200);
+/// assert!((valid.pursuer_speeds()[0].true_speed - 31.5).abs() < 1e-12);
+/// let game = PursuitGame::new(valid)?; // not checked again
+/// # let _ = game;
+/// let bad = Scenario::case2().with_dt(0.0).check().unwrap_err();
+/// assert_eq!(bad.to_string(), "dt = 0: must be positive");
+/// # Ok::<(), skfacl_pursuit_game::Error>(())
+/// ```
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "Scenario", into = "Scenario")]
+pub struct ValidScenario {
+    scenario: Scenario,
+    speeds: Vec<PursuerSpeeds>,
+    num_steps: usize,
+}
+
+impl ValidScenario {
+    /// The checked scenario.
+    pub fn scenario(&self) -> &Scenario {
+        &self.scenario
+    }
+
+    /// The scenario, to edit (and check again).
+    pub fn into_inner(self) -> Scenario {
+        self.scenario
+    }
+
+    /// Every pursuer's resolved true and believed speeds, in scenario order (see
+    /// [`Scenario::pursuer_speeds`]).
+    pub fn pursuer_speeds(&self) -> &[PursuerSpeeds] {
+        &self.speeds
+    }
+
+    /// Steps of an episode that is not ended early by a capture, at most
+    /// [`MAX_EPISODE_STEPS`] (see [`Scenario::num_steps`]).
+    pub fn num_steps(&self) -> usize {
+        self.num_steps
+    }
+}
+
+impl Deref for ValidScenario {
+    type Target = Scenario;
+
+    fn deref(&self) -> &Scenario {
+        &self.scenario
+    }
+}
+
+impl TryFrom<Scenario> for ValidScenario {
+    type Error = Error;
+
+    fn try_from(scenario: Scenario) -> Result<Self, Error> {
+        let speeds = scenario.checked_speeds()?;
+        let num_steps = scenario.num_steps();
+        Ok(Self {
+            scenario,
+            speeds,
+            num_steps,
+        })
+    }
+}
+
+impl From<ValidScenario> for Scenario {
+    fn from(valid: ValidScenario) -> Self {
+        valid.scenario
     }
 }
 
@@ -579,6 +686,85 @@ fn point(field: &str, p: &Point2<f64>) -> Result<(), Error> {
     finite(&format!("{field}.y"), p.y)
 }
 
+/// Positions as `[x, y]` in scenario files, with an error that says what is wrong
+/// with any other length (`position: expected 2 numbers [x, y], got 3`) instead of
+/// nalgebra's "invalid length 2, expected a matrix array".
+mod xy {
+    use super::{Deserializer, Point2, SeqAccess, Serialize, Serializer, Visitor, de, fmt};
+
+    pub(super) fn serialize<S: Serializer>(
+        p: &Point2<f64>,
+        serializer: S,
+    ) -> Result<S::Ok, S::Error> {
+        [p.x, p.y].serialize(serializer)
+    }
+
+    pub(super) fn deserialize<'de, D: Deserializer<'de>>(
+        deserializer: D,
+    ) -> Result<Point2<f64>, D::Error> {
+        deserializer.deserialize_seq(XyVisitor)
+    }
+
+    struct XyVisitor;
+
+    impl<'de> Visitor<'de> for XyVisitor {
+        type Value = Point2<f64>;
+
+        fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+            f.write_str("a position as 2 numbers [x, y]")
+        }
+
+        fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Self::Value, A::Error> {
+            let mut xy = [0.0; 2];
+            let mut count = 0usize;
+            while let Some(value) = seq.next_element::<Number>()? {
+                if let Some(slot) = xy.get_mut(count) {
+                    *slot = value.0;
+                }
+                count += 1;
+            }
+            if count == 2 {
+                Ok(Point2::new(xy[0], xy[1]))
+            } else {
+                Err(de::Error::custom(format_args!(
+                    "position: expected 2 numbers [x, y], got {count}"
+                )))
+            }
+        }
+    }
+
+    /// One coordinate: any TOML number (`3` as well as `3.0`).
+    struct Number(f64);
+
+    impl<'de> serde::Deserialize<'de> for Number {
+        fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+            deserializer.deserialize_f64(NumberVisitor)
+        }
+    }
+
+    struct NumberVisitor;
+
+    impl Visitor<'_> for NumberVisitor {
+        type Value = Number;
+
+        fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+            f.write_str("a number in position [x, y]")
+        }
+
+        fn visit_f64<E: de::Error>(self, value: f64) -> Result<Number, E> {
+            Ok(Number(value))
+        }
+
+        fn visit_i64<E: de::Error>(self, value: i64) -> Result<Number, E> {
+            Ok(Number(value as f64))
+        }
+
+        fn visit_u64<E: de::Error>(self, value: u64) -> Result<Number, E> {
+            Ok(Number(value as f64))
+        }
+    }
+}
+
 #[cfg(test)]
 // Exact equality is the property under test: values are copied through or exactly
 // representable.
@@ -614,7 +800,7 @@ mod tests {
             BehaviourSpec::Smart(_)
         ));
         for name in PRESETS {
-            Scenario::preset(name).unwrap().validate().unwrap();
+            Scenario::preset(name).unwrap().check().unwrap();
         }
         assert!(matches!(
             Scenario::preset("case4"),
@@ -704,7 +890,7 @@ mod tests {
         let bad = |f: &dyn Fn(&mut Scenario)| {
             let mut s = Scenario::case3();
             f(&mut s);
-            field_of(s.validate().unwrap_err())
+            field_of(s.check().unwrap_err())
         };
         assert_eq!(bad(&|s| s.pursuers[1].speed = -3.0), "pursuers[1].speed");
         assert_eq!(
@@ -767,21 +953,21 @@ mod tests {
         let mut s = Scenario::case1();
         s.horizon = 0.5;
         assert!(matches!(
-            s.validate(),
+            s.check(),
             Err(Error::HorizonShorterThanStep { horizon, dt }) if horizon == 0.5 && dt == 1.0
         ));
         s.pursuers.clear();
         s.horizon = 10.0;
-        assert!(matches!(s.validate(), Err(Error::NoPursuers)));
+        assert!(matches!(s.check(), Err(Error::NoPursuers)));
         let near = Scenario::case1().with_capture_distance(Some(3200.0));
         assert!(matches!(
-            near.validate(),
+            near.check(),
             Err(Error::CapturedAtStart { pursuer: 0, .. })
         ));
         // A pursuer faster than the evader is fine.
         let mut fast = Scenario::case1();
         fast.pursuers[0].speed = 80.0;
-        fast.validate().unwrap();
+        fast.check().unwrap();
     }
 
     #[test]
@@ -789,7 +975,7 @@ mod tests {
         let mut s = Scenario::case1();
         s.pursuers[1].speed = -3.0;
         assert_eq!(
-            s.validate().unwrap_err().to_string(),
+            s.check().unwrap_err().to_string(),
             "pursuers[1].speed = -3: must be positive"
         );
     }

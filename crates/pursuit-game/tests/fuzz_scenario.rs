@@ -9,7 +9,7 @@ use crate::text_mutation::{apply, entries, mutation};
 use proptest::prelude::*;
 use skfacl_pursuit_game::{
     BehaviourSpec, CaptureCheck, DvReading, Environment, Error, HeadingChange, ModelError,
-    PursuitGame, Scenario, SpeedDistortion, StartNoise,
+    PursuitGame, Scenario, SpeedDistortion, StartNoise, ValidScenario,
 };
 
 /// Steps run on a loaded scenario: enough to exercise the dynamics and the evader
@@ -286,8 +286,8 @@ fn field(e: &Error) -> Option<&str> {
 }
 
 /// The contract: a typed error with a message (a validation error names its field),
-/// or a scenario that validates, round-trips through TOML and runs a few steps.
-fn check(loaded: Result<Scenario, Error>) -> Result<(), TestCaseError> {
+/// or a checked scenario that round-trips through TOML and runs a few steps.
+fn check(loaded: Result<ValidScenario, Error>) -> Result<(), TestCaseError> {
     let scenario = match loaded {
         Err(e) => {
             prop_assert!(!e.to_string().is_empty(), "empty message for {e:?}");
@@ -299,11 +299,10 @@ fn check(loaded: Result<Scenario, Error>) -> Result<(), TestCaseError> {
         }
         Ok(s) => s,
     };
-    prop_assert!(scenario.validate().is_ok());
     let text = scenario.to_toml();
     prop_assert!(text.is_ok(), "{:?}", text);
     let back = Scenario::from_toml_str(&text.unwrap_or_default());
-    prop_assert_eq!(back.as_ref().ok(), Some(&scenario), "{:?}", back);
+    prop_assert_eq!(back.as_ref().ok(), Some(scenario.scenario()), "{:?}", back);
     let game = PursuitGame::new(scenario.clone());
     prop_assert!(
         game.is_ok(),
@@ -344,9 +343,9 @@ fn check(loaded: Result<Scenario, Error>) -> Result<(), TestCaseError> {
 fn load_both(dir: &Path, bytes: &[u8]) -> Result<(), TestCaseError> {
     let path = dir.join("fuzzed.toml");
     std::fs::write(&path, bytes).expect("temp file");
-    check(Scenario::load(&path))?;
+    check(Scenario::load(&path).and_then(|s| s.check()))?;
     if let Ok(text) = std::str::from_utf8(bytes) {
-        check(Scenario::from_toml_str(text))?;
+        check(Scenario::from_toml_str(text).and_then(|s| s.check()))?;
     }
     Ok(())
 }
@@ -379,7 +378,7 @@ proptest! {
                 break;
             }
         }
-        let loaded = Scenario::from_toml_str(&text);
+        let loaded = Scenario::from_toml_str(&text).and_then(|s| s.check());
         // With one edit the only bad value is the touched one: a validation error
         // must name it (or a speed derived from it), an unknown key is named.
         if let (1, Some(key), Err(e)) = (edits.len(), &touched, &loaded) {

@@ -112,5 +112,5 @@ pub fn scenario() -> impl Strategy<Value = Scenario> {
             },
         )
         // EstimateEvader with a fast pursuer can make the believed evader speed <= 0.
-        .prop_filter("valid scenario", |s| s.validate().is_ok())
+        .prop_filter("valid scenario", |s| s.check().is_ok())
 }
