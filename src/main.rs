@@ -39,7 +39,8 @@ enum Command {
     Simulate(SimulateArgs),
     /// Train a method, report its greedy evaluation, optionally save the policy.
     Train(TrainArgs),
-    /// Print a learned policy as readable fuzzy rules.
+    /// Print a learned policy as readable fuzzy rules: what each input means, in its
+    /// own units, and one rule per line.
     Rules(RulesArgs),
     /// Print (or write) a scenario as a TOML template to edit.
     Scenario(ScenarioArgs),
@@ -1087,6 +1088,8 @@ fn run_rules(a: &RulesArgs) -> Result<(), Failure> {
     let path = a.policy.clone();
     let method = policy.method;
     let guide = policy.guide;
+    // The inputs read in the units of the features this policy was trained with.
+    let features = policy.config.features;
     let agent = policy.into_agent(pursuers, 0, &path)?;
     let mut text = match guide_used(method, &guide) {
         Some(g) => format!(
@@ -1098,10 +1101,18 @@ fn run_rules(a: &RulesArgs) -> Result<(), Failure> {
             method.name()
         ),
     };
-    for i in 0..pursuers {
-        if let Some(facl) = agent.learner(i).and_then(sk_facl::AnyLearner::as_facl) {
-            let _ = write!(text, "\n## P{i}\n{}", facl.rule_table());
+    let facls = (0..pursuers).filter_map(|i| {
+        agent
+            .learner(i)
+            .and_then(sk_facl::AnyLearner::as_facl)
+            .map(|facl| (i, facl))
+    });
+    for (k, (i, facl)) in facls.enumerate() {
+        if k == 0 {
+            text.push_str(&sk_facl::describe_inputs(&features, facl.fis()));
         }
+        let table = sk_facl::rule_table(facl.fis(), facl.actor(), &features);
+        let _ = write!(text, "\n## P{i}\n{table}");
     }
     out(&text)
 }

@@ -176,7 +176,25 @@ fn train_saves_a_policy_that_simulate_and_rules_read() {
 
     let rules = skfacl(&["rules", "--policy", policy.to_str().expect("utf-8")]);
     assert!(rules.status.success(), "{}", stderr(&rules));
-    assert!(stdout(&rules).contains("IF distance is"));
+    let text = stdout(&rules);
+    // The inputs in their own units, from the default configuration's features
+    // (distance offset 1000, scale 100; the line-of-sight angle; rate scale 0.2).
+    assert!(
+        text.contains("#   distance: d = 1000 + 100·s1, the pursuer's distance to the evader; sets centred at 0, 1000, 2000"),
+        "{text}"
+    );
+    assert!(text.contains("#   angle: β − θE = 180°·s2"), "{text}");
+    assert!(text.contains("#   angle rate: Δ = 0.2 rad·s3"), "{text}");
+    assert!(
+        text.contains("rule  0: IF d near 0 AND β − θE near -180° AND Δ ≤ -0.2 rad THEN"),
+        "{text}"
+    );
+    assert!(text.contains("IF d ≥ 2000 AND β − θE near 180° AND Δ ≥ 0.2 rad THEN"));
+    assert!(!text.contains("negative far"), "{text}");
+    // Two pursuers, 27 rules each, the inputs explained once.
+    assert_eq!(text.matches("## P").count(), 2);
+    assert_eq!(text.lines().filter(|l| l.starts_with("rule ")).count(), 54);
+    assert_eq!(text.matches("# inputs").count(), 1);
 }
 
 #[test]

@@ -43,6 +43,7 @@ mod guide;
 mod learners;
 mod policy;
 mod reward;
+mod rules;
 mod train;
 
 pub use agent::{EpisodeOutcome, Mode, Replan, SkFacl};
@@ -60,6 +61,7 @@ pub use reward::{
     AnyReward, BonusTerm, GlobalTiming, LocalTerm, MissMeasure, PaperReward, PaperRewardParams,
     Reward, RewardParams, TerminalMiss, ZemShaping, zero_effort_miss,
 };
+pub use rules::{InputMeaning, describe_inputs, input_meanings, rule_table};
 pub use train::{
     Evaluation, LearningCurve, Progress, TrainConfig, TrainReport, episode_seed, evaluate,
     evaluate_with_trajectory, train,
