@@ -39,6 +39,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         facl.learn(&Transition::new(&state, action, reward, &next, false))?;
         state = next;
     }
+    println!(
+        "FACL on the paper's 27-rule grid after 200000 steps of the toy task (critic rate \
+         0.2, actor rate 0.1, sigma 0.1; not the pursuit game's configuration). The best \
+         correction is -0.5 x angle, so a positive angle should read as a negative \
+         consequent:"
+    );
     print!("{}", facl.rule_table());
 
     let path = match std::env::args().nth(1) {

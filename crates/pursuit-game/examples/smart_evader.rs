@@ -14,7 +14,9 @@
     reason = "inputs are generated with std's math; the code measured uses libm"
 )]
 
-use skfacl_pursuit_game::{DvReading, Environment, Observation, PursuitGame, Scenario};
+use skfacl_pursuit_game::{
+    DvReading, Environment, Observation, PursuitGame, Scenario, ValidScenario,
+};
 
 fn pure_pursuit(obs: &Observation, actions: &mut [f64]) {
     for (a, p) in actions.iter_mut().zip(&obs.pursuers) {
@@ -44,7 +46,7 @@ fn intercept(obs: &Observation, actions: &mut [f64]) {
 }
 
 fn run(
-    scenario: &Scenario,
+    scenario: &ValidScenario,
     law: fn(&Observation, &mut [f64]),
 ) -> Result<PursuitGame, skfacl_pursuit_game::Error> {
     let mut game = PursuitGame::new(scenario.clone())?;
@@ -64,24 +66,35 @@ fn main() -> Result<(), skfacl_pursuit_game::Error> {
         Some(a) => a.parse().unwrap_or(0.3),
         None => 0.3,
     };
-    let scenario = Scenario::case3().with_speed_error(DvReading::Actuation, dv);
+    let scenario = Scenario::case3()
+        .with_speed_error(DvReading::Actuation, dv)
+        .check()?;
     println!(
-        "case3, Delta v = {dv} (actuation), smart evader {:?}",
-        scenario.evader.behaviour
+        "Case 3 (the preset's start and speeds), Delta v = {:.1} % of v_p read as an actuation error",
+        dv * 100.0
     );
+    println!("evader: {}\n", scenario.evader.behaviour);
     for (name, law) in [
         ("pure pursuit", pure_pursuit as fn(&Observation, &mut [f64])),
         ("intercept", intercept),
     ] {
         let game = run(&scenario, law)?;
-        let turns = game
+        let turns: Vec<String> = game
             .trajectory()
             .map(|t| t.evader_turn_times())
-            .unwrap_or_default();
-        println!("{name}: evader turned at t = {turns:?}");
+            .unwrap_or_default()
+            .iter()
+            .map(|t| format!("{t} s"))
+            .collect();
+        let turns = if turns.is_empty() {
+            "never".to_owned()
+        } else {
+            format!("at t = {}", turns.join(" and "))
+        };
+        println!("{name}: the evader turned {turns}");
         for (i, m) in game.metrics().pursuers.iter().enumerate() {
             println!(
-                "  P{i}: sampled min {:.1} at t = {}, exact min {:.1} at t = {:.2}",
+                "  P{i}: closest {:.1} at t = {} s (sampled), {:.1} at t = {:.2} s (exact)",
                 m.min_distance, m.time_of_min, m.min_distance_exact, m.time_of_min_exact
             );
         }
