@@ -281,17 +281,22 @@ fn flee() -> Scenario {
     }))
 }
 
-#[test]
-fn every_commented_out_key_of_a_template_parses_and_shows_its_default() {
-    let mut behaviours = Vec::new();
-    let mut turns = Vec::new();
-    for s in [
+/// Scenarios with every behaviour and turn, and with every optional key set.
+fn every_behaviour() -> [Scenario; 5] {
+    [
         Scenario::case1(),
         Scenario::case3(),
         scripted(),
         flee(),
         rich(),
-    ] {
+    ]
+}
+
+#[test]
+fn every_commented_out_key_of_a_template_parses_and_shows_its_default() {
+    let mut behaviours = Vec::new();
+    let mut turns = Vec::new();
+    for s in every_behaviour() {
         let text = s.to_toml().unwrap();
         let mut keys = Vec::new();
         for (n, line) in text.lines().enumerate() {
@@ -453,13 +458,7 @@ fn a_template_explains_every_key_with_its_default() {
 #[test]
 fn no_comment_repeats_a_line_of_the_file() {
     // Editing the first occurrence of `dt = 1.0` edits dt, not a comment.
-    for s in [
-        Scenario::case1(),
-        Scenario::case3(),
-        scripted(),
-        flee(),
-        rich(),
-    ] {
+    for s in every_behaviour() {
         let text = s.to_toml().unwrap();
         let (comments, code): (Vec<&str>, Vec<&str>) =
             text.lines().partition(|l| l.starts_with('#'));
