@@ -42,7 +42,8 @@ enum Command {
     /// Print a learned policy as readable fuzzy rules: what each input means, in its
     /// own units, and one rule per line.
     Rules(RulesArgs),
-    /// Print (or write) a scenario as a TOML template to edit.
+    /// Print (or write) a scenario as a TOML template to edit: every key explained
+    /// with its default, unset keys and the other evader behaviours commented out.
     Scenario(ScenarioArgs),
     /// The paper-faithful pipeline under every reading of eq. (25): Case 2, paper
     /// hyperparameters, KC / SK-FACL / FACL at several checkpoints and seeds.
@@ -163,7 +164,7 @@ enum Preset {
 /// `estimate_evader`; either spelling is accepted in both places.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 enum Reading {
-    /// The pursuer moves at (1 - dv) v_p and knows it not.
+    /// The pursuer moves at (1 - dv) v_p but believes v_p.
     Actuation,
     /// The pursuer believes its speed is (1 + dv) v_p (also `estimate_own`).
     #[value(alias = "estimate_own")]
