@@ -114,7 +114,8 @@ pub fn train_json(summary: &TrainSummary<'_>) -> Value {
 }
 
 /// The text of `skfacl rules` for a team policy: a heading naming the method and
-/// guide, then each pursuer's learned rule table. `path` names the policy in errors.
+/// guide, what each input means in the units of the policy's features, then each
+/// pursuer's learned rule table. `path` names the policy in errors.
 ///
 /// # Errors
 /// A policy whose learners do not fit the paper's grid ([`TeamPolicy::into_agent`]).
@@ -122,6 +123,8 @@ pub fn team_rules(policy: TeamPolicy, path: &Path) -> Result<String, PolicyError
     let pursuers = policy.pursuers.len();
     let method = policy.method;
     let guide = policy.guide;
+    // The inputs read in the units of the features this policy was trained with.
+    let features = policy.config.features;
     let agent = policy.into_agent(pursuers, 0, path)?;
     let mut text = match guide_used(method, &guide) {
         Some(g) => format!(
@@ -133,10 +136,18 @@ pub fn team_rules(policy: TeamPolicy, path: &Path) -> Result<String, PolicyError
             method.name()
         ),
     };
-    for i in 0..pursuers {
-        if let Some(facl) = agent.learner(i).and_then(AnyLearner::as_facl) {
-            let _ = write!(text, "\n## P{i}\n{}", facl.rule_table());
+    let facls = (0..pursuers).filter_map(|i| {
+        agent
+            .learner(i)
+            .and_then(AnyLearner::as_facl)
+            .map(|facl| (i, facl))
+    });
+    for (k, (i, facl)) in facls.enumerate() {
+        if k == 0 {
+            text.push_str(&sk_facl::describe_inputs(&features, facl.fis()));
         }
+        let table = sk_facl::rule_table(facl.fis(), facl.actor(), &features);
+        let _ = write!(text, "\n## P{i}\n{table}");
     }
     Ok(text)
 }

@@ -4,11 +4,10 @@
 use crate::error::Error;
 use sk_facl::{FaclBase, Guide, LearningConfig, Method, RewardParams, apollonius};
 use skfacl_apollonius::ProportionalNavigation;
+/// At most this many steps per episode (`horizon / dt`), as on the command line.
+pub use skfacl_pursuit_game::MAX_EPISODE_STEPS;
 use skfacl_pursuit_game::{DvReading, PRESETS, Scenario};
 use std::path::PathBuf;
-
-/// At most this many steps per episode (`horizon / dt`), as on the command line.
-pub const MAX_EPISODE_STEPS: f64 = 1e7;
 
 /// Which scenario to play: a preset or a TOML file, with the command line's
 /// overrides (`--dv`, `--dv-reading`, `--dt`).
@@ -87,20 +86,10 @@ impl ScenarioOptions {
         } else {
             source
         };
+        // One check, with the steps-per-episode limit (`MAX_EPISODE_STEPS`).
         scenario
-            .validate()
+            .check()
             .map_err(|e| Error::option(blame, e.to_string()))?;
-        let ratio = scenario.horizon / scenario.dt;
-        if ratio.is_nan() || ratio > MAX_EPISODE_STEPS {
-            return Err(Error::option(
-                blame,
-                format!(
-                    "horizon = {} s at dt = {} s is {ratio:.1e} steps per episode; the limit \
-                     is 1e7",
-                    scenario.horizon, scenario.dt
-                ),
-            ));
-        }
         Ok(NamedScenario { name, scenario })
     }
 }

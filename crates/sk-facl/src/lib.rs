@@ -43,6 +43,7 @@ mod guide;
 mod learners;
 mod policy;
 mod reward;
+mod rules;
 mod teams;
 mod train;
 
@@ -61,6 +62,7 @@ pub use reward::{
     AnyReward, BonusTerm, GlobalTiming, LocalTerm, MissMeasure, PaperReward, PaperRewardParams,
     Reward, RewardParams, TerminalMiss, ZemShaping, zero_effort_miss,
 };
+pub use rules::{InputMeaning, describe_inputs, input_meanings, rule_table};
 pub use teams::{Entry, Team, run_teams};
 pub use train::{
     Evaluation, LearningCurve, Progress, TrainConfig, TrainReport, episode_seed, evaluate,
