@@ -10,7 +10,7 @@ use sk_facl::{
 };
 use skfacl_apollonius::ProportionalNavigation;
 use skfacl_bench_harness::atomic::{AtomicWriteError, write_atomic};
-use skfacl_bench_harness::reproduce::{self, ReproduceOptions};
+use skfacl_bench_harness::reproduce;
 use skfacl_facl::Facl;
 use skfacl_pursuit_game::{DvReading, EpisodeMetrics, Pose, PursuerMetrics, PursuitGame, Scenario};
 use std::error::Error as StdError;
@@ -18,7 +18,8 @@ use std::fmt::Write as _;
 use std::io::{ErrorKind, IsTerminal, Write as _};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use std::time::Instant;
+
+mod sweeps;
 
 /// Reproduce and extend "Accelerating Fuzzy Actor-Critic Learning via Suboptimal
 /// Knowledge for a Multi-Agent Tracking Problem" (SK-FACL).
@@ -32,7 +33,7 @@ struct Cli {
 #[derive(Debug, Subcommand)]
 enum Command {
     /// Run every experiment of the paper's section 5 and write results and figures.
-    Reproduce(ReproduceArgs),
+    Reproduce(sweeps::ReproduceArgs),
     /// Run one episode and report the minimum distances.
     Simulate(SimulateArgs),
     /// Train a method, report its greedy evaluation, optionally save the policy.
@@ -43,110 +44,13 @@ enum Command {
     Scenario(ScenarioArgs),
     /// The paper-faithful pipeline under every reading of eq. (25): Case 2, paper
     /// hyperparameters, KC / SK-FACL / FACL at several checkpoints and seeds.
-    Study(StudyArgs),
+    Study(sweeps::StudyArgs),
     /// Random search over learning rates, exploration, discount, traces, reward and
     /// features, with the same budget for every method; writes a ranked table.
-    Tune(TuneArgs),
+    Tune(sweeps::TuneArgs),
     /// SK-FACL's claims measured with the default configuration: convergence and
     /// stability, acceleration against pure FACL, Delta v = 0, generalisation.
-    Claims(ClaimsArgs),
-}
-
-#[derive(Debug, Args)]
-struct TuneArgs {
-    /// Output directory (tune.md, tune.csv, tune.json).
-    #[arg(long, default_value = "results/tune")]
-    out: PathBuf,
-    /// Random candidates (the paper's and the default configuration are added).
-    #[arg(long, default_value_t = 24)]
-    trials: usize,
-    /// Training episodes per candidate and seed (all of trials x methods x seeds x
-    /// episodes within the limit of 10^10 simulated steps per command).
-    #[arg(long, default_value_t = 3000, value_parser = clap::value_parser!(u64).range(1..))]
-    episodes: u64,
-    /// Seeds per candidate.
-    #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u64).range(1..=100))]
-    seeds: u64,
-    /// Seed of the search.
-    #[arg(long, default_value_t = 0)]
-    seed: u64,
-    /// Run the single-factor ablations around the default instead of the search.
-    #[arg(long)]
-    ablation: bool,
-    /// No progress bar.
-    #[arg(long)]
-    quiet: bool,
-}
-
-#[derive(Debug, Args)]
-struct ClaimsArgs {
-    /// Output directory (claims.md, claims.json).
-    #[arg(long, default_value = "results/claims")]
-    out: PathBuf,
-    /// Seeds per method.
-    #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u64).range(1..=100))]
-    seeds: u64,
-    /// Episodes of the convergence check.
-    #[arg(long, default_value_t = 50_000, value_parser = clap::value_parser!(u64).range(1..))]
-    episodes: u64,
-    /// Episodes of the stability check (every check together within the limit of
-    /// 10^10 simulated steps per command).
-    #[arg(long, default_value_t = 200_000, value_parser = clap::value_parser!(u64).range(1..))]
-    long_episodes: u64,
-    /// Greedy evaluation period (must divide both episode counts).
-    #[arg(long, default_value_t = 500, value_parser = clap::value_parser!(u64).range(1..))]
-    eval_every: u64,
-    /// Held-out starts of the generalisation check.
-    #[arg(long, default_value_t = 100)]
-    held_out: usize,
-    /// `tune.json` of `skfacl tune`: each method then uses its best configuration
-    /// from that search (the same budget for every method); otherwise every method
-    /// uses the default configuration.
-    #[arg(long)]
-    tuned: Option<PathBuf>,
-    /// No progress bar.
-    #[arg(long)]
-    quiet: bool,
-}
-
-#[derive(Debug, Args)]
-struct StudyArgs {
-    /// Output directory (eq25_study.md, eq25_study.csv).
-    #[arg(long, default_value = "results/study")]
-    out: PathBuf,
-    /// Checkpoints (training episodes) at which the greedy policy is evaluated (every
-    /// run together within the limit of 10^10 simulated steps per command).
-    #[arg(long, value_delimiter = ',', default_value = "1000,5000,10000,50000")]
-    checkpoints: Vec<usize>,
-    /// Learning seeds per reading and method.
-    #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u64).range(1..=100))]
-    seeds: u64,
-    /// No progress bar.
-    #[arg(long)]
-    quiet: bool,
-}
-
-#[derive(Debug, Args)]
-struct ReproduceArgs {
-    /// Output directory.
-    #[arg(long, default_value = "results")]
-    out: PathBuf,
-    /// Fewer episodes and seeds (a first look; what CI runs).
-    #[arg(long)]
-    quick: bool,
-    /// Training episodes per learning run (default: 50000, or 400 with --quick; every
-    /// run together within the limit of 10^10 simulated steps per command).
-    #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
-    episodes: Option<u64>,
-    /// Learning seeds per method in Case 2 (default: 3, or 2 with --quick).
-    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=100))]
-    seeds: Option<u64>,
-    /// Worker threads (default: all cores). Results do not depend on it.
-    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=256))]
-    threads: Option<u64>,
-    /// No progress bar.
-    #[arg(long)]
-    quiet: bool,
+    Claims(sweeps::ClaimsArgs),
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -443,14 +347,14 @@ fn evaluations(episodes: u128, every: Option<u128>) -> u128 {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Reproduce(a) => run_reproduce(&a),
+        Command::Reproduce(a) => sweeps::run_reproduce(&a),
         Command::Simulate(a) => run_simulate(&a),
         Command::Train(a) => run_train(&a),
         Command::Rules(a) => run_rules(&a),
         Command::Scenario(a) => run_scenario(&a),
-        Command::Study(a) => run_study(&a),
-        Command::Tune(a) => run_tune(&a),
-        Command::Claims(a) => run_claims(&a),
+        Command::Study(a) => sweeps::run_study(&a),
+        Command::Tune(a) => sweeps::run_tune(&a),
+        Command::Claims(a) => sweeps::run_claims(&a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -491,61 +395,6 @@ fn progress_bar(total: u64, quiet: bool, what: &str) -> ProgressBar {
     }
     bar.set_message(what.to_owned());
     bar
-}
-
-fn run_reproduce(a: &ReproduceArgs) -> Result<(), Failure> {
-    check_output_folder("--out", &a.out)?;
-    let mut options = if a.quick {
-        ReproduceOptions::quick(&a.out)
-    } else {
-        ReproduceOptions::full(&a.out)
-    };
-    if let Some(e) = a.episodes {
-        options.episodes = usize::try_from(e)?;
-    }
-    if let Some(s) = a.seeds {
-        options.seeds = usize::try_from(s)?;
-    }
-    let jobs = reproduce::jobs(&options);
-    let mut work = Work::default();
-    for job in &jobs {
-        let steps = job.scenario.num_steps() as u128;
-        let pursuers = job.scenario.pursuers.len();
-        if job.method.learns() && job.episodes > 0 {
-            let episodes = job.episodes as u128;
-            let evals = evaluations(episodes, job.eval_every.map(|k| k as u128));
-            work.add(
-                product(&[episodes + evals, steps]),
-                product(&[episodes, curve_bytes(pursuers, false)])
-                    .saturating_add(product(&[evals, evaluation_bytes(pursuers, true)])),
-            );
-        }
-        work.add(steps, trajectory_bytes(steps + 1, pursuers, job.record));
-    }
-    work.check(&format!(
-        "--episodes {} with --seeds {}",
-        options.episodes, options.seeds
-    ))?;
-    let bar = progress_bar(reproduce::total_episodes(&jobs), a.quiet, "reproduce");
-    let start = Instant::now();
-    let run = || reproduce::reproduce(&options, &|n| bar.inc(n));
-    let repro = match a.threads {
-        Some(t) => rayon::ThreadPoolBuilder::new()
-            .num_threads(usize::try_from(t)?)
-            .build()?
-            .install(run)?,
-        None => run()?,
-    };
-    bar.finish_and_clear();
-    wrote(&a.out);
-    out(&format!(
-        "wrote {} files to {} in {:.1} s ({} runs)\n{}\n",
-        repro.files.len(),
-        a.out.display(),
-        start.elapsed().as_secs_f64(),
-        repro.runs.len(),
-        a.out.join("summary.md").display()
-    ))
 }
 
 /// A scenario ready to run: its name, and its steps per episode within
@@ -602,8 +451,20 @@ fn load_scenario(choice: &ScenarioChoice) -> Result<Loaded, Failure> {
         (None, Some(path)) => format!("--scenario {}", path.display()),
         (None, None) => format!("--preset {name}"),
     };
-    // Checked here rather than left to the game: an episode of 10^12 steps would
-    // run for days, and its recorded trajectory would not fit in memory.
+    let steps = episode_steps(&scenario, &source)?;
+    Ok(Loaded {
+        name,
+        scenario,
+        steps,
+        source,
+    })
+}
+
+/// Steps per episode of a valid `scenario`, refused beyond [`MAX_EPISODE_STEPS`];
+/// `source` names what set the episode length. Checked here rather than left to
+/// the game: an episode of 10^12 steps would run for days, and its recorded
+/// trajectory would not fit in memory.
+fn episode_steps(scenario: &Scenario, source: &str) -> Result<u128, Failure> {
     let ratio = scenario.horizon / scenario.dt;
     if ratio.is_nan() || ratio > MAX_EPISODE_STEPS as f64 {
         return Err(format!(
@@ -613,13 +474,7 @@ fn load_scenario(choice: &ScenarioChoice) -> Result<Loaded, Failure> {
         )
         .into());
     }
-    let steps = scenario.num_steps() as u128;
-    Ok(Loaded {
-        name,
-        scenario,
-        steps,
-        source,
-    })
+    Ok(scenario.num_steps() as u128)
 }
 
 /// The method, guide and configuration the flags ask for. A flag the method does not
@@ -1086,217 +941,4 @@ fn run_scenario(a: &ScenarioArgs) -> Result<(), Failure> {
         }
         None => out(&text),
     }
-}
-
-fn run_study(a: &StudyArgs) -> Result<(), Failure> {
-    check_output_folder("--out", &a.out)?;
-    if a.checkpoints.is_empty() || a.checkpoints.contains(&0) {
-        return Err("--checkpoints: give positive episode counts, e.g. 1000,5000".into());
-    }
-    let seeds = usize::try_from(a.seeds)?;
-    let episodes = a.checkpoints.iter().copied().max().unwrap_or(0) as u64;
-    let runs = skfacl_bench_harness::study::eq25_readings().len() as u64 * 3 * a.seeds;
-    // Each run evaluates at every multiple of the checkpoints' greatest common divisor.
-    let period = a.checkpoints.iter().fold(0, |g, &c| gcd(g, c as u128));
-    let evals = evaluations(u128::from(episodes), Some(period));
-    let case2 = Scenario::case2();
-    let (steps, pursuers) = (case2.num_steps() as u128, case2.pursuers.len());
-    Work {
-        steps: product(&[u128::from(runs), u128::from(episodes) + evals, steps])
-            .saturating_add(steps),
-        bytes: product(&[
-            u128::from(runs),
-            product(&[u128::from(episodes), curve_bytes(pursuers, false)])
-                .saturating_add(product(&[evals, evaluation_bytes(pursuers, false)])),
-        ]),
-    }
-    .check(&format!(
-        "--checkpoints {} with --seeds {}",
-        episodes, a.seeds
-    ))?;
-    let bar = progress_bar(episodes * runs, a.quiet, "eq. 25 study");
-    let start = Instant::now();
-    let rows =
-        skfacl_bench_harness::study::eq25_study(&a.out, &a.checkpoints, seeds, &|n| bar.inc(n))?;
-    bar.finish_and_clear();
-    wrote(&a.out);
-    out(&format!(
-        "{} rows in {:.1} s: {}\n",
-        rows.len(),
-        start.elapsed().as_secs_f64(),
-        a.out.join("eq25_study.md").display()
-    ))
-}
-
-fn gcd(a: u128, b: u128) -> u128 {
-    if b == 0 { a } else { gcd(b, a % b) }
-}
-
-fn run_tune(a: &TuneArgs) -> Result<(), Failure> {
-    check_output_folder("--out", &a.out)?;
-    use skfacl_bench_harness::tune::{TuneOptions, TuneResult, tune};
-    // Search: every candidate (the trials, the paper's, the default) for three
-    // methods; ablation: one SK-FACL run per ablation. Each over every seed.
-    let (candidates, what) = if a.ablation {
-        (
-            skfacl_bench_harness::tune::ablations().len() as u128,
-            format!(
-                "--ablation with --seeds {} --episodes {}",
-                a.seeds, a.episodes
-            ),
-        )
-    } else {
-        (
-            3 * (a.trials as u128 + 2),
-            format!(
-                "--trials {} with --seeds {} --episodes {}",
-                a.trials, a.seeds, a.episodes
-            ),
-        )
-    };
-    let case2 = Scenario::case2();
-    let (steps, pursuers) = (case2.num_steps() as u128, case2.pursuers.len());
-    let episodes = u128::from(a.episodes);
-    let evals = evaluations(episodes, Some((episodes / 20).max(1)));
-    let runs = product(&[candidates, u128::from(a.seeds)]);
-    Work {
-        steps: product(&[runs, episodes + evals + 1, steps]),
-        // Each result also becomes a CSV line, a JSON object and a table row.
-        bytes: product(&[
-            runs,
-            product(&[episodes, curve_bytes(pursuers, false)])
-                .saturating_add(product(&[evals, evaluation_bytes(pursuers, false)])),
-        ])
-        .saturating_add(product(&[
-            candidates,
-            std::mem::size_of::<TuneResult>() as u128 + 4096,
-        ])),
-    }
-    .check(&what)?;
-    let options = TuneOptions {
-        out: a.out.clone(),
-        methods: vec![
-            Method::SkFacl,
-            Method::Facl(FaclBase::LineOfSight),
-            Method::Facl(FaclBase::Absolute),
-        ],
-        trials: a.trials,
-        episodes: usize::try_from(a.episodes)?,
-        seeds: usize::try_from(a.seeds)?,
-        seed: a.seed,
-        scenario: Scenario::case2(),
-    };
-    let start = Instant::now();
-    if a.ablation {
-        let total = skfacl_bench_harness::tune::ablations().len() as u64 * a.seeds * a.episodes;
-        let bar = progress_bar(total, a.quiet, "ablation");
-        let rows = skfacl_bench_harness::tune::ablation(&options, &|n| bar.inc(n))?;
-        bar.finish_and_clear();
-        wrote(&a.out);
-        return out(&format!(
-            "{} ablations in {:.1} s: {}\n",
-            rows.len(),
-            start.elapsed().as_secs_f64(),
-            a.out.join("ablation.md").display()
-        ));
-    }
-    let total = (a.trials as u64 + 2) * 3 * a.seeds * a.episodes;
-    let bar = progress_bar(total, a.quiet, "tune");
-    let results = tune(&options, &|n| bar.inc(n))?;
-    bar.finish_and_clear();
-    wrote(&a.out);
-    out(&format!(
-        "{} results in {:.1} s: {}\n",
-        results.len(),
-        start.elapsed().as_secs_f64(),
-        a.out.join("tune.md").display()
-    ))
-}
-
-fn run_claims(a: &ClaimsArgs) -> Result<(), Failure> {
-    use skfacl_bench_harness::claims::{ClaimsOptions, claims};
-    check_output_folder("--out", &a.out)?;
-    if !a.episodes.is_multiple_of(a.eval_every) || !a.long_episodes.is_multiple_of(a.eval_every) {
-        return Err(format!(
-            "--eval-every {} must divide --episodes {} and --long-episodes {}",
-            a.eval_every, a.episodes, a.long_episodes
-        )
-        .into());
-    }
-    let case2 = Scenario::case2();
-    let (steps, pursuers) = (case2.num_steps() as u128, case2.pursuers.len());
-    let (episodes, long) = (u128::from(a.episodes), u128::from(a.long_episodes));
-    let every = Some(u128::from(a.eval_every));
-    let (evals, long_evals) = (evaluations(episodes, every), evaluations(long, every));
-    let seeds = u128::from(a.seeds);
-    // Per seed: one long stability run and three runs of --episodes, evaluated
-    // periodically; then three generalisation runs of --episodes, four methods on
-    // --held-out starts, and two knowledge-control references.
-    let trained = product(&[seeds, long + 3 * episodes]).saturating_add(3 * episodes);
-    let evaluated = product(&[seeds, long_evals + 3 * evals]);
-    let held_out = product(&[4, a.held_out as u128]);
-    Work {
-        steps: product(&[
-            trained
-                .saturating_add(evaluated)
-                .saturating_add(held_out)
-                .saturating_add(2),
-            steps,
-        ]),
-        bytes: product(&[trained, curve_bytes(pursuers, false)])
-            .saturating_add(product(&[evaluated, evaluation_bytes(pursuers, true)]))
-            .saturating_add(product(&[held_out, curve_bytes(pursuers, false)])),
-    }
-    .check(&format!(
-        "--episodes {} with --long-episodes {} --seeds {} --eval-every {} --held-out {}",
-        a.episodes, a.long_episodes, a.seeds, a.eval_every, a.held_out
-    ))?;
-    let best = |method: &str| -> Result<Option<LearningConfig>, Failure> {
-        let Some(path) = &a.tuned else {
-            return Ok(None);
-        };
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| format!("cannot read `{}`: {e}", path.display()))?;
-        let results: Value = serde_json::from_str(&text)
-            .map_err(|e| format!("`{}` is not JSON: {e}", path.display()))?;
-        let chosen = results
-            .as_array()
-            .into_iter()
-            .flatten()
-            .filter(|r| r["method"] == method)
-            .min_by(|x, y| {
-                let score = |r: &Value| r["score"].as_f64().unwrap_or(f64::INFINITY);
-                score(x).total_cmp(&score(y))
-            })
-            .ok_or_else(|| format!("`{}` has no result for {method}", path.display()))?;
-        Ok(Some(
-            serde_json::from_value(chosen["config"].clone())
-                .map_err(|e| format!("`{}`: bad config for {method}: {e}", path.display()))?,
-        ))
-    };
-    let defaults = ClaimsOptions::full();
-    let sk_config = best("sk-facl")?.unwrap_or(defaults.sk_config);
-    let facl_los_config = best("facl-los")?.unwrap_or(defaults.facl_los_config);
-    let facl_abs_config = best("facl-abs")?.unwrap_or(defaults.facl_abs_config);
-    let options = ClaimsOptions {
-        sk_config,
-        facl_los_config,
-        facl_abs_config,
-        seeds: usize::try_from(a.seeds)?,
-        episodes: usize::try_from(a.episodes)?,
-        long_episodes: usize::try_from(a.long_episodes)?,
-        eval_every: usize::try_from(a.eval_every)?,
-        held_out: a.held_out,
-    };
-    let total = a.seeds * (a.long_episodes + 3 * a.episodes) + 3 * a.episodes;
-    let bar = progress_bar(total, a.quiet, "claims");
-    let start = Instant::now();
-    claims(&a.out, &options, &|n| bar.inc(n))?;
-    bar.finish_and_clear();
-    wrote(&a.out);
-    out(&format!(
-        "done in {:.1} s: {}\n",
-        start.elapsed().as_secs_f64(),
-        a.out.join("claims.md").display()
-    ))
 }

@@ -30,4 +30,81 @@ pub enum Error {
     /// A result could not be serialised to JSON.
     #[error("serialising results to JSON: {0}")]
     Json(#[source] serde_json::Error),
+    /// Options that give no valid sweep.
+    #[error("{field} = {value}: {reason}")]
+    InvalidOption {
+        /// The option.
+        field: &'static str,
+        /// Its value.
+        value: String,
+        /// What it must be.
+        reason: &'static str,
+    },
+    /// A file could not be read.
+    #[error("cannot read `{}`: {source}", path.display())]
+    Read {
+        /// The file.
+        path: PathBuf,
+        /// The underlying error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// A per-run result file that this build cannot use: not JSON, not a run
+    /// result, or of another results format or harness version.
+    #[error("`{}`: {reason}; rerun without --resume to replace it, or use another output folder", path.display())]
+    BadResult {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong with it.
+        reason: String,
+    },
+    /// A per-run result file written for another configuration than the sweep's.
+    #[error(
+        "`{}` was run with another configuration ({field} is {found} there, {expected} now); rerun without --resume to replace it, or use another output folder",
+        path.display()
+    )]
+    StaleResult {
+        /// The file.
+        path: PathBuf,
+        /// The first field that differs (`job.spec.plan.training.episodes`).
+        field: String,
+        /// Its value in the file.
+        found: String,
+        /// Its value in the sweep.
+        expected: String,
+    },
+    /// Runs of a sweep that have no result yet (`collect`).
+    #[error("{missing} of {total} runs have no result in `{}` ({first}); run them first (`skfacl run-job`)", dir.display())]
+    MissingResults {
+        /// The results folder.
+        dir: PathBuf,
+        /// How many runs are missing.
+        missing: usize,
+        /// How many runs the sweep has.
+        total: usize,
+        /// The first missing runs' ids.
+        first: String,
+    },
+    /// A run's result that JSON cannot hold exactly (a NaN), so that it could not
+    /// be read back as it was.
+    #[error("run `{id}`: its result holds a number JSON cannot store (NaN or infinity)")]
+    NotStorable {
+        /// The run's id.
+        id: String,
+    },
+    /// A line that is not a job of `skfacl jobs`.
+    #[error("not a job: {reason}")]
+    BadJob {
+        /// Why.
+        reason: String,
+    },
+    /// The rows given to a sweep's assembly do not fit its jobs (a run the
+    /// summary needs is missing, or a row of the wrong kind).
+    #[error("run `{id}`: {reason}")]
+    MissingRun {
+        /// The run's id.
+        id: String,
+        /// What is missing.
+        reason: &'static str,
+    },
 }

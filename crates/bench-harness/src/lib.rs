@@ -4,9 +4,15 @@
 //! other crate and turns their results into the files a reader looks at.
 //!
 //! - [`reproduce`]: every experiment of the paper's section 5, run in parallel
-//!   and deterministically, written as summaries, CSV files and figures;
-//!   [`study`], [`tune`] and [`claims`] hold the measurements behind
-//!   `skfacl study`, `skfacl tune` and `skfacl claims`.
+//!   and deterministically, written as summaries, CSV files and figures, beside
+//!   the paper's numbers ([`reference`](mod@reference)); [`study`], [`tune`]
+//!   and [`claims`] hold the measurements behind `skfacl study`, `skfacl tune`
+//!   and `skfacl claims`.
+//! - [`run`]: the one run every sweep is made of ("build the game and the agent,
+//!   train, evaluate"), for any method, guide law and number of pursuers.
+//! - [`sweep`]: sweeps as lists of typed, independent jobs whose results are kept
+//!   in the output folder as they complete: resumable (`--resume`), and runnable
+//!   one by one by an external scheduler (`skfacl jobs`, `run-job`, `collect`).
 //! - [`plot`]: the figure library, re-exported from `skfacl-plot` (which depends
 //!   on no learning crate, only on the file writer `skfacl-io`, for a user who
 //!   wants the figures alone).
@@ -46,8 +52,11 @@
 pub mod atomic;
 pub mod claims;
 mod error;
+pub mod reference;
 pub mod reproduce;
+pub mod run;
 pub mod study;
+pub mod sweep;
 pub mod tune;
 
 pub use error::Error;

@@ -1,28 +1,31 @@
 //! The reproduction of the paper's section 5: every case, figure and number, run in
 //! parallel and deterministically, written to an output directory.
 //!
-//! [`reproduce`] builds a list of independent runs ([`Job`]s), runs them with rayon
-//! (each run is fixed by its own seed, and results are collected in list order, so
-//! the output is the same whatever the thread count), then writes `summary.json`,
-//! `summary.md`, CSV files and the figures.
+//! [`ReproduceOptions`] is a [`Sweep`]: it lists the independent runs
+//! ([`jobs`], each keyed by a [`ReproduceKey`]), and assembles their results
+//! ([`RunResult`]s, in job order, so the output is the same whatever the thread
+//! count) into `summary.json`, `summary.md`, CSV files and the figures. Run it with
+//! [`sweep::execute`](crate::sweep::execute) (`skfacl reproduce`) or assemble it
+//! with [`sweep::collect`](crate::sweep::collect) after the runs ran elsewhere.
 
 use crate::Error;
 use crate::atomic::write_atomic;
 use crate::plot::{
     AgentTrack, Marker, Series, learning_curves, render, sweep_plot, trajectory_stages,
 };
-use rayon::prelude::*;
-use serde::Serialize;
-use sk_facl::{
-    FaclBase, LearningConfig, Method, Mode, TrainConfig, apollonius, evaluate_with_trajectory,
-    train,
+use crate::reference::{Measured, PAPER_VALUES, PaperValue};
+use crate::run::RunSpec;
+use crate::sweep::{
+    Job, JobKey, Sweep, UnknownKey, at_least_one, key_as_id, method_name, strip_one,
 };
-use skfacl_pursuit_game::{DvReading, EpisodeMetrics, PursuitGame, Scenario, Trajectory};
+use serde::{Deserialize, Serialize};
+use sk_facl::{FaclBase, LearningConfig, Method};
+use skfacl_pursuit_game::{DvReading, EpisodeMetrics, Scenario, Trajectory};
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// Which learning configuration a run uses.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum ConfigName {
     /// The paper's hyperparameters and eq. (25) ([`LearningConfig::paper`]).
@@ -32,6 +35,9 @@ pub enum ConfigName {
 }
 
 impl ConfigName {
+    /// Both, in the summaries' order.
+    pub const ALL: [ConfigName; 2] = [ConfigName::Paper, ConfigName::Default];
+
     /// The configuration.
     pub fn config(self) -> LearningConfig {
         match self {
@@ -50,10 +56,8 @@ impl ConfigName {
 }
 
 /// Sizes of a reproduction.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Eq)]
 pub struct ReproduceOptions {
-    /// Output directory.
-    pub out: PathBuf,
     /// Training episodes per learning run (the paper: 50,000).
     pub episodes: usize,
     /// Learning seeds per method in Case 2.
@@ -66,9 +70,8 @@ pub struct ReproduceOptions {
 
 impl ReproduceOptions {
     /// The full reproduction: 50,000 episodes, 3 seeds, 3 sweep seeds.
-    pub fn full(out: impl Into<PathBuf>) -> Self {
+    pub fn full() -> Self {
         Self {
-            out: out.into(),
             episodes: 50_000,
             seeds: 3,
             sweep_seeds: 3,
@@ -77,42 +80,236 @@ impl ReproduceOptions {
     }
 
     /// A quick run for CI and a first look: 400 episodes, 2 seeds.
-    pub fn quick(out: impl Into<PathBuf>) -> Self {
+    pub fn quick() -> Self {
         Self {
-            out: out.into(),
             episodes: 400,
             seeds: 2,
             sweep_seeds: 2,
             evaluations: 20,
         }
     }
+
+    /// Refuses sizes that give no reproduction (every figure needs a run).
+    ///
+    /// # Errors
+    /// [`Error::InvalidOption`] naming the size.
+    pub fn check(&self) -> Result<(), Error> {
+        at_least_one(&[
+            ("episodes", self.episodes),
+            ("seeds", self.seeds),
+            ("sweep_seeds", self.sweep_seeds),
+            ("evaluations", self.evaluations),
+        ])
+    }
 }
 
-/// One independent run of the reproduction.
-#[derive(Debug, Clone)]
-pub struct Job {
-    /// Unique id, also the stem of its files.
-    pub id: String,
-    /// `case1`, `case2`, `case3` or `fig17`.
-    pub case: &'static str,
-    /// The scenario (speed error included).
-    pub scenario: Scenario,
-    /// The method.
-    pub method: Method,
-    /// Learning configuration (`None` for knowledge control).
-    pub config: Option<ConfigName>,
-    /// Learning seed.
-    pub seed: u64,
-    /// Training episodes (0 for knowledge control).
-    pub episodes: usize,
-    /// Greedy evaluation period during training.
-    pub eval_every: Option<usize>,
-    /// Keep the final greedy trajectory.
-    pub record: bool,
+/// The case a run belongs to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Case {
+    /// Case 1 (Figs. 9, 10): knowledge control.
+    Case1,
+    /// Case 2 (Figs. 11-15): the straight evader, Delta v = 30 %.
+    Case2,
+    /// Case 3 (Fig. 16): the smart evader.
+    Case3,
+    /// The Delta v sweep of Fig. 17.
+    Fig17,
 }
+
+impl Case {
+    /// `case1`, `case2`, `case3` or `fig17`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Case::Case1 => "case1",
+            Case::Case2 => "case2",
+            Case::Case3 => "case3",
+            Case::Fig17 => "fig17",
+        }
+    }
+}
+
+/// One run of the reproduction. Its text form (`case2-actuation-sk-facl-paper-s0`)
+/// is the run's id, the stem of its files and its `id` in `summary.json`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ReproduceKey {
+    /// Case 1, knowledge control, without the speed error or with Delta v = 30 %.
+    Case1Kc {
+        /// Delta v = 30 % (actuation).
+        speed_error: bool,
+    },
+    /// Case 2, knowledge control under one Delta v reading.
+    Case2Kc {
+        /// The reading.
+        reading: DvReading,
+    },
+    /// Case 2, a learning method.
+    Case2 {
+        /// The Delta v reading.
+        reading: DvReading,
+        /// The method (SK-FACL or pure FACL).
+        method: Method,
+        /// The learning configuration.
+        config: ConfigName,
+        /// The learning seed.
+        seed: u64,
+    },
+    /// Case 3, knowledge control.
+    Case3Kc,
+    /// Case 3, SK-FACL.
+    Case3 {
+        /// The learning configuration.
+        config: ConfigName,
+        /// The learning seed.
+        seed: u64,
+    },
+    /// Fig. 17, knowledge control at one Delta v from one perturbed start.
+    Fig17Kc {
+        /// Delta v in percent of v_p.
+        dv_percent: u32,
+        /// The perturbed start.
+        seed: u64,
+    },
+    /// Fig. 17, SK-FACL at Delta v = 30 % from one perturbed start.
+    Fig17SkFacl {
+        /// The learning configuration.
+        config: ConfigName,
+        /// The perturbed start, also the learning seed.
+        seed: u64,
+    },
+}
+
+impl ReproduceKey {
+    /// The case the run belongs to.
+    pub fn case(self) -> Case {
+        match self {
+            ReproduceKey::Case1Kc { .. } => Case::Case1,
+            ReproduceKey::Case2Kc { .. } | ReproduceKey::Case2 { .. } => Case::Case2,
+            ReproduceKey::Case3Kc | ReproduceKey::Case3 { .. } => Case::Case3,
+            ReproduceKey::Fig17Kc { .. } | ReproduceKey::Fig17SkFacl { .. } => Case::Fig17,
+        }
+    }
+
+    /// The learning configuration, for a learning run.
+    pub fn config(self) -> Option<ConfigName> {
+        match self {
+            ReproduceKey::Case2 { config, .. }
+            | ReproduceKey::Case3 { config, .. }
+            | ReproduceKey::Fig17SkFacl { config, .. } => Some(config),
+            _ => None,
+        }
+    }
+}
+
+const READINGS: [DvReading; 3] = [
+    DvReading::Actuation,
+    DvReading::EstimateOwn,
+    DvReading::EstimateEvader,
+];
+
+const LEARNING_METHODS: [Method; 3] = [
+    Method::SkFacl,
+    Method::Facl(FaclBase::LineOfSight),
+    Method::Facl(FaclBase::Absolute),
+];
+
+impl std::fmt::Display for ReproduceKey {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match *self {
+            ReproduceKey::Case1Kc { speed_error } => {
+                write!(f, "case1-kc-dv{}", if speed_error { 30 } else { 0 })
+            }
+            ReproduceKey::Case2Kc { reading } => write!(f, "case2-{}-kc", reading_tag(reading)),
+            ReproduceKey::Case2 {
+                reading,
+                method,
+                config,
+                seed,
+            } => write!(
+                f,
+                "case2-{}-{}-{}-s{seed}",
+                reading_tag(reading),
+                method.name(),
+                config.name()
+            ),
+            ReproduceKey::Case3Kc => f.write_str("case3-kc"),
+            ReproduceKey::Case3 { config, seed } => {
+                write!(f, "case3-sk-facl-{}-s{seed}", config.name())
+            }
+            ReproduceKey::Fig17Kc { dv_percent, seed } => {
+                write!(f, "fig17-kc-dv{dv_percent:02}-s{seed}")
+            }
+            ReproduceKey::Fig17SkFacl { config, seed } => {
+                write!(f, "fig17-sk-facl-{}-dv30-s{seed}", config.name())
+            }
+        }
+    }
+}
+
+impl std::str::FromStr for ReproduceKey {
+    type Err = UnknownKey;
+
+    fn from_str(id: &str) -> Result<Self, UnknownKey> {
+        let seed = |s: &str| s.parse::<u64>().ok();
+        let config = |s| strip_one(s, &ConfigName::ALL, ConfigName::name, "-");
+        let key = match id {
+            "case1-kc-dv0" => Some(ReproduceKey::Case1Kc { speed_error: false }),
+            "case1-kc-dv30" => Some(ReproduceKey::Case1Kc { speed_error: true }),
+            "case3-kc" => Some(ReproduceKey::Case3Kc),
+            _ => {
+                if let Some(rest) = id.strip_prefix("case2-") {
+                    strip_one(rest, &READINGS, reading_tag, "-").and_then(|(reading, rest)| {
+                        if rest == "kc" {
+                            return Some(ReproduceKey::Case2Kc { reading });
+                        }
+                        let (method, rest) = strip_one(rest, &LEARNING_METHODS, |m| m.name(), "-")?;
+                        let (config, rest) = config(rest)?;
+                        Some(ReproduceKey::Case2 {
+                            reading,
+                            method,
+                            config,
+                            seed: seed(rest.strip_prefix('s')?)?,
+                        })
+                    })
+                } else if let Some(rest) = id.strip_prefix("case3-sk-facl-") {
+                    config(rest).and_then(|(config, rest)| {
+                        Some(ReproduceKey::Case3 {
+                            config,
+                            seed: seed(rest.strip_prefix('s')?)?,
+                        })
+                    })
+                } else if let Some(rest) = id.strip_prefix("fig17-kc-dv") {
+                    rest.split_once("-s").and_then(|(dv, s)| {
+                        Some(ReproduceKey::Fig17Kc {
+                            dv_percent: dv.parse().ok()?,
+                            seed: seed(s)?,
+                        })
+                    })
+                } else if let Some(rest) = id.strip_prefix("fig17-sk-facl-") {
+                    config(rest).and_then(|(config, rest)| {
+                        Some(ReproduceKey::Fig17SkFacl {
+                            config,
+                            seed: seed(rest.strip_prefix("dv30-s")?)?,
+                        })
+                    })
+                } else {
+                    None
+                }
+            }
+        };
+        // Only the canonical spelling (`dv05`, `s3`): one id per run.
+        key.filter(|k| k.to_string() == id)
+            .ok_or_else(|| UnknownKey {
+                id: id.to_owned(),
+                sweep: "reproduce",
+            })
+    }
+}
+
+key_as_id!(ReproduceKey);
 
 /// Per-pursuer result of a greedy evaluation.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct PursuerResult {
     /// Sampled minimum distance (at the step instants).
     pub min_distance: f64,
@@ -137,7 +334,7 @@ fn pursuer_results(m: &EpisodeMetrics) -> Vec<PursuerResult> {
 }
 
 /// A greedy evaluation during training.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct EvaluationPoint {
     /// Training episodes completed.
     pub episode: usize,
@@ -147,15 +344,17 @@ pub struct EvaluationPoint {
     pub min_distance_exact: Vec<f64>,
 }
 
-/// The result of one [`Job`].
-#[derive(Debug, Clone, PartialEq, Serialize)]
+/// The result of one run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RunResult {
-    /// The job's id.
-    pub id: String,
-    /// The job's case.
-    pub case: &'static str,
-    /// Method name (`kc`, `sk-facl`, `facl-los`, `facl-abs`).
-    pub method: &'static str,
+    /// The run.
+    #[serde(rename = "id")]
+    pub key: ReproduceKey,
+    /// The run's case.
+    pub case: Case,
+    /// The method (`kc`, `sk-facl`, `facl-los`, `facl-abs` in JSON).
+    #[serde(with = "method_name")]
+    pub method: Method,
     /// Configuration name, for learning methods.
     pub config: Option<ConfigName>,
     /// Delta v reading.
@@ -175,92 +374,94 @@ pub struct RunResult {
     pub curve: Vec<Vec<f64>>,
     /// Episodes per block of `curve`.
     pub curve_block: usize,
-    /// The final greedy trajectory, when recorded.
+    /// The final greedy trajectory, when recorded (not in `summary.json`; in
+    /// `trajectories/<id>.csv` and in the run's result file).
     #[serde(skip)]
+    pub trajectory: Option<Trajectory>,
+}
+
+/// What one run of the reproduction leaves in `runs/<id>.json`: its result and
+/// its trajectory.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunRecord {
+    /// The result (its `trajectory` left out).
+    pub result: RunResult,
+    /// The final greedy trajectory, when recorded.
     pub trajectory: Option<Trajectory>,
 }
 
 /// Number of points kept of a training curve.
 const CURVE_POINTS: usize = 500;
 
-/// Runs one job; `progress` is called with the number of episodes just finished.
-///
-/// # Errors
-/// [`Error::Experiment`] naming the job.
-pub fn run_job(job: &Job, progress: &(dyn Fn(u64) + Sync)) -> Result<RunResult, Error> {
-    let wrap = |source: sk_facl::Error| Error::Experiment {
-        id: job.id.clone(),
-        source,
-    };
-    let mut game = PursuitGame::new(job.scenario.clone()).map_err(|e| wrap(e.into()))?;
-    let config = job.config.unwrap_or(ConfigName::Paper).config();
-    let pursuers = job.scenario.pursuers.len();
-    let mut agent = config
-        .build(job.method, apollonius(), pursuers, job.seed)
-        .map_err(wrap)?;
-    let mut evaluations = Vec::new();
-    let mut curve = vec![Vec::new(); pursuers];
-    let curve_block = (job.episodes / CURVE_POINTS).max(1);
-    if job.method.learns() && job.episodes > 0 {
-        let train_config = TrainConfig {
-            episodes: job.episodes,
-            env_seed: job.seed,
-            eval_every: job.eval_every,
-            eval_seed: 0,
-        };
-        let report_every = (job.episodes / 100).max(1);
-        let report = train(&mut agent, &mut game, &train_config, |p| {
-            if p.done % report_every == 0 || p.done == p.total {
-                let chunk = if p.done % report_every == 0 {
-                    report_every
-                } else {
-                    p.done % report_every
-                };
-                progress(chunk as u64);
-            }
-        })
-        .map_err(wrap)?;
-        evaluations = report
-            .evaluations
-            .iter()
-            .map(|e| EvaluationPoint {
-                episode: e.episode,
-                min_distance: e.metrics.pursuers.iter().map(|p| p.min_distance).collect(),
-                min_distance_exact: e
-                    .metrics
-                    .pursuers
+impl JobKey for ReproduceKey {
+    type Row = RunRecord;
+
+    fn run(job: &Job<Self>, progress: &(dyn Fn(u64) + Sync)) -> Result<RunRecord, Error> {
+        let output = job.spec.run(progress).map_err(|e| Error::Experiment {
+            id: job.key.to_string(),
+            source: e.source,
+        })?;
+        let metrics = output.evaluations.first().ok_or(Error::MissingRun {
+            id: job.key.to_string(),
+            reason: "the plan has no evaluation after training",
+        })?;
+        let episodes = job.spec.plan.episodes();
+        let curve_block = (episodes / CURVE_POINTS).max(1);
+        let (evaluations, curve) = match &output.report {
+            Some(report) => (
+                report
+                    .evaluations
                     .iter()
-                    .map(|p| p.min_distance_exact)
+                    .map(|e| EvaluationPoint {
+                        episode: e.episode,
+                        min_distance: e.metrics.pursuers.iter().map(|p| p.min_distance).collect(),
+                        min_distance_exact: e
+                            .metrics
+                            .pursuers
+                            .iter()
+                            .map(|p| p.min_distance_exact)
+                            .collect(),
+                    })
                     .collect(),
-            })
-            .collect();
-        for (i, c) in report.curve.min_distance.iter().enumerate() {
-            curve[i] = c
-                .chunks(curve_block)
-                .map(|b| b.iter().sum::<f64>() / b.len() as f64)
-                .collect();
-        }
+                report
+                    .curve
+                    .min_distance
+                    .iter()
+                    .map(|c| {
+                        c.chunks(curve_block)
+                            .map(|b| b.iter().sum::<f64>() / b.len() as f64)
+                            .collect()
+                    })
+                    .collect(),
+            ),
+            None => (
+                Vec::new(),
+                vec![Vec::new(); job.spec.scenario.pursuers.len()],
+            ),
+        };
+        Ok(RunRecord {
+            result: RunResult {
+                key: job.key,
+                case: job.key.case(),
+                method: job.spec.method,
+                config: job.key.config(),
+                reading: job.spec.scenario.delta_v.reading,
+                dv: job.spec.scenario.delta_v.fraction,
+                seed: job.spec.seed,
+                episodes,
+                pursuers: pursuer_results(metrics),
+                evaluations,
+                curve,
+                curve_block,
+                trajectory: None,
+            },
+            trajectory: output.trajectory,
+        })
     }
-    let (metrics, trajectory) =
-        evaluate_with_trajectory(&mut agent, &mut game, 0, Mode::Greedy).map_err(wrap)?;
-    Ok(RunResult {
-        id: job.id.clone(),
-        case: job.case,
-        method: job.method.name(),
-        config: job
-            .method
-            .learns()
-            .then_some(job.config.unwrap_or(ConfigName::Paper)),
-        reading: job.scenario.delta_v.reading,
-        dv: job.scenario.delta_v.fraction,
-        seed: job.seed,
-        episodes: if job.method.learns() { job.episodes } else { 0 },
-        pursuers: pursuer_results(&metrics),
-        evaluations,
-        curve,
-        curve_block,
-        trajectory: job.record.then_some(trajectory),
-    })
+
+    fn tagged(job: &Job<Self>) -> crate::sweep::AnyJob {
+        crate::sweep::AnyJob::Reproduce(job.clone())
+    }
 }
 
 /// Deterministic perturbation of every start position (uniform in `+-position`) and
@@ -296,81 +497,73 @@ pub const SWEEP_HEADING_NOISE: f64 = 0.05;
 /// Delta v values of the Fig. 17 sweep.
 pub const SWEEP_DV: [f64; 7] = [0.0, 0.05, 0.10, 0.15, 0.20, 0.25, 0.30];
 
+/// Delta v in percent, as the keys of Fig. 17 name it.
+fn percent(dv: f64) -> u32 {
+    (dv * 100.0).round() as u32
+}
+
 /// Every job of the reproduction, in a fixed order.
-pub fn jobs(options: &ReproduceOptions) -> Vec<Job> {
+///
+/// # Errors
+/// [`Error::InvalidOption`] ([`ReproduceOptions::check`]).
+pub fn jobs(options: &ReproduceOptions) -> Result<Vec<Job<ReproduceKey>>, Error> {
+    options.check()?;
     let episodes = options.episodes;
-    let eval_every = Some((episodes / options.evaluations.max(1)).max(1));
+    let eval_every = Some((episodes / options.evaluations).max(1));
     let mut jobs = Vec::new();
-    let kc = |id: &str, case: &'static str, scenario: Scenario, record: bool| Job {
-        id: id.to_owned(),
-        case,
-        scenario,
-        method: Method::KnowledgeControl,
-        config: None,
-        seed: 0,
-        episodes: 0,
-        eval_every: None,
-        record,
-    };
-    let learn =
-        |id: String, case: &'static str, scenario: Scenario, method, config, seed, record| Job {
-            id,
-            case,
+    let kc = |key, scenario, record| Job {
+        key,
+        spec: RunSpec::new(
             scenario,
-            method,
-            config: Some(config),
-            seed,
-            episodes,
-            eval_every,
-            record,
-        };
-    let configs = [ConfigName::Paper, ConfigName::Default];
-    let learning_methods = [
-        Method::SkFacl,
-        Method::Facl(FaclBase::LineOfSight),
-        Method::Facl(FaclBase::Absolute),
-    ];
+            Method::KnowledgeControl,
+            LearningConfig::paper(),
+            0,
+        )
+        .with_record(record),
+    };
+    let learn = |key, scenario, method, config: ConfigName, seed, record| Job {
+        key,
+        spec: RunSpec::new(scenario, method, config.config(), seed)
+            .trained(episodes, eval_every)
+            .with_record(record),
+    };
 
     // Case 1 (Figs. 9, 10): knowledge control without and with the speed error.
-    jobs.push(kc("case1-kc-dv0", "case1", Scenario::case1(), true));
-    jobs.push(kc(
-        "case1-kc-dv30",
-        "case1",
-        Scenario::case1().with_speed_error(DvReading::Actuation, 0.3),
-        true,
-    ));
+    for speed_error in [false, true] {
+        let scenario = if speed_error {
+            Scenario::case1().with_speed_error(DvReading::Actuation, 0.3)
+        } else {
+            Scenario::case1()
+        };
+        jobs.push(kc(ReproduceKey::Case1Kc { speed_error }, scenario, true));
+    }
 
-    // Case 2 (Figs. 11-15), with every Delta v reading side by side.
-    for reading in [
-        DvReading::Actuation,
-        DvReading::EstimateOwn,
-        DvReading::EstimateEvader,
-    ] {
+    // Case 2 (Figs. 11-15), with every Delta v reading side by side; the learning
+    // methods and seeds in full under the actuation reading, SK-FACL on one seed
+    // under the others.
+    for reading in READINGS {
         let scenario = Scenario::case2().with_speed_error(reading, 0.3);
-        let tag = reading_tag(reading);
         jobs.push(kc(
-            &format!("case2-{tag}-kc"),
-            "case2",
+            ReproduceKey::Case2Kc { reading },
             scenario.clone(),
             true,
         ));
-        for config in configs {
-            let methods: &[Method] = if reading == DvReading::Actuation {
-                &learning_methods
-            } else {
-                &[Method::SkFacl]
-            };
+        let (methods, seeds): (&[Method], usize) = if reading == DvReading::Actuation {
+            (&LEARNING_METHODS, options.seeds)
+        } else {
+            (&[Method::SkFacl], 1)
+        };
+        for config in ConfigName::ALL {
             for &method in methods {
-                let seeds = if reading == DvReading::Actuation {
-                    options.seeds
-                } else {
-                    1
-                };
                 for seed in 0..seeds as u64 {
-                    let id = format!("case2-{tag}-{}-{}-s{seed}", method.name(), config.name());
+                    let key = ReproduceKey::Case2 {
+                        reading,
+                        method,
+                        config,
+                        seed,
+                    };
                     jobs.push(learn(
-                        id,
-                        "case2",
+                        key,
                         scenario.clone(),
                         method,
                         config,
@@ -383,12 +576,11 @@ pub fn jobs(options: &ReproduceOptions) -> Vec<Job> {
     }
 
     // Case 3 (Fig. 16): the smart evader.
-    jobs.push(kc("case3-kc", "case3", Scenario::case3(), true));
-    for config in configs {
-        let id = format!("case3-sk-facl-{}-s0", config.name());
+    jobs.push(kc(ReproduceKey::Case3Kc, Scenario::case3(), true));
+    for config in ConfigName::ALL {
+        let key = ReproduceKey::Case3 { config, seed: 0 };
         jobs.push(learn(
-            id,
-            "case3",
+            key,
             Scenario::case3(),
             Method::SkFacl,
             config,
@@ -407,28 +599,19 @@ pub fn jobs(options: &ReproduceOptions) -> Vec<Job> {
         );
         for dv in SWEEP_DV {
             let scenario = start.clone().with_speed_error(DvReading::Actuation, dv);
-            jobs.push(kc(
-                &format!("fig17-kc-dv{:02}-s{seed}", (dv * 100.0).round()),
-                "fig17",
-                scenario,
-                false,
-            ));
-        }
-        for config in configs {
-            let scenario = start.clone().with_speed_error(DvReading::Actuation, 0.3);
-            let id = format!("fig17-sk-facl-{}-dv30-s{seed}", config.name());
-            jobs.push(learn(
-                id,
-                "fig17",
-                scenario,
-                Method::SkFacl,
-                config,
+            let key = ReproduceKey::Fig17Kc {
+                dv_percent: percent(dv),
                 seed,
-                false,
-            ));
+            };
+            jobs.push(kc(key, scenario, false));
+        }
+        for config in ConfigName::ALL {
+            let scenario = start.clone().with_speed_error(DvReading::Actuation, 0.3);
+            let key = ReproduceKey::Fig17SkFacl { config, seed };
+            jobs.push(learn(key, scenario, Method::SkFacl, config, seed, false));
         }
     }
-    jobs
+    Ok(jobs)
 }
 
 fn reading_tag(reading: DvReading) -> &'static str {
@@ -439,16 +622,8 @@ fn reading_tag(reading: DvReading) -> &'static str {
     }
 }
 
-/// Total training episodes of a job list (for a progress bar).
-pub fn total_episodes(jobs: &[Job]) -> u64 {
-    jobs.iter()
-        .filter(|j| j.method.learns())
-        .map(|j| j.episodes as u64)
-        .sum()
-}
-
 /// Everything a reproduction wrote.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Reproduction {
     /// Episodes per learning run.
     pub episodes: usize,
@@ -465,12 +640,12 @@ pub struct Reproduction {
 }
 
 /// One number the paper reports, and ours.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Comparison {
     /// What is compared.
     pub quantity: String,
     /// Where the paper reports it.
-    pub source: &'static str,
+    pub source: String,
     /// The paper's value.
     pub paper: f64,
     /// Ours, sampled at the step instants (mean over seeds where there are several).
@@ -483,44 +658,61 @@ pub struct Comparison {
     pub reading: String,
 }
 
-/// Runs every job (in parallel) and writes the results under `options.out`.
-///
-/// # Errors
-/// The first failing run, or a file that cannot be written.
-pub fn reproduce(
-    options: &ReproduceOptions,
-    progress: &(dyn Fn(u64) + Sync),
-) -> Result<Reproduction, Error> {
-    std::fs::create_dir_all(&options.out).map_err(|source| Error::Io {
-        path: options.out.clone(),
-        source,
-    })?;
-    let jobs = jobs(options);
-    let runs = jobs
-        .par_iter()
-        .map(|job| run_job(job, progress))
-        .collect::<Result<Vec<_>, _>>()?;
-    let comparison = compare(&runs);
-    let mut repro = Reproduction {
-        episodes: options.episodes,
-        seeds: options.seeds,
-        sweep_seeds: options.sweep_seeds,
-        runs,
-        comparison,
-        files: Vec::new(),
-    };
-    let mut files = write_figures(&repro, &options.out)?;
-    files.extend(write_tables(&repro, &options.out)?);
-    files.push("summary.md".into());
-    files.push("summary.json".into());
-    repro.files = files;
-    let json = serde_json::to_vec_pretty(&repro).map_err(Error::Json)?;
-    write_file(&options.out.join("summary.json"), &json)?;
-    write_file(
-        &options.out.join("summary.md"),
-        summary_markdown(&repro).as_bytes(),
-    )?;
-    Ok(repro)
+impl Sweep for ReproduceOptions {
+    type Key = ReproduceKey;
+    type Output = Reproduction;
+
+    fn jobs(&self) -> Result<Vec<Job<ReproduceKey>>, Error> {
+        jobs(self)
+    }
+
+    /// Writes `summary.json`, `summary.md`, `runs.csv`, `learning_curves.csv`, the
+    /// trajectories and the figures.
+    fn assemble(
+        &self,
+        jobs: &[Job<ReproduceKey>],
+        rows: Vec<RunRecord>,
+        out: &Path,
+    ) -> Result<Reproduction, Error> {
+        std::fs::create_dir_all(out).map_err(|source| Error::Io {
+            path: out.to_owned(),
+            source,
+        })?;
+        let runs = jobs
+            .iter()
+            .zip(rows)
+            .map(|(job, row)| {
+                if row.result.key != job.key {
+                    return Err(Error::MissingRun {
+                        id: job.key.to_string(),
+                        reason: "its row is another run's",
+                    });
+                }
+                Ok(RunResult {
+                    trajectory: row.trajectory,
+                    ..row.result
+                })
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        let comparison = compare(&runs)?;
+        let mut repro = Reproduction {
+            episodes: self.episodes,
+            seeds: self.seeds,
+            sweep_seeds: self.sweep_seeds,
+            runs,
+            comparison,
+            files: Vec::new(),
+        };
+        let mut files = write_figures(&repro, out)?;
+        files.extend(write_tables(&repro, out)?);
+        files.push("summary.md".into());
+        files.push("summary.json".into());
+        repro.files = files;
+        let json = serde_json::to_vec_pretty(&repro).map_err(Error::Json)?;
+        write_file(&out.join("summary.json"), &json)?;
+        write_file(&out.join("summary.md"), summary_markdown(&repro).as_bytes())?;
+        Ok(repro)
+    }
 }
 
 fn write_file(path: &Path, bytes: &[u8]) -> Result<(), Error> {
@@ -530,8 +722,42 @@ fn write_file(path: &Path, bytes: &[u8]) -> Result<(), Error> {
     })
 }
 
-fn find<'a>(runs: &'a [RunResult], id: &str) -> Option<&'a RunResult> {
-    runs.iter().find(|r| r.id == id)
+/// The run `key`, which the summary needs.
+fn need(runs: &[RunResult], key: ReproduceKey) -> Result<&RunResult, Error> {
+    runs.iter()
+        .find(|r| r.key == key)
+        .ok_or_else(|| Error::MissingRun {
+            id: key.to_string(),
+            reason: "the summary needs it, but the sweep has no such run",
+        })
+}
+
+/// The runs that `select` picks (at least one), `what` naming them for the error.
+fn select<'a>(
+    runs: &'a [RunResult],
+    what: &str,
+    select: impl Fn(ReproduceKey) -> bool,
+) -> Result<Vec<&'a RunResult>, Error> {
+    let chosen: Vec<&RunResult> = runs.iter().filter(|r| select(r.key)).collect();
+    if chosen.is_empty() {
+        return Err(Error::MissingRun {
+            id: what.to_owned(),
+            reason: "the summary needs these runs, but the sweep has none",
+        });
+    }
+    Ok(chosen)
+}
+
+/// The seed of a key (0 for the runs without one): with it, "every seed of this
+/// run" is an equality of keys.
+fn seed_of(key: ReproduceKey) -> u64 {
+    match key {
+        ReproduceKey::Case2 { seed, .. }
+        | ReproduceKey::Case3 { seed, .. }
+        | ReproduceKey::Fig17Kc { seed, .. }
+        | ReproduceKey::Fig17SkFacl { seed, .. } => seed,
+        ReproduceKey::Case1Kc { .. } | ReproduceKey::Case2Kc { .. } | ReproduceKey::Case3Kc => 0,
+    }
 }
 
 fn mean_range(values: &[f64]) -> (f64, (f64, f64)) {
@@ -541,149 +767,173 @@ fn mean_range(values: &[f64]) -> (f64, (f64, f64)) {
     (mean, (lo, hi))
 }
 
-/// The paper's numbers (section 5) next to ours.
-pub fn compare(runs: &[RunResult]) -> Vec<Comparison> {
+/// Minimum distance of `pursuer` in `run`, sampled and exact; a run with fewer
+/// pursuers than the paper's quantity has is an error.
+fn distance(run: &RunResult, pursuer: usize) -> Result<(f64, f64), Error> {
+    run.pursuers
+        .get(pursuer)
+        .map(|p| (p.min_distance, p.min_distance_exact))
+        .ok_or_else(|| Error::MissingRun {
+            id: run.key.to_string(),
+            reason: "it has fewer pursuers than the paper's quantity",
+        })
+}
+
+/// The label of a method in the comparison's quantities.
+fn method_label(method: Method) -> &'static str {
+    match method {
+        Method::KnowledgeControl => "KC",
+        Method::SkFacl => "SK-FACL",
+        Method::Facl(FaclBase::LineOfSight) => "FACL (line-of-sight base)",
+        Method::Facl(FaclBase::Absolute) => "FACL (absolute base)",
+    }
+}
+
+/// `(mean; paper range 34.0-74.4)`, or nothing.
+fn paper_range(value: &PaperValue) -> String {
+    value.range.map_or(String::new(), |(lo, hi)| {
+        format!(" (mean; paper range {lo:.1}-{hi:.1})")
+    })
+}
+
+/// The paper's numbers ([`PAPER_VALUES`]) next to ours, in the table's order;
+/// Case 2 and Fig. 17's SK-FACL once per configuration.
+///
+/// # Errors
+/// [`Error::MissingRun`] for a paper value without runs to compare with.
+pub fn compare(runs: &[RunResult]) -> Result<Vec<Comparison>, Error> {
     let mut out = Vec::new();
-    let mut single = |quantity: &str,
-                      source: &'static str,
-                      paper: f64,
-                      id: &str,
-                      pursuer: usize,
-                      reading: &str| {
-        if let Some(r) = find(runs, id) {
-            out.push(Comparison {
-                quantity: quantity.to_owned(),
-                source,
-                paper,
-                ours: r.pursuers[pursuer].min_distance,
-                ours_exact: r.pursuers[pursuer].min_distance_exact,
-                ours_range: None,
-                reading: reading.to_owned(),
-            });
-        }
-    };
-    single(
-        "Case 1, KC, no error: min distance P0",
-        "Fig. 9d",
-        12.4,
-        "case1-kc-dv0",
-        0,
-        "dv = 0",
-    );
-    single(
-        "Case 1, KC, no error: min distance P1",
-        "Fig. 9d",
-        23.0,
-        "case1-kc-dv0",
-        1,
-        "dv = 0",
-    );
-    single(
-        "Case 1, KC, dv = 30 %: min distance P0",
-        "Fig. 10d",
-        155.6,
-        "case1-kc-dv30",
-        0,
-        "actuation",
-    );
-    single(
-        "Case 1, KC, dv = 30 %: min distance P1",
-        "Fig. 10d",
-        112.7,
-        "case1-kc-dv30",
-        1,
-        "actuation",
-    );
-    let mut seeded = |quantity: String,
-                      source: &'static str,
-                      paper: f64,
-                      prefix: &str,
-                      pursuer: usize,
-                      reading: &str| {
-        let chosen: Vec<&RunResult> = runs.iter().filter(|r| r.id.starts_with(prefix)).collect();
-        if chosen.is_empty() {
-            return;
-        }
-        let sampled: Vec<f64> = chosen
+    let mut push = |value: &PaperValue,
+                    quantity: String,
+                    chosen: &[&RunResult],
+                    pursuer: usize,
+                    reading: String|
+     -> Result<(), Error> {
+        let distances = chosen
             .iter()
-            .map(|r| r.pursuers[pursuer].min_distance)
-            .collect();
-        let exact: Vec<f64> = chosen
-            .iter()
-            .map(|r| r.pursuers[pursuer].min_distance_exact)
-            .collect();
-        let (mean, range) = mean_range(&sampled);
+            .map(|r| distance(r, pursuer))
+            .collect::<Result<Vec<_>, _>>()?;
+        let sampled: Vec<f64> = distances.iter().map(|d| d.0).collect();
+        let exact: Vec<f64> = distances.iter().map(|d| d.1).collect();
+        let (ours, range) = mean_range(&sampled);
         out.push(Comparison {
             quantity,
-            source,
-            paper,
-            ours: mean,
+            source: value.source.to_owned(),
+            paper: value.value,
+            ours,
             ours_exact: mean_range(&exact).0,
             ours_range: (chosen.len() > 1).then_some(range),
-            reading: reading.to_owned(),
+            reading,
         });
+        Ok(())
     };
-    for config in [ConfigName::Paper, ConfigName::Default] {
-        let c = config.name();
-        for (pursuer, sk, facl) in [(0, 23.0, 285.1), (1, 34.5, 123.3)] {
-            seeded(
-                format!("Case 2, SK-FACL after training: min distance P{pursuer}"),
-                "Fig. 15 / text",
-                sk,
-                &format!("case2-actuation-sk-facl-{c}-"),
+    for value in &PAPER_VALUES {
+        if let Measured::Case1Kc {
+            speed_error,
+            pursuer,
+        } = value.measured
+        {
+            let run = need(runs, ReproduceKey::Case1Kc { speed_error })?;
+            let (setting, reading) = if speed_error {
+                ("dv = 30 %", "actuation")
+            } else {
+                ("no error", "dv = 0")
+            };
+            push(
+                value,
+                format!("Case 1, KC, {setting}: min distance P{pursuer}"),
+                &[run],
                 pursuer,
-                &format!("actuation, {c} config"),
-            );
-            seeded(
-                format!(
-                    "Case 2, FACL (line-of-sight base) after training: min distance P{pursuer}"
-                ),
-                "Fig. 15 / text",
-                facl,
-                &format!("case2-actuation-facl-los-{c}-"),
-                pursuer,
-                &format!("actuation, {c} config"),
-            );
-            seeded(
-                format!("Case 2, FACL (absolute base) after training: min distance P{pursuer}"),
-                "Fig. 15 / text",
-                facl,
-                &format!("case2-actuation-facl-abs-{c}-"),
-                pursuer,
-                &format!("actuation, {c} config"),
-            );
+                reading.to_owned(),
+            )?;
         }
     }
-    seeded(
-        "Fig. 17, KC, dv = 0: min distance P1 (mean; paper range 34.0-74.4)".into(),
-        "Fig. 17",
-        34.0,
-        "fig17-kc-dv00-",
-        1,
-        "perturbed starts",
-    );
-    seeded(
-        "Fig. 17, KC, dv = 30 %: min distance P1 (mean; paper range 220.6-256.0)".into(),
-        "Fig. 17",
-        220.6,
-        "fig17-kc-dv30-",
-        1,
-        "actuation, perturbed starts",
-    );
-    for config in [ConfigName::Paper, ConfigName::Default] {
+    for config in ConfigName::ALL {
         let c = config.name();
-        seeded(
-            format!(
-                "Fig. 17, SK-FACL, dv = 30 %: min distance P1 (mean; paper range 1.1-63.7), {c} config"
-            ),
-            "Fig. 17",
-            31.8,
-            &format!("fig17-sk-facl-{c}-dv30-"),
-            1,
-            &format!("actuation, perturbed starts, {c} config"),
-        );
+        for value in &PAPER_VALUES {
+            let Measured::Case2Trained { method, pursuer } = value.measured else {
+                continue;
+            };
+            for &ours in method.ours() {
+                let what = format!("case2-actuation-{}-{c}-s*", ours.name());
+                let chosen = select(runs, &what, |k| {
+                    k == ReproduceKey::Case2 {
+                        reading: DvReading::Actuation,
+                        method: ours,
+                        config,
+                        seed: seed_of(k),
+                    }
+                })?;
+                push(
+                    value,
+                    format!(
+                        "Case 2, {} after training: min distance P{pursuer}",
+                        method_label(ours)
+                    ),
+                    &chosen,
+                    pursuer,
+                    format!("actuation, {c} config"),
+                )?;
+            }
+        }
     }
-    out
+    for value in &PAPER_VALUES {
+        let Measured::Fig17Kc {
+            speed_error,
+            pursuer,
+        } = value.measured
+        else {
+            continue;
+        };
+        let dv = if speed_error { 30 } else { 0 };
+        let chosen = select(runs, &format!("fig17-kc-dv{dv:02}-s*"), |k| {
+            k == ReproduceKey::Fig17Kc {
+                dv_percent: dv,
+                seed: seed_of(k),
+            }
+        })?;
+        let (setting, reading) = if speed_error {
+            ("dv = 30 %", "actuation, perturbed starts")
+        } else {
+            ("dv = 0", "perturbed starts")
+        };
+        push(
+            value,
+            format!(
+                "Fig. 17, KC, {setting}: min distance P{pursuer}{}",
+                paper_range(value)
+            ),
+            &chosen,
+            pursuer,
+            reading.to_owned(),
+        )?;
+    }
+    for config in ConfigName::ALL {
+        let c = config.name();
+        for value in &PAPER_VALUES {
+            let Measured::Fig17SkFacl { pursuer } = value.measured else {
+                continue;
+            };
+            let what = format!("fig17-sk-facl-{c}-dv30-s*");
+            let chosen = select(runs, &what, |k| {
+                k == ReproduceKey::Fig17SkFacl {
+                    config,
+                    seed: seed_of(k),
+                }
+            })?;
+            push(
+                value,
+                format!(
+                    "Fig. 17, SK-FACL, dv = 30 %: min distance P{pursuer}{}, {c} config",
+                    paper_range(value)
+                ),
+                &chosen,
+                pursuer,
+                format!("actuation, perturbed starts, {c} config"),
+            )?;
+        }
+    }
+    Ok(out)
 }
 
 fn tracks(t: &Trajectory, evader_events: &[(usize, String)]) -> Vec<AgentTrack> {
@@ -713,6 +963,89 @@ fn stage_ends(t: &Trajectory) -> Vec<usize> {
     (1..=4).map(|k| last * k / 4).collect()
 }
 
+/// The trajectory figures: file stem, run and title.
+fn trajectory_figures() -> [(&'static str, ReproduceKey, &'static str); 12] {
+    use ConfigName::{Default, Paper};
+    let case2 = |method, config| ReproduceKey::Case2 {
+        reading: DvReading::Actuation,
+        method,
+        config,
+        seed: 0,
+    };
+    let los = Method::Facl(FaclBase::LineOfSight);
+    let abs = Method::Facl(FaclBase::Absolute);
+    [
+        (
+            "fig09_case1_kc_dv0",
+            ReproduceKey::Case1Kc { speed_error: false },
+            "Fig. 9: knowledge control, no speed error",
+        ),
+        (
+            "fig10_case1_kc_dv30",
+            ReproduceKey::Case1Kc { speed_error: true },
+            "Fig. 10: knowledge control, dv = 30 %",
+        ),
+        (
+            "fig11_case2_kc",
+            ReproduceKey::Case2Kc {
+                reading: DvReading::Actuation,
+            },
+            "Fig. 11: knowledge control, dv = 30 %",
+        ),
+        (
+            "fig12_case2_sk_facl_paper",
+            case2(Method::SkFacl, Paper),
+            "Fig. 12: SK-FACL (paper config), dv = 30 %",
+        ),
+        (
+            "fig12_case2_sk_facl_default",
+            case2(Method::SkFacl, Default),
+            "Fig. 12: SK-FACL (default config), dv = 30 %",
+        ),
+        (
+            "fig13_case2_facl_los_paper",
+            case2(los, Paper),
+            "Fig. 13: FACL, line-of-sight base (paper config)",
+        ),
+        (
+            "fig13_case2_facl_los_default",
+            case2(los, Default),
+            "Fig. 13: FACL, line-of-sight base (default config)",
+        ),
+        (
+            "fig13_case2_facl_abs_paper",
+            case2(abs, Paper),
+            "Fig. 13: FACL, absolute base (paper config)",
+        ),
+        (
+            "fig14_case2_sk_facl_default",
+            case2(Method::SkFacl, Default),
+            "Fig. 14: SK-FACL (default config), stages of Fig. 13",
+        ),
+        (
+            "fig16_case3_kc",
+            ReproduceKey::Case3Kc,
+            "Fig. 16 (reference): knowledge control, smart evader",
+        ),
+        (
+            "fig16_case3_sk_facl_paper",
+            ReproduceKey::Case3 {
+                config: Paper,
+                seed: 0,
+            },
+            "Fig. 16: SK-FACL (paper config), smart evader",
+        ),
+        (
+            "fig16_case3_sk_facl_default",
+            ReproduceKey::Case3 {
+                config: Default,
+                seed: 0,
+            },
+            "Fig. 16: SK-FACL (default config), smart evader",
+        ),
+    ]
+}
+
 fn write_figures(repro: &Reproduction, out: &Path) -> Result<Vec<String>, Error> {
     let dir = out.join("figures");
     std::fs::create_dir_all(&dir).map_err(|source| Error::Io {
@@ -726,72 +1059,14 @@ fn write_figures(repro: &Reproduction, out: &Path) -> Result<Vec<String>, Error>
         files.push(format!("figures/{stem}.png"));
         Ok(())
     };
-    let traj_figures: [(&str, &str, &str); 12] = [
-        (
-            "fig09_case1_kc_dv0",
-            "case1-kc-dv0",
-            "Fig. 9: knowledge control, no speed error",
-        ),
-        (
-            "fig10_case1_kc_dv30",
-            "case1-kc-dv30",
-            "Fig. 10: knowledge control, dv = 30 %",
-        ),
-        (
-            "fig11_case2_kc",
-            "case2-actuation-kc",
-            "Fig. 11: knowledge control, dv = 30 %",
-        ),
-        (
-            "fig12_case2_sk_facl_paper",
-            "case2-actuation-sk-facl-paper-s0",
-            "Fig. 12: SK-FACL (paper config), dv = 30 %",
-        ),
-        (
-            "fig12_case2_sk_facl_default",
-            "case2-actuation-sk-facl-default-s0",
-            "Fig. 12: SK-FACL (default config), dv = 30 %",
-        ),
-        (
-            "fig13_case2_facl_los_paper",
-            "case2-actuation-facl-los-paper-s0",
-            "Fig. 13: FACL, line-of-sight base (paper config)",
-        ),
-        (
-            "fig13_case2_facl_los_default",
-            "case2-actuation-facl-los-default-s0",
-            "Fig. 13: FACL, line-of-sight base (default config)",
-        ),
-        (
-            "fig13_case2_facl_abs_paper",
-            "case2-actuation-facl-abs-paper-s0",
-            "Fig. 13: FACL, absolute base (paper config)",
-        ),
-        (
-            "fig14_case2_sk_facl_default",
-            "case2-actuation-sk-facl-default-s0",
-            "Fig. 14: SK-FACL (default config), stages of Fig. 13",
-        ),
-        (
-            "fig16_case3_kc",
-            "case3-kc",
-            "Fig. 16 (reference): knowledge control, smart evader",
-        ),
-        (
-            "fig16_case3_sk_facl_paper",
-            "case3-sk-facl-paper-s0",
-            "Fig. 16: SK-FACL (paper config), smart evader",
-        ),
-        (
-            "fig16_case3_sk_facl_default",
-            "case3-sk-facl-default-s0",
-            "Fig. 16: SK-FACL (default config), smart evader",
-        ),
-    ];
-    for (stem, id, title) in traj_figures {
-        let Some(t) = find(&repro.runs, id).and_then(|r| r.trajectory.as_ref()) else {
-            continue;
-        };
+    for (stem, key, title) in trajectory_figures() {
+        let t = need(&repro.runs, key)?
+            .trajectory
+            .as_ref()
+            .ok_or(Error::MissingRun {
+                id: key.to_string(),
+                reason: "its figure needs its trajectory, which it did not record",
+            })?;
         let events: Vec<(usize, String)> = t
             .evader_turn_times()
             .iter()
@@ -810,32 +1085,42 @@ fn write_figures(repro: &Reproduction, out: &Path) -> Result<Vec<String>, Error>
         )?;
     }
     // Fig. 15: learning curves (greedy evaluations), one figure per configuration.
-    for config in [ConfigName::Paper, ConfigName::Default] {
+    let kc = need(
+        &repro.runs,
+        ReproduceKey::Case2Kc {
+            reading: DvReading::Actuation,
+        },
+    )?;
+    for config in ConfigName::ALL {
         let mut curves = Vec::new();
-        for (k, method) in ["sk-facl", "facl-los", "facl-abs"].iter().enumerate() {
-            let id = format!("case2-actuation-{method}-{}-s0", config.name());
-            let Some(r) = find(&repro.runs, &id) else {
-                continue;
+        for (k, &method) in LEARNING_METHODS.iter().enumerate() {
+            let key = ReproduceKey::Case2 {
+                reading: DvReading::Actuation,
+                method,
+                config,
+                seed: 0,
             };
+            let r = need(&repro.runs, key)?;
             for pursuer in 0..r.pursuers.len() {
                 let points = r
                     .evaluations
                     .iter()
-                    .map(|e| (e.episode as f64, e.min_distance[pursuer].max(1e-3)))
+                    .filter_map(|e| {
+                        let d = e.min_distance.get(pursuer)?;
+                        Some((e.episode as f64, d.max(1e-3)))
+                    })
                     .collect();
                 curves.push(Series::line(
-                    format!("{method} P{pursuer}"),
+                    format!("{} P{pursuer}", method.name()),
                     points,
                     1 + 2 * k + pursuer,
                 ));
             }
         }
-        if let Some(kc) = find(&repro.runs, "case2-actuation-kc") {
-            for pursuer in 0..kc.pursuers.len() {
-                let y = kc.pursuers[pursuer].min_distance.max(1e-3);
-                let points = vec![(0.0, y), (repro.episodes as f64, y)];
-                curves.push(Series::line(format!("KC P{pursuer}"), points, 7 + pursuer));
-            }
+        for (pursuer, p) in kc.pursuers.iter().enumerate() {
+            let y = p.min_distance.max(1e-3);
+            let points = vec![(0.0, y), (repro.episodes as f64, y)];
+            curves.push(Series::line(format!("KC P{pursuer}"), points, 7 + pursuer));
         }
         let stem = format!("fig15_learning_curves_{}", config.name());
         let title = format!(
@@ -845,20 +1130,22 @@ fn write_figures(repro: &Reproduction, out: &Path) -> Result<Vec<String>, Error>
         emit(&stem, learning_curves(&title, &curves))?;
     }
     // Fig. 17: P1's minimum distance against Delta v.
+    let p1 = |runs: &[&RunResult]| {
+        runs.iter()
+            .map(|r| distance(r, 1).map(|d| d.0))
+            .collect::<Result<Vec<f64>, Error>>()
+    };
     let mut kc_points = Vec::new();
     let mut kc_ranges = Vec::new();
     for dv in SWEEP_DV {
-        let prefix = format!("fig17-kc-dv{:02}-", (dv * 100.0).round());
-        let values: Vec<f64> = repro
-            .runs
-            .iter()
-            .filter(|r| r.id.starts_with(&prefix))
-            .map(|r| r.pursuers[1].min_distance)
-            .collect();
-        if values.is_empty() {
-            continue;
-        }
-        let (mean, (lo, hi)) = mean_range(&values);
+        let pct = percent(dv);
+        let chosen = select(&repro.runs, &format!("fig17-kc-dv{pct:02}-s*"), |k| {
+            k == ReproduceKey::Fig17Kc {
+                dv_percent: pct,
+                seed: seed_of(k),
+            }
+        })?;
+        let (mean, (lo, hi)) = mean_range(&p1(&chosen)?);
         kc_points.push((dv * 100.0, mean));
         kc_ranges.push((dv * 100.0, lo, hi));
     }
@@ -867,18 +1154,15 @@ fn write_figures(repro: &Reproduction, out: &Path) -> Result<Vec<String>, Error>
             .with_marker(Marker::Circle)
             .with_ranges(kc_ranges),
     ];
-    for (k, config) in [ConfigName::Paper, ConfigName::Default].iter().enumerate() {
-        let prefix = format!("fig17-sk-facl-{}-dv30-", config.name());
-        let values: Vec<f64> = repro
-            .runs
-            .iter()
-            .filter(|r| r.id.starts_with(&prefix))
-            .map(|r| r.pursuers[1].min_distance)
-            .collect();
-        if values.is_empty() {
-            continue;
-        }
-        let (mean, (lo, hi)) = mean_range(&values);
+    for (k, config) in ConfigName::ALL.into_iter().enumerate() {
+        let what = format!("fig17-sk-facl-{}-dv30-s*", config.name());
+        let chosen = select(&repro.runs, &what, |key| {
+            key == ReproduceKey::Fig17SkFacl {
+                config,
+                seed: seed_of(key),
+            }
+        })?;
+        let (mean, (lo, hi)) = mean_range(&p1(&chosen)?);
         series.push(
             Series::scatter(
                 format!("SK-FACL, {} config", config.name()),
@@ -911,9 +1195,9 @@ fn write_tables(repro: &Reproduction, out: &Path) -> Result<Vec<String>, Error> 
             let _ = writeln!(
                 runs_csv,
                 "{},{},{},{},{},{},{},{},{},{},{},{}",
-                r.id,
-                r.case,
-                r.method,
+                r.key,
+                r.case.name(),
+                r.method.name(),
                 r.config.map_or("", |c| c.name()),
                 reading_tag(r.reading),
                 r.dv,
@@ -934,7 +1218,7 @@ fn write_tables(repro: &Reproduction, out: &Path) -> Result<Vec<String>, Error> 
     for r in &repro.runs {
         for e in &r.evaluations {
             for (i, (d, x)) in e.min_distance.iter().zip(&e.min_distance_exact).enumerate() {
-                let _ = writeln!(curves, "{},{},{},{},{}", r.id, e.episode, i, d, x);
+                let _ = writeln!(curves, "{},{},{},{},{}", r.key, e.episode, i, d, x);
             }
         }
     }
@@ -949,10 +1233,10 @@ fn write_tables(repro: &Reproduction, out: &Path) -> Result<Vec<String>, Error> 
     for r in &repro.runs {
         if let Some(t) = &r.trajectory {
             write_file(
-                &dir.join(format!("{}.csv", r.id)),
+                &dir.join(format!("{}.csv", r.key)),
                 trajectory_csv(t).as_bytes(),
             )?;
-            files.push(format!("trajectories/{}.csv", r.id));
+            files.push(format!("trajectories/{}.csv", r.key));
         }
     }
     Ok(files)
@@ -1020,8 +1304,8 @@ fn summary_markdown(repro: &Reproduction) -> String {
         let _ = writeln!(
             s,
             "| {} | {} | {} | {} | {:.2} | {} | {} | {} | {} |",
-            r.id,
-            r.method,
+            r.key,
+            r.method.name(),
             r.config.map_or("—", |c| c.name()),
             reading_tag(r.reading),
             r.dv,
@@ -1036,4 +1320,146 @@ fn summary_markdown(repro: &Reproduction) -> String {
         let _ = writeln!(s, "- `{f}`");
     }
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_key_reads_back_from_its_id_and_ids_are_unique() {
+        for options in [ReproduceOptions::full(), ReproduceOptions::quick()] {
+            let jobs = jobs(&options).unwrap();
+            let mut ids: Vec<String> = jobs.iter().map(|j| j.key.to_string()).collect();
+            for (job, id) in jobs.iter().zip(&ids) {
+                assert_eq!(id.parse::<ReproduceKey>(), Ok(job.key), "{id}");
+            }
+            ids.sort();
+            ids.dedup();
+            assert_eq!(ids.len(), jobs.len());
+        }
+        // The ids of the committed summaries.
+        assert_eq!(
+            ReproduceKey::Case2 {
+                reading: DvReading::EstimateOwn,
+                method: Method::SkFacl,
+                config: ConfigName::Default,
+                seed: 0
+            }
+            .to_string(),
+            "case2-estimate-own-sk-facl-default-s0"
+        );
+        assert_eq!(
+            ReproduceKey::Fig17Kc {
+                dv_percent: 5,
+                seed: 2
+            }
+            .to_string(),
+            "fig17-kc-dv05-s2"
+        );
+        for bad in [
+            "case2-actuation-kc-s0",
+            "fig17-kc-dv5-s2",
+            "case2-actuation-sk-facl-paper-s01",
+            "case2-actuation-kc-facl-paper-s0",
+            "",
+        ] {
+            assert!(bad.parse::<ReproduceKey>().is_err(), "{bad}");
+        }
+    }
+
+    #[test]
+    fn the_job_list_follows_the_options() {
+        let options = ReproduceOptions {
+            episodes: 10,
+            seeds: 3,
+            sweep_seeds: 2,
+            evaluations: 5,
+        };
+        let jobs = jobs(&options).unwrap();
+        // Case 1: 2; Case 2: 3 KC, 2 configs x 3 methods x 3 seeds under actuation
+        // and 2 configs x 1 under each estimate reading; Case 3: 3; Fig. 17:
+        // 2 starts x (7 KC + 2 SK-FACL).
+        assert_eq!(jobs.len(), 2 + 3 + 18 + 4 + 3 + 18);
+        for job in &jobs {
+            assert_eq!(job.spec.scenario.pursuers.len(), 2);
+            match job.spec.plan.training {
+                Some(t) => {
+                    assert!(job.spec.method.learns());
+                    assert_eq!(
+                        (t.episodes, t.eval_every, t.env_seed),
+                        (10, Some(2), job.spec.seed)
+                    );
+                }
+                None => assert!(!job.spec.method.learns()),
+            }
+        }
+        let mut none = options.clone();
+        none.sweep_seeds = 0;
+        assert!(matches!(
+            super::jobs(&none),
+            Err(Error::InvalidOption {
+                field: "sweep_seeds",
+                ..
+            })
+        ));
+    }
+
+    #[test]
+    fn every_paper_value_is_compared_and_a_missing_run_is_an_error() {
+        // Results for every job without running them: the comparison depends only
+        // on which runs exist and their distances.
+        let options = ReproduceOptions::quick();
+        let runs: Vec<RunResult> = jobs(&options)
+            .unwrap()
+            .iter()
+            .map(|job| RunResult {
+                key: job.key,
+                case: job.key.case(),
+                method: job.spec.method,
+                config: job.key.config(),
+                reading: job.spec.scenario.delta_v.reading,
+                dv: job.spec.scenario.delta_v.fraction,
+                seed: job.spec.seed,
+                episodes: job.spec.plan.episodes(),
+                pursuers: vec![
+                    PursuerResult {
+                        min_distance: 10.0 + job.spec.seed as f64,
+                        min_distance_exact: 1.0,
+                        time_of_min: 0.0,
+                        captured_at: None,
+                    };
+                    2
+                ],
+                evaluations: Vec::new(),
+                curve: Vec::new(),
+                curve_block: 1,
+                trajectory: None,
+            })
+            .collect();
+        let comparison = compare(&runs).unwrap();
+        // Per configuration: Case 2 compares SK-FACL with itself and the paper's
+        // FACL with both bases; Fig. 17's SK-FACL once.
+        let expected: usize = PAPER_VALUES
+            .iter()
+            .map(|v| match v.measured {
+                Measured::Case2Trained { method, .. } => 2 * method.ours().len(),
+                Measured::Fig17SkFacl { .. } => 2,
+                _ => 1,
+            })
+            .sum();
+        assert_eq!(comparison.len(), expected);
+        // Two seeds: the mean of 10 and 11, and their range.
+        let sk = comparison
+            .iter()
+            .find(|c| c.quantity.starts_with("Case 2, SK-FACL") && c.reading.contains("paper"))
+            .unwrap();
+        assert_eq!((sk.ours, sk.ours_range), (10.5, Some((10.0, 11.0))));
+        let without: Vec<RunResult> = runs
+            .iter()
+            .filter(|r| !matches!(r.key, ReproduceKey::Fig17SkFacl { .. }))
+            .cloned()
+            .collect();
+        assert!(matches!(compare(&without), Err(Error::MissingRun { .. })));
+    }
 }

@@ -1,0 +1,489 @@
+//! The sweep commands: `reproduce`, `study`, `tune` and `claims`.
+//!
+//! Each sweep's options are one set of flags ([`ReproduceSweep`], ...). The work a
+//! sweep asks for is checked against the limits before any job is listed.
+
+use super::{
+    Failure, Work, check_output_folder, curve_bytes, evaluation_bytes, evaluations, product,
+    progress_bar, trajectory_bytes, wrote,
+};
+use clap::Args;
+use sk_facl::{FaclBase, Method};
+use skfacl_bench_harness::claims::ClaimsOptions;
+use skfacl_bench_harness::reproduce::ReproduceOptions;
+use skfacl_bench_harness::run::RunSpec;
+use skfacl_bench_harness::study::{StudyOptions, eq25_readings};
+use skfacl_bench_harness::sweep::{self, Sweep};
+use skfacl_bench_harness::tune::{self, AblationOptions, TuneOptions, TuneResult};
+use skfacl_pursuit_game::Scenario;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// Flags of every command that runs a sweep in this process.
+#[derive(Debug, Args)]
+pub(crate) struct RunFlags {
+    /// No progress bar.
+    #[arg(long)]
+    quiet: bool,
+}
+
+/// The runs of `skfacl reproduce`.
+#[derive(Debug, Args)]
+pub(crate) struct ReproduceSweep {
+    /// Fewer episodes and seeds (a first look; what CI runs).
+    #[arg(long)]
+    quick: bool,
+    /// Training episodes per learning run (default: 50000, or 400 with --quick; every
+    /// run together within the limit of 10^10 simulated steps per command).
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+    episodes: Option<u64>,
+    /// Learning seeds per method in Case 2 (default: 3, or 2 with --quick).
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=100))]
+    seeds: Option<u64>,
+}
+
+#[derive(Debug, Args)]
+pub(crate) struct ReproduceArgs {
+    #[command(flatten)]
+    sweep: ReproduceSweep,
+    /// Output directory.
+    #[arg(long, default_value = "results")]
+    out: PathBuf,
+    /// Worker threads (default: all cores). Results do not depend on it.
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=256))]
+    threads: Option<u64>,
+    #[command(flatten)]
+    run: RunFlags,
+}
+
+/// The runs of `skfacl study`.
+#[derive(Debug, Args)]
+pub(crate) struct StudySweep {
+    /// Checkpoints (training episodes) at which the greedy policy is evaluated (every
+    /// run together within the limit of 10^10 simulated steps per command).
+    #[arg(long, value_delimiter = ',', default_value = "1000,5000,10000,50000")]
+    checkpoints: Vec<usize>,
+    /// Learning seeds per reading and method.
+    #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u64).range(1..=100))]
+    seeds: u64,
+}
+
+#[derive(Debug, Args)]
+pub(crate) struct StudyArgs {
+    #[command(flatten)]
+    sweep: StudySweep,
+    /// Output directory (eq25_study.md, eq25_study.csv).
+    #[arg(long, default_value = "results/study")]
+    out: PathBuf,
+    #[command(flatten)]
+    run: RunFlags,
+}
+
+/// The runs of `skfacl tune`.
+#[derive(Debug, Args)]
+pub(crate) struct TuneSweep {
+    /// Random candidates (the paper's and the default configuration are added).
+    #[arg(long, default_value_t = 24)]
+    trials: usize,
+    /// Training episodes per candidate and seed (all of trials x methods x seeds x
+    /// episodes within the limit of 10^10 simulated steps per command).
+    #[arg(long, default_value_t = 3000, value_parser = clap::value_parser!(u64).range(1..))]
+    episodes: u64,
+    /// Seeds per candidate.
+    #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u64).range(1..=100))]
+    seeds: u64,
+    /// Seed of the search.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Run the single-factor ablations around the default instead of the search.
+    #[arg(long)]
+    ablation: bool,
+}
+
+#[derive(Debug, Args)]
+pub(crate) struct TuneArgs {
+    #[command(flatten)]
+    sweep: TuneSweep,
+    /// Output directory (tune.md, tune.csv, tune.json; ablation.md, ablation.json).
+    #[arg(long, default_value = "results/tune")]
+    out: PathBuf,
+    #[command(flatten)]
+    run: RunFlags,
+}
+
+/// The runs of `skfacl claims`.
+#[derive(Debug, Args)]
+pub(crate) struct ClaimsSweep {
+    /// Seeds per method.
+    #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u64).range(1..=100))]
+    seeds: u64,
+    /// Episodes of the convergence check.
+    #[arg(long, default_value_t = 50_000, value_parser = clap::value_parser!(u64).range(1..))]
+    episodes: u64,
+    /// Episodes of the stability check (every check together within the limit of
+    /// 10^10 simulated steps per command).
+    #[arg(long, default_value_t = 200_000, value_parser = clap::value_parser!(u64).range(1..))]
+    long_episodes: u64,
+    /// Greedy evaluation period (must divide both episode counts).
+    #[arg(long, default_value_t = 500, value_parser = clap::value_parser!(u64).range(1..))]
+    eval_every: u64,
+    /// Held-out starts of the generalisation check.
+    #[arg(long, default_value_t = 100)]
+    held_out: usize,
+    /// `tune.json` of `skfacl tune`: each method then uses its best configuration
+    /// from that search (the same budget for every method); otherwise every method
+    /// uses the default configuration.
+    #[arg(long)]
+    tuned: Option<PathBuf>,
+}
+
+#[derive(Debug, Args)]
+pub(crate) struct ClaimsArgs {
+    #[command(flatten)]
+    sweep: ClaimsSweep,
+    /// Output directory (claims.md, claims.json).
+    #[arg(long, default_value = "results/claims")]
+    out: PathBuf,
+    #[command(flatten)]
+    run: RunFlags,
+}
+
+/// The sweep's options from its flags, after the work they ask for is checked.
+enum Options {
+    Reproduce(ReproduceOptions),
+    Study(StudyOptions),
+    Tune(TuneOptions),
+    Ablation(AblationOptions),
+    Claims(Box<ClaimsOptions>),
+}
+
+fn reproduce_options(s: &ReproduceSweep) -> Result<ReproduceOptions, Failure> {
+    let mut options = if s.quick {
+        ReproduceOptions::quick()
+    } else {
+        ReproduceOptions::full()
+    };
+    if let Some(e) = s.episodes {
+        options.episodes = usize::try_from(e)?;
+    }
+    if let Some(seeds) = s.seeds {
+        options.seeds = usize::try_from(seeds)?;
+    }
+    let mut work = Work::default();
+    for job in skfacl_bench_harness::reproduce::jobs(&options)? {
+        work.add_run(&job.spec, true);
+    }
+    work.check(&format!(
+        "--episodes {} with --seeds {}",
+        options.episodes, options.seeds
+    ))?;
+    Ok(options)
+}
+
+fn study_options(s: &StudySweep) -> Result<StudyOptions, Failure> {
+    if s.checkpoints.is_empty() || s.checkpoints.contains(&0) {
+        return Err("--checkpoints: give positive episode counts, e.g. 1000,5000".into());
+    }
+    let episodes = s.checkpoints.iter().copied().max().unwrap_or(0) as u64;
+    let runs = eq25_readings().len() as u64 * 3 * s.seeds;
+    // Each run evaluates at every multiple of the checkpoints' greatest common divisor.
+    let period = s.checkpoints.iter().fold(0, |g, &c| gcd(g, c as u128));
+    let evals = evaluations(u128::from(episodes), Some(period));
+    let case2 = Scenario::case2();
+    let (steps, pursuers) = (case2.num_steps() as u128, case2.pursuers.len());
+    Work {
+        steps: product(&[u128::from(runs), u128::from(episodes) + evals, steps])
+            .saturating_add(steps),
+        bytes: product(&[
+            u128::from(runs),
+            product(&[u128::from(episodes), curve_bytes(pursuers, false)])
+                .saturating_add(product(&[evals, evaluation_bytes(pursuers, false)])),
+        ]),
+    }
+    .check(&format!(
+        "--checkpoints {} with --seeds {}",
+        episodes, s.seeds
+    ))?;
+    Ok(StudyOptions {
+        checkpoints: s.checkpoints.clone(),
+        seeds: usize::try_from(s.seeds)?,
+    })
+}
+
+fn gcd(a: u128, b: u128) -> u128 {
+    if b == 0 { a } else { gcd(b, a % b) }
+}
+
+fn tune_options(s: &TuneSweep) -> Result<Options, Failure> {
+    // Search: every candidate (the trials, the paper's, the default) for three
+    // methods; ablation: one SK-FACL run per ablation. Each over every seed.
+    let (candidates, what) = if s.ablation {
+        (
+            tune::ablations().len() as u128,
+            format!(
+                "--ablation with --seeds {} --episodes {}",
+                s.seeds, s.episodes
+            ),
+        )
+    } else {
+        (
+            3 * (s.trials as u128 + 2),
+            format!(
+                "--trials {} with --seeds {} --episodes {}",
+                s.trials, s.seeds, s.episodes
+            ),
+        )
+    };
+    let case2 = Scenario::case2();
+    let (steps, pursuers) = (case2.num_steps() as u128, case2.pursuers.len());
+    let episodes = u128::from(s.episodes);
+    let evals = evaluations(episodes, Some((episodes / 20).max(1)));
+    let runs = product(&[candidates, u128::from(s.seeds)]);
+    Work {
+        steps: product(&[runs, episodes + evals + 1, steps]),
+        // Each result also becomes a CSV line, a JSON object and a table row.
+        bytes: product(&[
+            runs,
+            product(&[episodes, curve_bytes(pursuers, false)])
+                .saturating_add(product(&[evals, evaluation_bytes(pursuers, false)])),
+        ])
+        .saturating_add(product(&[
+            candidates,
+            std::mem::size_of::<TuneResult>() as u128 + 4096,
+        ])),
+    }
+    .check(&what)?;
+    let (episodes, seeds) = (usize::try_from(s.episodes)?, usize::try_from(s.seeds)?);
+    Ok(if s.ablation {
+        Options::Ablation(AblationOptions {
+            episodes,
+            seeds,
+            scenario: Scenario::case2(),
+        })
+    } else {
+        Options::Tune(TuneOptions {
+            methods: vec![
+                Method::SkFacl,
+                Method::Facl(FaclBase::LineOfSight),
+                Method::Facl(FaclBase::Absolute),
+            ],
+            trials: s.trials,
+            episodes,
+            seeds,
+            seed: s.seed,
+            scenario: Scenario::case2(),
+        })
+    })
+}
+
+fn claims_options(s: &ClaimsSweep) -> Result<ClaimsOptions, Failure> {
+    if !s.episodes.is_multiple_of(s.eval_every) || !s.long_episodes.is_multiple_of(s.eval_every) {
+        return Err(format!(
+            "--eval-every {} must divide --episodes {} and --long-episodes {}",
+            s.eval_every, s.episodes, s.long_episodes
+        )
+        .into());
+    }
+    let case2 = Scenario::case2();
+    let (steps, pursuers) = (case2.num_steps() as u128, case2.pursuers.len());
+    let (episodes, long) = (u128::from(s.episodes), u128::from(s.long_episodes));
+    let every = Some(u128::from(s.eval_every));
+    let (evals, long_evals) = (evaluations(episodes, every), evaluations(long, every));
+    let seeds = u128::from(s.seeds);
+    // Per seed: one long stability run and three runs of --episodes, evaluated
+    // periodically; then three generalisation runs of --episodes, four methods on
+    // --held-out starts, and two knowledge-control references.
+    let trained = product(&[seeds, long + 3 * episodes]).saturating_add(3 * episodes);
+    let evaluated = product(&[seeds, long_evals + 3 * evals]);
+    let held_out = product(&[4, s.held_out as u128]);
+    Work {
+        steps: product(&[
+            trained
+                .saturating_add(evaluated)
+                .saturating_add(held_out)
+                .saturating_add(2),
+            steps,
+        ]),
+        bytes: product(&[trained, curve_bytes(pursuers, false)])
+            .saturating_add(product(&[evaluated, evaluation_bytes(pursuers, true)]))
+            .saturating_add(product(&[held_out, curve_bytes(pursuers, false)])),
+    }
+    .check(&format!(
+        "--episodes {} with --long-episodes {} --seeds {} --eval-every {} --held-out {}",
+        s.episodes, s.long_episodes, s.seeds, s.eval_every, s.held_out
+    ))?;
+    let defaults = ClaimsOptions::full();
+    let (sk_config, facl_los_config, facl_abs_config) = match &s.tuned {
+        None => (
+            defaults.sk_config,
+            defaults.facl_los_config,
+            defaults.facl_abs_config,
+        ),
+        Some(path) => {
+            let text = std::fs::read_to_string(path)
+                .map_err(|e| format!("--tuned: cannot read `{}`: {e}", path.display()))?;
+            let results: Vec<TuneResult> = serde_json::from_str(&text).map_err(|e| {
+                format!(
+                    "--tuned: `{}` is not the tune.json of `skfacl tune`: {e}",
+                    path.display()
+                )
+            })?;
+            let best = |method: Method| {
+                tune::best(&results, method)
+                    .map(|r| r.config)
+                    .ok_or_else(|| {
+                        format!(
+                            "--tuned: `{}` has no result for {}",
+                            path.display(),
+                            method.name()
+                        )
+                    })
+            };
+            (
+                best(Method::SkFacl)?,
+                best(Method::Facl(FaclBase::LineOfSight))?,
+                best(Method::Facl(FaclBase::Absolute))?,
+            )
+        }
+    };
+    Ok(ClaimsOptions {
+        sk_config,
+        facl_los_config,
+        facl_abs_config,
+        seeds: usize::try_from(s.seeds)?,
+        episodes: usize::try_from(s.episodes)?,
+        long_episodes: usize::try_from(s.long_episodes)?,
+        eval_every: usize::try_from(s.eval_every)?,
+        held_out: s.held_out,
+    })
+}
+
+impl Work {
+    /// Adds one run: its episodes, and what it records (a trajectory, the curve,
+    /// the periodic evaluations as JSON when `json`).
+    fn add_run(&mut self, spec: &RunSpec, json: bool) {
+        let steps = spec.scenario.num_steps() as u128;
+        let pursuers = spec.scenario.pursuers.len();
+        let plan = &spec.plan;
+        let (episodes, evals) = plan.training.map_or((0, 0), |t| {
+            let episodes = t.episodes as u128;
+            (
+                episodes,
+                evaluations(episodes, t.eval_every.map(|k| k as u128)),
+            )
+        });
+        self.add(
+            product(&[plan.simulated_episodes(), steps]),
+            product(&[episodes, curve_bytes(pursuers, false)])
+                .saturating_add(product(&[evals, evaluation_bytes(pursuers, json)]))
+                .saturating_add(trajectory_bytes(steps + 1, pursuers, plan.record)),
+        );
+    }
+}
+
+/// What a sweep command does with its options.
+#[derive(Debug, Clone, Copy)]
+enum How {
+    /// Run every job here.
+    Run { quiet: bool },
+}
+
+/// Runs or collects `options` into `out`; returns the output and the seconds taken.
+fn drive<S: Sweep>(
+    options: &S,
+    out: &Path,
+    how: How,
+    what: &str,
+) -> Result<(S::Output, f64), Failure> {
+    let start = Instant::now();
+    let output = match how {
+        How::Run { quiet } => {
+            let total = sweep::total_episodes(&options.jobs()?);
+            let bar = progress_bar(total, quiet, what);
+            let output = sweep::execute(options, out, false, &|n| bar.inc(n))?;
+            bar.finish_and_clear();
+            output
+        }
+    };
+    wrote(out);
+    Ok((output, start.elapsed().as_secs_f64()))
+}
+
+/// Runs or collects a sweep and prints its one-line report.
+fn report(options: &Options, out: &Path, how: How) -> Result<(), Failure> {
+    let line = match options {
+        Options::Reproduce(o) => {
+            let (repro, seconds) = drive(o, out, how, "reproduce")?;
+            format!(
+                "wrote {} files to {} in {seconds:.1} s ({} runs)\n{}\n",
+                repro.files.len(),
+                out.display(),
+                repro.runs.len(),
+                out.join("summary.md").display()
+            )
+        }
+        Options::Study(o) => {
+            let (rows, seconds) = drive(o, out, how, "eq. 25 study")?;
+            format!(
+                "{} rows in {seconds:.1} s: {}\n",
+                rows.len(),
+                out.join("eq25_study.md").display()
+            )
+        }
+        Options::Tune(o) => {
+            let (results, seconds) = drive(o, out, how, "tune")?;
+            format!(
+                "{} results in {seconds:.1} s: {}\n",
+                results.len(),
+                out.join("tune.md").display()
+            )
+        }
+        Options::Ablation(o) => {
+            let (rows, seconds) = drive(o, out, how, "ablation")?;
+            format!(
+                "{} ablations in {seconds:.1} s: {}\n",
+                rows.len(),
+                out.join("ablation.md").display()
+            )
+        }
+        Options::Claims(o) => {
+            let (_, seconds) = drive(o.as_ref(), out, how, "claims")?;
+            format!(
+                "done in {seconds:.1} s: {}\n",
+                out.join("claims.md").display()
+            )
+        }
+    };
+    super::out(&line)
+}
+
+pub(crate) fn run_reproduce(a: &ReproduceArgs) -> Result<(), Failure> {
+    check_output_folder("--out", &a.out)?;
+    let options = Options::Reproduce(reproduce_options(&a.sweep)?);
+    let how = How::Run { quiet: a.run.quiet };
+    match a.threads {
+        Some(t) => rayon::ThreadPoolBuilder::new()
+            .num_threads(usize::try_from(t)?)
+            .build()?
+            .install(|| report(&options, &a.out, how)),
+        None => report(&options, &a.out, how),
+    }
+}
+
+pub(crate) fn run_study(a: &StudyArgs) -> Result<(), Failure> {
+    check_output_folder("--out", &a.out)?;
+    let options = Options::Study(study_options(&a.sweep)?);
+    report(&options, &a.out, How::Run { quiet: a.run.quiet })
+}
+
+pub(crate) fn run_tune(a: &TuneArgs) -> Result<(), Failure> {
+    check_output_folder("--out", &a.out)?;
+    let options = tune_options(&a.sweep)?;
+    report(&options, &a.out, How::Run { quiet: a.run.quiet })
+}
+
+pub(crate) fn run_claims(a: &ClaimsArgs) -> Result<(), Failure> {
+    check_output_folder("--out", &a.out)?;
+    let options = Options::Claims(Box::new(claims_options(&a.sweep)?));
+    report(&options, &a.out, How::Run { quiet: a.run.quiet })
+}
