@@ -51,6 +51,14 @@ enum Command {
     /// SK-FACL's claims measured with the default configuration: convergence and
     /// stability, acceleration against pure FACL, Delta v = 0, generalisation.
     Claims(sweeps::ClaimsArgs),
+    /// Print a sweep's independent runs as JSON lines, for `run-job` under a
+    /// scheduler (xargs -P, GNU parallel, a Slurm job array).
+    Jobs(sweeps::JobsArgs),
+    /// Run the job line(s) of `skfacl jobs` on standard input; each result goes to
+    /// OUT/runs/.
+    RunJob(sweeps::RunJobArgs),
+    /// Assemble a sweep's summaries and figures from the results in OUT/runs/.
+    Collect(sweeps::CollectArgs),
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -355,6 +363,9 @@ fn main() -> ExitCode {
         Command::Study(a) => sweeps::run_study(&a),
         Command::Tune(a) => sweeps::run_tune(&a),
         Command::Claims(a) => sweeps::run_claims(&a),
+        Command::Jobs(a) => sweeps::run_jobs(&a),
+        Command::RunJob(a) => sweeps::run_run_job(&a),
+        Command::Collect(a) => sweeps::run_collect(&a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

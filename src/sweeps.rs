@@ -1,27 +1,37 @@
-//! The sweep commands: `reproduce`, `study`, `tune` and `claims`.
+//! The sweep commands: `reproduce`, `study`, `tune`, `claims`, and the three that
+//! split a sweep for an external scheduler, `jobs`, `run-job` and `collect`.
 //!
-//! Each sweep's options are one set of flags ([`ReproduceSweep`], ...). The work a
-//! sweep asks for is checked against the limits before any job is listed.
+//! Each sweep's options are one set of flags ([`ReproduceSweep`], ...) shared by
+//! the sweep's own command, by `jobs <sweep>` and by `collect <sweep>`, so the
+//! three always mean the same runs. The work a sweep asks for is checked against
+//! the limits before any job is listed.
 
 use super::{
-    Failure, Work, check_output_folder, curve_bytes, evaluation_bytes, evaluations, product,
-    progress_bar, trajectory_bytes, wrote,
+    Failure, Work, check_output_folder, curve_bytes, episode_steps, evaluation_bytes, evaluations,
+    out, product, progress_bar, trajectory_bytes, wrote,
 };
-use clap::Args;
+use clap::{Args, Subcommand};
 use sk_facl::{FaclBase, Method};
 use skfacl_bench_harness::claims::ClaimsOptions;
 use skfacl_bench_harness::reproduce::ReproduceOptions;
 use skfacl_bench_harness::run::RunSpec;
 use skfacl_bench_harness::study::{StudyOptions, eq25_readings};
-use skfacl_bench_harness::sweep::{self, Sweep};
+use skfacl_bench_harness::sweep::{self, AnyJob, Sweep};
 use skfacl_bench_harness::tune::{self, AblationOptions, TuneOptions, TuneResult};
 use skfacl_pursuit_game::Scenario;
+use std::io::{BufRead, Read as _};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 /// Flags of every command that runs a sweep in this process.
 #[derive(Debug, Args)]
 pub(crate) struct RunFlags {
+    /// Reuse the results of runs already in the output folder (`OUT/runs/`, written
+    /// as each run completes) and run only the others; a result of another
+    /// configuration or version is an error. The summary is the same, byte for
+    /// byte, as that of an uninterrupted run.
+    #[arg(long)]
+    resume: bool,
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
@@ -148,6 +158,51 @@ pub(crate) struct ClaimsArgs {
     run: RunFlags,
 }
 
+/// A sweep and its options, for `jobs` and `collect`.
+#[derive(Debug, Subcommand)]
+pub(crate) enum SweepChoice {
+    /// The runs of `skfacl reproduce` (same options).
+    Reproduce(ReproduceSweep),
+    /// The runs of `skfacl study` (same options).
+    Study(StudySweep),
+    /// The runs of `skfacl tune` (same options; `--ablation` for the ablation).
+    Tune(TuneSweep),
+    /// The runs of `skfacl claims` (same options).
+    Claims(ClaimsSweep),
+}
+
+#[derive(Debug, Args)]
+#[command(subcommand_value_name = "SWEEP", subcommand_help_heading = "Sweeps")]
+pub(crate) struct JobsArgs {
+    #[command(subcommand)]
+    sweep: SweepChoice,
+}
+
+#[derive(Debug, Args)]
+pub(crate) struct RunJobArgs {
+    /// The sweep's output folder; the result goes to `OUT/runs/<id>.json`
+    /// (atomically, so concurrent jobs and a kill never leave a partial file).
+    #[arg(long)]
+    out: PathBuf,
+    /// Keep a valid result already there instead of running the job again.
+    #[arg(long)]
+    resume: bool,
+    /// No progress bar.
+    #[arg(long)]
+    quiet: bool,
+}
+
+#[derive(Debug, Args)]
+#[command(subcommand_value_name = "SWEEP", subcommand_help_heading = "Sweeps")]
+pub(crate) struct CollectArgs {
+    #[command(subcommand)]
+    sweep: SweepChoice,
+    /// The sweep's output folder, holding every run's result in `OUT/runs/`
+    /// (default: the sweep command's default folder).
+    #[arg(long, global = true)]
+    out: Option<PathBuf>,
+}
+
 /// The sweep's options from its flags, after the work they ask for is checked.
 enum Options {
     Reproduce(ReproduceOptions),
@@ -155,6 +210,26 @@ enum Options {
     Tune(TuneOptions),
     Ablation(AblationOptions),
     Claims(Box<ClaimsOptions>),
+}
+
+impl SweepChoice {
+    fn options(&self) -> Result<Options, Failure> {
+        Ok(match self {
+            SweepChoice::Reproduce(s) => Options::Reproduce(reproduce_options(s)?),
+            SweepChoice::Study(s) => Options::Study(study_options(s)?),
+            SweepChoice::Tune(s) => tune_options(s)?,
+            SweepChoice::Claims(s) => Options::Claims(Box::new(claims_options(s)?)),
+        })
+    }
+
+    fn default_out(&self) -> &'static str {
+        match self {
+            SweepChoice::Reproduce(_) => "results",
+            SweepChoice::Study(_) => "results/study",
+            SweepChoice::Tune(_) => "results/tune",
+            SweepChoice::Claims(_) => "results/claims",
+        }
+    }
 }
 
 fn reproduce_options(s: &ReproduceSweep) -> Result<ReproduceOptions, Failure> {
@@ -384,8 +459,10 @@ impl Work {
 /// What a sweep command does with its options.
 #[derive(Debug, Clone, Copy)]
 enum How {
-    /// Run every job here.
-    Run { quiet: bool },
+    /// Run every job here (reusing stored results with `resume`).
+    Run { resume: bool, quiet: bool },
+    /// Assemble from the stored results alone.
+    Collect,
 }
 
 /// Runs or collects `options` into `out`; returns the output and the seconds taken.
@@ -397,13 +474,14 @@ fn drive<S: Sweep>(
 ) -> Result<(S::Output, f64), Failure> {
     let start = Instant::now();
     let output = match how {
-        How::Run { quiet } => {
+        How::Run { resume, quiet } => {
             let total = sweep::total_episodes(&options.jobs()?);
             let bar = progress_bar(total, quiet, what);
-            let output = sweep::execute(options, out, false, &|n| bar.inc(n))?;
+            let output = sweep::execute(options, out, resume, &|n| bar.inc(n))?;
             bar.finish_and_clear();
             output
         }
+        How::Collect => sweep::collect(options, out)?,
     };
     wrote(out);
     Ok((output, start.elapsed().as_secs_f64()))
@@ -460,7 +538,10 @@ fn report(options: &Options, out: &Path, how: How) -> Result<(), Failure> {
 pub(crate) fn run_reproduce(a: &ReproduceArgs) -> Result<(), Failure> {
     check_output_folder("--out", &a.out)?;
     let options = Options::Reproduce(reproduce_options(&a.sweep)?);
-    let how = How::Run { quiet: a.run.quiet };
+    let how = How::Run {
+        resume: a.run.resume,
+        quiet: a.run.quiet,
+    };
     match a.threads {
         Some(t) => rayon::ThreadPoolBuilder::new()
             .num_threads(usize::try_from(t)?)
@@ -473,17 +554,132 @@ pub(crate) fn run_reproduce(a: &ReproduceArgs) -> Result<(), Failure> {
 pub(crate) fn run_study(a: &StudyArgs) -> Result<(), Failure> {
     check_output_folder("--out", &a.out)?;
     let options = Options::Study(study_options(&a.sweep)?);
-    report(&options, &a.out, How::Run { quiet: a.run.quiet })
+    report(
+        &options,
+        &a.out,
+        How::Run {
+            resume: a.run.resume,
+            quiet: a.run.quiet,
+        },
+    )
 }
 
 pub(crate) fn run_tune(a: &TuneArgs) -> Result<(), Failure> {
     check_output_folder("--out", &a.out)?;
     let options = tune_options(&a.sweep)?;
-    report(&options, &a.out, How::Run { quiet: a.run.quiet })
+    report(
+        &options,
+        &a.out,
+        How::Run {
+            resume: a.run.resume,
+            quiet: a.run.quiet,
+        },
+    )
 }
 
 pub(crate) fn run_claims(a: &ClaimsArgs) -> Result<(), Failure> {
     check_output_folder("--out", &a.out)?;
     let options = Options::Claims(Box::new(claims_options(&a.sweep)?));
-    report(&options, &a.out, How::Run { quiet: a.run.quiet })
+    report(
+        &options,
+        &a.out,
+        How::Run {
+            resume: a.run.resume,
+            quiet: a.run.quiet,
+        },
+    )
+}
+
+/// `skfacl jobs <sweep>`: every run of the sweep as one JSON line.
+pub(crate) fn run_jobs(a: &JobsArgs) -> Result<(), Failure> {
+    let lines = match a.sweep.options()? {
+        Options::Reproduce(o) => sweep::job_lines(&o)?,
+        Options::Study(o) => sweep::job_lines(&o)?,
+        Options::Tune(o) => sweep::job_lines(&o)?,
+        Options::Ablation(o) => sweep::job_lines(&o)?,
+        Options::Claims(o) => sweep::job_lines(o.as_ref())?,
+    };
+    let mut text = lines.join("\n");
+    text.push('\n');
+    out(&text)
+}
+
+/// `skfacl collect <sweep> --out DIR`: the sweep's files from its stored results.
+pub(crate) fn run_collect(a: &CollectArgs) -> Result<(), Failure> {
+    let dir = a
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from(a.sweep.default_out()));
+    let options = a.sweep.options()?;
+    report(&options, &dir, How::Collect)
+}
+
+/// At most this many bytes per line of `run-job`'s input (a job line is a few KB).
+const MAX_JOB_LINE: usize = 16 << 20;
+
+/// `skfacl run-job --out DIR`: runs each job line on standard input.
+pub(crate) fn run_run_job(a: &RunJobArgs) -> Result<(), Failure> {
+    check_output_folder("--out", &a.out)?;
+    let mut input = std::io::stdin().lock();
+    let mut line = Vec::new();
+    let mut ran = 0;
+    for number in 1.. {
+        line.clear();
+        let read = (&mut input)
+            .take(MAX_JOB_LINE as u64 + 1)
+            .read_until(b'\n', &mut line)
+            .map_err(|e| format!("cannot read standard input: {e}"))?;
+        if read == 0 {
+            break;
+        }
+        if line.len() > MAX_JOB_LINE {
+            return Err(format!(
+                "standard input, line {number}: longer than {} MiB; give one line of `skfacl jobs`",
+                MAX_JOB_LINE >> 20
+            )
+            .into());
+        }
+        let text = String::from_utf8_lossy(&line);
+        if text.trim().is_empty() {
+            continue;
+        }
+        let job = AnyJob::from_line(text.trim())
+            .map_err(|e| format!("standard input, line {number}: {e}"))?;
+        let id = job.id();
+        check_job(job.spec(), &format!("job {id}"))?;
+        let bar = progress_bar(job.spec().plan.episodes() as u64, a.quiet, &id);
+        let start = Instant::now();
+        let done = job.run(&a.out, a.resume, &|n| bar.inc(n))?;
+        bar.finish_and_clear();
+        ran += 1;
+        if done.reused {
+            out(&format!("{id}: kept {}\n", done.path.display()))?;
+        } else {
+            wrote(&done.path);
+            out(&format!(
+                "{id} in {:.1} s: {}\n",
+                start.elapsed().as_secs_f64(),
+                done.path.display()
+            ))?;
+        }
+    }
+    if ran == 0 {
+        return Err(
+            "no job on standard input; pipe in a line of `skfacl jobs <sweep>`, e.g. \
+             `skfacl jobs reproduce --quick | head -1 | skfacl run-job --out results`"
+                .into(),
+        );
+    }
+    Ok(())
+}
+
+/// The limits for one job line, which may come from anywhere.
+fn check_job(spec: &RunSpec, what: &str) -> Result<(), Failure> {
+    spec.scenario
+        .validate()
+        .map_err(|e| format!("{what}: {e}"))?;
+    episode_steps(&spec.scenario, what)?;
+    let mut work = Work::default();
+    work.add_run(spec, true);
+    work.check(what)
 }

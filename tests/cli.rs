@@ -5,23 +5,23 @@ use serde_json::Value;
 use std::path::Path;
 use std::process::{Command, Output, Stdio};
 
-fn skfacl(args: &[&str]) -> Output {
+pub(crate) fn skfacl(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_skfacl"))
         .args(args)
         .output()
         .expect("the binary runs")
 }
 
-fn stdout(o: &Output) -> String {
+pub(crate) fn stdout(o: &Output) -> String {
     String::from_utf8_lossy(&o.stdout).into_owned()
 }
 
-fn stderr(o: &Output) -> String {
+pub(crate) fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
 /// A failure: non-zero exit, a one-line message naming `needle`, no panic.
-fn assert_clean_failure(o: &Output, needle: &str) {
+pub(crate) fn assert_clean_failure(o: &Output, needle: &str) {
     assert!(
         !o.status.success(),
         "expected failure, got success: {}",
@@ -293,6 +293,7 @@ fn a_closed_stdout_ends_every_command_quietly_with_status_0() {
         vec!["simulate", "--preset", "case2", "--method", "kc"],
         vec!["train", "--preset", "case2", "--episodes", "3", "--json"],
         vec!["train", "--preset", "case2", "--episodes", "3"],
+        vec!["jobs", "reproduce", "--quick"],
     ];
     // The trajectory written to standard output itself (what `--trajectory
     // /dev/stdout` names; /proc/self/fd/1 is the same pipe, and a regression could
@@ -413,6 +414,21 @@ fn work_beyond_the_limits_is_refused_before_it_starts() {
         (
             vec!["claims", "--held-out", "18446744073709551615", "--out", out],
             "--held-out",
+        ),
+        (
+            vec!["jobs", "tune", "--trials", "18446744073709551615"],
+            "--trials",
+        ),
+        (
+            vec![
+                "collect",
+                "study",
+                "--checkpoints",
+                "1,100000000",
+                "--out",
+                out,
+            ],
+            "--checkpoints",
         ),
     ] {
         assert_clean_failure(&skfacl(&args), needle);
