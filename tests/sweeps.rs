@@ -329,3 +329,27 @@ fn bad_job_lines_and_missing_results_are_clear_errors() {
     assert_clean_failure(&o, "24 of 25 runs have no result");
     assert_clean_failure(&o, "eq25-kc");
 }
+
+#[test]
+fn the_committed_results_read_back_typed_and_write_the_same_bytes() {
+    use skfacl::harness::{claims::Claims, reproduce::Reproduction, tune::TuneResult};
+    macro_rules! round_trip {
+        ($type:ty, $name:literal) => {{
+            let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("docs/data")
+                .join($name);
+            let bytes = std::fs::read(&path).expect("committed result");
+            let value: $type = serde_json::from_slice(&bytes).expect("typed");
+            let again = serde_json::to_vec_pretty(&value).expect("serialises");
+            assert!(
+                again == bytes,
+                "{} does not write back the same bytes",
+                $name
+            );
+        }};
+    }
+    round_trip!(Reproduction, "summary.json");
+    round_trip!(Vec<TuneResult>, "tune.json");
+    round_trip!(Vec<(String, TuneResult)>, "ablation.json");
+    round_trip!(Claims, "claims.json");
+}
