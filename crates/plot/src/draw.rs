@@ -11,7 +11,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::data::{self, LegendBox, LegendSpot, PanelLayout, Prepared};
-use super::layout::{Ticks, clipped_polylines, decimate, format_value, split_sharp_turns};
+use super::layout::{Ticks, clipped_polylines, dashes, decimate, format_value, split_sharp_turns};
 use super::{Figure, Marker, Panel, PanelRanges, Plan, Series, Style, palette_color};
 
 type DrawResult<T, DB> = Result<T, DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
@@ -222,6 +222,8 @@ impl ValueFormatter<f64> for Axis {
 struct Look {
     color: RGBColor,
     line: bool,
+    /// Dash pattern `(on, off)` in pixels; `None` for a solid line.
+    dash: Option<(f64, f64)>,
     marker: Marker,
     width: u32,
     radius: i32,
@@ -353,7 +355,20 @@ fn draw_legend<DB: DrawingBackend>(
         let y = y0 + margin + (index as f64 * line_height).round() as i32;
         let (_, height) = area.estimate_text_size(&entry.label, text)?;
         let centre = y + height as i32 / 2;
-        let look = look_of(entry, style);
+        let mut look = look_of(entry, style);
+        if let (true, Some(pattern)) = (look.line, look.dash) {
+            // The key's line in the series' pattern, then the marker alone.
+            let x = f64::from(x0 + margin);
+            let key = [(x, 0.0), (x + f64::from(2 * keys.line_half), 0.0)];
+            for dash in dashes(&key, |p| p, pattern) {
+                let ends: Vec<(i32, i32)> = dash
+                    .iter()
+                    .map(|&(px, _)| (px.round() as i32, centre))
+                    .collect();
+                area.draw(&PathElement::new(ends, look.color.stroke_width(look.width)))?;
+            }
+            look.line = false;
+        }
         area.draw(&glyph::<_, DB>(
             (x0 + margin, centre),
             look,
@@ -533,6 +548,10 @@ fn look_of(series: &Series, style: Style) -> Look {
     Look {
         color: rgb(series.color),
         line: series.line,
+        dash: series
+            .line_style
+            .pattern()
+            .map(|(on, off)| (on * style.scale, off * style.scale)),
         marker: series.marker,
         width: style.px(2.0),
         radius: style.px(4.5) as i32,
@@ -586,11 +605,17 @@ fn draw_data<DB: DrawingBackend>(
             if series.line {
                 let pieces = lines.iter().filter(|line| line.len() > 1).flat_map(|line| {
                     let thin = decimate(line, rect, plot_px);
-                    if look.width > 1 && target == Target::Bitmap {
-                        split_sharp_turns(&thin, rect, plot_px)
-                    } else {
-                        vec![thin]
-                    }
+                    let broken = match look.dash {
+                        Some(pattern) => dashes(&thin, |p| rect.to_pixel(p, plot_px), pattern),
+                        None => vec![thin],
+                    };
+                    broken.into_iter().flat_map(move |piece| {
+                        if look.width > 1 && target == Target::Bitmap {
+                            split_sharp_turns(&piece, rect, plot_px)
+                        } else {
+                            vec![piece]
+                        }
+                    })
                 });
                 chart.draw_series(pieces.map(|piece| PathElement::new(piece, line_style)))?;
             }
@@ -625,6 +650,7 @@ fn draw_data<DB: DrawingBackend>(
         let look = Look {
             color: rgb(annotation.color),
             line: false,
+            dash: None,
             marker: annotation.marker,
             width: style.px(2.0),
             radius: style.px(6.0) as i32,

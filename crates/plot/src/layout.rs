@@ -473,6 +473,58 @@ pub(crate) fn split_sharp_turns(
     pieces
 }
 
+/// Breaks a polyline into dashes: pieces `on` pixels long with gaps of `off`
+/// pixels, measured along the line in pixel space (`to_pixel` maps a point
+/// there), the pattern running on across its vertices (a dash may turn a
+/// corner). Zero-length segments are skipped.
+pub(crate) fn dashes(
+    line: &[(f64, f64)],
+    to_pixel: impl Fn((f64, f64)) -> (f64, f64),
+    (on, off): (f64, f64),
+) -> Vec<Vec<(f64, f64)>> {
+    let mut pieces = Vec::new();
+    if on.is_nan() || on <= 0.0 || off.is_nan() || off < 0.0 {
+        return vec![line.to_vec()];
+    }
+    let mut piece: Vec<(f64, f64)> = Vec::new();
+    let mut drawing = true;
+    // Pixels left of the current dash or gap.
+    let mut left = on;
+    for pair in line.windows(2) {
+        let (a, b) = (pair[0], pair[1]);
+        let (pa, pb) = (to_pixel(a), to_pixel(b));
+        let length = (pb.0 - pa.0).hypot(pb.1 - pa.1);
+        if length.is_nan() || length <= 1e-9 {
+            continue;
+        }
+        if drawing && piece.is_empty() {
+            piece.push(a);
+        }
+        let mut done = 0.0;
+        while length - done > left {
+            done += left;
+            let t = done / length;
+            let at = (a.0 + t * (b.0 - a.0), a.1 + t * (b.1 - a.1));
+            if drawing {
+                piece.push(at);
+                pieces.push(std::mem::take(&mut piece));
+            } else {
+                piece.push(at);
+            }
+            drawing = !drawing;
+            left = if drawing { on } else { off };
+        }
+        left -= length - done;
+        if drawing {
+            piece.push(b);
+        }
+    }
+    if piece.len() > 1 {
+        pieces.push(piece);
+    }
+    pieces
+}
+
 /// Where a legend box may go, in order of preference (plotters' names).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) enum Corner {
@@ -572,6 +624,48 @@ pub(crate) fn headroom(
 mod tests {
     use super::*;
     use proptest::prelude::*;
+
+    #[test]
+    fn dashes_run_on_across_vertices_in_pixels() {
+        let rect = Rect {
+            x: interval(0.0, 100.0),
+            y: interval(0.0, 1.0),
+        };
+        let line = [(0.0, 0.5), (50.0, 0.5), (100.0, 0.5)];
+        let pixel = |p| rect.to_pixel(p, (100, 10));
+        let pieces = dashes(&line, pixel, (9.0, 5.0));
+        let starts: Vec<f64> = pieces.iter().map(|p| p[0].0).collect();
+        let ends: Vec<f64> = pieces.iter().map(|p| p[p.len() - 1].0).collect();
+        let close = |a: &[f64], b: &[f64]| a.iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-9);
+        assert_eq!(pieces.len(), 8);
+        assert!(close(
+            &starts,
+            &[0.0, 14.0, 28.0, 42.0, 56.0, 70.0, 84.0, 98.0]
+        ));
+        assert!(close(
+            &ends,
+            &[9.0, 23.0, 37.0, 51.0, 65.0, 79.0, 93.0, 100.0]
+        ));
+        // The dash over the vertex keeps it.
+        assert_eq!(pieces[3].len(), 3);
+        assert_eq!(pieces[3][1], (50.0, 0.5));
+        // Lengths are pixels, not data units: the same line over a taller range of
+        // y takes the same pattern.
+        let tall = Rect {
+            x: interval(0.0, 100.0),
+            y: interval(0.0, 1000.0),
+        };
+        let steep = [(0.0, 0.0), (0.0, 1000.0)];
+        let pieces = dashes(&steep, |p| tall.to_pixel(p, (100, 28)), (9.0, 5.0));
+        assert_eq!(pieces.len(), 2);
+        assert!((pieces[1][0].1 - 1000.0 * 14.0 / 28.0).abs() < 1e-9);
+        // Repeated points are skipped; a bad pattern leaves the line whole.
+        assert_eq!(
+            dashes(&[(1.0, 0.5), (1.0, 0.5)], pixel, (9.0, 5.0)).len(),
+            0
+        );
+        assert_eq!(dashes(&line, pixel, (0.0, 5.0)), vec![line.to_vec()]);
+    }
 
     fn interval(lo: f64, hi: f64) -> Interval {
         Interval { lo, hi }

@@ -59,6 +59,9 @@
 //!   legend entry: use it for marker keys. A series with neither `line` nor a
 //!   marker is drawn as small dots.
 //! - **Colours** are indices into [`PALETTE`], taken modulo its length.
+//! - **Line styles** ([`LineStyle`]): solid, dashed or dotted; the pattern runs
+//!   on across the points of a line and is measured in pixels, so it looks the
+//!   same on linear and log axes. The legend key shows it.
 //!
 //! # Axes
 //! Automatic ranges cover every drawable value (points, bars, annotations and
@@ -167,6 +170,31 @@ pub enum Marker {
     Square,
 }
 
+/// How a series' line is drawn: solid, or broken into dashes or dots (so that
+/// series of one colour stay apart, in the plot and in the legend).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum LineStyle {
+    /// One unbroken line.
+    #[default]
+    Solid,
+    /// Dashes of about 9 px with gaps of 5 px (at the reference panel size).
+    Dashed,
+    /// Dots of about 2 px with gaps of 4 px.
+    Dotted,
+}
+
+impl LineStyle {
+    /// `(on, off)` lengths of the pattern in pixels at the reference panel size;
+    /// `None` for a solid line.
+    fn pattern(self) -> Option<(f64, f64)> {
+        match self {
+            LineStyle::Solid => None,
+            LineStyle::Dashed => Some((9.0, 5.0)),
+            LineStyle::Dotted => Some((2.0, 4.0)),
+        }
+    }
+}
+
 /// One data series of a panel: a polyline, markers, vertical range bars, or any
 /// combination.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -179,6 +207,8 @@ pub struct Series {
     pub color: usize,
     /// Join the points with a line.
     pub line: bool,
+    /// How the line is drawn (in the legend too).
+    pub line_style: LineStyle,
     /// Marker drawn at every point.
     pub marker: Marker,
     /// Vertical range bars `(x, lo, hi)`, drawn with caps under the points.
@@ -222,6 +252,13 @@ impl Series {
     #[must_use]
     pub fn with_marker(mut self, marker: Marker) -> Self {
         self.marker = marker;
+        self
+    }
+
+    /// This series with its line drawn in `style`.
+    #[must_use]
+    pub fn with_line_style(mut self, style: LineStyle) -> Self {
+        self.line_style = style;
         self
     }
 

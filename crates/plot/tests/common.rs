@@ -1,7 +1,7 @@
 //! Shared figures and PNG header reading.
 
 use skfacl_plot::{
-    AgentTrack, Annotation, Figure, Marker, Panel, Series, learning_curves, sweep_plot,
+    AgentTrack, Annotation, Figure, LineStyle, Marker, Panel, Series, learning_curves, sweep_plot,
     trajectory_stages,
 };
 
@@ -96,6 +96,7 @@ pub fn assorted() -> Figure {
             points: vec![(0.0, y), (1.0, y + 0.5), (f64::NAN, 0.0), (2.0, y)],
             color: i + 1,
             line: i % 2 == 0,
+            line_style: [LineStyle::Solid, LineStyle::Dashed, LineStyle::Dotted][i % 3],
             marker,
             ranges: vec![(1.0, y, y + 0.4)],
         });

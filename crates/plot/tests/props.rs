@@ -2,7 +2,9 @@
 //! planned size.
 
 use proptest::prelude::*;
-use skfacl_plot::{Annotation, Error, Figure, Marker, Panel, Series, render_rgb, render_svg};
+use skfacl_plot::{
+    Annotation, Error, Figure, LineStyle, Marker, Panel, Series, render_rgb, render_svg,
+};
 
 /// Any f64, weighted towards the troublesome ones.
 fn value() -> impl Strategy<Value = f64> {
@@ -37,15 +39,23 @@ fn series() -> impl Strategy<Value = Series> {
         any::<bool>(),
         marker(),
         prop::collection::vec((value(), value(), value()), 0..3),
+        prop_oneof![
+            Just(LineStyle::Solid),
+            Just(LineStyle::Dashed),
+            Just(LineStyle::Dotted)
+        ],
     )
-        .prop_map(|(label, points, color, line, marker, ranges)| Series {
-            label,
-            points,
-            color,
-            line,
-            marker,
-            ranges,
-        })
+        .prop_map(
+            |(label, points, color, line, marker, ranges, line_style)| Series {
+                label,
+                points,
+                color,
+                line,
+                line_style,
+                marker,
+                ranges,
+            },
+        )
 }
 
 fn panel() -> impl Strategy<Value = Panel> {

@@ -2,7 +2,7 @@
 
 use std::fs;
 
-use skfacl_plot::{Figure, Panel, Series, render, render_rgb, render_svg};
+use skfacl_plot::{Figure, LineStyle, Panel, Series, render, render_rgb, render_svg};
 
 use crate::common::{PNG_SIGNATURE, assorted, learning, png_size, sweep, trajectories};
 
@@ -302,4 +302,50 @@ fn long_titles_shrink_to_fit() {
         .box_size(&title)
         .unwrap();
     assert!(width <= 680, "{width} px at {long}");
+}
+
+/// Pixels of exactly `color`.
+fn pixels_of(rgb: &[u8], color: (u8, u8, u8)) -> usize {
+    rgb.chunks(3)
+        .filter(|p| (p[0], p[1], p[2]) == color)
+        .count()
+}
+
+#[test]
+fn dashed_and_dotted_lines_leave_gaps_and_show_them_in_the_legend() {
+    // The same horizontal line, solid, dashed and dotted, each alone in a panel.
+    let drawn = |style: LineStyle, label: &str| {
+        let mut panel = Panel::new("", "", "");
+        panel.x_range = Some((0.0, 100.0));
+        panel.y_range = Some((0.0, 1.0));
+        panel.series =
+            vec![Series::line(label, vec![(0.0, 0.5), (100.0, 0.5)], 2).with_line_style(style)];
+        let (rgb, _) = render_rgb(&Figure::new("", vec![panel], 1, (600, 460))).unwrap();
+        pixels_of(&rgb, skfacl_plot::palette_color(2))
+    };
+    let solid = drawn(LineStyle::Solid, "");
+    let dashed = drawn(LineStyle::Dashed, "");
+    let dotted = drawn(LineStyle::Dotted, "");
+    // 9 on, 5 off: about 9/14 of the solid line; 2 on, 4 off: about a third.
+    let share = |n: usize| n as f64 / solid as f64;
+    assert!(solid > 500, "{solid}");
+    assert!((0.55..0.75).contains(&share(dashed)), "{}", share(dashed));
+    assert!((0.2..0.45).contains(&share(dotted)), "{}", share(dotted));
+    // The legend key is broken the same way: labelled, the dashed series gains
+    // fewer pixels than the solid one does.
+    let solid_key = drawn(LineStyle::Solid, "key") - solid;
+    let dashed_key = drawn(LineStyle::Dashed, "key") - dashed;
+    assert!(
+        0 < dashed_key && dashed_key < solid_key,
+        "{dashed_key} {solid_key}"
+    );
+    // In the SVG a dashed line is several paths, a solid one is one.
+    let svg = |style| {
+        let mut panel = Panel::new("", "", "");
+        panel.series =
+            vec![Series::line("", vec![(0.0, 0.0), (10.0, 0.0)], 2).with_line_style(style)];
+        render_svg(&Figure::new("", vec![panel], 1, (600, 460))).unwrap()
+    };
+    let lines = |text: String| text.matches("<polyline").count();
+    assert!(lines(svg(LineStyle::Dashed)) > lines(svg(LineStyle::Solid)) + 10);
 }
