@@ -61,8 +61,8 @@ pub mod tune;
 
 pub use error::Error;
 pub use plot::{
-    AgentTrack, Annotation, Figure, Marker, Panel, Series, StageOptions, learning_curves, render,
-    sweep_plot, trajectory_stages, trajectory_stages_with,
+    AgentTrack, Annotation, Figure, LineStyle, Marker, Panel, Series, StageOptions,
+    learning_curves, render, sweep_plot, trajectory_stages, trajectory_stages_with,
 };
 /// The figure library (`skfacl-plot`), under its former path.
 pub use skfacl_plot as plot;

@@ -11,7 +11,8 @@
 use crate::Error;
 use crate::atomic::write_atomic;
 use crate::plot::{
-    AgentTrack, Marker, Series, learning_curves, render, sweep_plot, trajectory_stages,
+    AgentTrack, Figure, LineStyle, Marker, Panel, Series, learning_curves, render,
+    trajectory_stages,
 };
 use crate::reference::{Measured, PAPER_VALUES, PaperValue};
 use crate::run::RunSpec;
@@ -963,6 +964,25 @@ fn stage_ends(t: &Trajectory) -> Vec<usize> {
     (1..=4).map(|k| last * k / 4).collect()
 }
 
+/// The length unit of positions and distances on the figures' axes: the paper
+/// gives none (speeds of "45/s"), so the axes say so.
+const LENGTH_UNIT: &str = "length units";
+
+/// The colour of a method in every figure.
+fn method_colour(method: Method) -> usize {
+    match method {
+        Method::KnowledgeControl => 1,
+        Method::SkFacl => 0,
+        Method::Facl(FaclBase::LineOfSight) => 2,
+        Method::Facl(FaclBase::Absolute) => 3,
+    }
+}
+
+/// The line style of a pursuer in the learning curves.
+fn pursuer_line(pursuer: usize) -> LineStyle {
+    [LineStyle::Solid, LineStyle::Dashed, LineStyle::Dotted][pursuer % 3]
+}
+
 /// The trajectory figures: file stem, run and title.
 fn trajectory_figures() -> [(&'static str, ReproduceKey, &'static str); 12] {
     use ConfigName::{Default, Paper};
@@ -1053,7 +1073,7 @@ fn write_figures(repro: &Reproduction, out: &Path) -> Result<Vec<String>, Error>
         source,
     })?;
     let mut files = Vec::new();
-    let mut emit = |stem: &str, figure: crate::plot::Figure| -> Result<(), Error> {
+    let mut emit = |stem: &str, figure: Figure| -> Result<(), Error> {
         render(&figure, &dir.join(stem))?;
         files.push(format!("figures/{stem}.svg"));
         files.push(format!("figures/{stem}.png"));
@@ -1079,57 +1099,88 @@ fn write_figures(repro: &Reproduction, out: &Path) -> Result<Vec<String>, Error>
                     .map(|step| (step, format!("turn {}", k + 1)))
             })
             .collect();
-        emit(
-            stem,
-            trajectory_stages(title, &tracks(t, &events), &stage_ends(t)),
-        )?;
+        let mut figure = trajectory_stages(title, &tracks(t, &events), &stage_ends(t));
+        for panel in &mut figure.panels {
+            panel.x_label = format!("x ({LENGTH_UNIT})");
+            panel.y_label = format!("y ({LENGTH_UNIT})");
+        }
+        emit(stem, figure)?;
     }
-    // Fig. 15: learning curves (greedy evaluations), one figure per configuration.
+    for config in ConfigName::ALL {
+        let stem = format!("fig15_learning_curves_{}", config.name());
+        emit(&stem, learning_curve_figure(repro, config)?)?;
+    }
+    emit("fig17_dv_sweep", sweep_figure(repro)?)?;
+    Ok(files)
+}
+
+/// Fig. 15 for `config`: the greedy evaluations during training of seed 0 of
+/// every learning method, and knowledge control's result as a level; one colour
+/// per method, one line style per pursuer.
+fn learning_curve_figure(repro: &Reproduction, config: ConfigName) -> Result<Figure, Error> {
     let kc = need(
         &repro.runs,
         ReproduceKey::Case2Kc {
             reading: DvReading::Actuation,
         },
     )?;
-    for config in ConfigName::ALL {
-        let mut curves = Vec::new();
-        for (k, &method) in LEARNING_METHODS.iter().enumerate() {
-            let key = ReproduceKey::Case2 {
-                reading: DvReading::Actuation,
-                method,
-                config,
-                seed: 0,
-            };
-            let r = need(&repro.runs, key)?;
-            for pursuer in 0..r.pursuers.len() {
-                let points = r
-                    .evaluations
-                    .iter()
-                    .filter_map(|e| {
-                        let d = e.min_distance.get(pursuer)?;
-                        Some((e.episode as f64, d.max(1e-3)))
-                    })
-                    .collect();
-                curves.push(Series::line(
+    let mut curves = Vec::new();
+    for method in LEARNING_METHODS {
+        let key = ReproduceKey::Case2 {
+            reading: DvReading::Actuation,
+            method,
+            config,
+            seed: 0,
+        };
+        let r = need(&repro.runs, key)?;
+        for pursuer in 0..r.pursuers.len() {
+            let points = r
+                .evaluations
+                .iter()
+                .filter_map(|e| {
+                    let d = e.min_distance.get(pursuer)?;
+                    Some((e.episode as f64, d.max(1e-3)))
+                })
+                .collect();
+            curves.push(
+                Series::line(
                     format!("{} P{pursuer}", method.name()),
                     points,
-                    1 + 2 * k + pursuer,
-                ));
-            }
+                    method_colour(method),
+                )
+                .with_line_style(pursuer_line(pursuer)),
+            );
         }
-        for (pursuer, p) in kc.pursuers.iter().enumerate() {
-            let y = p.min_distance.max(1e-3);
-            let points = vec![(0.0, y), (repro.episodes as f64, y)];
-            curves.push(Series::line(format!("KC P{pursuer}"), points, 7 + pursuer));
-        }
-        let stem = format!("fig15_learning_curves_{}", config.name());
-        let title = format!(
-            "Fig. 15: greedy minimum distance during training, Case 2 ({} config)",
-            config.name()
-        );
-        emit(&stem, learning_curves(&title, &curves))?;
     }
-    // Fig. 17: P1's minimum distance against Delta v.
+    for (pursuer, p) in kc.pursuers.iter().enumerate() {
+        let y = p.min_distance.max(1e-3);
+        let points = vec![(0.0, y), (repro.episodes as f64, y)];
+        curves.push(
+            Series::line(
+                format!("KC P{pursuer}"),
+                points,
+                method_colour(Method::KnowledgeControl),
+            )
+            .with_line_style(pursuer_line(pursuer)),
+        );
+    }
+    let title = format!(
+        "Fig. 15: greedy minimum distance during training, Case 2 ({} config)",
+        config.name()
+    );
+    let mut figure = learning_curves(&title, &curves);
+    for panel in &mut figure.panels {
+        panel.x_label = String::from("training episodes");
+        panel.y_label = format!("greedy minimum distance ({LENGTH_UNIT})");
+    }
+    Ok(figure)
+}
+
+/// Fig. 17: P1's minimum distance against Delta v, mean and range over the
+/// perturbed starts; (a) on a linear axis without the paper configuration's
+/// SK-FACL, which sits two orders of magnitude above the rest, (b) every series on
+/// a log axis.
+fn sweep_figure(repro: &Reproduction) -> Result<Figure, Error> {
     let p1 = |runs: &[&RunResult]| {
         runs.iter()
             .map(|r| distance(r, 1).map(|d| d.0))
@@ -1149,12 +1200,20 @@ fn write_figures(repro: &Reproduction, out: &Path) -> Result<Vec<String>, Error>
         kc_points.push((dv * 100.0, mean));
         kc_ranges.push((dv * 100.0, lo, hi));
     }
-    let mut series = vec![
-        Series::line("KC (mean, range)", kc_points, 1)
-            .with_marker(Marker::Circle)
-            .with_ranges(kc_ranges),
-    ];
-    for (k, config) in ConfigName::ALL.into_iter().enumerate() {
+    let kc = Series::line(
+        "KC (mean, range)",
+        kc_points,
+        method_colour(Method::KnowledgeControl),
+    )
+    .with_marker(Marker::Circle)
+    .with_ranges(kc_ranges);
+    let mut sk_facl = Vec::new();
+    // Beside knowledge control's bar at 30 %: the paper configuration left of it,
+    // the default right of it.
+    for (config, x, marker) in [
+        (ConfigName::Paper, 29.0, Marker::Square),
+        (ConfigName::Default, 31.0, Marker::Triangle),
+    ] {
         let what = format!("fig17-sk-facl-{}-dv30-s*", config.name());
         let chosen = select(&repro.runs, &what, |key| {
             key == ReproduceKey::Fig17SkFacl {
@@ -1163,26 +1222,39 @@ fn write_figures(repro: &Reproduction, out: &Path) -> Result<Vec<String>, Error>
             }
         })?;
         let (mean, (lo, hi)) = mean_range(&p1(&chosen)?);
-        series.push(
-            Series::scatter(
-                format!("SK-FACL, {} config", config.name()),
-                vec![(30.0 + k as f64, mean)],
-                3 + 2 * k,
-                Marker::Triangle,
-            )
-            .with_ranges(vec![(30.0 + k as f64, lo, hi)]),
-        );
+        let series = Series::scatter(
+            format!("SK-FACL, {} config (mean, range)", config.name()),
+            vec![(x, mean)],
+            method_colour(Method::SkFacl),
+            marker,
+        )
+        .with_ranges(vec![(x, lo, hi)]);
+        sk_facl.push((config, series));
     }
-    emit(
-        "fig17_dv_sweep",
-        sweep_plot(
-            "Fig. 17: minimum distance of P1 against Delta v",
-            "Delta v (% of v_p)",
-            "minimum distance P1",
-            &series,
-        ),
-    )?;
-    Ok(files)
+    let x_label = "Delta v (% of v_p)";
+    let y_label = format!("minimum distance of P1 ({LENGTH_UNIT})");
+    let mut linear = Panel::new("(a) linear axis", x_label, y_label.as_str());
+    linear.series.push(kc.clone());
+    linear.series.extend(
+        sk_facl
+            .iter()
+            .filter(|(config, _)| *config == ConfigName::Default)
+            .map(|(_, s)| s.clone()),
+    );
+    let mut log = Panel::new(
+        "(b) log axis, with the paper configuration",
+        x_label,
+        y_label.as_str(),
+    );
+    log.log_y = true;
+    log.series.push(kc);
+    log.series.extend(sk_facl.into_iter().map(|(_, s)| s));
+    Ok(Figure::new(
+        "Fig. 17: minimum distance of P1 against Delta v, over perturbed starts",
+        vec![linear, log],
+        2,
+        (600, 460),
+    ))
 }
 
 fn write_tables(repro: &Reproduction, out: &Path) -> Result<Vec<String>, Error> {
@@ -1405,12 +1477,12 @@ mod tests {
         ));
     }
 
-    #[test]
-    fn every_paper_value_is_compared_and_a_missing_run_is_an_error() {
-        // Results for every job without running them: the comparison depends only
-        // on which runs exist and their distances.
-        let options = ReproduceOptions::quick();
-        let runs: Vec<RunResult> = jobs(&options)
+    /// A result for every job of the quick reproduction without running it: the
+    /// comparison and the figures depend only on which runs exist and on their
+    /// distances (10 + the seed of the key for every pursuer, two greedy
+    /// evaluations).
+    fn fake_runs() -> Vec<RunResult> {
+        jobs(&ReproduceOptions::quick())
             .unwrap()
             .iter()
             .map(|job| RunResult {
@@ -1424,19 +1496,94 @@ mod tests {
                 episodes: job.spec.plan.episodes(),
                 pursuers: vec![
                     PursuerResult {
-                        min_distance: 10.0 + job.spec.seed as f64,
+                        min_distance: 10.0 + seed_of(job.key) as f64,
                         min_distance_exact: 1.0,
                         time_of_min: 0.0,
                         captured_at: None,
                     };
                     2
                 ],
-                evaluations: Vec::new(),
+                evaluations: [0, job.spec.plan.episodes()]
+                    .into_iter()
+                    .map(|episode| EvaluationPoint {
+                        episode,
+                        min_distance: vec![5.0, 6.0],
+                        min_distance_exact: vec![1.0, 2.0],
+                    })
+                    .collect(),
                 curve: Vec::new(),
                 curve_block: 1,
                 trajectory: None,
             })
-            .collect();
+            .collect()
+    }
+
+    fn fake_reproduction() -> Reproduction {
+        Reproduction {
+            episodes: 400,
+            seeds: 2,
+            sweep_seeds: 2,
+            runs: fake_runs(),
+            comparison: Vec::new(),
+            files: Vec::new(),
+        }
+    }
+
+    /// Every axis names its unit, in parentheses.
+    fn assert_units(figure: &Figure) {
+        for panel in &figure.panels {
+            for label in [&panel.x_label, &panel.y_label] {
+                assert!(label.contains('(') && label.ends_with(')'), "{label:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn learning_curves_give_each_method_a_colour_and_each_pursuer_a_line_style() {
+        let figure = learning_curve_figure(&fake_reproduction(), ConfigName::Default).unwrap();
+        let series = &figure.panels[0].series;
+        // Three learning methods and knowledge control, two pursuers each.
+        assert_eq!(series.len(), 8);
+        let method = |s: &Series| s.label.split(' ').next().map(str::to_owned);
+        let pursuer = |s: &Series| s.label.split(' ').nth(1).map(str::to_owned);
+        for a in series {
+            for b in series {
+                assert_eq!(a.color == b.color, method(a) == method(b), "{a:?} {b:?}");
+                assert_eq!(a.line_style == b.line_style, pursuer(a) == pursuer(b));
+            }
+        }
+        assert_eq!(figure.panels[0].x_label, "training episodes");
+        assert!(figure.panels[0].y_label.ends_with("(length units)"));
+    }
+
+    #[test]
+    fn the_sweep_figure_keeps_the_paper_configuration_off_its_linear_panel() {
+        let figure = sweep_figure(&fake_reproduction()).unwrap();
+        assert_units(&figure);
+        let [linear, log] = &figure.panels[..] else {
+            panic!("two panels: {}", figure.panels.len());
+        };
+        assert!(!linear.log_y && log.log_y);
+        assert!(linear.series.iter().all(|s| !s.label.contains("paper")));
+        assert_eq!(log.series.len(), linear.series.len() + 1);
+        // Knowledge control's mean and range at every Delta v: seeds 0 and 1.
+        let kc = &linear.series[0];
+        assert_eq!(kc.ranges.len(), SWEEP_DV.len());
+        for (&(x, lo, hi), dv) in kc.ranges.iter().zip(SWEEP_DV) {
+            assert_eq!((x, lo, hi), (dv * 100.0, 10.0, 11.0));
+        }
+        // SK-FACL in its own colour, beside knowledge control's 30 % bar.
+        for s in &log.series[1..] {
+            assert_eq!(s.color, method_colour(Method::SkFacl));
+            assert_ne!(s.color, kc.color);
+            let offset = (s.points[0].0 - 30.0).abs();
+            assert!((offset - 1.0).abs() < 1e-12, "{:?}", s.points);
+        }
+    }
+
+    #[test]
+    fn every_paper_value_is_compared_and_a_missing_run_is_an_error() {
+        let runs = fake_runs();
         let comparison = compare(&runs).unwrap();
         // Per configuration: Case 2 compares SK-FACL with itself and the paper's
         // FACL with both bases; Fig. 17's SK-FACL once.
