@@ -535,13 +535,19 @@ fn report(options: &Options, out: &Path, how: How) -> Result<(), Failure> {
     super::out(&line)
 }
 
+impl RunFlags {
+    fn how(&self) -> How {
+        How::Run {
+            resume: self.resume,
+            quiet: self.quiet,
+        }
+    }
+}
+
 pub(crate) fn run_reproduce(a: &ReproduceArgs) -> Result<(), Failure> {
     check_output_folder("--out", &a.out)?;
     let options = Options::Reproduce(reproduce_options(&a.sweep)?);
-    let how = How::Run {
-        resume: a.run.resume,
-        quiet: a.run.quiet,
-    };
+    let how = a.run.how();
     match a.threads {
         Some(t) => rayon::ThreadPoolBuilder::new()
             .num_threads(usize::try_from(t)?)
@@ -553,41 +559,22 @@ pub(crate) fn run_reproduce(a: &ReproduceArgs) -> Result<(), Failure> {
 
 pub(crate) fn run_study(a: &StudyArgs) -> Result<(), Failure> {
     check_output_folder("--out", &a.out)?;
-    let options = Options::Study(study_options(&a.sweep)?);
     report(
-        &options,
+        &Options::Study(study_options(&a.sweep)?),
         &a.out,
-        How::Run {
-            resume: a.run.resume,
-            quiet: a.run.quiet,
-        },
+        a.run.how(),
     )
 }
 
 pub(crate) fn run_tune(a: &TuneArgs) -> Result<(), Failure> {
     check_output_folder("--out", &a.out)?;
-    let options = tune_options(&a.sweep)?;
-    report(
-        &options,
-        &a.out,
-        How::Run {
-            resume: a.run.resume,
-            quiet: a.run.quiet,
-        },
-    )
+    report(&tune_options(&a.sweep)?, &a.out, a.run.how())
 }
 
 pub(crate) fn run_claims(a: &ClaimsArgs) -> Result<(), Failure> {
     check_output_folder("--out", &a.out)?;
     let options = Options::Claims(Box::new(claims_options(&a.sweep)?));
-    report(
-        &options,
-        &a.out,
-        How::Run {
-            resume: a.run.resume,
-            quiet: a.run.quiet,
-        },
-    )
+    report(&options, &a.out, a.run.how())
 }
 
 /// `skfacl jobs <sweep>`: every run of the sweep as one JSON line.

@@ -239,25 +239,7 @@ fn the_jobs_of_every_sweep_run_anywhere_and_collect_to_the_same_bytes() {
         let jobs = skfacl(&args);
         assert!(jobs.status.success(), "{sweep:?}: {}", stderr(&jobs));
         // Every line at once into one run-job (jobs run in any grouping).
-        let mut child = Command::new(BIN)
-            .args([
-                "run-job",
-                "--quiet",
-                "--out",
-                there.to_str().expect("utf-8"),
-            ])
-            .stdin(Stdio::piped())
-            .stdout(Stdio::piped())
-            .stderr(Stdio::piped())
-            .spawn()
-            .expect("run-job starts");
-        child
-            .stdin
-            .take()
-            .expect("stdin")
-            .write_all(&jobs.stdout)
-            .expect("write jobs");
-        let o = child.wait_with_output().expect("run-job ends");
+        let o = run_job(&jobs.stdout, &there, &[]);
         assert!(o.status.success(), "{sweep:?}: {}", stderr(&o));
         assert_eq!(stdout(&o).lines().count(), stdout(&jobs).lines().count());
         let mut args = vec!["collect"];
