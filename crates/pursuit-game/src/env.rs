@@ -99,3 +99,25 @@ pub trait Misses {
         self.miss(agent)
     }
 }
+
+/// The zero-sum payoff of a two-sided game: what one side maximises and the other
+/// minimises, as the episode's metrics report it.
+///
+/// For [`PursuitGame`](crate::PursuitGame) with a [`Goal`](crate::Goal) it is the
+/// evader's miss from the nearest pursuer once it reached the goal uncaptured, else
+/// 0; without a goal there is none.
+///
+/// ```
+/// use skfacl_pursuit_game::{Environment, Payoff, PursuitGame, Scenario};
+///
+/// let mut game = PursuitGame::new(Scenario::duel())?;
+/// game.reset(0)?;
+/// assert_eq!(game.metrics().payoff(), Some(0.0)); // not at the goal yet
+/// let plain = PursuitGame::new(Scenario::case2())?;
+/// assert_eq!(plain.metrics().payoff(), None);
+/// # Ok::<(), skfacl_pursuit_game::Error>(())
+/// ```
+pub trait Payoff {
+    /// The payoff of the episode so far, if the game has one.
+    fn payoff(&self) -> Option<f64>;
+}

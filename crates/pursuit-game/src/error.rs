@@ -78,6 +78,23 @@ pub enum Error {
         /// The scenario's capture distance.
         capture_distance: f64,
     },
+    /// The evader starts inside its goal.
+    #[error("the evader starts {distance} from the goal, within goal.radius = {radius}")]
+    StartsAtGoal {
+        /// Its starting distance to the goal's centre.
+        distance: f64,
+        /// The goal's radius.
+        radius: f64,
+    },
+    /// A goal-seeking evader in a scenario without a goal.
+    #[error("evader.behaviour = goal_seeking needs a goal: set goal = {{ position = [x, y] }}")]
+    NoGoal,
+    /// `BehaviourSpec::Controlled` has no behaviour to build: its heading is an action.
+    #[error(
+        "evader.behaviour = controlled: the evader's heading is the last action of each \
+         step, there is no behaviour to build"
+    )]
+    ControlledEvader,
     /// `Scenario::preset` was given a name it does not know.
     #[error("preset = {name:?} is unknown (known presets: {known})")]
     UnknownPreset {
@@ -102,8 +119,12 @@ pub enum Error {
         #[source]
         source: std::io::Error,
     },
-    /// `step` was given a number of actions other than the number of pursuers.
-    #[error("expected {expected} actions (one heading per pursuer), got {got}")]
+    /// `step` was given a number of actions other than the number of controlled
+    /// agents (the pursuers, then the evader when it is controlled).
+    #[error(
+        "expected {expected} actions (one heading per pursuer, then the evader's when it \
+         is controlled), got {got}"
+    )]
     ActionCount {
         /// Number of pursuers.
         expected: usize,
@@ -115,6 +136,12 @@ pub enum Error {
     NonFiniteAction {
         /// Index of the pursuer whose heading is not finite.
         pursuer: usize,
+        /// The value that was given.
+        value: f64,
+    },
+    /// The commanded heading of a controlled evader is NaN or infinite.
+    #[error("action for the evader = {value}: a heading must be finite")]
+    NonFiniteEvaderAction {
         /// The value that was given.
         value: f64,
     },

@@ -63,6 +63,24 @@ impl EvaderBehaviour for StraightLine {
     }
 }
 
+/// The duel's scripted evader: every step it heads straight for the centre of the
+/// observation's [`Goal`](crate::Goal) (the line of sight to it), whatever the
+/// pursuers do. Without a goal, or on the goal's centre, it keeps its heading.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct GoalSeeking;
+
+impl EvaderBehaviour for GoalSeeking {
+    fn heading(&mut self, observation: &Observation) -> f64 {
+        match &observation.goal {
+            Some(goal) if goal.position != observation.evader.position => {
+                let to_goal = goal.position - observation.evader.position;
+                libm::atan2(to_goal.y, to_goal.x)
+            }
+            _ => observation.evader.heading,
+        }
+    }
+}
+
 /// One scripted heading change.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -292,7 +310,8 @@ impl EvaderBehaviour for SmartEvader {
 
 /// Serde description of the built-in behaviours, for scenario files.
 ///
-/// In TOML: `behaviour = { kind = "straight" }`,
+/// In TOML: `behaviour = { kind = "straight" }`, `{ kind = "goal_seeking" }`,
+/// `{ kind = "controlled" }`,
 /// `{ kind = "scripted", changes = [{ time = 50.0, heading = 1.2 }] }` or
 /// `{ kind = "smart", trigger_distance = 1000.0, max_turns = 2, cooldown = 20.0,
 /// turn = { kind = "swerve", angle = 1.5708 } }`.
@@ -309,6 +328,13 @@ pub enum BehaviourSpec {
     },
     /// [`SmartEvader`] (Case 3).
     Smart(SmartEvaderParams),
+    /// [`GoalSeeking`]: heads for the scenario's goal (the duel's scripted evader;
+    /// the scenario must have a goal).
+    GoalSeeking,
+    /// No behaviour: the evader is an agent, and its heading is the last action of
+    /// every step ([`Environment::num_actions`](crate::Environment::num_actions)
+    /// counts it).
+    Controlled,
 }
 
 // Serde's internally tagged enums ignore unknown keys on *unit* variants even with
@@ -345,6 +371,8 @@ enum BehaviourRepr {
     Straight {},
     Scripted { changes: Vec<HeadingChange> },
     Smart(SmartEvaderParams),
+    GoalSeeking {},
+    Controlled {},
 }
 
 impl From<BehaviourRepr> for BehaviourSpec {
@@ -353,6 +381,8 @@ impl From<BehaviourRepr> for BehaviourSpec {
             BehaviourRepr::Straight {} => Self::Straight,
             BehaviourRepr::Scripted { changes } => Self::Scripted { changes },
             BehaviourRepr::Smart(p) => Self::Smart(p),
+            BehaviourRepr::GoalSeeking {} => Self::GoalSeeking,
+            BehaviourRepr::Controlled {} => Self::Controlled,
         }
     }
 }
@@ -363,6 +393,8 @@ impl From<BehaviourSpec> for BehaviourRepr {
             BehaviourSpec::Straight => Self::Straight {},
             BehaviourSpec::Scripted { changes } => Self::Scripted { changes },
             BehaviourSpec::Smart(p) => Self::Smart(p),
+            BehaviourSpec::GoalSeeking => Self::GoalSeeking {},
+            BehaviourSpec::Controlled => Self::Controlled {},
         }
     }
 }
@@ -372,17 +404,20 @@ impl BehaviourSpec {
     /// (e.g. `evader.behaviour.changes[1].time`).
     pub fn validate(&self, prefix: &str) -> Result<(), Error> {
         match self {
-            Self::Straight => Ok(()),
+            Self::Straight | Self::GoalSeeking | Self::Controlled => Ok(()),
             Self::Scripted { changes } => validate_changes(&format!("{prefix}.changes"), changes),
             Self::Smart(params) => params.validate(prefix),
         }
     }
 
-    /// Builds the behaviour.
+    /// Builds the behaviour; [`BehaviourSpec::Controlled`] has none
+    /// ([`Error::ControlledEvader`]).
     pub fn build(&self) -> Result<Box<dyn EvaderBehaviour>, Error> {
         self.validate("behaviour")?;
         Ok(match self {
             Self::Straight => Box::new(StraightLine),
+            Self::GoalSeeking => Box::new(GoalSeeking),
+            Self::Controlled => return Err(Error::ControlledEvader),
             Self::Scripted { changes } => Box::new(Scripted {
                 changes: changes.clone(),
                 next: 0,
@@ -429,6 +464,8 @@ mod tests {
                     }
                 })
                 .collect(),
+            goal: None,
+            evader_controlled: false,
         }
     }
 

@@ -10,9 +10,11 @@ use serde::{Deserialize, Serialize};
 
 use crate::env::{Environment, Step};
 use crate::error::Error;
-use crate::evader::EvaderBehaviour;
-use crate::metrics::{EpisodeMetrics, PursuerMetrics, closest_approach, first_contact};
-use crate::scenario::{CaptureCheck, PursuerSpeeds, Scenario};
+use crate::evader::{BehaviourSpec, EvaderBehaviour};
+use crate::metrics::{
+    EpisodeMetrics, EvaderMetrics, PursuerMetrics, closest_approach, first_contact,
+};
+use crate::scenario::{CaptureCheck, Goal, PursuerSpeeds, Scenario};
 use crate::trajectory::{Pose, Trajectory};
 
 /// Wraps an angle into `(-pi, pi]`. Idempotent: angles already in range are
@@ -98,6 +100,13 @@ pub struct Observation {
     pub evader: AgentState,
     /// One entry per pursuer, in scenario order.
     pub pursuers: Vec<PursuerObservation>,
+    /// The evader's goal, if the scenario gives it one (constant over the game).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub goal: Option<Goal>,
+    /// Whether the evader is an agent: its heading is then the last action of every
+    /// step, after the pursuers' ([`BehaviourSpec::Controlled`]).
+    #[serde(default)]
+    pub evader_controlled: bool,
 }
 
 impl Observation {
@@ -121,14 +130,17 @@ impl Observation {
 /// Each [`step`](Environment::step) takes one commanded heading per pursuer (rad;
 /// any finite value, stored wrapped into `(-pi, pi]`), asks the evader behaviour
 /// for its heading from the *same* state at `t_k`, then moves every agent at once:
-/// `x(k+1) = x(k) + v dt (cos theta, sin theta)` with `v` the *true* speed.
+/// `x(k+1) = x(k) + v dt (cos theta, sin theta)` with `v` the *true* speed. A
+/// controlled evader ([`BehaviourSpec::Controlled`]) has no behaviour: its heading is
+/// one more action, after the pursuers' (PettingZoo's parallel API).
 ///
 /// - A capture (distance `<= capture_distance`, see [`CaptureCheck`]) terminates the
-///   episode; without a capture distance it runs to the horizon and is truncated
-///   there. Stepping after the end is [`Error::EpisodeOver`].
+///   episode, and so does the evader reaching its [`Goal`] uncaptured; otherwise the
+///   episode runs to the horizon and is truncated there. Stepping after the end is
+///   [`Error::EpisodeOver`].
 /// - A wrong number of actions is [`Error::ActionCount`]; a NaN or infinite heading
-///   is [`Error::NonFiniteAction`] naming the pursuer. A rejected step changes
-///   nothing.
+///   is [`Error::NonFiniteAction`] naming the pursuer, or
+///   [`Error::NonFiniteEvaderAction`]. A rejected step changes nothing.
 /// - [`metrics`](PursuitGame::metrics) tracks sampled and exact minimum distances and
 ///   capture times; [`set_recording`](PursuitGame::set_recording) records poses.
 ///
@@ -158,7 +170,8 @@ pub struct PursuitGame {
     scenario: Scenario,
     speeds: Vec<PursuerSpeeds>,
     num_steps: usize,
-    behaviour: Box<dyn EvaderBehaviour>,
+    /// `None`: the evader is controlled (its heading is the last action).
+    behaviour: Option<Box<dyn EvaderBehaviour>>,
     observation: Observation,
     distances: Vec<f64>,
     metrics: EpisodeMetrics,
@@ -191,10 +204,16 @@ impl PursuitGame {
     /// A game for a validated scenario, with the evader behaviour built from
     /// `scenario.evader.behaviour`. The game is reset with seed 0, so
     /// [`observation`](PursuitGame::observation) is meaningful at once.
+    ///
+    /// With [`BehaviourSpec::Controlled`] the evader is an agent: `step` takes its
+    /// heading as the last action.
     pub fn new(scenario: Scenario) -> Result<Self, Error> {
         scenario.validate()?;
-        let behaviour = scenario.evader.behaviour.build()?;
-        Self::with_evader_behaviour(scenario, behaviour)
+        let behaviour = match scenario.evader.behaviour {
+            BehaviourSpec::Controlled => None,
+            ref spec => Some(spec.build()?),
+        };
+        Self::build(scenario, behaviour)
     }
 
     /// A game with a caller-supplied evader behaviour; `scenario.evader.behaviour` is
@@ -205,6 +224,13 @@ impl PursuitGame {
     pub fn with_evader_behaviour(
         scenario: Scenario,
         behaviour: Box<dyn EvaderBehaviour>,
+    ) -> Result<Self, Error> {
+        Self::build(scenario, Some(behaviour))
+    }
+
+    fn build(
+        scenario: Scenario,
+        behaviour: Option<Box<dyn EvaderBehaviour>>,
     ) -> Result<Self, Error> {
         scenario.validate()?;
         let speeds = scenario.pursuer_speeds()?;
@@ -232,10 +258,14 @@ impl PursuitGame {
                         distance: 0.0,
                     })
                     .collect(),
+                goal: scenario.goal,
+                evader_controlled: behaviour.is_none(),
             },
             distances: vec![0.0; n],
             metrics: EpisodeMetrics {
                 pursuers: vec![PursuerMetrics::start(0.0); n],
+                evader: (behaviour.is_none() || scenario.goal.is_some())
+                    .then(|| EvaderMetrics::start(0.0, scenario.goal.is_some())),
             },
             scenario,
             speeds,
@@ -246,7 +276,7 @@ impl PursuitGame {
             evader_direction: None,
         };
         match game.reset_state(0) {
-            Ok(()) | Err(Error::CapturedAtStart { .. }) => Ok(game),
+            Ok(()) | Err(Error::CapturedAtStart { .. } | Error::StartsAtGoal { .. }) => Ok(game),
             Err(e) => Err(e),
         }
     }
@@ -279,6 +309,11 @@ impl PursuitGame {
     /// Metrics of the current episode so far.
     pub fn metrics(&self) -> &EpisodeMetrics {
         &self.metrics
+    }
+
+    /// Whether the evader is an agent whose heading is the last action of each step.
+    pub fn evader_controlled(&self) -> bool {
+        self.behaviour.is_none()
     }
 
     /// Whether the current episode has ended (a further `step` is an error).
@@ -363,9 +398,31 @@ impl PursuitGame {
             t.clear();
             push_pose(t, obs);
         }
-        let mut behaviour_rng = ChaCha8Rng::seed_from_u64(seed);
-        behaviour_rng.set_stream(1);
-        self.behaviour.reset(obs, &mut behaviour_rng);
+        if let Some(ev) = &mut self.metrics.evader {
+            *ev = EvaderMetrics::start(
+                self.metrics
+                    .pursuers
+                    .iter()
+                    .map(|m| m.min_distance)
+                    .fold(f64::INFINITY, f64::min),
+                scenario.goal.is_some(),
+            );
+            ev.captured_at = captured.as_ref().map(|_| 0.0);
+        }
+        if let Some(goal) = &scenario.goal {
+            let distance = (e - goal.position).norm();
+            if distance <= goal.radius {
+                captured.get_or_insert(Error::StartsAtGoal {
+                    distance,
+                    radius: goal.radius,
+                });
+            }
+        }
+        if let Some(behaviour) = &mut self.behaviour {
+            let mut behaviour_rng = ChaCha8Rng::seed_from_u64(seed);
+            behaviour_rng.set_stream(1);
+            behaviour.reset(obs, &mut behaviour_rng);
+        }
         self.ended = captured.is_some();
         captured.map_or(Ok(()), Err)
     }
@@ -378,16 +435,27 @@ impl PursuitGame {
                 time: obs.time,
             });
         }
-        if actions.len() != obs.pursuers.len() {
+        let n = obs.pursuers.len();
+        let expected = n + usize::from(self.behaviour.is_none());
+        if actions.len() != expected {
             return Err(Error::ActionCount {
-                expected: obs.pursuers.len(),
+                expected,
                 got: actions.len(),
             });
         }
+        let (actions, evader_action) = actions.split_at(n);
         if let Some((pursuer, &value)) = actions.iter().enumerate().find(|(_, a)| !a.is_finite()) {
             return Err(Error::NonFiniteAction { pursuer, value });
         }
-        let evader_heading = self.behaviour.heading(obs);
+        let evader_heading = match (&mut self.behaviour, evader_action) {
+            (Some(behaviour), _) => behaviour.heading(obs),
+            (None, &[value]) if value.is_finite() => value,
+            (None, other) => {
+                return Err(Error::NonFiniteEvaderAction {
+                    value: other.first().copied().unwrap_or(f64::NAN),
+                });
+            }
+        };
         if !evader_heading.is_finite() {
             return Err(Error::NonFiniteEvaderHeading {
                 step: obs.step,
@@ -415,6 +483,23 @@ impl PursuitGame {
         let capture = self.scenario.capture_distance;
         let capture_check = self.scenario.capture_check;
         let mut any_capture = false;
+        // Earliest capture of the step.
+        let mut first_capture = f64::INFINITY;
+        // The evader's arrival at its goal during this step, if any; a contact later
+        // in the step never happens, one at the same instant or earlier wins.
+        let arrival = self.scenario.goal.and_then(|goal| {
+            let at_end = ((e1 - goal.position).norm() <= goal.radius).then_some(t1);
+            match capture_check {
+                CaptureCheck::Sampled => at_end,
+                CaptureCheck::Continuous => {
+                    first_contact(e0 - goal.position, evader_velocity, dt, goal.radius)
+                        .map(|s| (t0 + s).min(t1))
+                        .or(at_end)
+                }
+            }
+        });
+        // Under the continuous check, the exact miss up to the arrival.
+        let mut miss_to_arrival = f64::INFINITY;
         for (((p, &action), distance), m) in obs
             .pursuers
             .iter_mut()
@@ -451,6 +536,11 @@ impl PursuitGame {
                 m.min_distance = d1;
                 m.time_of_min = t1;
             }
+            if let Some(arrived) = arrival
+                && capture_check == CaptureCheck::Continuous
+            {
+                miss_to_arrival = miss_to_arrival.min(closest_approach(dp, dv, arrived - t0).1);
+            }
             if let Some(dc) = capture {
                 let contact = match capture_check {
                     CaptureCheck::Sampled => (d1 <= dc).then_some(t1),
@@ -458,9 +548,10 @@ impl PursuitGame {
                         .map(|s| (t0 + s).min(t1))
                         .or((d1 <= dc).then_some(t1)),
                 };
-                if let Some(t) = contact {
+                if let Some(t) = contact.filter(|&t| arrival.is_none_or(|arrived| t <= arrived)) {
                     m.captured_at.get_or_insert(t);
                     any_capture = true;
+                    first_capture = first_capture.min(t);
                 }
             }
             p.position = p1;
@@ -475,7 +566,31 @@ impl PursuitGame {
         if let Some(t) = &mut self.trajectory {
             push_pose(t, obs);
         }
-        let terminated = any_capture;
+        // The evader must arrive uncaptured.
+        let at_goal = arrival.is_some() && !any_capture;
+        if let Some(ev) = &mut self.metrics.evader {
+            let pursuers = &self.metrics.pursuers;
+            let exact_before = ev.min_distance_exact;
+            ev.min_distance = pursuers
+                .iter()
+                .map(|m| m.min_distance)
+                .fold(f64::INFINITY, f64::min);
+            ev.min_distance_exact = pursuers
+                .iter()
+                .map(|m| m.min_distance_exact)
+                .fold(f64::INFINITY, f64::min);
+            if any_capture {
+                ev.captured_at = Some(first_capture);
+            }
+            if at_goal {
+                ev.reached_goal_at = arrival;
+                ev.payoff = Some(match capture_check {
+                    CaptureCheck::Sampled => ev.min_distance,
+                    CaptureCheck::Continuous => exact_before.min(miss_to_arrival),
+                });
+            }
+        }
+        let terminated = any_capture || at_goal;
         let truncated = !terminated && step >= self.num_steps;
         self.ended = terminated || truncated;
         Ok((terminated, truncated))
@@ -508,7 +623,7 @@ impl Environment for PursuitGame {
     type Error = Error;
 
     fn num_actions(&self) -> usize {
-        self.observation.pursuers.len()
+        self.observation.pursuers.len() + usize::from(self.behaviour.is_none())
     }
 
     /// Starts an episode. With [`Scenario::start_noise`] set, start positions and
@@ -549,7 +664,6 @@ impl Environment for PursuitGame {
 #[allow(clippy::float_cmp)]
 mod tests {
     use super::*;
-    use crate::evader::BehaviourSpec;
     use crate::scenario::{EvaderSpec, PursuerSpec};
 
     fn head_on(capture: Option<f64>, check: CaptureCheck) -> Scenario {
@@ -560,6 +674,7 @@ mod tests {
             horizon: 10.0,
             capture_distance: capture,
             capture_check: check,
+            goal: None,
             delta_v: Default::default(),
             start_noise: None,
             evader: EvaderSpec {

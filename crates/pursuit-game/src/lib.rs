@@ -19,6 +19,10 @@
 //!   is an actuation error.
 //! - [`EvaderBehaviour`]: straight line, scripted turns, and the reactive
 //!   [`SmartEvader`] of Case 3; closures work too.
+//! - The two-sided game ([`Scenario::duel`]): the evader has a [`Goal`], the episode
+//!   ends when it reaches it or is captured, and [`Payoff`] is its miss if it arrived
+//!   uncaptured. A controlled evader ([`BehaviourSpec::Controlled`]) is an agent: its
+//!   heading is the last action of each step.
 //! - [`PursuitGame`]: the environment; [`EpisodeMetrics`] (sampled and exact minimum
 //!   distances, capture times) and optional [`Trajectory`] recording.
 //!
@@ -62,17 +66,18 @@ mod scenario;
 mod trajectory;
 
 pub use check::{BoxError, CheckConfig, ConformanceError, ConformanceReport, Flatten, check_env};
-pub use env::{Environment, Misses, Step};
+pub use env::{Environment, Misses, Payoff, Step};
 pub use error::Error;
 pub use evader::{
-    BehaviourSpec, EvaderBehaviour, HeadingChange, Scripted, SmartEvader, SmartEvaderParams,
-    StraightLine, TurnRule,
+    BehaviourSpec, EvaderBehaviour, GoalSeeking, HeadingChange, Scripted, SmartEvader,
+    SmartEvaderParams, StraightLine, TurnRule,
 };
 pub use game::{AgentState, Observation, PursuerObservation, PursuitGame, wrap_angle};
-pub use metrics::{EpisodeMetrics, PursuerMetrics, closest_approach, first_contact};
+pub use metrics::{EpisodeMetrics, EvaderMetrics, PursuerMetrics, closest_approach, first_contact};
 pub use nalgebra::{Point2, Vector2};
 pub use scenario::{
-    CaptureCheck, DEFAULT_DT, DEFAULT_HORIZON, DeltaV, DvReading, EvaderSpec, ModelError, PRESETS,
-    PursuerSpec, PursuerSpeeds, Scenario, SpeedDistortion, StartNoise,
+    CaptureCheck, DEFAULT_DT, DEFAULT_GOAL_RADIUS, DEFAULT_HORIZON, DUEL_CAPTURE_DISTANCE,
+    DUEL_GOAL_TIME, DeltaV, DvReading, EvaderSpec, Goal, ModelError, PRESETS, PursuerSpec,
+    PursuerSpeeds, Scenario, SpeedDistortion, StartNoise,
 };
 pub use trajectory::{Pose, Trajectory};

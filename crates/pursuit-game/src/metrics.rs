@@ -83,11 +83,53 @@ impl PursuerMetrics {
     }
 }
 
-/// Metrics of the current episode, one entry per pursuer (reset by `reset`).
+/// What happened to the evader during the current episode: kept when it is an agent
+/// (a controlled evader) or has a mission (a scenario with a goal).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct EvaderMetrics {
+    /// Its miss: the smallest sampled distance to the nearest pursuer so far (the
+    /// smallest [`PursuerMetrics::min_distance`]).
+    pub min_distance: f64,
+    /// The exact closest approach of the nearest pursuer so far (the smallest
+    /// [`PursuerMetrics::min_distance_exact`]).
+    pub min_distance_exact: f64,
+    /// First capture time (s), if a pursuer came within the capture distance.
+    pub captured_at: Option<f64>,
+    /// Time (s) at which it reached its goal uncaptured, if it did.
+    pub reached_goal_at: Option<f64>,
+    /// The zero-sum payoff of the two-sided game, with a goal: once the episode has
+    /// ended with the evader at its goal uncaptured, its miss (sampled, or exact under
+    /// [`CaptureCheck::Continuous`](crate::CaptureCheck)); 0 before that and after a
+    /// capture or the horizon. `None` without a goal.
+    pub payoff: Option<f64>,
+}
+
+impl EvaderMetrics {
+    pub(crate) fn start(distance: f64, has_goal: bool) -> Self {
+        Self {
+            min_distance: distance,
+            min_distance_exact: distance,
+            captured_at: None,
+            reached_goal_at: None,
+            payoff: has_goal.then_some(0.0),
+        }
+    }
+
+    /// Whether it reached its goal uncaptured.
+    pub fn reached_goal(&self) -> bool {
+        self.reached_goal_at.is_some()
+    }
+}
+
+/// Metrics of the current episode, one entry per pursuer (reset by `reset`), and the
+/// evader's when the game keeps them.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct EpisodeMetrics {
     /// Per pursuer, in scenario order.
     pub pursuers: Vec<PursuerMetrics>,
+    /// The evader's, when it is controlled or has a goal ([`EvaderMetrics`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub evader: Option<EvaderMetrics>,
 }
 
 impl EpisodeMetrics {
@@ -106,20 +148,46 @@ impl EpisodeMetrics {
             .map(|p| p.min_distance)
             .fold(f64::INFINITY, f64::min)
     }
+
+    /// Smallest exact closest approach over all pursuers.
+    pub fn team_min_distance_exact(&self) -> f64 {
+        self.pursuers
+            .iter()
+            .map(|p| p.min_distance_exact)
+            .fold(f64::INFINITY, f64::min)
+    }
 }
 
-/// Pursuer `i`'s sampled and exact minimum distances to the evader.
+/// The two-sided game's payoff so far ([`EvaderMetrics::payoff`]); `None` without a
+/// goal.
+impl crate::env::Payoff for EpisodeMetrics {
+    fn payoff(&self) -> Option<f64> {
+        self.evader.and_then(|e| e.payoff)
+    }
+}
+
+/// Pursuer `i`'s sampled and exact minimum distances to the evader; when the game
+/// keeps the evader's metrics, agent `n` (after the `n` pursuers) is the evader, and
+/// its miss is its distance from the nearest pursuer.
 impl crate::env::Misses for EpisodeMetrics {
     fn num_agents(&self) -> usize {
-        self.pursuers.len()
+        self.pursuers.len() + usize::from(self.evader.is_some())
     }
 
     fn miss(&self, agent: usize) -> Option<f64> {
-        self.pursuers.get(agent).map(|p| p.min_distance)
+        match self.pursuers.get(agent) {
+            Some(p) => Some(p.min_distance),
+            None if agent == self.pursuers.len() => self.evader.map(|e| e.min_distance),
+            None => None,
+        }
     }
 
     fn miss_exact(&self, agent: usize) -> Option<f64> {
-        self.pursuers.get(agent).map(|p| p.min_distance_exact)
+        match self.pursuers.get(agent) {
+            Some(p) => Some(p.min_distance_exact),
+            None if agent == self.pursuers.len() => self.evader.map(|e| e.min_distance_exact),
+            None => None,
+        }
     }
 }
 

@@ -62,6 +62,11 @@ pub struct Scenario {
     /// How capture is tested when [`Scenario::capture_distance`] is set.
     #[serde(default)]
     pub capture_check: CaptureCheck,
+    /// The evader's mission (the duel's rules, see [`Goal`]): reaching the goal ends
+    /// the episode and pays the evader its miss. `None` (the default): no goal, as in
+    /// the paper's cases.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub goal: Option<Goal>,
     /// The paper's named speed error `Delta v`, applied to every pursuer that has no
     /// [`PursuerSpec::model_error`] of its own. Default: no error.
     #[serde(default)]
@@ -254,6 +259,32 @@ pub struct StartNoise {
     pub heading: f64,
 }
 
+/// Default goal radius of the duel (same unit as positions).
+pub const DEFAULT_GOAL_RADIUS: f64 = 100.0;
+
+fn default_goal_radius() -> f64 {
+    DEFAULT_GOAL_RADIUS
+}
+
+/// The evader's mission in the two-sided game: reach the disc of `radius` around
+/// `position` before the horizon without being captured.
+///
+/// With a goal, an episode also ends when the evader reaches it: at the first step
+/// instant within `radius` ([`CaptureCheck::Sampled`]), or at the first contact of
+/// its straight segment with the disc ([`CaptureCheck::Continuous`]). A capture at
+/// the same instant or earlier wins: the evader must arrive uncaptured. The game's
+/// [`EvaderMetrics::payoff`](crate::EvaderMetrics::payoff) is then the evader's miss
+/// from the nearest pursuer, 0 otherwise.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Goal {
+    /// Centre of the goal disc, written `[x, y]` in TOML.
+    pub position: Point2<f64>,
+    /// Radius of the disc, `> 0`; default [`DEFAULT_GOAL_RADIUS`].
+    #[serde(default = "default_goal_radius")]
+    pub radius: f64,
+}
+
 const TOML_HEADER: &str = "\
 # skfacl pursuit-game scenario. Positions in length units, speeds in units/s, times in s,
 # angles in rad (counter-clockwise from +x). Unknown keys are rejected.
@@ -262,8 +293,14 @@ const TOML_HEADER: &str = "\
 # evader.behaviour.kind: straight | scripted (changes = [{ time, heading }]) | smart.
 ";
 
+/// Capture distance of [`Scenario::duel`].
+pub const DUEL_CAPTURE_DISTANCE: f64 = 10.0;
+/// Time (s) at which the straight course of [`Scenario::duel`]'s evader reaches its
+/// goal.
+pub const DUEL_GOAL_TIME: f64 = 160.0;
+
 /// Names accepted by [`Scenario::preset`].
-pub const PRESETS: [&str; 3] = ["case1", "case2", "case3"];
+pub const PRESETS: [&str; 4] = ["case1", "case2", "case3", "duel"];
 
 impl Scenario {
     /// Paper Case 1 (section 5.1, Fig. 9): `P0 = (2500, -1500)` heading 0,
@@ -275,6 +312,7 @@ impl Scenario {
             horizon: DEFAULT_HORIZON,
             capture_distance: None,
             capture_check: CaptureCheck::Sampled,
+            goal: None,
             delta_v: DeltaV::NONE,
             start_noise: None,
             evader: EvaderSpec {
@@ -315,12 +353,33 @@ impl Scenario {
         s
     }
 
-    /// A preset by name: one of [`PRESETS`] (`"case1"`, `"case2"`, `"case3"`).
+    /// The two-sided game (`docs/two-sided.md`): Case 2's start, speeds and
+    /// `Delta v = 30 %` actuation error, with a mission for the evader. Its goal is
+    /// the point its straight course reaches at t = 160 s (40 s of slack for detours
+    /// within the 200 s horizon), with radius [`DEFAULT_GOAL_RADIUS`]; capture
+    /// distance 10 (sampled). The scripted evader heads straight for the goal
+    /// ([`BehaviourSpec::GoalSeeking`]); a learning evader is
+    /// [`BehaviourSpec::Controlled`].
+    pub fn duel() -> Self {
+        let mut s = Self::case2().with_capture_distance(Some(DUEL_CAPTURE_DISTANCE));
+        let (sin, cos) = libm::sincos(s.evader.heading);
+        let reach = DUEL_GOAL_TIME * s.evader.speed;
+        s.goal = Some(Goal {
+            position: s.evader.position + nalgebra::Vector2::new(cos, sin) * reach,
+            radius: DEFAULT_GOAL_RADIUS,
+        });
+        s.evader.behaviour = BehaviourSpec::GoalSeeking;
+        s
+    }
+
+    /// A preset by name: one of [`PRESETS`] (`"case1"`, `"case2"`, `"case3"`,
+    /// `"duel"`).
     pub fn preset(name: &str) -> Result<Self, Error> {
         match name {
             "case1" => Ok(Self::case1()),
             "case2" => Ok(Self::case2()),
             "case3" => Ok(Self::case3()),
+            "duel" => Ok(Self::duel()),
             _ => Err(Error::UnknownPreset {
                 name: name.to_owned(),
                 known: PRESETS.join(", "),
@@ -371,6 +430,13 @@ impl Scenario {
         self
     }
 
+    /// Sets (or clears) the evader's goal.
+    #[must_use]
+    pub fn with_goal(mut self, goal: Option<Goal>) -> Self {
+        self.goal = goal;
+        self
+    }
+
     /// Number of steps of an episode that is not ended early by a capture:
     /// `floor(horizon / dt)` with a tolerance of 1e-9 step. Meaningful for a valid
     /// scenario only.
@@ -417,8 +483,10 @@ impl Scenario {
     /// than the evader is allowed); `dt > 0`; `horizon >= dt`; capture distance, if
     /// set, positive; `delta_v.fraction` in `[0, 1)`; model-error factors and offsets
     /// finite and the resolved speeds positive; start noise finite and `>= 0`; at
-    /// least one pursuer; a valid evader behaviour; and no pursuer already within the
-    /// capture distance at the (unperturbed) start. NaN fails every rule.
+    /// least one pursuer; a valid evader behaviour; no pursuer already within the
+    /// capture distance at the (unperturbed) start; and, with a [`Goal`], a finite
+    /// centre, a positive radius and an evader that starts outside it (a goal-seeking
+    /// evader needs a goal). NaN fails every rule.
     pub fn validate(&self) -> Result<(), Error> {
         positive("dt", self.dt)?;
         positive("horizon", self.horizon)?;
@@ -479,6 +547,27 @@ impl Scenario {
                 }
             }
         }
+        self.validate_goal()
+    }
+
+    /// The goal's rules: a finite centre, a positive radius, an evader that does not
+    /// start inside it, and a goal for a goal-seeking evader.
+    fn validate_goal(&self) -> Result<(), Error> {
+        let Some(goal) = &self.goal else {
+            if self.evader.behaviour == BehaviourSpec::GoalSeeking {
+                return Err(Error::NoGoal);
+            }
+            return Ok(());
+        };
+        point("goal.position", &goal.position)?;
+        positive("goal.radius", goal.radius)?;
+        let distance = (self.evader.position - goal.position).norm();
+        if distance <= goal.radius {
+            return Err(Error::StartsAtGoal {
+                distance,
+                radius: goal.radius,
+            });
+        }
         Ok(())
     }
 
@@ -503,6 +592,13 @@ impl Scenario {
             text.push_str(
                 "# start_noise = { position = 100.0, heading = 0.1 }   # optional: \
                  perturb starts by reset(seed)\n",
+            );
+        }
+        if self.goal.is_some() {
+            text.push_str(
+                "# goal: the evader's mission; reaching the disc uncaptured ends the episode \
+                 and pays it its miss.\n# evader.behaviour.kind also: goal_seeking (heads for \
+                 the goal) | controlled (its heading is the last action of each step).\n",
             );
         }
         if self.pursuers.iter().all(|p| p.model_error.is_none()) {

@@ -9,6 +9,7 @@
 
 mod cases;
 mod conformance;
+mod duel;
 mod fuzz_scenario;
 mod props;
 mod scenario_files;

@@ -175,7 +175,11 @@ proptest! {
 /// A proptest-free sanity check that the scenario strategy is not degenerate.
 #[test]
 fn case_presets_step_to_the_horizon() {
-    for name in skfacl_pursuit_game::PRESETS {
+    // The paper's cases (the duel ends when the evader reaches its goal).
+    for name in skfacl_pursuit_game::PRESETS
+        .iter()
+        .filter(|n| n.starts_with("case"))
+    {
         let mut g = PursuitGame::new(Scenario::preset(name).unwrap()).unwrap();
         run(&mut g, 0, pure_pursuit);
         assert_eq!(g.trajectory().unwrap().len(), 201, "{name}");

@@ -100,6 +100,7 @@ pub fn scenario() -> impl Strategy<Value = Scenario> {
                 horizon: dt * steps as f64,
                 capture_distance: None,
                 capture_check: Default::default(),
+                goal: None,
                 delta_v,
                 start_noise: noise.map(|(position, heading)| StartNoise { position, heading }),
                 evader: EvaderSpec {

@@ -533,6 +533,8 @@ mod tests {
                 believed_evader_speed: 50.0,
                 distance: (pp - ee).norm(),
             }],
+            goal: None,
+            evader_controlled: false,
         }
     }
 

@@ -29,6 +29,8 @@ fn obs(p: (f64, f64), hp: f64, e: (f64, f64), he: f64) -> Observation {
             believed_evader_speed: 50.0,
             distance: (pp - ee).norm(),
         }],
+        goal: None,
+        evader_controlled: false,
     }
 }
 
