@@ -466,6 +466,7 @@ mod tests {
                 .collect(),
             goal: None,
             evader_controlled: false,
+            goal_reached: false,
         }
     }
 

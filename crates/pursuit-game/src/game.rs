@@ -107,6 +107,10 @@ pub struct Observation {
     /// step, after the pursuers' ([`BehaviourSpec::Controlled`]).
     #[serde(default)]
     pub evader_controlled: bool,
+    /// Set on the observation of the step at which the evader reached its goal
+    /// uncaptured (which ends the episode); false otherwise.
+    #[serde(default)]
+    pub goal_reached: bool,
 }
 
 impl Observation {
@@ -260,6 +264,7 @@ impl PursuitGame {
                     .collect(),
                 goal: scenario.goal,
                 evader_controlled: behaviour.is_none(),
+                goal_reached: false,
             },
             distances: vec![0.0; n],
             metrics: EpisodeMetrics {
@@ -372,6 +377,7 @@ impl PursuitGame {
         let obs = &mut self.observation;
         obs.step = 0;
         obs.time = 0.0;
+        obs.goal_reached = false;
         let (e, eh) = perturb(scenario.evader.position, scenario.evader.heading);
         obs.evader.position = e;
         obs.evader.heading = wrap_angle(eh);
@@ -568,6 +574,7 @@ impl PursuitGame {
         }
         // The evader must arrive uncaptured.
         let at_goal = arrival.is_some() && !any_capture;
+        obs.goal_reached = at_goal;
         if let Some(ev) = &mut self.metrics.evader {
             let pursuers = &self.metrics.pursuers;
             let exact_before = ev.min_distance_exact;

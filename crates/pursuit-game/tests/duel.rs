@@ -84,6 +84,7 @@ fn reaching_the_goal_uncaptured_ends_the_episode_and_pays_the_miss() {
     assert_eq!(game.metrics().payoff(), Some(0.0));
     let (steps, terminated) = run_holding(&mut game, &[]);
     assert_eq!((steps, terminated), (95, true));
+    assert!(game.observation().goal_reached);
     let ev = game.metrics().evader.expect("evader metrics with a goal");
     assert_eq!(ev.reached_goal_at, Some(95.0));
     assert_eq!(ev.captured_at, None);
@@ -116,6 +117,7 @@ fn the_horizon_or_a_capture_pays_nothing() {
     let ev = game.metrics().evader.unwrap();
     assert_eq!(ev.captured_at, Some(95.0));
     assert_eq!(ev.reached_goal_at, None);
+    assert!(!game.observation().goal_reached);
     assert_eq!(ev.payoff, Some(0.0));
     assert_eq!(game.metrics().first_capture(), Some(95.0));
 }

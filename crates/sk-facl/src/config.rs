@@ -2,15 +2,92 @@
 
 use crate::Error;
 use crate::agent::{Replan, SkFacl};
+use crate::evader::{EvaderFeatureParams, EvaderFeatures, EvaderReward, EvaderRewardParams};
 use crate::features::{FeatureParams, Features};
 use crate::guide::Guide;
 use crate::learners::{AnyLearner, NoLearning};
 use crate::reward::{AnyReward, RewardParams};
 use skfacl_apollonius::{Apollonius, Fixed};
 use skfacl_facl::{Facl, FaclLambdaParams, FaclParams, FaclValidParams, TraceKind};
+use skfacl_fuzzy::RuleGrid;
 
 /// The agent type every built-in method is an instance of.
 pub type Agent = SkFacl<Guide, AnyLearner, Features, AnyReward>;
+
+/// The evader's agent in the two-sided game: the same composition with the evader's
+/// features and reward ([`EvaderLearningConfig::build`](ValidLearningConfig::build)).
+pub type EvaderAgent = SkFacl<Guide, AnyLearner, EvaderFeatures, EvaderReward>;
+
+/// The learning configuration of the evader: the same learner, its own features
+/// and reward.
+pub type EvaderLearningConfig = LearningConfig<EvaderFeatureParams, EvaderRewardParams>;
+
+/// What a configuration's `features` builds: a side's feature map, and the rule grid
+/// its inputs are fuzzified on.
+pub trait FeatureSpec {
+    /// The feature map.
+    type Map: Clone + std::fmt::Debug;
+    /// Validates the parameters and builds the map.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] naming the field.
+    fn check(&self) -> Result<Self::Map, Error>;
+    /// The rule grid of the learners that read this map.
+    fn grid(&self) -> RuleGrid;
+}
+
+/// What a configuration's `reward` builds.
+pub trait RewardSpec {
+    /// The reward.
+    type Reward: Clone + std::fmt::Debug;
+    /// Validates the parameters and builds the reward.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] naming the field.
+    fn check(&self) -> Result<Self::Reward, Error>;
+}
+
+/// The pursuers' features, on the paper's grid.
+impl FeatureSpec for FeatureParams {
+    type Map = Features;
+
+    fn check(&self) -> Result<Features, Error> {
+        FeatureParams::check(self)
+    }
+
+    fn grid(&self) -> RuleGrid {
+        Facl::paper_grid()
+    }
+}
+
+/// The evader's features, on its grid ([`EvaderFeatures::grid`]).
+impl FeatureSpec for EvaderFeatureParams {
+    type Map = EvaderFeatures;
+
+    fn check(&self) -> Result<EvaderFeatures, Error> {
+        EvaderFeatureParams::check(self)
+    }
+
+    fn grid(&self) -> RuleGrid {
+        EvaderFeatures::grid()
+    }
+}
+
+impl RewardSpec for RewardParams {
+    type Reward = AnyReward;
+
+    fn check(&self) -> Result<AnyReward, Error> {
+        RewardParams::check(self)
+    }
+}
+
+impl RewardSpec for EvaderRewardParams {
+    type Reward = EvaderReward;
+
+    fn check(&self) -> Result<EvaderReward, Error> {
+        EvaderRewardParams::check(self)
+    }
+}
 
 /// What the learner of pure FACL adds its action to.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
@@ -63,27 +140,55 @@ pub struct TraceParams {
     pub kind: TraceKind,
 }
 
-/// Everything that defines how a learning method learns.
+/// Everything that defines how a learning method learns: the pursuers' by default
+/// (`LearningConfig`), the evader's as [`EvaderLearningConfig`].
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct LearningConfig {
+#[serde(
+    deny_unknown_fields,
+    default,
+    bound(deserialize = "Fe: serde::Deserialize<'de> + Default, \
+                         Re: serde::Deserialize<'de> + Default")
+)]
+pub struct LearningConfig<Fe = FeatureParams, Re = RewardParams> {
     /// FACL hyperparameters.
     pub facl: FaclParams,
     /// Eligibility traces; `None` is the paper's one-step FACL.
     pub traces: Option<TraceParams>,
     /// State features.
-    pub features: FeatureParams,
+    pub features: Fe,
     /// Reward.
-    pub reward: RewardParams,
+    pub reward: Re,
     /// Guide replanning.
     pub replan: Replan,
     /// Bootstrap `V` at the horizon instead of treating it as terminal.
     pub bootstrap_truncated: bool,
 }
 
-impl Default for LearningConfig {
+/// The paper's learner (see [`LearningConfig::paper`]) with the default features and
+/// reward.
+impl<Fe: Default, Re: Default> Default for LearningConfig<Fe, Re> {
     fn default() -> Self {
-        Self::paper()
+        Self {
+            facl: FaclParams::paper(),
+            traces: None,
+            features: Fe::default(),
+            reward: Re::default(),
+            replan: Replan::EveryStep,
+            bootstrap_truncated: false,
+        }
+    }
+}
+
+impl EvaderLearningConfig {
+    /// The evader's default: the pursuers' default learner
+    /// ([`LearningConfig::project_default`]: rates 0.001, `gamma = 0.95`,
+    /// `sigma = 0.05`, one-step), the evader's features and its reward with their
+    /// defaults.
+    pub fn evader_default() -> Self {
+        Self {
+            facl: LearningConfig::project_default().facl,
+            ..Self::default()
+        }
     }
 }
 
@@ -128,7 +233,9 @@ impl LearningConfig {
             bootstrap_truncated: false,
         }
     }
+}
 
+impl<Fe: FeatureSpec + Copy, Re: RewardSpec + Copy> LearningConfig<Fe, Re> {
     /// Checks every part (FACL hyperparameters and traces, features, reward, replan)
     /// and returns the configuration that [`ValidLearningConfig::build`] builds from.
     ///
@@ -136,7 +243,7 @@ impl LearningConfig {
     /// [`Error::InvalidFacl`] for bad hyperparameters or traces (the FACL error names
     /// the field, e.g. `critic_rate` or `lambda`), [`Error::InvalidParameter`] for bad
     /// features, reward or `replan = every(0)`, naming the field.
-    pub fn check(&self) -> Result<ValidLearningConfig, Error> {
+    pub fn check(&self) -> Result<ValidLearningConfig<Fe, Re>, Error> {
         let learner = match self.traces {
             None => self.facl.check(),
             Some(t) => FaclLambdaParams {
@@ -161,6 +268,7 @@ impl LearningConfig {
             learner,
             features,
             reward,
+            grid: self.features.grid(),
         })
     }
 
@@ -175,7 +283,7 @@ impl LearningConfig {
         guide: Guide,
         pursuers: usize,
         seed: u64,
-    ) -> Result<Agent, Error> {
+    ) -> Result<SkFacl<Guide, AnyLearner, Fe::Map, Re::Reward>, Error> {
         Ok(self.check()?.build(method, guide, pursuers, seed))
     }
 }
@@ -183,17 +291,23 @@ impl LearningConfig {
 /// A [`LearningConfig`] whose every part has been checked ([`LearningConfig::check`]):
 /// building an agent from it cannot fail.
 #[derive(Debug, Clone)]
-pub struct ValidLearningConfig {
-    config: LearningConfig,
+pub struct ValidLearningConfig<Fe: FeatureSpec = FeatureParams, Re: RewardSpec = RewardParams> {
+    config: LearningConfig<Fe, Re>,
     learner: FaclValidParams,
-    features: Features,
-    reward: AnyReward,
+    features: Fe::Map,
+    reward: Re::Reward,
+    grid: RuleGrid,
 }
 
-impl ValidLearningConfig {
+impl<Fe: FeatureSpec, Re: RewardSpec> ValidLearningConfig<Fe, Re> {
     /// The configuration as given.
-    pub fn config(&self) -> &LearningConfig {
+    pub fn config(&self) -> &LearningConfig<Fe, Re> {
         &self.config
+    }
+
+    /// The rule grid of the learners ([`FeatureSpec::grid`]).
+    pub fn grid(&self) -> &RuleGrid {
+        &self.grid
     }
 
     /// The checked learner parameters (traces included).
@@ -201,9 +315,16 @@ impl ValidLearningConfig {
         &self.learner
     }
 
-    /// Builds the agent of `method` for `pursuers` pursuers. `guide` is the knowledge
-    /// controller of KC and SK-FACL (pure FACL ignores it and uses its base).
-    pub fn build(&self, method: Method, guide: Guide, pursuers: usize, seed: u64) -> Agent {
+    /// Builds the agent of `method` for `pursuers` agents (pursuers, or the one
+    /// evader). `guide` is the knowledge controller of KC and SK-FACL (pure FACL
+    /// ignores it and uses its base).
+    pub fn build(
+        &self,
+        method: Method,
+        guide: Guide,
+        pursuers: usize,
+        seed: u64,
+    ) -> SkFacl<Guide, AnyLearner, Fe::Map, Re::Reward> {
         let guide = match method {
             Method::KnowledgeControl | Method::SkFacl => guide,
             Method::Facl(FaclBase::LineOfSight) => Guide::PurePursuit,
@@ -211,7 +332,7 @@ impl ValidLearningConfig {
         };
         let learners = (0..pursuers)
             .map(|_| {
-                let facl = || Facl::new(Facl::paper_grid(), self.learner);
+                let facl = || Facl::new(self.grid.clone(), self.learner);
                 match (method.learns(), self.config.traces.is_some()) {
                     (false, _) => AnyLearner::None(NoLearning),
                     (true, false) => AnyLearner::Facl(facl()),
@@ -219,9 +340,15 @@ impl ValidLearningConfig {
                 }
             })
             .collect();
-        SkFacl::new(guide, learners, self.features, self.reward.clone(), seed)
-            .with_replan(self.config.replan)
-            .with_bootstrap_on_truncation(self.config.bootstrap_truncated)
+        SkFacl::new(
+            guide,
+            learners,
+            self.features.clone(),
+            self.reward.clone(),
+            seed,
+        )
+        .with_replan(self.config.replan)
+        .with_bootstrap_on_truncation(self.config.bootstrap_truncated)
     }
 }
 

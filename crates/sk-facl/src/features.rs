@@ -96,30 +96,50 @@ impl FeatureParams {
     /// [`Error::InvalidParameter`] for a non-finite offset or a scale that is not
     /// finite and positive.
     pub fn check(&self) -> Result<Features, Error> {
-        if !self.distance_offset.is_finite() {
-            return Err(Error::InvalidParameter {
-                field: "features.distance_offset",
-                value: self.distance_offset,
-                reason: "must be finite",
-            });
-        }
-        for (field, value) in [
-            ("features.distance_scale", self.distance_scale),
-            ("features.rate_scale", self.rate_scale),
-        ] {
-            if !(value.is_finite() && value > 0.0) {
-                return Err(Error::InvalidParameter {
-                    field,
-                    value,
-                    reason: "must be finite and > 0",
-                });
-            }
-        }
+        check_scales(self.distance_offset, self.distance_scale, self.rate_scale)?;
         Ok(Features {
             params: *self,
             previous_angle: 0.0,
         })
     }
+}
+
+/// The checks of a distance offset, a distance scale and a rate scale, named as
+/// the fields of a configuration's `features`.
+pub(crate) fn check_scales(offset: f64, distance_scale: f64, rate_scale: f64) -> Result<(), Error> {
+    if !offset.is_finite() {
+        return Err(Error::InvalidParameter {
+            field: "features.distance_offset",
+            value: offset,
+            reason: "must be finite",
+        });
+    }
+    for (field, value) in [
+        ("features.distance_scale", distance_scale),
+        ("features.rate_scale", rate_scale),
+    ] {
+        if !(value.is_finite() && value > 0.0) {
+            return Err(Error::InvalidParameter {
+                field,
+                value,
+                reason: "must be finite and > 0",
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Writes a three-input state: a distance, an angle (rad) and its change over one
+/// step (rad), each scaled to its universe and clamped to it (section 4.2).
+#[inline]
+pub(crate) fn write_state(
+    (offset, distance_scale, rate_scale): (f64, f64, f64),
+    [distance, angle, rate]: [f64; 3],
+    out: &mut [f64],
+) {
+    out[0] = ((distance - offset) / distance_scale).clamp(DISTANCE_UNIVERSE.0, DISTANCE_UNIVERSE.1);
+    out[1] = (angle / PI).clamp(ANGLE_UNIVERSE.0, ANGLE_UNIVERSE.1);
+    out[2] = (rate / rate_scale).clamp(ANGLE_UNIVERSE.0, ANGLE_UNIVERSE.1);
 }
 
 /// The paper's three-input state `[s1, s2, s3]` (section 4.2), with validated scales.
@@ -177,10 +197,11 @@ impl Features {
         let angle = self.angle(obs, pursuer, line_of_sight);
         let rate = wrap_angle(angle - self.previous_angle);
         self.previous_angle = angle;
-        out[0] = ((distance - p.distance_offset) / p.distance_scale)
-            .clamp(DISTANCE_UNIVERSE.0, DISTANCE_UNIVERSE.1);
-        out[1] = (angle / PI).clamp(ANGLE_UNIVERSE.0, ANGLE_UNIVERSE.1);
-        out[2] = (rate / p.rate_scale).clamp(ANGLE_UNIVERSE.0, ANGLE_UNIVERSE.1);
+        write_state(
+            (p.distance_offset, p.distance_scale, p.rate_scale),
+            [distance, angle, rate],
+            out,
+        );
     }
 }
 

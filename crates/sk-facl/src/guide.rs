@@ -4,7 +4,7 @@ use skfacl_apollonius::{
     Apollonius, Engagement, Error as GuideError, Fixed, GuideLaw, ParallelNavigation,
     ProportionalNavigation, PurePursuit,
 };
-use skfacl_pursuit_game::Observation;
+use skfacl_pursuit_game::{Observation, Vector2};
 
 /// The engagement as pursuer `pursuer` believes it: true positions and headings (the
 /// paper's assumption 1: positions are known), believed speeds (the model error).
@@ -22,13 +22,44 @@ pub fn engagement(obs: &Observation, pursuer: usize) -> Engagement {
     }
 }
 
+/// The engagement of a controlled evader: itself as the one that steers (`pursuer`
+/// fields: its position, heading and true speed) and its goal as the target
+/// (`evader` fields), a point at rest (speed 0, heading 0). Every pursuit law then
+/// seeks the goal: [`PurePursuit`] heads straight for it, and so does
+/// [`Apollonius`], for which a target at rest is inside the capture cone.
+///
+/// Without a goal the target is the point one step ahead on the evader's course, so
+/// that the guide flies straight on.
+#[inline]
+pub fn evader_engagement(obs: &Observation) -> Engagement {
+    let e = &obs.evader;
+    let target = match &obs.goal {
+        Some(goal) => goal.position,
+        None => {
+            let (sin, cos) = libm::sincos(e.heading);
+            e.position + Vector2::new(cos, sin) * (e.speed * obs.dt)
+        }
+    };
+    Engagement {
+        pursuer: e.position,
+        pursuer_heading: e.heading,
+        evader: target,
+        evader_heading: 0.0,
+        pursuer_speed: e.speed,
+        evader_speed: 0.0,
+        dt: obs.dt,
+    }
+}
+
 /// An observation from which each agent's [`Engagement`] can be read: what
 /// [`SkFacl`](crate::SkFacl) needs of an environment's observation to run a guide
 /// law for every agent it controls.
 ///
-/// The pursuit game's [`Observation`] implements it (agent `i` is pursuer `i`, with
-/// its believed speeds); a user's environment implements it for its own observation
-/// type to be trained with [`train`](crate::train).
+/// The pursuit game's [`Observation`] implements it: agent `i < n` is pursuer `i`,
+/// with its believed speeds ([`engagement`]); when the evader is controlled it is
+/// agent `n`, with its goal as the target ([`evader_engagement`]). A user's
+/// environment implements it for its own observation type to be trained with
+/// [`train`](crate::train).
 pub trait Engagements {
     /// Number of agents the observation describes.
     fn num_agents(&self) -> usize;
@@ -38,12 +69,16 @@ pub trait Engagements {
 
 impl Engagements for Observation {
     fn num_agents(&self) -> usize {
-        self.pursuers.len()
+        self.pursuers.len() + usize::from(self.evader_controlled)
     }
 
     #[inline]
     fn engagement(&self, agent: usize) -> Engagement {
-        engagement(self, agent)
+        if agent < self.pursuers.len() {
+            engagement(self, agent)
+        } else {
+            evader_engagement(self)
+        }
     }
 }
 

@@ -38,6 +38,7 @@
 mod agent;
 mod config;
 mod error;
+mod evader;
 mod features;
 mod guide;
 mod learners;
@@ -45,24 +46,30 @@ mod policy;
 mod reward;
 mod teams;
 mod train;
+mod two_sided;
 
 pub use agent::{EpisodeOutcome, Mode, Replan, SkFacl};
 pub use config::{
-    Agent, FaclBase, LearningConfig, Method, TraceParams, ValidLearningConfig, apollonius,
+    Agent, EvaderAgent, EvaderLearningConfig, FaclBase, FeatureSpec, LearningConfig, Method,
+    RewardSpec, TraceParams, ValidLearningConfig, apollonius,
 };
 pub use error::{EnvironmentError, Error, LearnerError};
+pub use evader::{EvaderFeatureParams, EvaderFeatures, EvaderReward, EvaderRewardParams};
 pub use features::{
     ANGLE_UNIVERSE, AngleFeature, DISTANCE_UNIVERSE, FeatureMap, FeatureParams, Features,
 };
-pub use guide::{Engagements, Guide, engagement};
+pub use guide::{Engagements, Guide, engagement, evader_engagement};
 pub use learners::{AnyLearner, NoLearning};
-pub use policy::{PolicyError, TEAM_POLICY_FORMAT, TEAM_POLICY_VERSION, TeamPolicy};
+pub use policy::{
+    EvaderPolicy, PolicyError, Side, TEAM_POLICY_FORMAT, TEAM_POLICY_VERSION, TeamPolicy,
+};
 pub use reward::{
     AnyReward, BonusTerm, GlobalTiming, LocalTerm, MissMeasure, PaperReward, PaperRewardParams,
     Reward, RewardParams, TerminalMiss, ZemShaping, zero_effort_miss,
 };
-pub use teams::{Entry, Team, run_teams};
+pub use teams::{Entry, Team, TeamsReport, evaluate_teams, run_teams, train_teams};
 pub use train::{
     Evaluation, LearningCurve, Progress, TrainConfig, TrainReport, episode_seed, evaluate,
     evaluate_with_trajectory, train,
 };
+pub use two_sided::{SelfPlayConfig, SelfPlayReport, SelfPlayRound, selfplay};

@@ -535,6 +535,7 @@ mod tests {
             }],
             goal: None,
             evader_controlled: false,
+            goal_reached: false,
         }
     }
 

@@ -6,9 +6,10 @@ use crate::agent::{EpisodeOutcome, Mode, SkFacl};
 use crate::features::FeatureMap;
 use crate::guide::Engagements;
 use crate::reward::Reward;
+use crate::train::{Evaluation, LearningCurve, Progress, TrainConfig, episode_seed};
 use skfacl_apollonius::GuideLaw;
 use skfacl_facl::Learner;
-use skfacl_pursuit_game::Environment;
+use skfacl_pursuit_game::{Environment, EpisodeMetrics, Misses, Payoff};
 
 /// A group of consecutive agents acting in an environment beside other groups: what
 /// [`run_teams`] steps. [`SkFacl`] is a team; any other controller implements the
@@ -160,4 +161,129 @@ where
             return Ok(EpisodeOutcome { steps, terminated });
         }
     }
+}
+
+/// What [`train_teams`] returns; `M` is the environment's metrics type.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct TeamsReport<M = EpisodeMetrics> {
+    /// One learning curve per team, in the order of the entries: the misses of the
+    /// team's agents in every training episode ([`Misses`] of agents
+    /// `first_agent()..`), whether the team learned or not.
+    pub curves: Vec<LearningCurve>,
+    /// The payoff of every training episode ([`Payoff`]; NaN where the game has
+    /// none).
+    pub payoff: Vec<f64>,
+    /// Evaluations with every team greedy (when [`TrainConfig::eval_every`] is set).
+    pub evaluations: Vec<Evaluation<M>>,
+    /// Environment steps taken by the training episodes.
+    pub steps: usize,
+}
+
+/// Runs one episode of [`run_teams`] with every team greedy, whatever its entry's
+/// mode (the modes are restored), and returns the episode's metrics. Nothing is
+/// learned, and no training stream is drawn from.
+///
+/// # Errors
+/// As [`run_teams`].
+pub fn evaluate_teams<E>(
+    env: &mut E,
+    teams: &mut [Entry<'_, E::Observation>],
+    env_seed: u64,
+) -> Result<E::Metrics, Error>
+where
+    E: Environment,
+    E::Metrics: Clone,
+{
+    let modes: Vec<Mode> = teams.iter().map(|e| e.mode).collect();
+    for entry in teams.iter_mut() {
+        entry.mode = Mode::Greedy;
+    }
+    let result = run_teams(env, teams, env_seed);
+    for (entry, mode) in teams.iter_mut().zip(modes) {
+        entry.mode = mode;
+    }
+    result.map(|_| env.metrics().clone())
+}
+
+/// Trains several teams in one environment for `config.episodes` episodes, each from
+/// `reset(episode_seed(config.env_seed, k))`: every team in its entry's mode (one
+/// side learning against a frozen other, [`Mode::Train`] and [`Mode::Greedy`], or
+/// both learning at once). Records each team's learning curve and the payoff of
+/// every episode; with [`TrainConfig::eval_every`], evaluates every team greedily
+/// ([`evaluate_teams`]) before the first episode and every so many episodes.
+///
+/// Recording is off while training and restored on every return, as for
+/// [`train`](crate::train). For one team this is [`train`](crate::train): the same
+/// episodes, the same learning, bit for bit.
+///
+/// # Errors
+/// As [`run_teams`]; training stops at the first error.
+pub fn train_teams<E>(
+    env: &mut E,
+    teams: &mut [Entry<'_, E::Observation>],
+    config: &TrainConfig,
+    mut progress: impl FnMut(Progress),
+) -> Result<TeamsReport<E::Metrics>, Error>
+where
+    E: Environment,
+    E::Metrics: Misses + Payoff + Clone,
+{
+    let mut report = TeamsReport {
+        curves: teams
+            .iter()
+            .map(|e| {
+                let n = e.team.num_agents();
+                LearningCurve {
+                    min_distance: vec![Vec::with_capacity(config.episodes); n],
+                    min_distance_exact: vec![Vec::with_capacity(config.episodes); n],
+                }
+            })
+            .collect(),
+        payoff: Vec::with_capacity(config.episodes),
+        evaluations: Vec::new(),
+        steps: 0,
+    };
+    let evaluate_now = |k: usize| {
+        config
+            .eval_every
+            .is_some_and(|every| every > 0 && k.is_multiple_of(every))
+    };
+    let recording = env.set_recording(false);
+    let result = (|| -> Result<(), Error> {
+        for k in 0..config.episodes {
+            if evaluate_now(k) {
+                let metrics = evaluate_teams(env, teams, config.eval_seed)?;
+                report.evaluations.push(Evaluation {
+                    episode: k,
+                    metrics,
+                });
+            }
+            let outcome = run_teams(env, teams, episode_seed(config.env_seed, k))?;
+            report.steps += outcome.steps;
+            let metrics = env.metrics();
+            for (entry, curve) in teams.iter().zip(&mut report.curves) {
+                let first = entry.team.first_agent();
+                for i in 0..entry.team.num_agents() {
+                    curve.min_distance[i].push(metrics.miss(first + i).unwrap_or(f64::NAN));
+                    curve.min_distance_exact[i]
+                        .push(metrics.miss_exact(first + i).unwrap_or(f64::NAN));
+                }
+            }
+            report.payoff.push(metrics.payoff().unwrap_or(f64::NAN));
+            progress(Progress {
+                done: k + 1,
+                total: config.episodes,
+            });
+        }
+        if evaluate_now(config.episodes) {
+            let metrics = evaluate_teams(env, teams, config.eval_seed)?;
+            report.evaluations.push(Evaluation {
+                episode: config.episodes,
+                metrics,
+            });
+        }
+        Ok(())
+    })();
+    env.set_recording(recording);
+    result.map(|()| report)
 }

@@ -14,3 +14,4 @@ mod pinned;
 mod rewards;
 #[path = "../../../tests/support/text_mutation.rs"]
 mod text_mutation;
+mod two_sided;

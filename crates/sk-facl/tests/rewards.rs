@@ -31,6 +31,7 @@ fn obs(p: (f64, f64), hp: f64, e: (f64, f64), he: f64) -> Observation {
         }],
         goal: None,
         evader_controlled: false,
+        goal_reached: false,
     }
 }
 
