@@ -20,6 +20,8 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 
+mod two_sided_cli;
+
 /// Reproduce and extend "Accelerating Fuzzy Actor-Critic Learning via Suboptimal
 /// Knowledge for a Multi-Agent Tracking Problem" (SK-FACL).
 #[derive(Debug, Parser)]
@@ -50,6 +52,12 @@ enum Command {
     /// SK-FACL's claims measured with the default configuration: convergence and
     /// stability, acceleration against pure FACL, Delta v = 0, generalisation.
     Claims(ClaimsArgs),
+    /// Self-play in the two-sided game (`--preset duel`): pursuers and evader learn in
+    /// turns, each against the other's latest policy.
+    Selfplay(two_sided_cli::SelfplayArgs),
+    /// The measurements of the two-sided game (docs/two-sided.md): the learned
+    /// evader, the pursuers retrained against it, self-play and a cross table.
+    TwoSided(two_sided_cli::TwoSidedArgs),
 }
 
 #[derive(Debug, Args)]
@@ -154,6 +162,8 @@ enum Preset {
     Case1,
     Case2,
     Case3,
+    /// The two-sided game: Case 2 with a goal for the evader (docs/two-sided.md).
+    Duel,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -257,6 +267,11 @@ struct SimulateArgs {
     /// most an estimated 2 GiB of recorded trajectory).
     #[arg(long)]
     trajectory: Option<PathBuf>,
+    /// An evader policy saved by `skfacl train --side evader --save`: the evader then
+    /// flies it instead of the scenario's scripted behaviour (a scenario with a goal,
+    /// such as `--preset duel`).
+    #[arg(long)]
+    evader_policy: Option<PathBuf>,
 }
 
 #[derive(Debug, Args)]
@@ -287,6 +302,16 @@ struct TrainArgs {
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
+    /// Which side of the two-sided game learns: the pursuers (the method's team) or
+    /// the evader (--method sk-facl or facl; a scenario with a goal).
+    #[arg(long, value_enum, default_value = "pursuers")]
+    side: two_sided_cli::SideArg,
+    /// The other side, frozen: for --side evader, `kc` (knowledge-control pursuers,
+    /// the default) or a pursuers' policy file; for --side pursuers, an evader policy
+    /// file (`skfacl train --side evader --save`) or `scripted` (the scenario's
+    /// evader, the default).
+    #[arg(long)]
+    opponent: Option<String>,
 }
 
 #[derive(Debug, Args)]
@@ -451,6 +476,8 @@ fn main() -> ExitCode {
         Command::Study(a) => run_study(&a),
         Command::Tune(a) => run_tune(&a),
         Command::Claims(a) => run_claims(&a),
+        Command::Selfplay(a) => two_sided_cli::run_selfplay(&a),
+        Command::TwoSided(a) => two_sided_cli::run_two_sided(&a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -579,6 +606,7 @@ fn load_scenario(choice: &ScenarioChoice) -> Result<Loaded, Failure> {
                 Preset::Case1 => "case1",
                 Preset::Case2 => "case2",
                 Preset::Case3 => "case3",
+                Preset::Duel => "duel",
             };
             (name.to_owned(), Scenario::preset(name)?)
         }
@@ -825,6 +853,9 @@ fn probe_folder(option: &str, path: &Path, folder: &Path) -> Result<(), Failure>
 }
 
 fn run_simulate(a: &SimulateArgs) -> Result<(), Failure> {
+    if a.evader_policy.is_some() {
+        return two_sided_cli::run_simulate_two_sided(a);
+    }
     if let Some(path) = &a.trajectory {
         check_output_file("--trajectory", path)?;
     }
@@ -844,6 +875,7 @@ fn run_simulate(a: &SimulateArgs) -> Result<(), Failure> {
         Some(path) => format!("--trajectory {} ({source})", path.display()),
         None => source,
     })?;
+    two_sided_cli::require_scripted_evader(&scenario, "--evader-policy")?;
     let mut game = PursuitGame::new(scenario)?;
     let (mut agent, method, guide): (Agent, Method, Guide) = match &a.policy {
         Some(path) => {
@@ -875,6 +907,7 @@ fn run_simulate(a: &SimulateArgs) -> Result<(), Failure> {
     };
     let (metrics, trajectory) =
         evaluate_with_trajectory(&mut agent, &mut game, a.seed, Mode::Greedy)?;
+    let evader = two_sided_cli::behaviour_name(&game.scenario().evader.behaviour);
     if let Some(path) = &a.trajectory {
         write_text(
             "--trajectory",
@@ -883,18 +916,20 @@ fn run_simulate(a: &SimulateArgs) -> Result<(), Failure> {
         )?;
     }
     if a.json {
-        let object = json!({
+        let mut object = json!({
             "scenario": name,
             "method": method.name(),
             "guide": guide_used(method, &guide),
             "pursuers": pursuers_json(&metrics),
         });
+        two_sided_cli::add_evader_json(&mut object, &metrics, evader);
         out(&format!("{object}\n"))
     } else {
         out(&format!(
-            "{name}, {}\n{}",
+            "{name}, {}\n{}{}",
             method_label(method, &guide),
-            metrics_text(&metrics)
+            metrics_text(&metrics),
+            two_sided_cli::evader_text(&metrics)
         ))
     }
 }
@@ -940,6 +975,9 @@ fn curve_csv(report: &TrainReport) -> String {
 }
 
 fn run_train(a: &TrainArgs) -> Result<(), Failure> {
+    if two_sided_cli::is_two_sided(a) {
+        return two_sided_cli::run_train_two_sided(a);
+    }
     let Loaded {
         name,
         scenario,
@@ -980,6 +1018,7 @@ fn run_train(a: &TrainArgs) -> Result<(), Failure> {
         Some(k) => format!("--episodes {} with --eval-every {k} ({source})", a.episodes),
         None => format!("--episodes {} ({source})", a.episodes),
     })?;
+    two_sided_cli::require_scripted_evader(&scenario, "--side evader or --opponent")?;
     let mut game = PursuitGame::new(scenario)?;
     let mut agent = config.build(method, guide, pursuers, a.seed)?;
     let episodes = usize::try_from(a.episodes)?;
@@ -997,6 +1036,7 @@ fn run_train(a: &TrainArgs) -> Result<(), Failure> {
     })?;
     bar.finish_and_clear();
     let (metrics, _) = evaluate_with_trajectory(&mut agent, &mut game, a.seed, Mode::Greedy)?;
+    let evader = two_sided_cli::behaviour_name(&game.scenario().evader.behaviour);
     if let Some(path) = &a.curve {
         write_text("--curve", path, &curve_csv(&report))?;
     }
@@ -1016,22 +1056,29 @@ fn run_train(a: &TrainArgs) -> Result<(), Failure> {
             "seed": a.seed,
             "pursuers": pursuers_json(&metrics),
         });
+        two_sided_cli::add_evader_json(&mut object, &metrics, evader);
         if a.eval_every.is_some() {
             object["evaluations"] = Value::Array(
                 report
                     .evaluations
                     .iter()
-                    .map(|e| json!({"episode": e.episode, "pursuers": pursuers_json(&e.metrics)}))
+                    .map(|e| {
+                        let mut entry =
+                            json!({"episode": e.episode, "pursuers": pursuers_json(&e.metrics)});
+                        two_sided_cli::add_evader_json(&mut entry, &e.metrics, evader);
+                        entry
+                    })
                     .collect(),
             );
         }
         out(&format!("{object}\n"))
     } else {
         out(&format!(
-            "{name}, {}, {episodes} episodes, seed {}: greedy evaluation\n{}",
+            "{name}, {}, {episodes} episodes, seed {}: greedy evaluation\n{}{}",
             method_label(method, &guide),
             a.seed,
-            metrics_text(&metrics)
+            metrics_text(&metrics),
+            two_sided_cli::evader_text(&metrics)
         ))
     }
 }
@@ -1047,6 +1094,9 @@ fn run_rules(a: &RulesArgs) -> Result<(), Failure> {
     if format.as_deref() == Some(skfacl_facl::POLICY_FORMAT) {
         let facl = Facl::load(&a.policy, None)?;
         return out(&facl.rule_table());
+    }
+    if two_sided_cli::is_evader_policy(&text) {
+        return two_sided_cli::evader_rules(&a.policy);
     }
     let policy = TeamPolicy::load(&a.policy)?;
     let pursuers = policy.pursuers.len();
@@ -1077,6 +1127,7 @@ fn run_scenario(a: &ScenarioArgs) -> Result<(), Failure> {
         Preset::Case1 => Scenario::case1(),
         Preset::Case2 => Scenario::case2(),
         Preset::Case3 => Scenario::case3(),
+        Preset::Duel => Scenario::duel(),
     };
     let text = scenario.to_toml()?;
     match &a.out {

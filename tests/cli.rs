@@ -5,23 +5,23 @@ use serde_json::Value;
 use std::path::Path;
 use std::process::{Command, Output, Stdio};
 
-fn skfacl(args: &[&str]) -> Output {
+pub(crate) fn skfacl(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_skfacl"))
         .args(args)
         .output()
         .expect("the binary runs")
 }
 
-fn stdout(o: &Output) -> String {
+pub(crate) fn stdout(o: &Output) -> String {
     String::from_utf8_lossy(&o.stdout).into_owned()
 }
 
-fn stderr(o: &Output) -> String {
+pub(crate) fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
 /// A failure: non-zero exit, a one-line message naming `needle`, no panic.
-fn assert_clean_failure(o: &Output, needle: &str) {
+pub(crate) fn assert_clean_failure(o: &Output, needle: &str) {
     assert!(
         !o.status.success(),
         "expected failure, got success: {}",
@@ -260,7 +260,7 @@ fn bad_input_fails_cleanly() {
 
 /// Runs `skfacl` with its standard output a pipe whose read end is closed before
 /// the command gets to write (it still has to start, parse and load).
-fn skfacl_into_closed_pipe(args: &[&str]) -> Output {
+pub(crate) fn skfacl_into_closed_pipe(args: &[&str]) -> Output {
     let mut child = Command::new(env!("CARGO_BIN_EXE_skfacl"))
         .args(args)
         .stdout(Stdio::piped())

@@ -2,3 +2,4 @@
 
 mod cli;
 mod readme;
+mod two_sided;

@@ -6,7 +6,8 @@
 //! - [`reproduce`]: every experiment of the paper's section 5, run in parallel
 //!   and deterministically, written as summaries, CSV files and figures;
 //!   [`study`], [`tune`] and [`claims`] hold the measurements behind
-//!   `skfacl study`, `skfacl tune` and `skfacl claims`.
+//!   `skfacl study`, `skfacl tune` and `skfacl claims`; [`two_sided`] those of
+//!   the two-sided game (`skfacl two-sided`).
 //! - [`plot`]: the figure library, re-exported from `skfacl-plot` (which depends
 //!   on no learning crate, only on the file writer `skfacl-io`, for a user who
 //!   wants the figures alone).
@@ -49,6 +50,7 @@ mod error;
 pub mod reproduce;
 pub mod study;
 pub mod tune;
+pub mod two_sided;
 
 pub use error::Error;
 pub use plot::{

@@ -523,7 +523,7 @@ pub fn reproduce(
     Ok(repro)
 }
 
-fn write_file(path: &Path, bytes: &[u8]) -> Result<(), Error> {
+pub(crate) fn write_file(path: &Path, bytes: &[u8]) -> Result<(), Error> {
     write_atomic(path, bytes).map_err(|source| Error::Io {
         path: path.to_owned(),
         source,
@@ -534,7 +534,7 @@ fn find<'a>(runs: &'a [RunResult], id: &str) -> Option<&'a RunResult> {
     runs.iter().find(|r| r.id == id)
 }
 
-fn mean_range(values: &[f64]) -> (f64, (f64, f64)) {
+pub(crate) fn mean_range(values: &[f64]) -> (f64, (f64, f64)) {
     let mean = values.iter().sum::<f64>() / values.len().max(1) as f64;
     let lo = values.iter().copied().fold(f64::INFINITY, f64::min);
     let hi = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
@@ -686,7 +686,7 @@ pub fn compare(runs: &[RunResult]) -> Vec<Comparison> {
     out
 }
 
-fn tracks(t: &Trajectory, evader_events: &[(usize, String)]) -> Vec<AgentTrack> {
+pub(crate) fn tracks(t: &Trajectory, evader_events: &[(usize, String)]) -> Vec<AgentTrack> {
     let mut out = Vec::new();
     let mut evader = AgentTrack::new(
         "E0",

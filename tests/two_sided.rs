@@ -1,0 +1,363 @@
+//! The two-sided game on the command line: `simulate --evader-policy`,
+//! `train --side evader | --opponent`, `selfplay`, `two-sided`, and their errors.
+
+use crate::cli::{assert_clean_failure, skfacl, skfacl_into_closed_pipe, stderr, stdout};
+use serde_json::Value;
+
+fn json(o: &std::process::Output) -> Value {
+    assert!(o.status.success(), "{}", stderr(o));
+    serde_json::from_str(&stdout(o)).expect("one JSON object")
+}
+
+#[test]
+fn simulate_duel_reports_the_evader() {
+    let v = json(&skfacl(&[
+        "simulate", "--preset", "duel", "--method", "kc", "--json",
+    ]));
+    let e = &v["evader"];
+    assert_eq!(e["method"], "goal-seeking");
+    assert_eq!(e["reached_goal"], true);
+    assert!(e["captured_at"].is_null());
+    let payoff = e["payoff"].as_f64().expect("payoff");
+    // The payoff is the miss from the nearest pursuer.
+    let nearest = v["pursuers"]
+        .as_array()
+        .expect("pursuers")
+        .iter()
+        .filter_map(|p| p["min_distance"].as_f64())
+        .fold(f64::INFINITY, f64::min);
+    // Copied through, bit for bit.
+    assert_eq!(payoff.to_bits(), nearest.to_bits());
+    assert_eq!(e["min_distance"], v["evader"]["payoff"]);
+    // The paper's cases report no evader.
+    let v = json(&skfacl(&[
+        "simulate", "--preset", "case2", "--method", "kc", "--json",
+    ]));
+    assert!(v.get("evader").is_none(), "{v}");
+    // The text report has the evader's line.
+    let o = skfacl(&["simulate", "--preset", "duel", "--method", "kc"]);
+    assert!(stdout(&o).contains("E0: payoff"), "{}", stdout(&o));
+}
+
+#[test]
+fn the_two_sides_train_save_and_play_each_other() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let evader = dir.path().join("evader.json");
+    let evader = evader.to_str().expect("utf-8");
+    let pursuers = dir.path().join("pursuers.json");
+    let pursuers = pursuers.to_str().expect("utf-8");
+    let curve = dir.path().join("curve.csv");
+    let v = json(&skfacl(&[
+        "train",
+        "--preset",
+        "duel",
+        "--side",
+        "evader",
+        "--method",
+        "sk-facl",
+        "--opponent",
+        "kc",
+        "--episodes",
+        "20",
+        "--seed",
+        "2",
+        "--eval-every",
+        "10",
+        "--save",
+        evader,
+        "--curve",
+        curve.to_str().expect("utf-8"),
+        "--json",
+    ]));
+    assert_eq!(v["side"], "evader");
+    assert_eq!(v["method"], "sk-facl");
+    assert_eq!(v["guide"], "goal-seeking");
+    let evals = v["evaluations"].as_array().expect("evaluations");
+    let episodes: Vec<u64> = evals.iter().filter_map(|e| e["episode"].as_u64()).collect();
+    assert_eq!(episodes, [0, 10, 20]);
+    assert!(
+        evals
+            .iter()
+            .all(|e| e["evader"]["payoff"].as_f64().is_some())
+    );
+    let csv = std::fs::read_to_string(&curve).expect("curve");
+    assert!(csv.starts_with("episode,evader_min_distance,evader_min_distance_exact,payoff\n"));
+    assert_eq!(csv.lines().count(), 21);
+    // The saved evader, played by simulate, gives the training run's last evaluation.
+    let s = json(&skfacl(&[
+        "simulate",
+        "--preset",
+        "duel",
+        "--method",
+        "kc",
+        "--evader-policy",
+        evader,
+        "--json",
+    ]));
+    assert_eq!(s["evader"]["payoff"], v["evader"]["payoff"]);
+    assert_eq!(s["evader"]["method"], "sk-facl");
+    // The pursuers learn against it; then both policies play.
+    let p = json(&skfacl(&[
+        "train",
+        "--preset",
+        "duel",
+        "--side",
+        "pursuers",
+        "--opponent",
+        evader,
+        "--episodes",
+        "20",
+        "--eval-every",
+        "20",
+        "--save",
+        pursuers,
+        "--json",
+    ]));
+    assert_eq!(p["side"], "pursuers");
+    assert_eq!(p["opponent"], evader);
+    assert!(p["evaluations"][1]["evader"]["payoff"].as_f64().is_some());
+    let both = json(&skfacl(&[
+        "simulate",
+        "--preset",
+        "duel",
+        "--policy",
+        pursuers,
+        "--evader-policy",
+        evader,
+        "--json",
+    ]));
+    assert_eq!(both["evader"]["payoff"], p["evader"]["payoff"]);
+    assert_eq!(both["pursuers"], p["pursuers"]);
+    // The rules of the evader's policy.
+    let rules = skfacl(&["rules", "--policy", evader]);
+    assert!(rules.status.success(), "{}", stderr(&rules));
+    assert!(
+        stdout(&rules).contains("IF threat distance is"),
+        "{}",
+        stdout(&rules)
+    );
+    // Each side's file is refused for the other, with a message that says so.
+    let o = skfacl(&["simulate", "--preset", "duel", "--evader-policy", pursuers]);
+    assert_clean_failure(&o, "the pursuers' policy, not the evader's");
+    let o = skfacl(&["simulate", "--preset", "duel", "--policy", evader]);
+    assert_clean_failure(&o, "the evader's policy, not the pursuers'");
+    let o = skfacl(&[
+        "train",
+        "--preset",
+        "duel",
+        "--side",
+        "evader",
+        "--opponent",
+        evader,
+        "--episodes",
+        "1",
+    ]);
+    assert_clean_failure(&o, "the evader's policy");
+    // A NaN in the evader's file is refused.
+    let text = std::fs::read_to_string(evader).expect("policy");
+    let nan = dir.path().join("nan.json");
+    std::fs::write(
+        &nan,
+        text.replacen("\"actor\": [\n", "\"actor\": [\n      NaN,\n", 1),
+    )
+    .expect("write");
+    let o = skfacl(&[
+        "simulate",
+        "--preset",
+        "duel",
+        "--evader-policy",
+        nan.to_str().expect("utf-8"),
+    ]);
+    assert_clean_failure(&o, "nan.json");
+}
+
+#[test]
+fn selfplay_is_deterministic_for_a_seed() {
+    let args = [
+        "selfplay",
+        "--preset",
+        "duel",
+        "--rounds",
+        "3",
+        "--episodes",
+        "15",
+        "--seed",
+        "5",
+        "--json",
+    ];
+    let a = json(&skfacl(&args));
+    let b = json(&skfacl(&args));
+    assert_eq!(a, b);
+    let rounds = a["rounds"].as_array().expect("rounds");
+    let sides: Vec<&str> = rounds.iter().filter_map(|r| r["side"].as_str()).collect();
+    assert_eq!(sides, ["evader", "pursuers", "evader"]);
+    for (k, r) in rounds.iter().enumerate() {
+        assert_eq!(r["round"].as_u64(), Some(k as u64));
+        assert!(r["payoff"].as_f64().is_some(), "{r}");
+    }
+    let both = json(&skfacl(&[
+        "selfplay",
+        "--preset",
+        "duel",
+        "--rounds",
+        "1",
+        "--episodes",
+        "5",
+        "--simultaneous",
+        "--json",
+    ]));
+    assert_eq!(both["rounds"][0]["side"], "both");
+}
+
+#[test]
+fn two_sided_quick_writes_its_tables_and_figures() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let out = dir.path().join("two-sided");
+    let o = skfacl(&[
+        "two-sided",
+        "--quick",
+        "--quiet",
+        "--out",
+        out.to_str().expect("utf-8"),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let md = std::fs::read_to_string(out.join("two_sided.md")).expect("two_sided.md");
+    assert!(md.contains("## Cross table"));
+    let v: Value =
+        serde_json::from_slice(&std::fs::read(out.join("two_sided.json")).expect("json"))
+            .expect("valid JSON");
+    for f in v["files"].as_array().expect("files") {
+        let f = f.as_str().expect("string");
+        assert!(out.join(f).is_file(), "listed file {f} is missing");
+    }
+    // The same bytes with one thread.
+    let again = dir.path().join("again");
+    let o = skfacl(&[
+        "two-sided",
+        "--quick",
+        "--quiet",
+        "--threads",
+        "1",
+        "--out",
+        again.to_str().expect("utf-8"),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(
+        std::fs::read(out.join("two_sided.json")).expect("json"),
+        std::fs::read(again.join("two_sided.json")).expect("json")
+    );
+}
+
+#[test]
+fn bad_two_sided_input_fails_cleanly() {
+    // The evader needs a goal; kc and --guide make no evader learner.
+    let o = skfacl(&[
+        "train",
+        "--preset",
+        "case2",
+        "--side",
+        "evader",
+        "--episodes",
+        "1",
+    ]);
+    assert_clean_failure(&o, "no goal");
+    let o = skfacl(&[
+        "train",
+        "--preset",
+        "duel",
+        "--side",
+        "evader",
+        "--method",
+        "kc",
+        "--episodes",
+        "1",
+    ]);
+    assert_clean_failure(&o, "learns nothing");
+    let o = skfacl(&[
+        "train",
+        "--preset",
+        "duel",
+        "--side",
+        "evader",
+        "--guide",
+        "pn",
+        "--episodes",
+        "1",
+    ]);
+    assert_clean_failure(&o, "--guide");
+    let o = skfacl(&[
+        "train",
+        "--preset",
+        "duel",
+        "--side",
+        "evader",
+        "--method",
+        "facl",
+        "--facl-base",
+        "los",
+        "--episodes",
+        "1",
+    ]);
+    assert_clean_failure(&o, "--facl-base los");
+    let o = skfacl(&[
+        "train",
+        "--preset",
+        "duel",
+        "--side",
+        "pursuers",
+        "--opponent",
+        "kc",
+        "--episodes",
+        "1",
+    ]);
+    assert_clean_failure(&o, "--opponent kc");
+    let o = skfacl(&[
+        "train",
+        "--preset",
+        "duel",
+        "--side",
+        "evader",
+        "--opponent",
+        "/nonexistent/p.json",
+        "--episodes",
+        "1",
+    ]);
+    assert_clean_failure(&o, "p.json");
+    // A controlled evader in a scenario file needs a policy.
+    let dir = tempfile::tempdir().expect("temp dir");
+    let file = dir.path().join("controlled.toml");
+    let template = stdout(&skfacl(&["scenario", "--preset", "duel"]));
+    assert!(template.contains("goal_seeking"), "{template}");
+    std::fs::write(&file, template.replace("goal_seeking", "controlled")).expect("write");
+    let o = skfacl(&[
+        "simulate",
+        "--scenario",
+        file.to_str().expect("utf-8"),
+        "--method",
+        "kc",
+    ]);
+    assert_clean_failure(&o, "--evader-policy");
+    // Work beyond the limits is refused before it starts.
+    let o = skfacl(&[
+        "selfplay",
+        "--preset",
+        "duel",
+        "--rounds",
+        "100000",
+        "--episodes",
+        "100000",
+    ]);
+    assert_clean_failure(&o, "--rounds");
+    // A closed standard output ends quietly.
+    let o = skfacl_into_closed_pipe(&[
+        "selfplay",
+        "--preset",
+        "duel",
+        "--rounds",
+        "1",
+        "--episodes",
+        "2",
+        "--json",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+}
