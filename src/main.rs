@@ -853,9 +853,6 @@ fn probe_folder(option: &str, path: &Path, folder: &Path) -> Result<(), Failure>
 }
 
 fn run_simulate(a: &SimulateArgs) -> Result<(), Failure> {
-    if a.evader_policy.is_some() {
-        return two_sided_cli::run_simulate_two_sided(a);
-    }
     if let Some(path) = &a.trajectory {
         check_output_file("--trajectory", path)?;
     }
@@ -875,6 +872,9 @@ fn run_simulate(a: &SimulateArgs) -> Result<(), Failure> {
         Some(path) => format!("--trajectory {} ({source})", path.display()),
         None => source,
     })?;
+    if a.evader_policy.is_some() {
+        return two_sided_cli::run_simulate_two_sided(a, &name, &scenario);
+    }
     two_sided_cli::require_scripted_evader(&scenario, "--evader-policy")?;
     let mut game = PursuitGame::new(scenario)?;
     let (mut agent, method, guide): (Agent, Method, Guide) = match &a.policy {

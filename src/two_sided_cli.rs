@@ -5,7 +5,7 @@ use super::{
     BaseArg, ConfigArg, Failure, Loaded, MethodArg, MethodChoice, ScenarioChoice, SimulateArgs,
     TrainArgs, Work, check_output_file, check_output_folder, curve_bytes, evaluation_bytes,
     evaluations, guide_used, load_scenario, method_label, method_of, metrics_text, out, product,
-    progress_bar, pursuers_json, trajectory_bytes, warn, write_error, write_text, wrote,
+    progress_bar, pursuers_json, warn, write_error, write_text, wrote,
 };
 use clap::{Args, ValueEnum};
 use serde_json::{Value, json};
@@ -281,26 +281,15 @@ fn pursuers_label(method: Method, guide: &Guide) -> Value {
     json!({"method": method.name(), "guide": guide_used(method, guide)})
 }
 
-pub(super) fn run_simulate_two_sided(a: &SimulateArgs) -> Result<(), Failure> {
-    if let Some(path) = &a.trajectory {
-        check_output_file("--trajectory", path)?;
-    }
-    let Loaded {
-        name,
-        scenario,
-        steps,
-        source,
-    } = load_scenario(&a.scenario)?;
+/// `simulate --evader-policy`, once `run_simulate` has loaded the scenario and
+/// checked the work.
+pub(super) fn run_simulate_two_sided(
+    a: &SimulateArgs,
+    name: &str,
+    scenario: &Scenario,
+) -> Result<(), Failure> {
     let pursuers = scenario.pursuers.len();
-    Work {
-        steps,
-        bytes: trajectory_bytes(steps + 1, pursuers, a.trajectory.is_some()),
-    }
-    .check(&match &a.trajectory {
-        Some(path) => format!("--trajectory {} ({source})", path.display()),
-        None => source,
-    })?;
-    let scenario = controlled(&scenario, "--evader-policy")?;
+    let scenario = controlled(scenario, "--evader-policy")?;
     let evader_path = a.evader_policy.as_deref().unwrap_or(Path::new(""));
     let (mut evader, evader_method) = load_evader(evader_path, pursuers, a.seed)?;
     let (mut agent, method, guide) = match &a.policy {

@@ -123,6 +123,9 @@ pub struct EvaderRun {
     pub payoff: f64,
     /// Whether the greedy evader reached its goal uncaptured.
     pub reached_goal: bool,
+    /// The first evaluation at which the greedy evader reached its goal (a payoff
+    /// above 0), if one did.
+    pub first_goal: Option<usize>,
     /// Mean payoff of the last tenth of the training episodes (with exploration).
     pub late_training_payoff: f64,
 }
@@ -137,6 +140,8 @@ pub struct PursuerRun {
     pub evaluations: Curve,
     /// Greedy payoff after training.
     pub payoff: f64,
+    /// How that greedy game ended: `goal`, `captured` or `timed out`.
+    pub outcome: &'static str,
     /// First evaluated episode count at which the greedy payoff was at most
     /// [`TARGET_FRACTION`] of knowledge control's, if it got there.
     pub episodes_to_target: Option<usize>,
@@ -157,17 +162,21 @@ pub struct Round {
 
 impl Round {
     fn of(side: &'static str, m: &EpisodeMetrics) -> Self {
-        let ev = m.evader;
         Self {
             side,
             payoff: payoff(m),
-            miss: ev.map_or(f64::NAN, |e| e.min_distance),
-            outcome: match ev {
-                Some(e) if e.reached_goal() => "goal",
-                Some(e) if e.captured_at.is_some() => "captured",
-                _ => "timed out",
-            },
+            miss: m.evader.map_or(f64::NAN, |e| e.min_distance),
+            outcome: outcome(m),
         }
+    }
+}
+
+/// `goal` (reached uncaptured), `captured` or `timed out`.
+fn outcome(m: &EpisodeMetrics) -> &'static str {
+    match m.evader {
+        Some(e) if e.reached_goal() => "goal",
+        Some(e) if e.captured_at.is_some() => "captured",
+        _ => "timed out",
     }
 }
 
@@ -429,9 +438,11 @@ fn run_seed(
         )
         .map_err(|e| experiment(&tag, e))?;
         let last = report.evaluations.last().map(|e| &e.metrics);
+        let evaluations = curve(&report);
         evader_runs.push(EvaderRun {
             method: method.name(),
-            evaluations: curve(&report),
+            first_goal: evaluations.iter().find(|e| e.1 > 0.0).map(|e| e.0),
+            evaluations,
             payoff: last.map_or(f64::NAN, payoff),
             reached_goal: last.is_some_and(reached),
             late_training_payoff: late_mean(&report.payoff),
@@ -463,6 +474,10 @@ fn run_seed(
         let target = TARGET_FRACTION * kc_payoff;
         pursuer_runs.push(PursuerRun {
             method: method.name(),
+            outcome: report
+                .evaluations
+                .last()
+                .map_or("timed out", |e| outcome(&e.metrics)),
             payoff: evaluations.last().map_or(f64::NAN, |&(_, p)| p),
             episodes_to_target: evaluations
                 .iter()
@@ -938,8 +953,9 @@ fn markdown(s: &TwoSided) -> String {
     let _ = writeln!(
         md,
         "## The evader learns against knowledge-control pursuers\n\n\
-         | evader | payoff | × goal-seeking | reached the goal | late training payoff |\n\
-         |---|---:|---:|---:|---:|\n| goal-seeking (scripted) | {:.1} | 1.00 | yes | — |",
+         | evader | payoff | × goal-seeking | reached the goal | first reached it (episode) | \
+         late training payoff |\n|---|---:|---:|---:|---:|---:|\n\
+         | goal-seeking (scripted) | {:.1} | 1.00 | yes | — | — |",
         s.kc_vs_goal_seeking
     );
     for (k, label) in ["SK-FACL", "FACL (absolute base)"].iter().enumerate() {
@@ -950,9 +966,23 @@ fn markdown(s: &TwoSided) -> String {
             .collect();
         let payoffs: Vec<f64> = runs.iter().map(|r| r.payoff).collect();
         let late: Vec<f64> = runs.iter().map(|r| r.late_training_payoff).collect();
+        let first: Vec<f64> = runs
+            .iter()
+            .filter_map(|r| r.first_goal.map(|e| e as f64))
+            .collect();
+        let first = if first.is_empty() {
+            format!("never (0/{} seeds)", runs.len())
+        } else {
+            let (mean, (lo, hi)) = mean_range(&first);
+            format!(
+                "{mean:.0} ({lo:.0}–{hi:.0}; {}/{} seeds)",
+                first.len(),
+                runs.len()
+            )
+        };
         let _ = writeln!(
             md,
-            "| {label} | {} | {:.2} | {}/{} | {} |",
+            "| {label} | {} | {:.2} | {}/{} | {first} | {} |",
             fmt_range(&payoffs),
             mean_range(&payoffs).0 / s.kc_vs_goal_seeking,
             runs.iter().filter(|r| r.reached_goal).count(),
@@ -963,7 +993,7 @@ fn markdown(s: &TwoSided) -> String {
     let d = s.detour;
     let _ = writeln!(
         md,
-        "| two-leg detour (grid search, reference) | {:.1} | {:.2} | yes | — |\n\n\
+        "| two-leg detour (grid search, reference) | {:.1} | {:.2} | yes | — | — |\n\n\
          The detour flies {:.2} rad for {:.0} s, the mirrored heading for {:.0} s, then heads \
          for the goal.\n",
         d.payoff,
@@ -976,7 +1006,8 @@ fn markdown(s: &TwoSided) -> String {
     let _ = writeln!(
         md,
         "## The pursuers learn against that evader\n\nKnowledge control's payoff against each \
-         seed's learned (SK-FACL) evader, the learners' final payoff, and the first evaluation \
+         seed's learned (SK-FACL) evader, the learners' final payoff (c: the evader was \
+         captured, t: it timed out), and the first evaluation \
          (every {} episodes) at which the payoff was at most {TARGET_FRACTION} × knowledge \
          control's.\n",
         s.pursuer_eval_every
@@ -1000,9 +1031,14 @@ fn markdown(s: &TwoSided) -> String {
     for r in &s.results {
         let _ = write!(md, "| {} | {:.1} |", r.seed, r.kc_payoff);
         for p in &r.pursuer_runs {
+            let mark = match p.outcome {
+                "captured" => " (c)",
+                "timed out" => " (t)",
+                _ => "",
+            };
             let _ = write!(
                 md,
-                " {:.1} | {} |",
+                " {:.1}{mark} | {} |",
                 p.payoff,
                 episodes(p.episodes_to_target)
             );
