@@ -17,6 +17,14 @@
 //! Knowledge control, SK-FACL and pure FACL are one type, [`SkFacl`], with different
 //! parts ([`Method`]).
 //!
+//! The two-sided game (`docs/two-sided.md`): in a game with a controlled evader the
+//! evader is one more agent, and the same composition learns for it, with its own
+//! features and reward ([`EvaderFeatures`], [`EvaderReward`],
+//! [`EvaderLearningConfig`]) over a goal-seeking guide ([`evader_engagement`]).
+//! [`run_teams`] and [`train_teams`] step several teams in one environment, each in
+//! its own [`Mode`]; [`selfplay`] alternates the learning side; [`EvaderPolicy`] files
+//! are marked with their [`Side`].
+//!
 //! ```
 //! use sk_facl::{LearningConfig, Method, Mode, TrainConfig, apollonius, evaluate, train};
 //! use skfacl_pursuit_game::{PursuitGame, Scenario};

@@ -216,6 +216,33 @@ where
 /// [`train`](crate::train). For one team this is [`train`](crate::train): the same
 /// episodes, the same learning, bit for bit.
 ///
+/// An evader learning against frozen knowledge-control pursuers in the duel:
+///
+/// ```
+/// use sk_facl::{
+///     Entry, EvaderLearningConfig, Guide, LearningConfig, Method, Mode, TrainConfig,
+///     apollonius, train_teams,
+/// };
+/// use skfacl_pursuit_game::{BehaviourSpec, PursuitGame, Scenario};
+///
+/// let duel = Scenario::duel().with_evader_behaviour(BehaviourSpec::Controlled);
+/// let mut game = PursuitGame::new(duel)?;
+/// let mut pursuers = LearningConfig::project_default()
+///     .build(Method::KnowledgeControl, apollonius(), 2, 0)?;
+/// let mut evader = EvaderLearningConfig::evader_default()
+///     .build(Method::SkFacl, Guide::PurePursuit, 1, 7)?
+///     .with_first_agent(2); // after the two pursuers
+/// let mut teams = [
+///     Entry { team: &mut pursuers, mode: Mode::Greedy },
+///     Entry { team: &mut evader, mode: Mode::Train },
+/// ];
+/// let config = TrainConfig { episodes: 5, ..TrainConfig::default() };
+/// let report = train_teams(&mut game, &mut teams, &config, |_| {})?;
+/// assert_eq!(report.payoff.len(), 5);
+/// assert_eq!(report.curves[1].min_distance.len(), 1); // the evader's miss
+/// # Ok::<(), sk_facl::Error>(())
+/// ```
+///
 /// # Errors
 /// As [`run_teams`]; training stops at the first error.
 pub fn train_teams<E>(
