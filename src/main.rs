@@ -3,12 +3,14 @@
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use serde_json::Value;
+use serde_json::{Value, json};
 use sk_facl::{
     Agent, FaclBase, Guide, LearningConfig, Method, Mode, TeamPolicy, TrainConfig, TrainReport,
     apollonius, evaluate_with_trajectory, train,
 };
-use skfacl::report::{TrainSummary, guide_used, simulate_json, team_rules, train_json};
+use skfacl::report::{
+    TrainSummary, guide_used, pursuers_json, simulate_json, team_rules, train_json,
+};
 use skfacl_apollonius::ProportionalNavigation;
 use skfacl_bench_harness::atomic::{AtomicWriteError, write_atomic};
 use skfacl_bench_harness::reproduce;
@@ -23,6 +25,8 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 mod sweeps;
+
+mod two_sided_cli;
 
 /// Reproduce and extend "Accelerating Fuzzy Actor-Critic Learning via Suboptimal
 /// Knowledge for a Multi-Agent Tracking Problem" (SK-FACL).
@@ -64,6 +68,12 @@ enum Command {
     RunJob(sweeps::RunJobArgs),
     /// Assemble a sweep's summaries and figures from the results in OUT/runs/.
     Collect(sweeps::CollectArgs),
+    /// Self-play in the two-sided game (`--preset duel`): pursuers and evader learn in
+    /// turns, each against the other's latest policy.
+    Selfplay(two_sided_cli::SelfplayArgs),
+    /// The measurements of the two-sided game (docs/two-sided.md): the learned
+    /// evader, the pursuers retrained against it, self-play and a cross table.
+    TwoSided(two_sided_cli::TwoSidedArgs),
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -71,6 +81,8 @@ enum Preset {
     Case1,
     Case2,
     Case3,
+    /// The two-sided game: Case 2 with a goal for the evader (docs/two-sided.md).
+    Duel,
 }
 
 /// The readings of Delta v. Scenario files write them `estimate_own` and
@@ -182,6 +194,11 @@ struct SimulateArgs {
     /// most an estimated 2 GiB of recorded trajectory).
     #[arg(long)]
     trajectory: Option<PathBuf>,
+    /// An evader policy saved by `skfacl train --side evader --save`: the evader then
+    /// flies it instead of the scenario's scripted behaviour (a scenario with a goal,
+    /// such as `--preset duel`).
+    #[arg(long)]
+    evader_policy: Option<PathBuf>,
 }
 
 #[derive(Debug, Args)]
@@ -212,6 +229,16 @@ struct TrainArgs {
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
+    /// Which side of the two-sided game learns: the pursuers (the method's team) or
+    /// the evader (--method sk-facl or facl; a scenario with a goal).
+    #[arg(long, value_enum, default_value = "pursuers")]
+    side: two_sided_cli::SideArg,
+    /// The other side, frozen: for --side evader, `kc` (knowledge-control pursuers,
+    /// the default) or a pursuers' policy file; for --side pursuers, an evader policy
+    /// file (`skfacl train --side evader --save`) or `scripted` (the scenario's
+    /// evader, the default).
+    #[arg(long)]
+    opponent: Option<String>,
 }
 
 #[derive(Debug, Args)]
@@ -375,6 +402,8 @@ fn main() -> ExitCode {
         Command::Jobs(a) => sweeps::run_jobs(&a),
         Command::RunJob(a) => sweeps::run_run_job(&a),
         Command::Collect(a) => sweeps::run_collect(&a),
+        Command::Selfplay(a) => two_sided_cli::run_selfplay(&a),
+        Command::TwoSided(a) => two_sided_cli::run_two_sided(&a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -450,6 +479,7 @@ fn load_scenario(choice: &ScenarioChoice) -> Result<Loaded, Failure> {
                 Preset::Case1 => "case1",
                 Preset::Case2 => "case2",
                 Preset::Case3 => "case3",
+                Preset::Duel => "duel",
             };
             (
                 name.to_owned(),
@@ -735,6 +765,10 @@ fn run_simulate(a: &SimulateArgs) -> Result<(), Failure> {
         Some(path) => format!("--trajectory {} ({source})", path.display()),
         None => source,
     })?;
+    if a.evader_policy.is_some() {
+        return two_sided_cli::run_simulate_two_sided(a, &name, &scenario);
+    }
+    two_sided_cli::require_scripted_evader(&scenario, "--evader-policy")?;
     let mut game = PursuitGame::new(scenario)?;
     let (mut agent, method, guide): (Agent, Method, Guide) = match &a.policy {
         Some(path) => {
@@ -766,6 +800,7 @@ fn run_simulate(a: &SimulateArgs) -> Result<(), Failure> {
     };
     let (metrics, trajectory) =
         evaluate_with_trajectory(&mut agent, &mut game, a.seed, Mode::Greedy)?;
+    let evader = two_sided_cli::behaviour_name(&game.scenario().evader.behaviour);
     if let Some(path) = &a.trajectory {
         write_text(
             "--trajectory",
@@ -774,13 +809,15 @@ fn run_simulate(a: &SimulateArgs) -> Result<(), Failure> {
         )?;
     }
     if a.json {
-        let object = simulate_json(&name, method, &guide, &metrics);
+        let mut object = simulate_json(&name, method, &guide, &metrics);
+        two_sided_cli::add_evader_json(&mut object, &metrics, evader);
         out(&format!("{object}\n"))
     } else {
         out(&format!(
-            "{name}, {}\n{}",
+            "{name}, {}\n{}{}",
             method_label(method, &guide),
-            metrics_text(&metrics)
+            metrics_text(&metrics),
+            two_sided_cli::evader_text(&metrics)
         ))
     }
 }
@@ -817,6 +854,9 @@ fn curve_csv(report: &TrainReport) -> String {
 }
 
 fn run_train(a: &TrainArgs) -> Result<(), Failure> {
+    if two_sided_cli::is_two_sided(a) {
+        return two_sided_cli::run_train_two_sided(a);
+    }
     let Loaded {
         name,
         scenario,
@@ -857,6 +897,7 @@ fn run_train(a: &TrainArgs) -> Result<(), Failure> {
         Some(k) => format!("--episodes {} with --eval-every {k} ({source})", a.episodes),
         None => format!("--episodes {} ({source})", a.episodes),
     })?;
+    two_sided_cli::require_scripted_evader(&scenario, "--side evader or --opponent")?;
     let mut game = PursuitGame::new(scenario)?;
     let mut agent = config.build(method, guide, pursuers, a.seed)?;
     let episodes = usize::try_from(a.episodes)?;
@@ -874,6 +915,7 @@ fn run_train(a: &TrainArgs) -> Result<(), Failure> {
     })?;
     bar.finish_and_clear();
     let (metrics, _) = evaluate_with_trajectory(&mut agent, &mut game, a.seed, Mode::Greedy)?;
+    let evader = two_sided_cli::behaviour_name(&game.scenario().evader.behaviour);
     if let Some(path) = &a.curve {
         write_text("--curve", path, &curve_csv(&report))?;
     }
@@ -884,7 +926,7 @@ fn run_train(a: &TrainArgs) -> Result<(), Failure> {
         wrote(path);
     }
     if a.json {
-        let object = train_json(&TrainSummary {
+        let mut object = train_json(&TrainSummary {
             scenario: &name,
             method,
             guide: &guide,
@@ -894,13 +936,29 @@ fn run_train(a: &TrainArgs) -> Result<(), Failure> {
             metrics: &metrics,
             evaluations: a.eval_every.is_some(),
         });
+        two_sided_cli::add_evader_json(&mut object, &metrics, evader);
+        if a.eval_every.is_some() {
+            object["evaluations"] = Value::Array(
+                report
+                    .evaluations
+                    .iter()
+                    .map(|e| {
+                        let mut entry =
+                            json!({"episode": e.episode, "pursuers": pursuers_json(&e.metrics)});
+                        two_sided_cli::add_evader_json(&mut entry, &e.metrics, evader);
+                        entry
+                    })
+                    .collect(),
+            );
+        }
         out(&format!("{object}\n"))
     } else {
         out(&format!(
-            "{name}, {}, {episodes} episodes, seed {}: greedy evaluation\n{}",
+            "{name}, {}, {episodes} episodes, seed {}: greedy evaluation\n{}{}",
             method_label(method, &guide),
             a.seed,
-            metrics_text(&metrics)
+            metrics_text(&metrics),
+            two_sided_cli::evader_text(&metrics)
         ))
     }
 }
@@ -917,6 +975,9 @@ fn run_rules(a: &RulesArgs) -> Result<(), Failure> {
         let facl = Facl::load(&a.policy, None)?;
         return out(&facl.rule_table());
     }
+    if two_sided_cli::is_evader_policy(&text) {
+        return two_sided_cli::evader_rules(&a.policy);
+    }
     let policy = TeamPolicy::load(&a.policy)?;
     out(&team_rules(policy, &a.policy)?)
 }
@@ -926,6 +987,7 @@ fn run_scenario(a: &ScenarioArgs) -> Result<(), Failure> {
         Preset::Case1 => Scenario::case1(),
         Preset::Case2 => Scenario::case2(),
         Preset::Case3 => Scenario::case3(),
+        Preset::Duel => Scenario::duel(),
     };
     let text = scenario.to_toml()?;
     match &a.out {

@@ -396,7 +396,7 @@ fn bad_input_fails_cleanly() {
 
 /// Runs `skfacl` with its standard output a pipe whose read end is closed before
 /// the command gets to write (it still has to start, parse and load).
-fn skfacl_into_closed_pipe(args: &[&str]) -> Output {
+pub(crate) fn skfacl_into_closed_pipe(args: &[&str]) -> Output {
     let mut child = Command::new(env!("CARGO_BIN_EXE_skfacl"))
         .args(args)
         .stdout(Stdio::piped())

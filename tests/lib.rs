@@ -3,3 +3,4 @@
 mod cli;
 mod readme;
 mod sweeps;
+mod two_sided;

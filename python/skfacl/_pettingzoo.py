@@ -16,8 +16,8 @@ class PursuitParallelEnv(ParallelEnv):
     """The pursuit-evasion game of SK-FACL as a PettingZoo ``ParallelEnv``.
 
     One agent per pursuer, ``pursuer_0``, ``pursuer_1``, ...; the evader flies the
-    scenario's behaviour (a controlled ``evader_0`` agent belongs to the two-sided
-    duel, which is not part of this version).
+    scenario's behaviour (with ``preset="duel"``, its scripted goal-seeking evader; a
+    controlled ``evader_0`` agent is not exposed to Python in this version).
 
     Each agent observes a ``Box`` of the 12 values of ``skfacl.OBSERVATION_FIELDS``
     (float64, finite bounds from the scenario) and acts with a ``Box(-1, 1, (1,))``

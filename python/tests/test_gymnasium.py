@@ -126,7 +126,7 @@ def test_single_env_errors():
     with pytest.raises(ValueError, match="seed"):
         env.unwrapped.reset(seed=2**64)
     with pytest.raises(ValueError, match="preset"):
-        gymnasium.make(skfacl.ENV_ID, preset="duel")
+        gymnasium.make(skfacl.ENV_ID, preset="nope")
 
 
 def test_threads_do_not_change_the_results(noisy_scenario):

@@ -176,7 +176,7 @@ def test_rgb_frames_show_the_trajectories():
 @pytest.mark.parametrize(
     "options, kind, option",
     [
-        ({"preset": "duel"}, ValueError, "preset"),
+        ({"preset": "nope"}, ValueError, "preset"),
         ({"preset": 3}, TypeError, "preset"),
         ({"dt": -1.0}, ValueError, "dt"),
         ({"dt": "fast"}, TypeError, "dt"),

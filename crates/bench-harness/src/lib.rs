@@ -7,7 +7,8 @@
 //!   and deterministically, written as summaries, CSV files and figures, beside
 //!   the paper's numbers ([`reference`](mod@reference)); [`study`], [`tune`]
 //!   and [`claims`] hold the measurements behind `skfacl study`, `skfacl tune`
-//!   and `skfacl claims`.
+//!   and `skfacl claims`; [`two_sided`] those of the two-sided game
+//!   (`skfacl two-sided`).
 //! - [`run`]: the one run every sweep is made of ("build the game and the agent,
 //!   train, evaluate"), for any method, guide law and number of pursuers.
 //! - [`sweep`]: sweeps as lists of typed, independent jobs whose results are kept
@@ -58,6 +59,7 @@ pub mod run;
 pub mod study;
 pub mod sweep;
 pub mod tune;
+pub mod two_sided;
 
 pub use error::Error;
 pub use plot::{

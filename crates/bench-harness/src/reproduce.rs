@@ -716,7 +716,7 @@ impl Sweep for ReproduceOptions {
     }
 }
 
-fn write_file(path: &Path, bytes: &[u8]) -> Result<(), Error> {
+pub(crate) fn write_file(path: &Path, bytes: &[u8]) -> Result<(), Error> {
     write_atomic(path, bytes).map_err(|source| Error::Io {
         path: path.to_owned(),
         source,
@@ -761,7 +761,7 @@ fn seed_of(key: ReproduceKey) -> u64 {
     }
 }
 
-fn mean_range(values: &[f64]) -> (f64, (f64, f64)) {
+pub(crate) fn mean_range(values: &[f64]) -> (f64, (f64, f64)) {
     let mean = values.iter().sum::<f64>() / values.len().max(1) as f64;
     let lo = values.iter().copied().fold(f64::INFINITY, f64::min);
     let hi = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
@@ -937,7 +937,7 @@ pub fn compare(runs: &[RunResult]) -> Result<Vec<Comparison>, Error> {
     Ok(out)
 }
 
-fn tracks(t: &Trajectory, evader_events: &[(usize, String)]) -> Vec<AgentTrack> {
+pub(crate) fn tracks(t: &Trajectory, evader_events: &[(usize, String)]) -> Vec<AgentTrack> {
     let mut out = Vec::new();
     let mut evader = AgentTrack::new(
         "E0",

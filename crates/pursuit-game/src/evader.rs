@@ -64,6 +64,24 @@ impl EvaderBehaviour for StraightLine {
     }
 }
 
+/// The duel's scripted evader: every step it heads straight for the centre of the
+/// observation's [`Goal`](crate::Goal) (the line of sight to it), whatever the
+/// pursuers do. Without a goal, or on the goal's centre, it keeps its heading.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct GoalSeeking;
+
+impl EvaderBehaviour for GoalSeeking {
+    fn heading(&mut self, observation: &Observation) -> f64 {
+        match &observation.goal {
+            Some(goal) if goal.position != observation.evader.position => {
+                let to_goal = goal.position - observation.evader.position;
+                libm::atan2(to_goal.y, to_goal.x)
+            }
+            _ => observation.evader.heading,
+        }
+    }
+}
+
 /// One scripted heading change.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -296,7 +314,8 @@ impl EvaderBehaviour for SmartEvader {
 
 /// Serde description of the built-in behaviours, for scenario files.
 ///
-/// In TOML: `behaviour = { kind = "straight" }`,
+/// In TOML: `behaviour = { kind = "straight" }`, `{ kind = "goal_seeking" }`,
+/// `{ kind = "controlled" }`,
 /// `{ kind = "scripted", changes = [{ time = 50.0, heading = 1.2 }] }` or
 /// `{ kind = "smart", trigger_distance = 1000.0, max_turns = 2, cooldown = 20.0,
 /// turn = { kind = "swerve", angle = 1.5708 } }`.
@@ -313,6 +332,13 @@ pub enum BehaviourSpec {
     },
     /// [`SmartEvader`] (Case 3).
     Smart(SmartEvaderParams),
+    /// [`GoalSeeking`]: heads for the scenario's goal (the duel's scripted evader;
+    /// the scenario must have a goal).
+    GoalSeeking,
+    /// No behaviour: the evader is an agent, and its heading is the last action of
+    /// every step ([`Environment::num_actions`](crate::Environment::num_actions)
+    /// counts it).
+    Controlled,
 }
 
 // Serde's internally tagged enums ignore unknown keys on *unit* variants even with
@@ -349,6 +375,8 @@ enum BehaviourRepr {
     Straight {},
     Scripted { changes: Vec<HeadingChange> },
     Smart(SmartEvaderParams),
+    GoalSeeking {},
+    Controlled {},
 }
 
 impl From<BehaviourRepr> for BehaviourSpec {
@@ -357,6 +385,8 @@ impl From<BehaviourRepr> for BehaviourSpec {
             BehaviourRepr::Straight {} => Self::Straight,
             BehaviourRepr::Scripted { changes } => Self::Scripted { changes },
             BehaviourRepr::Smart(p) => Self::Smart(p),
+            BehaviourRepr::GoalSeeking {} => Self::GoalSeeking,
+            BehaviourRepr::Controlled {} => Self::Controlled,
         }
     }
 }
@@ -367,6 +397,8 @@ impl From<BehaviourSpec> for BehaviourRepr {
             BehaviourSpec::Straight => Self::Straight {},
             BehaviourSpec::Scripted { changes } => Self::Scripted { changes },
             BehaviourSpec::Smart(p) => Self::Smart(p),
+            BehaviourSpec::GoalSeeking => Self::GoalSeeking {},
+            BehaviourSpec::Controlled => Self::Controlled {},
         }
     }
 }
@@ -376,26 +408,30 @@ impl BehaviourSpec {
     /// (e.g. `evader.behaviour.changes[1].time`).
     pub fn validate(&self, prefix: &str) -> Result<(), Error> {
         match self {
-            Self::Straight => Ok(()),
+            Self::Straight | Self::GoalSeeking | Self::Controlled => Ok(()),
             Self::Scripted { changes } => validate_changes(&format!("{prefix}.changes"), changes),
             Self::Smart(params) => params.validate(prefix),
         }
     }
 
-    /// Builds the behaviour.
+    /// Builds the behaviour; [`BehaviourSpec::Controlled`] has none
+    /// ([`Error::ControlledEvader`]).
     ///
     /// # Errors
     /// As [`BehaviourSpec::validate`], naming the field under `behaviour`.
     pub fn build(&self) -> Result<Box<dyn EvaderBehaviour>, Error> {
         self.validate("behaviour")?;
-        Ok(self.build_checked())
+        self.build_checked().ok_or(Error::ControlledEvader)
     }
 
     /// Builds a behaviour whose spec has been validated (as part of a
-    /// [`Scenario::check`](crate::Scenario::check)).
-    pub(crate) fn build_checked(&self) -> Box<dyn EvaderBehaviour> {
-        match self {
+    /// [`Scenario::check`](crate::Scenario::check)); `None` for
+    /// [`BehaviourSpec::Controlled`], whose heading is an action.
+    pub(crate) fn build_checked(&self) -> Option<Box<dyn EvaderBehaviour>> {
+        Some(match self {
             Self::Straight => Box::new(StraightLine),
+            Self::GoalSeeking => Box::new(GoalSeeking),
+            Self::Controlled => return None,
             Self::Scripted { changes } => Box::new(Scripted {
                 changes: changes.clone(),
                 next: 0,
@@ -404,7 +440,7 @@ impl BehaviourSpec {
                 params: *params,
                 turn_times: Vec::with_capacity(params.max_turns.min(64)),
             }),
-        }
+        })
     }
 }
 
@@ -431,6 +467,10 @@ impl fmt::Display for BehaviourSpec {
                 }
             }
             Self::Smart(p) => write!(f, "smart: {p}"),
+            Self::GoalSeeking => f.write_str("goal seeking: heads straight for the goal"),
+            Self::Controlled => {
+                f.write_str("controlled: its heading is the last action of each step")
+            }
         }
     }
 }
@@ -488,6 +528,9 @@ mod tests {
                     }
                 })
                 .collect(),
+            goal: None,
+            evader_controlled: false,
+            goal_reached: false,
         }
     }
 

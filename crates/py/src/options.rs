@@ -59,8 +59,7 @@ impl ScenarioOptions {
                     Error::option(
                         "preset",
                         format!(
-                            "unknown preset {name:?}; the presets are {} (the two-sided \
-                             duel, with a controlled evader, is not there yet)",
+                            "unknown preset {name:?}; the presets are {}",
                             PRESETS.join(", ")
                         ),
                     )
@@ -282,9 +281,9 @@ mod tests {
             preset: Some(p.into()),
             ..Default::default()
         };
-        assert_eq!(load(preset("duel")), "preset");
+        assert_eq!(load(preset("nope")), "preset");
         let err = preset("nope").load().unwrap_err().to_string();
-        assert!(err.contains("case1, case2, case3"), "{err}");
+        assert!(err.contains("case1, case2, case3, duel"), "{err}");
         assert_eq!(
             load(ScenarioOptions {
                 dt: Some(-1.0),

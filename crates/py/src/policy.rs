@@ -100,6 +100,9 @@ impl PolicyActor {
                     speed: 0.0,
                 },
                 pursuers: vec![pursuer; n],
+                goal: None,
+                evader_controlled: false,
+                goal_reached: false,
             },
             rng: ChaCha8Rng::seed_from_u64(0),
         })

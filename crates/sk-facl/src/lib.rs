@@ -17,6 +17,14 @@
 //! Knowledge control, SK-FACL and pure FACL are one type, [`SkFacl`], with different
 //! parts ([`Method`]).
 //!
+//! The two-sided game (`docs/two-sided.md`): in a game with a controlled evader the
+//! evader is one more agent, and the same composition learns for it, with its own
+//! features and reward ([`EvaderFeatures`], [`EvaderReward`],
+//! [`EvaderLearningConfig`]) over a goal-seeking guide ([`evader_engagement`]).
+//! [`run_teams`] and [`train_teams`] step several teams in one environment, each in
+//! its own [`Mode`]; [`selfplay`] alternates the learning side; [`EvaderPolicy`] files
+//! are marked with their [`Side`].
+//!
 //! ```
 //! use sk_facl::{LearningConfig, Method, Mode, TrainConfig, apollonius, evaluate, train};
 //! use skfacl_pursuit_game::{PursuitGame, Scenario};
@@ -38,6 +46,7 @@
 mod agent;
 mod config;
 mod error;
+mod evader;
 mod features;
 mod guide;
 mod learners;
@@ -46,25 +55,31 @@ mod reward;
 mod rules;
 mod teams;
 mod train;
+mod two_sided;
 
 pub use agent::{EpisodeOutcome, Mode, Replan, SkFacl};
 pub use config::{
-    Agent, FaclBase, LearningConfig, Method, TraceParams, ValidLearningConfig, apollonius,
+    Agent, EvaderAgent, EvaderLearningConfig, FaclBase, FeatureSpec, LearningConfig, Method,
+    RewardSpec, TraceParams, ValidLearningConfig, apollonius,
 };
 pub use error::{EnvironmentError, Error, LearnerError};
+pub use evader::{EvaderFeatureParams, EvaderFeatures, EvaderReward, EvaderRewardParams};
 pub use features::{
     ANGLE_UNIVERSE, AngleFeature, DISTANCE_UNIVERSE, FeatureMap, FeatureParams, Features,
 };
-pub use guide::{Engagements, Guide, engagement};
+pub use guide::{Engagements, Guide, engagement, evader_engagement};
 pub use learners::{AnyLearner, NoLearning};
-pub use policy::{PolicyError, TEAM_POLICY_FORMAT, TEAM_POLICY_VERSION, TeamPolicy};
+pub use policy::{
+    EvaderPolicy, PolicyError, Side, TEAM_POLICY_FORMAT, TEAM_POLICY_VERSION, TeamPolicy,
+};
 pub use reward::{
     AnyReward, BonusTerm, GlobalTiming, LocalTerm, MissMeasure, PaperReward, PaperRewardParams,
     Reward, RewardParams, TerminalMiss, ZemShaping, zero_effort_miss,
 };
 pub use rules::{InputMeaning, describe_inputs, input_meanings, rule_table};
-pub use teams::{Entry, Team, run_teams};
+pub use teams::{Entry, Team, TeamsReport, evaluate_teams, run_teams, train_teams};
 pub use train::{
     Evaluation, LearningCurve, Progress, TrainConfig, TrainReport, episode_seed, evaluate,
     evaluate_with_trajectory, train,
 };
+pub use two_sided::{SelfPlayConfig, SelfPlayReport, SelfPlayRound, selfplay};
