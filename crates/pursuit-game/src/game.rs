@@ -73,7 +73,7 @@ pub struct Observation {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub goal: Option<Goal>,
     /// Whether the evader is an agent: its heading is then the last action of every
-    /// step, after the pursuers' ([`BehaviourSpec::Controlled`]).
+    /// step, after the pursuers' ([`BehaviourSpec::Controlled`](crate::BehaviourSpec::Controlled)).
     #[serde(default)]
     pub evader_controlled: bool,
     /// Set on the observation of the step at which the evader reached its goal
@@ -104,7 +104,7 @@ impl Observation {
 /// any finite value, stored wrapped into `(-pi, pi]`), asks the evader behaviour
 /// for its heading from the *same* state at `t_k`, then moves every agent at once:
 /// `x(k+1) = x(k) + v dt (cos theta, sin theta)` with `v` the *true* speed. A
-/// controlled evader ([`BehaviourSpec::Controlled`]) has no behaviour: its heading is
+/// controlled evader ([`BehaviourSpec::Controlled`](crate::BehaviourSpec::Controlled)) has no behaviour: its heading is
 /// one more action, after the pursuers' (PettingZoo's parallel API).
 ///
 /// - A capture (distance `<= capture_distance`, see [`CaptureCheck`]) terminates the
