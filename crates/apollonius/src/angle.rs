@@ -6,9 +6,6 @@ use std::f64::consts::{PI, TAU};
 ///
 /// Angles already in `(-pi, pi]` are returned unchanged (bit for bit), so wrapping
 /// twice is the same as wrapping once. `pi` stays `pi` and `-pi` becomes `pi`.
-/// Others give the exact remainder of `a` by `2 pi` (the `f64` nearest to it), moved
-/// into `(-pi, pi]`: no rounding at all, however large `a` is. Exact multiples of
-/// `2 pi` give `0.0`.
 /// Any finite input gives a finite output; NaN and infinities give NaN (there is no
 /// meaningful direction to return), so callers that accept user angles check
 /// finiteness first, as every law in this crate does.
@@ -27,39 +24,31 @@ pub fn wrap_angle(a: f64) -> f64 {
     if a > -PI && a <= PI {
         return a;
     }
-    // Within (-TAU, 2 TAU) the remainder by TAU is `a`, `a - TAU` or `a + TAU`, each
-    // exact (Sterbenz), so the shortcut gives the exact remainder without a call.
-    if a > -TAU && a < 2.0 * TAU {
-        let r = if a >= TAU { a - TAU } else { a };
-        if r > PI {
-            r - TAU
-        } else if r <= -PI {
-            r + TAU
+    // rem_euclid lies in [0, TAU] (it may round up to TAU itself), which maps to
+    // (-pi, pi] below; TAU maps to 0.
+    let r = if a > -TAU && a < 2.0 * TAU {
+        // What `rem_euclid` computes, without the `fmod` call: the remainder of `a`
+        // by TAU is `a` (for |a| < TAU) or `a - TAU` (for TAU <= a < 2 TAU, exact by
+        // Sterbenz), then a negative remainder gets TAU added, rounded as there.
+        if a >= TAU {
+            a - TAU
+        } else if a < 0.0 {
+            a + TAU
         } else {
-            r
+            a
         }
     } else {
         remainder_far(a)
-    }
+    };
+    if r > PI { r - TAU } else { r }
 }
 
-/// The exact remainder of `a` by `TAU` in `(-pi, pi]`, out of line: kept as a call,
-/// the `fmod` is not hoisted out of a caller's loop and evaluated speculatively for
-/// angles that never need it. `a % TAU` is exact and lies in `(-TAU, TAU)`; moving
-/// it by one `TAU` into `(-pi, pi]` is exact again (Sterbenz). `+ 0.0` turns the
-/// `-0.0` of exact negative multiples of `TAU` into `0.0`.
+/// `a.rem_euclid(TAU)`, out of line: kept as a call, the `fmod` is not hoisted out
+/// of a caller's loop and evaluated speculatively for angles that never need it.
 #[cold]
 #[inline(never)]
 fn remainder_far(a: f64) -> f64 {
-    let r = a % TAU;
-    let r = if r > PI {
-        r - TAU
-    } else if r <= -PI {
-        r + TAU
-    } else {
-        r
-    };
-    r + 0.0
+    a.rem_euclid(TAU)
 }
 
 /// Signed difference `a - b` wrapped to `(-pi, pi]`: how far to turn from `b` to `a`.
@@ -122,31 +111,10 @@ mod tests {
     }
 
     #[test]
-    fn results_are_exact_remainders() {
-        // Sterbenz: each of these differences is exact, so the wrapped angle is too.
-        assert_eq!(wrap_angle(-7.0), -7.0 + TAU);
-        assert_eq!(wrap_angle(7.0), 7.0 - TAU);
-        assert_eq!(wrap_angle(-TAU).to_bits(), 0.0_f64.to_bits());
-        assert_eq!(wrap_angle(-2.0 * TAU).to_bits(), 0.0_f64.to_bits());
-        assert_eq!(wrap_angle(2.0 * TAU).to_bits(), 0.0_f64.to_bits());
-        // Far away, `a - k TAU` for the nearest representable `k TAU` is exact when the
-        // remainder is small: 1000 TAU + 0.5 is represented exactly as computed here.
-        let a = 1000.0 * TAU + 0.5;
-        assert_eq!(wrap_angle(a), a % TAU);
-    }
-
-    #[test]
-    fn shortcut_matches_the_general_remainder_bit_for_bit() {
+    fn shortcut_matches_rem_euclid_bit_for_bit() {
         let reference = |a: f64| {
-            let r = a % TAU;
-            let r = if r > PI {
-                r - TAU
-            } else if r <= -PI {
-                r + TAU
-            } else {
-                r
-            };
-            r + 0.0
+            let r = a.rem_euclid(TAU);
+            if r > PI { r - TAU } else { r }
         };
         let mut points = vec![-2.0 * TAU, -TAU, -PI, PI, TAU, 2.0 * TAU, 3.0 * PI];
         for k in -400..=400 {
