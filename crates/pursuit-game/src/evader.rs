@@ -10,6 +10,9 @@ use crate::error::Error;
 use crate::game::Observation;
 use crate::scenario::{finite, non_negative, positive};
 
+mod random;
+pub use random::{MAX_RANDOM_TURNS, RandomEvader, RandomEvaderParams};
+
 /// How the evader picks its heading for each step.
 ///
 /// [`heading`](EvaderBehaviour::heading) is asked once per step with the observation
@@ -318,7 +321,8 @@ impl EvaderBehaviour for SmartEvader {
 /// `{ kind = "controlled" }`,
 /// `{ kind = "scripted", changes = [{ time = 50.0, heading = 1.2 }] }` or
 /// `{ kind = "smart", trigger_distance = 1000.0, max_turns = 2, cooldown = 20.0,
-/// turn = { kind = "swerve", angle = 1.5708 } }`.
+/// turn = { kind = "swerve", angle = 1.5708 } }`; `{ kind = "random" }` draws one of
+/// them per episode ([`RandomEvaderParams`] lists its optional keys).
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(from = "BehaviourRepr", into = "BehaviourRepr")]
 pub enum BehaviourSpec {
@@ -339,6 +343,9 @@ pub enum BehaviourSpec {
     /// every step ([`Environment::num_actions`](crate::Environment::num_actions)
     /// counts it).
     Controlled,
+    /// [`RandomEvader`]: a straight line, scripted turns or a smart evader, drawn
+    /// per episode from the reset seed.
+    Random(RandomEvaderParams),
 }
 
 // Serde's internally tagged enums ignore unknown keys on *unit* variants even with
@@ -377,6 +384,7 @@ enum BehaviourRepr {
     Smart(SmartEvaderParams),
     GoalSeeking {},
     Controlled {},
+    Random(RandomEvaderParams),
 }
 
 impl From<BehaviourRepr> for BehaviourSpec {
@@ -387,6 +395,7 @@ impl From<BehaviourRepr> for BehaviourSpec {
             BehaviourRepr::Smart(p) => Self::Smart(p),
             BehaviourRepr::GoalSeeking {} => Self::GoalSeeking,
             BehaviourRepr::Controlled {} => Self::Controlled,
+            BehaviourRepr::Random(p) => Self::Random(p),
         }
     }
 }
@@ -399,6 +408,7 @@ impl From<BehaviourSpec> for BehaviourRepr {
             BehaviourSpec::Smart(p) => Self::Smart(p),
             BehaviourSpec::GoalSeeking => Self::GoalSeeking {},
             BehaviourSpec::Controlled => Self::Controlled {},
+            BehaviourSpec::Random(p) => Self::Random(p),
         }
     }
 }
@@ -411,6 +421,7 @@ impl BehaviourSpec {
             Self::Straight | Self::GoalSeeking | Self::Controlled => Ok(()),
             Self::Scripted { changes } => validate_changes(&format!("{prefix}.changes"), changes),
             Self::Smart(params) => params.validate(prefix),
+            Self::Random(params) => params.validate(prefix),
         }
     }
 
@@ -440,6 +451,7 @@ impl BehaviourSpec {
                 params: *params,
                 turn_times: Vec::with_capacity(params.max_turns.min(64)),
             }),
+            Self::Random(params) => Box::new(RandomEvader::new_unchecked(*params)),
         })
     }
 }
@@ -471,6 +483,7 @@ impl fmt::Display for BehaviourSpec {
             Self::Controlled => {
                 f.write_str("controlled: its heading is the last action of each step")
             }
+            Self::Random(p) => write!(f, "random: {p}"),
         }
     }
 }

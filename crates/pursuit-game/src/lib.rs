@@ -18,8 +18,9 @@
 //!   own and evader speeds (what its guide law is handed). The paper's
 //!   "`Delta v = 30 % v_p`" is a [`DeltaV`] with a [`DvReading`]; the default reading
 //!   is an actuation error.
-//! - [`EvaderBehaviour`]: straight line, scripted turns, and the reactive
-//!   [`SmartEvader`] of Case 3; closures work too.
+//! - [`EvaderBehaviour`]: straight line, scripted turns, the reactive
+//!   [`SmartEvader`] of Case 3, and a [`RandomEvader`] that draws one of them per
+//!   episode; closures work too.
 //! - The two-sided game ([`Scenario::duel`]): the evader has a [`Goal`], the episode
 //!   ends when it reaches it or is captured, and [`Payoff`] is its miss if it arrived
 //!   uncaptured. A controlled evader ([`BehaviourSpec::Controlled`]) is an agent: its
@@ -71,8 +72,8 @@ pub use check::{BoxError, CheckConfig, ConformanceError, ConformanceReport, Flat
 pub use env::{Environment, Misses, Payoff, Step};
 pub use error::Error;
 pub use evader::{
-    BehaviourSpec, EvaderBehaviour, GoalSeeking, HeadingChange, Scripted, SmartEvader,
-    SmartEvaderParams, StraightLine, TurnRule,
+    BehaviourSpec, EvaderBehaviour, GoalSeeking, HeadingChange, MAX_RANDOM_TURNS, RandomEvader,
+    RandomEvaderParams, Scripted, SmartEvader, SmartEvaderParams, StraightLine, TurnRule,
 };
 pub use game::{AgentState, Observation, PursuerObservation, PursuitGame, wrap_angle};
 pub use metrics::{EpisodeMetrics, EvaderMetrics, PursuerMetrics, closest_approach, first_contact};
