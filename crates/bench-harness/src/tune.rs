@@ -549,6 +549,13 @@ pub fn reward_name(reward: &RewardParams) -> String {
             "ZEM shaping x{scale}{}",
             if *stop_at_pass { " until the pass" } else { "" }
         ),
+        RewardParams::MissPotential { scale, miss } => format!(
+            "miss potential x{scale} ({})",
+            match miss {
+                MissMeasure::Sampled => "sampled",
+                MissMeasure::Exact => "exact",
+            }
+        ),
     }
 }
 

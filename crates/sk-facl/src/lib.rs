@@ -11,8 +11,8 @@
 //!
 //! with the paper's state ([`Features`], section 4.2), its reward ([`PaperReward`],
 //! eq. 25, with every reading selectable) and objective-aligned alternatives
-//! ([`TerminalMiss`], [`ZemShaping`]), a [`train`]er that records learning curves
-//! and an [`evaluate`] function.
+//! ([`TerminalMiss`], [`ZemShaping`], [`MissPotential`]), a [`train`]er that records
+//! learning curves and an [`evaluate`] function.
 //!
 //! Knowledge control, SK-FACL and pure FACL are one type, [`SkFacl`], with different
 //! parts ([`Method`]).
@@ -73,8 +73,8 @@ pub use policy::{
     EvaderPolicy, PolicyError, Side, TEAM_POLICY_FORMAT, TEAM_POLICY_VERSION, TeamPolicy,
 };
 pub use reward::{
-    AnyReward, BonusTerm, GlobalTiming, LocalTerm, MissMeasure, PaperReward, PaperRewardParams,
-    Reward, RewardParams, TerminalMiss, ZemShaping, zero_effort_miss,
+    AnyReward, BonusTerm, GlobalTiming, LocalTerm, MissMeasure, MissPotential, PaperReward,
+    PaperRewardParams, Reward, RewardParams, TerminalMiss, ZemShaping, zero_effort_miss,
 };
 pub use rules::{InputMeaning, describe_inputs, input_meanings, rule_table};
 pub use teams::{Entry, Team, TeamsReport, evaluate_teams, run_teams, train_teams};

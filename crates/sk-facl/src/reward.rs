@@ -140,6 +140,19 @@ pub enum RewardParams {
         #[serde(default)]
         stop_at_pass: bool,
     },
+    /// Shaping whose potential is the predicted miss:
+    /// `r_t = scale (Phi_{t-1} - Phi_t)` with `Phi_t = min(m_t, ZEM_t)`, `m_t` the
+    /// closest approach so far and `ZEM_t` the zero-effort miss, and on the episode's
+    /// last step `Phi_T = m_T`, the miss itself. The return telescopes to
+    /// `scale (Phi_1 - miss)` whatever the evader does: before the pass it pays what
+    /// ZEM shaping pays, after it nothing unless the pursuer comes closer than its
+    /// closest approach so far.
+    MissPotential {
+        /// Multiplies the potential difference.
+        scale: f64,
+        /// Sampled or exact miss (in `m_t` and at the end).
+        miss: MissMeasure,
+    },
 }
 
 impl Default for RewardParams {
@@ -192,6 +205,10 @@ impl RewardParams {
                 Ok(AnyReward::Zem(
                     ZemShaping::new(*scale).with_stop_at_pass(*stop_at_pass),
                 ))
+            }
+            RewardParams::MissPotential { scale, miss } => {
+                finite("reward.scale", *scale)?;
+                Ok(AnyReward::MissPotential(MissPotential::new(*scale, *miss)))
             }
         }
     }
@@ -469,6 +486,61 @@ impl Reward for ZemShaping {
     }
 }
 
+/// Miss-potential shaping, `r_t = scale (Phi_{t-1} - Phi_t)` with
+/// `Phi_t = min(m_t, ZEM_t)` and `Phi_T = m_T` on the last step (see
+/// [`RewardParams::MissPotential`]).
+///
+/// `m_t` is the sampled or the exact closest approach so far; ZEM is computed from
+/// observed positions, as in [`ZemShaping`]. The first step of an episode has no
+/// previous potential and gets reward 0.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MissPotential {
+    scale: f64,
+    measure: MissMeasure,
+    tracker: Option<MissTracker>,
+    previous: Option<f64>,
+}
+
+impl MissPotential {
+    /// A miss-potential reward.
+    pub fn new(scale: f64, measure: MissMeasure) -> Self {
+        Self {
+            scale,
+            measure,
+            tracker: None,
+            previous: None,
+        }
+    }
+}
+
+impl Reward for MissPotential {
+    fn start_episode(&mut self, obs: &Observation, pursuer: usize) {
+        self.tracker = Some(MissTracker::start(obs, pursuer));
+        self.previous = None;
+    }
+
+    fn reward(&mut self, obs: &Observation, pursuer: usize, done: bool) -> f64 {
+        let tracker = self
+            .tracker
+            .get_or_insert_with(|| MissTracker::start(obs, pursuer));
+        let (vp, ve) = tracker.advance(obs, pursuer);
+        let so_far = tracker.miss(self.measure);
+        let potential = if done {
+            so_far
+        } else {
+            so_far.min(zero_effort_miss(
+                obs.pursuers[pursuer].position - obs.evader.position,
+                vp - ve,
+            ))
+        };
+        let r = self
+            .previous
+            .map_or(0.0, |before| self.scale * (before - potential));
+        self.previous = Some(potential);
+        r
+    }
+}
+
 /// Runtime choice among the built-in rewards (what [`RewardParams::check`] builds).
 #[derive(Debug, Clone, PartialEq)]
 #[non_exhaustive]
@@ -479,6 +551,8 @@ pub enum AnyReward {
     TerminalMiss(TerminalMiss),
     /// ZEM shaping.
     Zem(ZemShaping),
+    /// Miss-potential shaping.
+    MissPotential(MissPotential),
 }
 
 impl Reward for AnyReward {
@@ -487,6 +561,7 @@ impl Reward for AnyReward {
             AnyReward::Paper(r) => r.start_episode(obs, pursuer),
             AnyReward::TerminalMiss(r) => r.start_episode(obs, pursuer),
             AnyReward::Zem(r) => r.start_episode(obs, pursuer),
+            AnyReward::MissPotential(r) => r.start_episode(obs, pursuer),
         }
     }
 
@@ -496,6 +571,7 @@ impl Reward for AnyReward {
             AnyReward::Paper(r) => r.reward(obs, pursuer, done),
             AnyReward::TerminalMiss(r) => r.reward(obs, pursuer, done),
             AnyReward::Zem(r) => r.reward(obs, pursuer, done),
+            AnyReward::MissPotential(r) => r.reward(obs, pursuer, done),
         }
     }
 
@@ -504,6 +580,7 @@ impl Reward for AnyReward {
             AnyReward::Paper(r) => r.learning_over(),
             AnyReward::TerminalMiss(r) => r.learning_over(),
             AnyReward::Zem(r) => r.learning_over(),
+            AnyReward::MissPotential(r) => r.learning_over(),
         }
     }
 }

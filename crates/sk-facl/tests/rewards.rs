@@ -3,7 +3,7 @@
 use approx::assert_relative_eq;
 use sk_facl::{
     AngleFeature, BonusTerm, FeatureMap, FeatureParams, GlobalTiming, LocalTerm, MissMeasure,
-    PaperReward, PaperRewardParams, Reward, RewardParams, TerminalMiss, ZemShaping,
+    MissPotential, PaperReward, PaperRewardParams, Reward, RewardParams, TerminalMiss, ZemShaping,
     zero_effort_miss,
 };
 use skfacl_pursuit_game::{AgentState, Observation, Point2, PursuerObservation, Vector2};
@@ -190,6 +190,65 @@ fn zem_shaping_telescopes() {
 }
 
 #[test]
+fn miss_potential_ends_at_the_miss_where_zem_shaping_ends_at_the_horizon() {
+    // A straight pass 30 to the side of a fixed evader, then receding.
+    let path: Vec<Observation> = [400.0, 250.0, 100.0, -50.0, -200.0, -350.0]
+        .iter()
+        .map(|&x| obs((x, 30.0), 0.0, (0.0, 0.0), 0.0))
+        .collect();
+    let run = |reward: &mut dyn Reward| -> Vec<f64> {
+        reward.start_episode(&path[0], 0);
+        (1..path.len())
+            .map(|t| reward.reward(&path[t], 0, t + 1 == path.len()))
+            .collect()
+    };
+    let d = |x: f64| (x * x + 900.0f64).sqrt();
+    // Approaching, ZEM = 30 (the pass ahead); at x = -50 it is receding and ZEM = d.
+    // Sampled: the potential becomes the sampled miss d(-50) there and stays.
+    let sampled = run(&mut MissPotential::new(1.0, MissMeasure::Sampled));
+    let expected = [0.0, 0.0, 30.0 - d(-50.0), 0.0, 0.0];
+    for (got, want) in sampled.iter().zip(expected) {
+        assert_relative_eq!(*got, want, epsilon = 1e-9);
+    }
+    // Exact: the segment from 100 to -50 passes at 30, so the potential never moves.
+    let exact = run(&mut MissPotential::new(1.0, MissMeasure::Exact));
+    assert!(exact.iter().all(|r| r.abs() < 1e-9), "{exact:?}");
+    // ZEM shaping keeps paying for the growing distance after the pass: its return
+    // is 30 - d(-350), the distance at the horizon, not the miss.
+    let zem: f64 = run(&mut ZemShaping::new(1.0)).iter().sum();
+    assert_relative_eq!(zem, 30.0 - d(-350.0), epsilon = 1e-9);
+}
+
+#[test]
+fn miss_potential_telescopes_to_the_miss() {
+    // A curved path around a fixed evader that comes close, leaves and comes back.
+    let path: Vec<Observation> = (0..12)
+        .map(|k| {
+            let a = 0.6 * f64::from(k);
+            obs(
+                (100.0 * a.cos() + 40.0, 70.0 * a.sin()),
+                0.0,
+                (5.0, -3.0),
+                0.0,
+            )
+        })
+        .collect();
+    let mut r = MissPotential::new(0.5, MissMeasure::Sampled);
+    r.start_episode(&path[0], 0);
+    let total: f64 = (1..path.len())
+        .map(|t| r.reward(&path[t], 0, t + 1 == path.len()))
+        .sum();
+    let distance = |o: &Observation| o.pursuers[0].distance;
+    let miss = path.iter().map(distance).fold(f64::INFINITY, f64::min);
+    let first = {
+        let v = path[1].pursuers[0].position - path[0].pursuers[0].position;
+        let zem = zero_effort_miss(path[1].pursuers[0].position - path[1].evader.position, v);
+        distance(&path[0]).min(distance(&path[1])).min(zem)
+    };
+    assert_relative_eq!(total, 0.5 * (first - miss), max_relative = 1e-9);
+}
+
+#[test]
 fn zero_effort_miss_by_hand() {
     // Passing 3 to the side at constant velocity.
     let zem = zero_effort_miss(Vector2::new(-10.0, 3.0), Vector2::new(1.0, 0.0));
@@ -212,6 +271,17 @@ fn invalid_rewards_are_typed_errors() {
         miss: MissMeasure::Exact,
     };
     assert!(nan.check().is_err());
+    let infinite = RewardParams::MissPotential {
+        scale: f64::INFINITY,
+        miss: MissMeasure::Exact,
+    };
+    assert!(
+        infinite
+            .check()
+            .unwrap_err()
+            .to_string()
+            .contains("reward.scale")
+    );
 }
 
 #[test]
