@@ -12,7 +12,9 @@
 //! with the paper's state ([`Features`], section 4.2), its reward ([`PaperReward`],
 //! eq. 25, with every reading selectable) and objective-aligned alternatives
 //! ([`TerminalMiss`], [`ZemShaping`], [`MissPotential`]), a [`train`]er that records
-//! learning curves and an [`evaluate`] function.
+//! learning curves, a guarded trainer ([`train_guarded`]) that deploys a learned
+//! correction only where validation finds it no worse than the guide, and an
+//! [`evaluate`] function.
 //!
 //! Knowledge control, SK-FACL and pure FACL are one type, [`SkFacl`], with different
 //! parts ([`Method`]).
@@ -48,6 +50,7 @@ mod config;
 mod error;
 mod evader;
 mod features;
+mod guard;
 mod guide;
 mod learners;
 mod policy;
@@ -67,6 +70,7 @@ pub use evader::{EvaderFeatureParams, EvaderFeatures, EvaderReward, EvaderReward
 pub use features::{
     ANGLE_UNIVERSE, AngleFeature, DISTANCE_UNIVERSE, FeatureMap, FeatureParams, Features,
 };
+pub use guard::{GuardCheck, GuardParams, GuardReport, train_guarded};
 pub use guide::{Engagements, Guide, engagement, evader_engagement};
 pub use learners::{AnyLearner, NoLearning};
 pub use policy::{

@@ -104,7 +104,29 @@ pub fn train<E, G, L, F, R>(
     agent: &mut SkFacl<G, L, F, R>,
     env: &mut E,
     config: &TrainConfig,
+    progress: impl FnMut(Progress),
+) -> Result<TrainReport<E::Metrics>, Error>
+where
+    E: Environment,
+    E::Observation: Engagements,
+    E::Metrics: Misses + Clone,
+    G: GuideLaw,
+    L: Learner,
+    F: FeatureMap<E::Observation>,
+    R: Reward<E::Observation>,
+{
+    train_with_hook(agent, env, config, progress, |_, _, _| Ok(()))
+}
+
+/// [`train`], calling `after_episode(done, agent, env)` after training episode
+/// `done` (counted from 1) and its progress report. The hook may evaluate (which
+/// leaves training alone) but must not learn; its error ends the training.
+pub(crate) fn train_with_hook<E, G, L, F, R>(
+    agent: &mut SkFacl<G, L, F, R>,
+    env: &mut E,
+    config: &TrainConfig,
     mut progress: impl FnMut(Progress),
+    mut after_episode: impl FnMut(usize, &mut SkFacl<G, L, F, R>, &mut E) -> Result<(), Error>,
 ) -> Result<TrainReport<E::Metrics>, Error>
 where
     E: Environment,
@@ -155,6 +177,7 @@ where
                 done: k + 1,
                 total: config.episodes,
             });
+            after_episode(k + 1, agent, env)?;
         }
         if evaluate_now(config.episodes) {
             let metrics = evaluate(agent, env, config.eval_seed, Mode::Greedy)?;

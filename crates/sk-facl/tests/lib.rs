@@ -8,6 +8,7 @@
 
 mod composition;
 mod fuzz_team_policy;
+mod guard;
 #[path = "../../../tests/support/json_edit.rs"]
 mod json_edit;
 mod pinned;

@@ -1,0 +1,342 @@
+//! A conservative improvement rule for training: a learned correction is deployed
+//! only where greedy validation shows it no worse than the policy training started
+//! from — for an untrained agent, whose corrections are all zero, the guide alone.
+
+use crate::Error;
+use crate::agent::{Mode, SkFacl};
+use crate::features::FeatureMap;
+use crate::guide::Engagements;
+use crate::reward::Reward;
+use crate::train::{Progress, TrainConfig, TrainReport, evaluate, train_with_hook};
+use skfacl_apollonius::GuideLaw;
+use skfacl_facl::Learner;
+use skfacl_pursuit_game::{Environment, Misses};
+
+/// How the guard validates (see [`train_guarded`]).
+///
+/// The default validates every 1000 training episodes on 20 greedy episodes, from
+/// resets `2_000_000 + j` (`j < 20`): over 50,000 training episodes that is 1,020
+/// validation episodes, 2 % of the training.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct GuardParams {
+    /// Validate every this many training episodes, and once more at the end; `>= 1`.
+    pub every: usize,
+    /// Greedy validation episodes per check; `>= 1`.
+    pub episodes: usize,
+    /// Validation episode `j` starts from `reset(seed + j)`. Keep these seeds apart
+    /// from the ones a policy is tested on.
+    pub seed: u64,
+    /// A pursuer's policy is accepted when its mean sampled and mean exact miss over
+    /// the validation episodes are at most the reference's plus this (distance
+    /// units, `>= 0`).
+    pub tolerance: f64,
+}
+
+impl Default for GuardParams {
+    fn default() -> Self {
+        Self {
+            every: 1000,
+            episodes: 20,
+            seed: 2_000_000,
+            tolerance: 0.0,
+        }
+    }
+}
+
+impl GuardParams {
+    /// Checks the parameters.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] naming `guard.every`, `guard.episodes` or
+    /// `guard.tolerance`.
+    pub fn check(&self) -> Result<(), Error> {
+        for (field, value) in [
+            ("guard.every", self.every),
+            ("guard.episodes", self.episodes),
+        ] {
+            if value == 0 {
+                return Err(Error::InvalidParameter {
+                    field,
+                    value: 0.0,
+                    reason: "must be at least 1",
+                });
+            }
+        }
+        if !(self.tolerance.is_finite() && self.tolerance >= 0.0) {
+            return Err(Error::InvalidParameter {
+                field: "guard.tolerance",
+                value: self.tolerance,
+                reason: "must be finite and >= 0",
+            });
+        }
+        Ok(())
+    }
+
+    /// Validation episodes of a guarded training run of `episodes` episodes when no
+    /// final check is needed: the reference, one check every [`GuardParams::every`]
+    /// episodes and one at the end. [`GuardReport::validation_episodes`] gives the
+    /// exact count of a run.
+    pub fn planned_episodes(&self, episodes: usize) -> usize {
+        let every = self.every.max(1);
+        let checks = 1 + episodes / every + usize::from(!episodes.is_multiple_of(every));
+        checks * self.episodes
+    }
+}
+
+/// One validation during a guarded training run.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct GuardCheck {
+    /// Training episodes done before it.
+    pub episode: usize,
+    /// Mean greedy `(sampled, exact)` miss per agent over the validation episodes.
+    pub misses: Vec<(f64, f64)>,
+    /// Per agent: whether its policy was accepted (no worse than the reference).
+    pub accepted: Vec<bool>,
+}
+
+/// What the guard decided.
+#[derive(Debug, Clone)]
+pub struct GuardReport<L> {
+    /// Mean greedy `(sampled, exact)` miss per agent of the policy training started
+    /// from.
+    pub reference: Vec<(f64, f64)>,
+    /// Every check, in order (the reference is not among them).
+    pub checks: Vec<GuardCheck>,
+    /// Per agent: the training episode of the deployed policy (0: the policy
+    /// training started from).
+    pub deployed_from: Vec<usize>,
+    /// Mean greedy `(sampled, exact)` miss per agent of the deployed policies on the
+    /// validation episodes: at most the reference plus the tolerance, per agent.
+    pub deployed: Vec<(f64, f64)>,
+    /// Validation episodes run: the cost of the guard, beside the training's
+    /// episodes.
+    pub validation_episodes: usize,
+    /// The learners as training left them, before the guard deployed its choice.
+    pub trained: Vec<L>,
+}
+
+/// Mean greedy `(sampled, exact)` miss per agent over the validation episodes.
+fn validate<E, G, L, F, R>(
+    agent: &mut SkFacl<G, L, F, R>,
+    env: &mut E,
+    guard: &GuardParams,
+    count: &mut usize,
+) -> Result<Vec<(f64, f64)>, Error>
+where
+    E: Environment,
+    E::Observation: Engagements,
+    E::Metrics: Misses + Clone,
+    G: GuideLaw,
+    L: Learner,
+    F: FeatureMap<E::Observation>,
+    R: Reward<E::Observation>,
+{
+    let (n, first) = (agent.num_pursuers(), agent.first_agent());
+    let mut sums = vec![(0.0, 0.0); n];
+    for j in 0..guard.episodes {
+        let metrics = evaluate(agent, env, guard.seed.wrapping_add(j as u64), Mode::Greedy)?;
+        for (i, sum) in sums.iter_mut().enumerate() {
+            sum.0 += metrics.miss(first + i).unwrap_or(f64::NAN);
+            sum.1 += metrics.miss_exact(first + i).unwrap_or(f64::NAN);
+        }
+    }
+    *count += guard.episodes;
+    let k = guard.episodes as f64;
+    Ok(sums.into_iter().map(|(s, x)| (s / k, x / k)).collect())
+}
+
+fn no_worse(miss: (f64, f64), reference: (f64, f64), tolerance: f64) -> bool {
+    miss.0 <= reference.0 + tolerance && miss.1 <= reference.1 + tolerance
+}
+
+fn set_learner<G, L, F, R>(agent: &mut SkFacl<G, L, F, R>, i: usize, learner: &L)
+where
+    G: GuideLaw,
+    L: Learner + Clone,
+{
+    if let Some(slot) = agent.learner_mut(i) {
+        slot.clone_from(learner);
+    }
+}
+
+/// [`train`](crate::train) with a conservative improvement rule: every agent ends
+/// with a policy that greedy validation found no worse than the policy training
+/// started from, per agent.
+///
+/// Before training, the policy the agent starts with is validated: its mean greedy
+/// miss per agent over [`GuardParams::episodes`] validation episodes is the
+/// reference. For an untrained SK-FACL agent every correction is zero, so the
+/// reference is the guide alone (knowledge control); for pure FACL, its base. Every
+/// [`GuardParams::every`] episodes and at the end, the current policies are
+/// validated the same way; an agent whose mean sampled and mean exact miss are
+/// both at most the reference's plus the tolerance is accepted and its learner
+/// kept as a snapshot. Training itself is not changed (the validations use their
+/// own random streams and learn nothing): the report's `trained` learners are those
+/// of [`train`](crate::train) with the same arguments, bit for bit.
+///
+/// At the end every agent gets its last accepted snapshot (or its starting
+/// policy). When the snapshots come from different checks the combination is
+/// validated again, since agents can interact through the environment (a smart
+/// evader reacts to the nearest pursuer); an agent still worse than the reference
+/// goes back to its starting policy, until none is. So, on the validation
+/// episodes, the deployed policy of each agent is no worse than the reference by
+/// construction; on other episodes it is what validation predicts.
+///
+/// # Errors
+/// [`Error::InvalidParameter`] for bad guard parameters; otherwise as
+/// [`train`](crate::train).
+pub fn train_guarded<E, G, L, F, R>(
+    agent: &mut SkFacl<G, L, F, R>,
+    env: &mut E,
+    config: &TrainConfig,
+    guard: &GuardParams,
+    progress: impl FnMut(Progress),
+) -> Result<(TrainReport<E::Metrics>, GuardReport<L>), Error>
+where
+    E: Environment,
+    E::Observation: Engagements,
+    E::Metrics: Misses + Clone,
+    G: GuideLaw,
+    L: Learner + Clone,
+    F: FeatureMap<E::Observation>,
+    R: Reward<E::Observation>,
+{
+    guard.check()?;
+    let n = agent.num_pursuers();
+    let start: Vec<L> = (0..n).filter_map(|i| agent.learner(i).cloned()).collect();
+    let mut count = 0;
+    let recording = env.set_recording(false);
+    let reference = validate(agent, env, guard, &mut count);
+    env.set_recording(recording);
+    let reference = reference?;
+    let mut accepted = start.clone();
+    let mut deployed_from = vec![0; n];
+    let mut checks: Vec<GuardCheck> = Vec::new();
+    let report = train_with_hook(agent, env, config, progress, |done, agent, env| {
+        if !(done.is_multiple_of(guard.every) || done == config.episodes) {
+            return Ok(());
+        }
+        let misses = validate(agent, env, guard, &mut count)?;
+        let verdicts: Vec<bool> = misses
+            .iter()
+            .zip(&reference)
+            .map(|(&m, &r)| no_worse(m, r, guard.tolerance))
+            .collect();
+        for (i, &ok) in verdicts.iter().enumerate() {
+            if let (true, Some(learner)) = (ok, agent.learner(i)) {
+                accepted[i].clone_from(learner);
+                deployed_from[i] = done;
+            }
+        }
+        checks.push(GuardCheck {
+            episode: done,
+            misses,
+            accepted: verdicts,
+        });
+        Ok(())
+    })?;
+    let trained: Vec<L> = (0..n).filter_map(|i| agent.learner(i).cloned()).collect();
+    for (i, learner) in accepted.iter().enumerate() {
+        set_learner(agent, i, learner);
+    }
+    // The misses of the deployed combination: known when every agent's policy comes
+    // from one validation (the start counts as one), measured otherwise.
+    let validated = |from: &[usize], checks: &[GuardCheck]| -> Option<Vec<(f64, f64)>> {
+        let episode = *from.first()?;
+        if from.iter().any(|&e| e != episode) {
+            return None;
+        }
+        if episode == 0 {
+            return Some(reference.clone());
+        }
+        checks
+            .iter()
+            .rev()
+            .find(|c| c.episode == episode)
+            .map(|c| c.misses.clone())
+    };
+    let recording = env.set_recording(false);
+    let deployed = (|| -> Result<Vec<(f64, f64)>, Error> {
+        loop {
+            let misses = match validated(&deployed_from, &checks) {
+                Some(m) => m,
+                None => validate(agent, env, guard, &mut count)?,
+            };
+            let worse: Vec<usize> = (0..n)
+                .filter(|&i| !no_worse(misses[i], reference[i], guard.tolerance))
+                .collect();
+            if worse.is_empty() {
+                return Ok(misses);
+            }
+            // Revert the worse agents; if they already fly their starting policy,
+            // the others' changes made them worse: revert those.
+            let mut revert: Vec<usize> = worse
+                .iter()
+                .copied()
+                .filter(|&i| deployed_from[i] != 0)
+                .collect();
+            if revert.is_empty() {
+                revert = (0..n).filter(|&i| deployed_from[i] != 0).collect();
+            }
+            if revert.is_empty() {
+                // Everyone flies the starting policy: these are the reference's
+                // misses, unless the environment is not deterministic.
+                return Ok(misses);
+            }
+            for i in revert {
+                set_learner(agent, i, &start[i]);
+                deployed_from[i] = 0;
+            }
+        }
+    })();
+    env.set_recording(recording);
+    Ok((
+        report,
+        GuardReport {
+            reference,
+            checks,
+            deployed_from,
+            deployed: deployed?,
+            validation_episodes: count,
+            trained,
+        },
+    ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bad_parameters_name_the_field() {
+        let field = |g: GuardParams| match g.check() {
+            Err(Error::InvalidParameter { field, .. }) => field,
+            other => panic!("{other:?}"),
+        };
+        let g = GuardParams::default();
+        assert_eq!(field(GuardParams { every: 0, ..g }), "guard.every");
+        assert_eq!(field(GuardParams { episodes: 0, ..g }), "guard.episodes");
+        assert_eq!(
+            field(GuardParams {
+                tolerance: f64::NAN,
+                ..g
+            }),
+            "guard.tolerance"
+        );
+        assert!(g.check().is_ok());
+    }
+
+    #[test]
+    fn planned_episodes_count_the_reference_and_the_end() {
+        let g = GuardParams {
+            every: 1000,
+            episodes: 20,
+            ..GuardParams::default()
+        };
+        // Reference, 50 periodic checks (the last at the end).
+        assert_eq!(g.planned_episodes(50_000), 51 * 20);
+        // Reference, 2 periodic checks, one at the end.
+        assert_eq!(g.planned_episodes(2500), 4 * 20);
+    }
+}
