@@ -146,6 +146,10 @@ where
     Ok(sums.into_iter().map(|(s, x)| (s / k, x / k)).collect())
 }
 
+/// Up to this many agents with an accepted policy, the final combination is chosen
+/// among all subsets of them (at most 2^4 - 2 extra validations).
+const EXHAUSTIVE_AGENTS: usize = 4;
+
 fn no_worse(miss: (f64, f64), reference: (f64, f64), tolerance: f64) -> bool {
     miss.0 <= reference.0 + tolerance && miss.1 <= reference.1 + tolerance
 }
@@ -175,13 +179,16 @@ where
 /// own random streams and learn nothing): the report's `trained` learners are those
 /// of [`train`](crate::train) with the same arguments, bit for bit.
 ///
-/// At the end every agent gets its last accepted snapshot (or its starting
-/// policy). When the snapshots come from different checks the combination is
-/// validated again, since agents can interact through the environment (a smart
-/// evader reacts to the nearest pursuer); an agent still worse than the reference
-/// goes back to its starting policy, until none is. So, on the validation
-/// episodes, the deployed policy of each agent is no worse than the reference by
-/// construction; on other episodes it is what validation predicts.
+/// At the end every agent gets its last accepted snapshot or its starting policy.
+/// Agents can interact through the environment (a smart evader reacts to the
+/// nearest pursuer), so a combination of snapshots is validated as a whole: with
+/// up to four accepted agents, every subset of them keeps its snapshots in turn
+/// (the others fly their starting policy), and the combination in which no agent
+/// is worse than the reference and the total of the mean misses is smallest is
+/// deployed; with more, agents still worse than the reference go back to their
+/// starting policy until none is. So, on the validation episodes, the deployed
+/// policy of each agent is no worse than the reference by construction; on other
+/// episodes it is what validation predicts.
 ///
 /// # Errors
 /// [`Error::InvalidParameter`] for bad guard parameters; otherwise as
@@ -237,12 +244,9 @@ where
         Ok(())
     })?;
     let trained: Vec<L> = (0..n).filter_map(|i| agent.learner(i).cloned()).collect();
-    for (i, learner) in accepted.iter().enumerate() {
-        set_learner(agent, i, learner);
-    }
-    // The misses of the deployed combination: known when every agent's policy comes
-    // from one validation (the start counts as one), measured otherwise.
-    let validated = |from: &[usize], checks: &[GuardCheck]| -> Option<Vec<(f64, f64)>> {
+    // The misses of a combination: known when every agent's policy comes from one
+    // validation (the start counts as one), measured otherwise.
+    let validated = |from: &[usize]| -> Option<Vec<(f64, f64)>> {
         let episode = *from.first()?;
         if from.iter().any(|&e| e != episode) {
             return None;
@@ -256,37 +260,73 @@ where
             .find(|c| c.episode == episode)
             .map(|c| c.misses.clone())
     };
+    let passes =
+        |misses: &[(f64, f64)]| (0..n).all(|i| no_worse(misses[i], reference[i], guard.tolerance));
+    let learned: Vec<usize> = (0..n).filter(|&i| deployed_from[i] != 0).collect();
     let recording = env.set_recording(false);
     let deployed = (|| -> Result<Vec<(f64, f64)>, Error> {
+        let snapshot_from = deployed_from.clone();
+        let install = |agent: &mut SkFacl<G, L, F, R>, keep: &[bool]| -> Vec<usize> {
+            (0..n)
+                .map(|i| {
+                    let (learner, from) = if keep[i] {
+                        (&accepted[i], snapshot_from[i])
+                    } else {
+                        (&start[i], 0)
+                    };
+                    set_learner(agent, i, learner);
+                    from
+                })
+                .collect()
+        };
+        if learned.len() <= EXHAUSTIVE_AGENTS {
+            // Every subset of the accepted agents, the full one first: the passing
+            // combination with the smallest total miss (the empty one, the
+            // reference, always passes).
+            let (mut best_total, mut best_keep, mut best_misses) =
+                (f64::INFINITY, vec![false; n], reference.clone());
+            for mask in (0..1usize << learned.len()).rev() {
+                let mut keep = vec![false; n];
+                for (bit, &i) in learned.iter().enumerate() {
+                    keep[i] = mask & (1 << bit) != 0;
+                }
+                let from = install(agent, &keep);
+                let misses = match validated(&from) {
+                    Some(m) => m,
+                    None => validate(agent, env, guard, &mut count)?,
+                };
+                let total: f64 = misses.iter().map(|m| m.0 + m.1).sum();
+                if passes(&misses) && total < best_total {
+                    (best_total, best_keep, best_misses) = (total, keep, misses);
+                }
+            }
+            deployed_from = install(agent, &best_keep);
+            return Ok(best_misses);
+        }
+        // Many agents: revert the worse ones until none is; if they already fly
+        // their starting policy, the others' changes made them worse: revert those.
+        let mut keep: Vec<bool> = (0..n).map(|i| deployed_from[i] != 0).collect();
         loop {
-            let misses = match validated(&deployed_from, &checks) {
+            let from = install(agent, &keep);
+            let misses = match validated(&from) {
                 Some(m) => m,
                 None => validate(agent, env, guard, &mut count)?,
             };
             let worse: Vec<usize> = (0..n)
                 .filter(|&i| !no_worse(misses[i], reference[i], guard.tolerance))
                 .collect();
-            if worse.is_empty() {
-                return Ok(misses);
-            }
-            // Revert the worse agents; if they already fly their starting policy,
-            // the others' changes made them worse: revert those.
-            let mut revert: Vec<usize> = worse
-                .iter()
-                .copied()
-                .filter(|&i| deployed_from[i] != 0)
-                .collect();
+            let mut revert: Vec<usize> = worse.iter().copied().filter(|&i| keep[i]).collect();
             if revert.is_empty() {
-                revert = (0..n).filter(|&i| deployed_from[i] != 0).collect();
+                revert = (0..n).filter(|&i| keep[i]).collect();
             }
-            if revert.is_empty() {
-                // Everyone flies the starting policy: these are the reference's
-                // misses, unless the environment is not deterministic.
+            if worse.is_empty() || revert.is_empty() {
+                // No agent worse; or everyone flies the starting policy, and these
+                // are the reference's misses.
+                deployed_from = from;
                 return Ok(misses);
             }
             for i in revert {
-                set_learner(agent, i, &start[i]);
-                deployed_from[i] = 0;
+                keep[i] = false;
             }
         }
     })();

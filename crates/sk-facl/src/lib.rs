@@ -84,6 +84,6 @@ pub use rules::{InputMeaning, describe_inputs, input_meanings, rule_table};
 pub use teams::{Entry, Team, TeamsReport, evaluate_teams, run_teams, train_teams};
 pub use train::{
     Evaluation, LearningCurve, Progress, TrainConfig, TrainReport, episode_seed, evaluate,
-    evaluate_with_trajectory, train,
+    evaluate_with_trajectory, train, train_with_hook,
 };
 pub use two_sided::{SelfPlayConfig, SelfPlayReport, SelfPlayRound, selfplay};

@@ -119,9 +119,15 @@ where
 }
 
 /// [`train`], calling `after_episode(done, agent, env)` after training episode
-/// `done` (counted from 1) and its progress report. The hook may evaluate (which
-/// leaves training alone) but must not learn; its error ends the training.
-pub(crate) fn train_with_hook<E, G, L, F, R>(
+/// `done` (counted from 1) and its progress report: for checkpoints, validation or
+/// early stopping. An [`evaluate`] in the hook leaves training as it would have
+/// been without it (evaluations draw from their own streams and learn nothing);
+/// anything that changes the learners changes the rest of the run. An error of the
+/// hook ends the training and is returned.
+///
+/// # Errors
+/// As [`train`], and the hook's errors.
+pub fn train_with_hook<E, G, L, F, R>(
     agent: &mut SkFacl<G, L, F, R>,
     env: &mut E,
     config: &TrainConfig,
