@@ -5,8 +5,8 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use serde_json::{Value, json};
 use sk_facl::{
-    Agent, FaclBase, Guide, LearningConfig, Method, Mode, TeamPolicy, TrainConfig, TrainReport,
-    apollonius, evaluate_with_trajectory, train,
+    Agent, FaclBase, GuardParams, Guide, LearningConfig, Method, Mode, Progress, TeamPolicy,
+    TrainConfig, TrainReport, apollonius, evaluate_with_trajectory, train, train_guarded,
 };
 use skfacl::report::{
     TrainSummary, guide_used, pursuers_json, simulate_json, team_rules, train_json,
@@ -25,6 +25,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 mod sweeps;
+mod turning_cli;
 
 mod two_sided_cli;
 
@@ -74,6 +75,10 @@ enum Command {
     /// The measurements of the two-sided game (docs/two-sided.md): the learned
     /// evader, the pursuers retrained against it, self-play and a cross table.
     TwoSided(two_sided_cli::TwoSidedArgs),
+    /// Learning against turning evaders: knowledge control, SK-FACL and pure FACL
+    /// trained on random evader behaviours and compared on held-out ones; with
+    /// --diagnose, the diagnosis on Case 3; with --tune, the tuning search.
+    Turning(turning_cli::TurningArgs),
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -223,6 +228,18 @@ struct TrainArgs {
     /// Greedy evaluation every N episodes (reported in the JSON `evaluations`).
     #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
     eval_every: Option<u64>,
+    /// Deploy the policy as trained. By default a guard validates the policy every
+    /// --guard-every episodes on --guard-episodes greedy episodes and deploys, per
+    /// pursuer, the last one that was no worse than the untrained policy (for
+    /// sk-facl: the guide alone; for pure FACL: its base).
+    #[arg(long)]
+    no_guard: bool,
+    /// Validation period of the guard, in training episodes.
+    #[arg(long, default_value_t = 1000, value_parser = clap::value_parser!(u64).range(1..))]
+    guard_every: u64,
+    /// Greedy validation episodes per check of the guard (resets 2000000 + j).
+    #[arg(long, default_value_t = 20, value_parser = clap::value_parser!(u64).range(1..=100_000))]
+    guard_episodes: u64,
     /// Print one JSON object instead of text.
     #[arg(long)]
     json: bool,
@@ -404,6 +421,7 @@ fn main() -> ExitCode {
         Command::Collect(a) => sweeps::run_collect(&a),
         Command::Selfplay(a) => two_sided_cli::run_selfplay(&a),
         Command::TwoSided(a) => two_sided_cli::run_two_sided(&a),
+        Command::Turning(a) => turning_cli::run_turning(&a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -887,9 +905,20 @@ fn run_train(a: &TrainArgs) -> Result<(), Failure> {
     .check(&source)?;
     let episodes = u128::from(a.episodes);
     let evals = evaluations(episodes, a.eval_every.map(u128::from));
+    let guard = (!a.no_guard && method.learns()).then(|| GuardParams {
+        every: usize::try_from(a.guard_every).unwrap_or(usize::MAX),
+        episodes: usize::try_from(a.guard_episodes).unwrap_or(usize::MAX),
+        ..GuardParams::default()
+    });
+    // The reference, the periodic checks, the one at the end and at most one more
+    // per pursuer for a mixed combination.
+    let validations = guard.map_or(0, |_| {
+        let checks = u128::from(a.episodes / a.guard_every) + 2 + pursuers as u128;
+        product(&[checks, u128::from(a.guard_episodes)])
+    });
     let mut work = Work::default();
     work.add(
-        product(&[episodes + evals + 1, steps]),
+        product(&[episodes + evals + validations + 1, steps]),
         product(&[episodes, curve_bytes(pursuers, a.curve.is_some())])
             .saturating_add(product(&[evals, evaluation_bytes(pursuers, a.json)])),
     );
@@ -908,11 +937,22 @@ fn run_train(a: &TrainArgs) -> Result<(), Failure> {
         eval_seed: a.seed,
     };
     let bar = progress_bar(a.episodes, a.quiet, "train");
-    let report = train(&mut agent, &mut game, &train_config, |p| {
-        if p.done % 100 == 0 || p.done == p.total {
+    let mut show = |p: Progress| {
+        if p.done.is_multiple_of(100) || p.done == p.total {
             bar.set_position(p.done as u64);
         }
-    })?;
+    };
+    let (report, decision) = match &guard {
+        Some(g) => {
+            let (report, decision) =
+                train_guarded(&mut agent, &mut game, &train_config, g, &mut show)?;
+            (report, Some(decision))
+        }
+        None => (
+            train(&mut agent, &mut game, &train_config, &mut show)?,
+            None,
+        ),
+    };
     bar.finish_and_clear();
     let (metrics, _) = evaluate_with_trajectory(&mut agent, &mut game, a.seed, Mode::Greedy)?;
     let evader = two_sided_cli::behaviour_name(&game.scenario().evader.behaviour);
@@ -951,10 +991,34 @@ fn run_train(a: &TrainArgs) -> Result<(), Failure> {
                     .collect(),
             );
         }
+        object["guard"] = decision.as_ref().map_or(Value::Null, |d| {
+            json!({
+                "reference": d.reference,
+                "deployed": d.deployed,
+                "deployed_from": d.deployed_from,
+                "validation_episodes": d.validation_episodes,
+            })
+        });
         out(&format!("{object}\n"))
     } else {
+        let guard = decision.as_ref().map_or(String::new(), |d| {
+            let from: Vec<String> = d
+                .deployed_from
+                .iter()
+                .enumerate()
+                .map(|(i, &e)| match e {
+                    0 => format!("P{i} untrained (the trained policy was worse)"),
+                    e => format!("P{i} from episode {e}"),
+                })
+                .collect();
+            format!(
+                "guard ({} validation episodes): {}\n",
+                d.validation_episodes,
+                from.join(", ")
+            )
+        });
         out(&format!(
-            "{name}, {}, {episodes} episodes, seed {}: greedy evaluation\n{}{}",
+            "{name}, {}, {episodes} episodes, seed {}: greedy evaluation\n{}{}{guard}",
             method_label(method, &guide),
             a.seed,
             metrics_text(&metrics),

@@ -134,6 +134,7 @@ pub(super) fn behaviour_name(behaviour: &BehaviourSpec) -> &'static str {
         BehaviourSpec::Smart(_) => "smart",
         BehaviourSpec::GoalSeeking => "goal-seeking",
         BehaviourSpec::Controlled => "controlled",
+        BehaviourSpec::Random(_) => "random",
     }
 }
 

@@ -160,6 +160,11 @@ fn train_saves_a_policy_that_simulate_and_rules_read() {
     );
     let csv = std::fs::read_to_string(&curve).expect("curve");
     assert_eq!(csv.lines().count(), 31);
+    // The guard is on by default: reference, checks at 30 (the end), no mixed check
+    // on a deterministic scenario whose two pursuers come from one check.
+    let from = v["guard"]["deployed_from"].as_array().expect("guard");
+    assert_eq!(from.len(), 2);
+    assert!(v["guard"]["validation_episodes"].as_u64() >= Some(2 * 20));
 
     let sim = skfacl(&[
         "simulate",
@@ -313,6 +318,111 @@ fn dv_readings_take_either_spelling_on_the_command_line_and_in_files() {
         ]);
         assert_eq!(from_file, kebab, "{spelling}");
     }
+}
+
+#[test]
+fn train_without_the_guard_deploys_the_policy_as_trained() {
+    let run = |guard: &[&str]| -> Value {
+        let mut args = vec!["train", "--preset", "case3", "--episodes", "40", "--json"];
+        args.extend_from_slice(guard);
+        let o = skfacl(&args);
+        assert!(o.status.success(), "{}", stderr(&o));
+        serde_json::from_str(&stdout(&o)).expect("json")
+    };
+    let plain = run(&["--no-guard"]);
+    assert_eq!(plain["guard"], Value::Null);
+    let guarded = run(&["--guard-every", "10", "--guard-episodes", "1"]);
+    // Training is the same; what is deployed is no worse than the guide on
+    // validation, pursuer by pursuer.
+    assert_eq!(plain["steps"], guarded["steps"]);
+    let g = &guarded["guard"];
+    for i in 0..2 {
+        let deployed = g["deployed"][i][0].as_f64().expect("deployed");
+        let reference = g["reference"][i][0].as_f64().expect("reference");
+        assert!(deployed <= reference, "{g}");
+    }
+    assert!(g["validation_episodes"].as_u64() >= Some(5));
+}
+
+#[test]
+fn turning_commands_write_their_tables() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let path = |name: &str| dir.path().join(name).to_str().expect("utf-8").to_owned();
+    let (diagnose, tune, report) = (path("diagnose"), path("tune"), path("report"));
+    let o = skfacl(&[
+        "turning",
+        "--diagnose",
+        "--episodes",
+        "20",
+        "--seeds",
+        "1",
+        "--quiet",
+        "--out",
+        &diagnose,
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let md = std::fs::read_to_string(dir.path().join("diagnose/turning_diagnosis.md")).expect("md");
+    assert!(
+        md.contains("| Case 3, two scripted turns | knowledge control | 616.4 (616.1) |"),
+        "{md}"
+    );
+    let o = skfacl(&[
+        "turning",
+        "--tune",
+        "--episodes",
+        "40",
+        "--trials",
+        "1",
+        "--seeds",
+        "1",
+        "--held-out",
+        "2",
+        "--quiet",
+        "--out",
+        &tune,
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let results: Value = serde_json::from_slice(
+        &std::fs::read(dir.path().join("tune/turning_tune.json")).expect("json"),
+    )
+    .expect("valid JSON");
+    // Four candidates (paper, default, the other objective variant, one draw) for
+    // three methods.
+    assert_eq!(results.as_array().map(Vec::len), Some(3 * 4));
+    let tuned = path("tune/turning_tune.json");
+    let o = skfacl(&[
+        "turning",
+        "--episodes",
+        "40",
+        "--seeds",
+        "1",
+        "--held-out",
+        "3",
+        "--tuned",
+        &tuned,
+        "--quiet",
+        "--out",
+        &report,
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let md = std::fs::read_to_string(dir.path().join("report/turning.md")).expect("md");
+    for row in [
+        "| knowledge control |",
+        "| SK-FACL (guarded: the default) |",
+        "| FACL, absolute base |",
+    ] {
+        assert!(md.contains(row), "{row} missing in {md}");
+    }
+    assert_clean_failure(
+        &skfacl(&[
+            "turning",
+            "--tuned",
+            &path("missing.json"),
+            "--out",
+            &report,
+        ]),
+        "--tuned",
+    );
 }
 
 #[test]
@@ -566,6 +676,14 @@ fn work_beyond_the_limits_is_refused_before_it_starts() {
             ],
             "--checkpoints",
         ),
+        (
+            vec!["turning", "--episodes", "100000000", "--out", out],
+            "--episodes",
+        ),
+        (
+            vec!["turning", "--tune", "--trials", "10000", "--out", out],
+            "--trials",
+        ),
     ] {
         assert_clean_failure(&skfacl(&args), needle);
     }
@@ -684,6 +802,7 @@ fn output_paths_are_checked_before_any_work() {
         vec!["study", "--out", out],
         vec!["tune", "--out", out],
         vec!["claims", "--out", out],
+        vec!["turning", "--out", out],
     ] {
         let start = std::time::Instant::now();
         let o = skfacl(&args);

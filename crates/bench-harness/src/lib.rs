@@ -8,7 +8,10 @@
 //!   the paper's numbers ([`reference`](mod@reference)); [`study`], [`tune`]
 //!   and [`claims`] hold the measurements behind `skfacl study`, `skfacl tune`
 //!   and `skfacl claims`; [`two_sided`] those of the two-sided game
-//!   (`skfacl two-sided`).
+//!   (`skfacl two-sided`); [`case3`] runs Case 3 under both readings of a
+//!   turning evader for `reproduce`, and [`turning`] holds `skfacl turning`
+//!   (learning against turning evaders: diagnosis, a tuning search over evader
+//!   behaviours, held-out comparison).
 //! - [`run`]: the one run every sweep is made of ("build the game and the agent,
 //!   train, evaluate"), for any method, guide law and number of pursuers.
 //! - [`sweep`]: sweeps as lists of typed, independent jobs whose results are kept
@@ -51,6 +54,7 @@
 //! ```
 
 pub mod atomic;
+pub mod case3;
 pub mod claims;
 mod error;
 pub mod reference;
@@ -59,6 +63,7 @@ pub mod run;
 pub mod study;
 pub mod sweep;
 pub mod tune;
+pub mod turning;
 pub mod two_sided;
 
 pub use error::Error;
