@@ -235,10 +235,10 @@ struct TrainArgs {
     #[arg(long)]
     no_guard: bool,
     /// Validation period of the guard, in training episodes.
-    #[arg(long, default_value_t = 1000, value_parser = clap::value_parser!(u64).range(1..))]
+    #[arg(long, default_value_t = 2000, value_parser = clap::value_parser!(u64).range(1..))]
     guard_every: u64,
     /// Greedy validation episodes per check of the guard (resets 2000000 + j).
-    #[arg(long, default_value_t = 20, value_parser = clap::value_parser!(u64).range(1..=100_000))]
+    #[arg(long, default_value_t = 100, value_parser = clap::value_parser!(u64).range(1..=100_000))]
     guard_episodes: u64,
     /// Print one JSON object instead of text.
     #[arg(long)]

@@ -164,7 +164,7 @@ fn train_saves_a_policy_that_simulate_and_rules_read() {
     // on a deterministic scenario whose two pursuers come from one check.
     let from = v["guard"]["deployed_from"].as_array().expect("guard");
     assert_eq!(from.len(), 2);
-    assert!(v["guard"]["validation_episodes"].as_u64() >= Some(2 * 20));
+    assert!(v["guard"]["validation_episodes"].as_u64() >= Some(2 * 100));
 
     let sim = skfacl(&[
         "simulate",
@@ -408,7 +408,7 @@ fn turning_commands_write_their_tables() {
     let md = std::fs::read_to_string(dir.path().join("report/turning.md")).expect("md");
     for row in [
         "| knowledge control |",
-        "| SK-FACL (guarded: the default) |",
+        "| SK-FACL, guarded |",
         "| FACL, absolute base |",
     ] {
         assert!(md.contains(row), "{row} missing in {md}");

@@ -514,8 +514,11 @@ fn diagnosis_markdown(d: &Diagnosis, o: &DiagnoseOptions) -> String {
     let mut s = String::from("# Turning evaders: diagnosis (Delta v = 30 % actuation)\n\n");
     let _ = writeln!(
         s,
-        "SK-FACL trained {} episodes on each scenario ({} seeds), greedy sampled (exact) misses; `guarded` deploys the guard's choice (default guard: 20 validation episodes every 1000).\n",
-        o.episodes, o.seeds
+        "SK-FACL trained {} episodes on each scenario ({} seeds), greedy sampled (exact) misses; `guarded` deploys the guard's choice (default guard: {} validation episodes every {}).\n",
+        o.episodes,
+        o.seeds,
+        GuardParams::default().episodes,
+        GuardParams::default().every
     );
     let _ = writeln!(s, "## Misses\n");
     let _ = writeln!(
@@ -1033,17 +1036,30 @@ pub struct PolicyResult {
     pub seed: u64,
     /// Per pursuer, over the held-out behaviours.
     pub held_out: Vec<HeldOutMisses>,
-    /// Per behaviour kind (`straight`, `scripted`, `smart`), the mean sampled
-    /// miss per pursuer.
-    pub by_kind: Vec<(&'static str, Vec<f64>)>,
+    /// Per behaviour kind (`straight`, `scripted`, `smart`).
+    pub by_kind: Vec<KindMisses>,
     /// Greedy sampled misses per pursuer on Case 2, Case 3 (smart) and Case 3
     /// (two scripted turns).
     pub presets: Vec<(&'static str, Vec<f64>)>,
 }
 
+/// One policy's misses on the held-out behaviours of one kind.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct KindMisses {
+    /// `straight`, `scripted` or `smart`.
+    pub kind: &'static str,
+    /// Mean sampled miss per pursuer.
+    pub mean: Vec<f64>,
+    /// Per pursuer, behaviours on which it misses by more than knowledge control
+    /// plus one unit.
+    pub worse_than_kc: Vec<usize>,
+}
+
 /// What the guard did in one SK-FACL run.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct GuardSummary {
+    /// The guarded policy (`sk-facl`, or `sk-facl-default` beside a tuned one).
+    pub policy: &'static str,
     /// Learning seed.
     pub seed: u64,
     /// Per pursuer, the training episode of the deployed policy (0: the guide).
@@ -1111,22 +1127,20 @@ fn policy_result(
             }),
         })
         .collect();
+    let worse = |i: usize, j: usize| kc.is_some_and(|kc| sampled[i][j] > kc[i][j] + 1.0);
     let by_kind = KINDS
         .iter()
         .map(|&kind| {
-            let per: Vec<f64> = sampled
-                .iter()
-                .map(|s| {
-                    let v: Vec<f64> = s
-                        .iter()
-                        .zip(&kinds)
-                        .filter(|(_, k)| **k == kind)
-                        .map(|(m, _)| *m)
-                        .collect();
-                    mean(&v)
-                })
-                .collect();
-            (kind, per)
+            let of_kind: Vec<usize> = (0..seeds.len()).filter(|&j| kinds[j] == kind).collect();
+            KindMisses {
+                kind,
+                mean: (0..sampled.len())
+                    .map(|i| mean(&of_kind.iter().map(|&j| sampled[i][j]).collect::<Vec<_>>()))
+                    .collect(),
+                worse_than_kc: (0..sampled.len())
+                    .map(|i| of_kind.iter().filter(|&&j| worse(i, j)).count())
+                    .collect(),
+            }
         })
         .collect();
     let mut on_presets = Vec::new();
@@ -1167,19 +1181,36 @@ pub fn turning(
     let n = scenario.pursuers.len();
     let mut kc = kc_agent(n, "turning-kc")?;
     let (kc_result, kc_misses) = policy_result("kc", 0, &mut kc, &seeds, None, "turning-kc")?;
-    let methods = [
-        ("sk-facl", Method::SkFacl, options.sk_config),
+    let mut methods = vec![
+        (
+            "sk-facl",
+            "sk-facl-unguarded",
+            Method::SkFacl,
+            options.sk_config,
+        ),
         (
             "facl-los",
+            "",
             Method::Facl(FaclBase::LineOfSight),
             options.facl_los_config,
         ),
         (
             "facl-abs",
+            "",
             Method::Facl(FaclBase::Absolute),
             options.facl_abs_config,
         ),
     ];
+    // A tuned SK-FACL is shown beside the default one.
+    let default = LearningConfig::project_default();
+    if options.sk_config != default {
+        methods.push((
+            "sk-facl-default",
+            "sk-facl-default-unguarded",
+            Method::SkFacl,
+            default,
+        ));
+    }
     let tasks: Vec<(usize, u64)> = (0..options.seeds as u64)
         .flat_map(|seed| (0..methods.len()).map(move |m| (m, seed)))
         .collect();
@@ -1187,7 +1218,7 @@ pub fn turning(
     let runs = tasks
         .par_iter()
         .map(|&(m, seed)| -> Result<Run, Error> {
-            let (name, method, config) = methods[m];
+            let (name, unguarded_name, method, config) = methods[m];
             let id = format!("turning-{name}-s{seed}");
             let mut game = new_game(&scenario, &id)?;
             let mut agent = config
@@ -1210,10 +1241,10 @@ pub fn turning(
                     .map_err(wrap(&id))?;
             progress(options.episodes as u64);
             let mut raw = with_learners(&agent, &guard.trained);
-            let (guarded, _) = policy_result("sk-facl", seed, &mut agent, &seeds, kc, &id)?;
-            let (unguarded, _) =
-                policy_result("sk-facl-unguarded", seed, &mut raw, &seeds, kc, &id)?;
+            let (guarded, _) = policy_result(name, seed, &mut agent, &seeds, kc, &id)?;
+            let (unguarded, _) = policy_result(unguarded_name, seed, &mut raw, &seeds, kc, &id)?;
             let summary = GuardSummary {
+                policy: name,
                 seed,
                 rejected: (0..n)
                     .map(|i| guard.checks.iter().filter(|c| !c.accepted[i]).count())
@@ -1252,10 +1283,15 @@ pub fn turning(
     Ok(report)
 }
 
-const POLICIES: [(&str, &str); 5] = [
+const POLICIES: [(&str, &str); 7] = [
     ("kc", "knowledge control"),
-    ("sk-facl", "SK-FACL (guarded: the default)"),
+    ("sk-facl", "SK-FACL, guarded"),
     ("sk-facl-unguarded", "SK-FACL, unguarded"),
+    ("sk-facl-default", "SK-FACL, default configuration, guarded"),
+    (
+        "sk-facl-default-unguarded",
+        "SK-FACL, default configuration, unguarded",
+    ),
     ("facl-los", "FACL, line-of-sight base"),
     ("facl-abs", "FACL, absolute base"),
 ];
@@ -1277,7 +1313,23 @@ fn turning_markdown(r: &TurningReport, o: &TurningOptions) -> String {
     );
     let _ = writeln!(
         s,
-        "## Per pursuer (mean over seeds; range of the per-seed means)\n"
+        "Configurations (critic rate, actor rate, gamma, sigma, lambda, reward, s2):\n"
+    );
+    let default = LearningConfig::project_default();
+    let mut configs = vec![
+        ("SK-FACL", o.sk_config),
+        ("FACL, line-of-sight base", o.facl_los_config),
+        ("FACL, absolute base", o.facl_abs_config),
+    ];
+    if o.sk_config != default {
+        configs.insert(1, ("SK-FACL, default configuration", default));
+    }
+    for (label, config) in configs {
+        let _ = writeln!(s, "- {label}: {}", config_columns(&config).join(", "));
+    }
+    let _ = writeln!(
+        s,
+        "\n## Per pursuer (mean over seeds; range of the per-seed means)\n"
     );
     let _ = writeln!(
         s,
@@ -1321,7 +1373,7 @@ fn turning_markdown(r: &TurningReport, o: &TurningOptions) -> String {
     let _ = writeln!(s, "\n## SK-FACL per seed, guarded (unguarded)\n");
     let _ = writeln!(
         s,
-        "| seed | P0 mean | P0 worst | P1 mean | P1 worst | deployed from episode (P0 / P1) | checks rejected (P0 / P1) | validation episodes |\n|---:|---|---|---|---|---|---|---:|"
+        "| policy | seed | P0 mean | P0 worst | P1 mean | P1 worst | deployed from episode (P0 / P1) | checks rejected (P0 / P1) | validation episodes |\n|---|---:|---|---|---|---|---|---|---:|"
     );
     for g in &r.guard {
         let find = |key: &str| {
@@ -1329,15 +1381,20 @@ fn turning_markdown(r: &TurningReport, o: &TurningOptions) -> String {
                 .iter()
                 .find(|p| p.policy == key && p.seed == g.seed)
         };
-        let (Some(on), Some(off)) = (find("sk-facl"), find("sk-facl-unguarded")) else {
+        let unguarded = format!("{}-unguarded", g.policy);
+        let (Some(on), Some(off)) = (find(g.policy), find(&unguarded)) else {
             continue;
         };
+        let label = POLICIES
+            .iter()
+            .find(|(key, _)| *key == g.policy)
+            .map_or(g.policy, |(_, l)| l);
         let pair = |f: &dyn Fn(&HeldOutMisses) -> f64, i: usize| {
             format!("{:.1} ({:.1})", f(&on.held_out[i]), f(&off.held_out[i]))
         };
         let _ = writeln!(
             s,
-            "| {} | {} | {} | {} | {} | {} / {} | {} / {} of {} | {} |",
+            "| {label} | {} | {} | {} | {} | {} | {} / {} | {} / {} of {} | {} |",
             g.seed,
             pair(&|h| h.mean, 0),
             pair(&|h| h.worst, 0),
@@ -1353,7 +1410,7 @@ fn turning_markdown(r: &TurningReport, o: &TurningOptions) -> String {
     }
     let _ = writeln!(
         s,
-        "\n## By behaviour kind: mean sampled miss P0 / P1 (mean over seeds)\n"
+        "\n## By behaviour kind: mean sampled miss P0 / P1, and behaviours worse than KC (mean over seeds)\n"
     );
     let _ = write!(s, "| policy |");
     for (kind, count) in &r.kinds {
@@ -1367,8 +1424,30 @@ fn turning_markdown(r: &TurningReport, o: &TurningOptions) -> String {
         }
         let _ = write!(s, "| {label} |");
         for (k, _) in KINDS.iter().enumerate() {
-            let per = |i: usize| mean(&runs.iter().map(|p| p.by_kind[k].1[i]).collect::<Vec<_>>());
-            let _ = write!(s, " {:.1} / {:.1} |", per(0), per(1));
+            let per = |i: usize| {
+                mean(
+                    &runs
+                        .iter()
+                        .map(|p| p.by_kind[k].mean[i])
+                        .collect::<Vec<_>>(),
+                )
+            };
+            let worse = |i: usize| {
+                mean(
+                    &runs
+                        .iter()
+                        .map(|p| p.by_kind[k].worse_than_kc[i] as f64)
+                        .collect::<Vec<_>>(),
+                )
+            };
+            let _ = write!(
+                s,
+                " {:.1} / {:.1} ({:.1} / {:.1}) |",
+                per(0),
+                per(1),
+                worse(0),
+                worse(1)
+            );
         }
         s.push('\n');
     }

@@ -14,9 +14,12 @@ use skfacl_pursuit_game::{Environment, Misses};
 
 /// How the guard validates (see [`train_guarded`]).
 ///
-/// The default validates every 1000 training episodes on 20 greedy episodes, from
-/// resets `2_000_000 + j` (`j < 20`): over 50,000 training episodes that is 1,020
-/// validation episodes, 2 % of the training.
+/// The default validates every 2000 training episodes on 100 greedy episodes, from
+/// resets `2_000_000 + j` (`j < 100`): over 50,000 training episodes that is 2,600
+/// validation episodes (5.2 % of the training), and at most 200 more for the final
+/// combination of two pursuers. Fewer validation episodes make the decisions noisy:
+/// against random evaders, 20 of them disagreed with 100 held-out ones on which
+/// pursuer had improved.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct GuardParams {
@@ -36,8 +39,8 @@ pub struct GuardParams {
 impl Default for GuardParams {
     fn default() -> Self {
         Self {
-            every: 1000,
-            episodes: 20,
+            every: 2000,
+            episodes: 100,
             seed: 2_000_000,
             tolerance: 0.0,
         }
