@@ -13,7 +13,9 @@ use std::fmt::Write as _;
 use serde::Serialize;
 
 use crate::error::Error;
-use crate::evader::{BehaviourSpec, HeadingChange, SmartEvaderParams, TurnRule};
+use crate::evader::{
+    BehaviourSpec, HeadingChange, RandomEvaderParams, SmartEvaderParams, TurnRule,
+};
 use crate::scenario::{
     CaptureCheck, DEFAULT_DT, DEFAULT_HORIZON, DvReading, MAX_EPISODE_STEPS, ModelError, Scenario,
     StartNoise,
@@ -166,7 +168,10 @@ impl Docs {
                  kind: \"straight\" keeps its start heading (Cases 1 and 2), \"scripted\" \
                  changes heading at given times, \"smart\" turns away from a pursuer that \
                  comes close (Case 3); the smart evader swerves by an angle, or its turn is \
-                 of kind \"flee\" (straight away from the nearest pursuer, no angle)."
+                 of kind \"flee\" (straight away from the nearest pursuer, no angle). \
+                 \"random\" draws one of the three per episode from the reset seed (straight, \
+                 1-3 scripted turns, or a smart evader with a random trigger distance and \
+                 swerve angle)."
                 .to_owned(),
             "evader.behaviour.changes" if !first_change_seen => "The scripted heading \
                  changes, one table each: from time (s, >= 0, increasing) on, fly heading \
@@ -288,17 +293,24 @@ impl Docs {
                 };
                 let mut kinds = vec![BehaviourSpec::Straight, scripted];
                 kinds.push(BehaviourSpec::Smart(self.smart));
+                kinds.push(BehaviourSpec::Random(RandomEvaderParams::default()));
                 let current = &scenario.evader.behaviour;
                 let others: Vec<String> = kinds
                     .iter()
                     .filter(|k| std::mem::discriminant(*k) != std::mem::discriminant(current))
-                    .map(|k| inline(k).map(|text| format!("# behaviour = {text}")))
+                    .map(|k| match k {
+                        // Every key of the random evader is optional: its defaults.
+                        BehaviourSpec::Random(_) => {
+                            Ok(String::from("# behaviour = { kind = \"random\" }"))
+                        }
+                        _ => inline(k).map(|text| format!("# behaviour = {text}")),
+                    })
                     .collect::<Result<_, _>>()?;
                 let lead = if matches!(current, BehaviourSpec::Smart(_)) {
                     "Or, in place of the [evader.behaviour] table below, one of:"
                 } else {
                     "Or, in place of the [evader.behaviour] table below, one of (the smart \
-                     evader's values are its defaults):"
+                     and the random evader's values are their defaults):"
                 };
                 Some((lead, others))
             }

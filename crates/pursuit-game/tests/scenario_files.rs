@@ -2,8 +2,8 @@
 
 use skfacl_pursuit_game::{
     BehaviourSpec, CaptureCheck, DEFAULT_DT, DEFAULT_HORIZON, DvReading, Error, HeadingChange,
-    MAX_EPISODE_STEPS, ModelError, PursuitGame, Scenario, SmartEvaderParams, SpeedDistortion,
-    StartNoise, TurnRule, ValidScenario,
+    MAX_EPISODE_STEPS, ModelError, PursuitGame, RandomEvaderParams, Scenario, SmartEvaderParams,
+    SpeedDistortion, StartNoise, TurnRule, ValidScenario,
 };
 
 fn rich() -> Scenario {
@@ -354,7 +354,7 @@ fn every_commented_out_key_of_a_template_parses_and_shows_its_default() {
         }
         assert_eq!(
             keys.iter().filter(|k| *k == "behaviour").count(),
-            2,
+            3,
             "{text}"
         );
     }
@@ -371,6 +371,10 @@ fn every_commented_out_key_of_a_template_parses_and_shows_its_default() {
     );
     assert!(
         behaviours.contains(&BehaviourSpec::Smart(SmartEvaderParams::default())),
+        "{behaviours:?}"
+    );
+    assert!(
+        behaviours.contains(&BehaviourSpec::Random(RandomEvaderParams::default())),
         "{behaviours:?}"
     );
     assert!(turns.contains(&TurnRule::Flee), "{turns:?}");
