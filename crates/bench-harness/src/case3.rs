@@ -2,360 +2,348 @@
 //! suddenly turns": the reactive smart evader ([`Scenario::case3`]) and an evader
 //! that turns twice at fixed times ([`two_turns`]). Knowledge control, SK-FACL
 //! (with and without the guard) and pure FACL with both bases, each trained on the
-//! scenario itself as in the paper, with trajectories and figures.
+//! scenario itself as in the paper, with the project default.
+//!
+//! The runs are jobs of the `reproduce` sweep ([`ReproduceKey::Case3Turn`]):
+//! [`jobs`] lists them, and [`write`] turns their rows into `case3.md`,
+//! `case3.json` and one figure per reading (their trajectories are written with
+//! the others, `trajectories/case3-*.csv`).
 
 use crate::Error;
-use crate::atomic::write_atomic;
-use crate::plot::{AgentTrack, Figure, StageOptions, render, trajectory_stages_with};
-use crate::reproduce::trajectory_csv;
-use crate::turning::two_turns;
-use rayon::prelude::*;
-use serde::Serialize;
-use sk_facl::{
-    Agent, FaclBase, GuardParams, LearningConfig, Method, Mode, TrainConfig, apollonius,
-    evaluate_with_trajectory, train, train_guarded,
+use crate::plot::{Figure, StageOptions, render, trajectory_stages_with};
+use crate::reproduce::{
+    ConfigName, LENGTH_UNIT, ReproduceKey, RunResult, tracks, turn_events, write_file,
 };
-use skfacl_pursuit_game::{EpisodeMetrics, PursuitGame, Scenario, Trajectory};
+use crate::run::RunSpec;
+use crate::sweep::Job;
+use crate::turning::two_turns;
+use serde::{Deserialize, Serialize};
+use sk_facl::{FaclBase, GuardParams, LearningConfig, Method};
+use skfacl_pursuit_game::Scenario;
 use std::fmt::Write as _;
 use std::path::Path;
 
-/// The two readings: tag, description, scenario.
-pub fn readings() -> [(&'static str, &'static str, Scenario); 2] {
-    [
-        ("smart", "smart evader", Scenario::case3()),
-        ("scripted", "two scripted turns", two_turns()),
-    ]
+/// A reading of Case 3's turning evader.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum TurnReading {
+    /// The reactive evader of [`Scenario::case3`]: it swerves when a pursuer comes
+    /// close.
+    Smart,
+    /// [`two_turns`]: turns at 35 s and 60 s whatever the pursuers do.
+    Scripted,
 }
 
-/// The learning methods of Case 3, each with the project default.
-const METHODS: [(&str, Method); 3] = [
-    ("sk-facl", Method::SkFacl),
-    ("facl-los", Method::Facl(FaclBase::LineOfSight)),
-    ("facl-abs", Method::Facl(FaclBase::Absolute)),
-];
+impl TurnReading {
+    /// Both readings, in the order of the summaries.
+    pub const ALL: [TurnReading; 2] = [TurnReading::Smart, TurnReading::Scripted];
 
-/// Training episodes of [`reproduce_case3`] (for a progress bar).
-pub fn total_episodes(episodes: usize, seeds: usize) -> u64 {
-    (readings().len() * METHODS.len() * seeds * episodes) as u64
-}
-
-/// One policy's greedy result in one reading.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Case3Run {
-    /// `smart` or `scripted`.
-    pub reading: &'static str,
-    /// `kc`, `sk-facl` (guarded, the default), `sk-facl-unguarded`, `facl-los`,
-    /// `facl-abs`.
-    pub policy: &'static str,
-    /// Learning seed.
-    pub seed: u64,
-    /// `(sampled, exact)` miss per pursuer.
-    pub misses: Vec<(f64, f64)>,
-    /// Start times of the evader's turns (s).
-    pub turn_times: Vec<f64>,
-    /// SK-FACL: per pursuer, the training episode of the deployed policy (0: the
-    /// guide).
-    pub deployed_from: Option<Vec<usize>>,
-    /// The trajectory (seed 0 only).
-    #[serde(skip)]
-    pub trajectory: Option<Trajectory>,
-}
-
-fn run(
-    reading: &'static str,
-    policy: &'static str,
-    seed: u64,
-    metrics: &EpisodeMetrics,
-    trajectory: Trajectory,
-    deployed_from: Option<Vec<usize>>,
-) -> Case3Run {
-    Case3Run {
-        reading,
-        policy,
-        seed,
-        misses: metrics
-            .pursuers
-            .iter()
-            .map(|p| (p.min_distance, p.min_distance_exact))
-            .collect(),
-        turn_times: trajectory
-            .evader_turn_times()
-            .into_iter()
-            .filter(|&t| t > 0.0)
-            .collect(),
-        deployed_from,
-        trajectory: (seed == 0).then_some(trajectory),
-    }
-}
-
-fn one_reading(
-    reading: usize,
-    method: Option<usize>,
-    seed: u64,
-    episodes: usize,
-    progress: &(dyn Fn(u64) + Sync),
-) -> Result<Vec<Case3Run>, Error> {
-    let (tag, _, scenario) = readings()[reading].clone();
-    let name = method.map_or("kc", |m| METHODS[m].0);
-    let id = format!("case3-{tag}-{name}-s{seed}");
-    let wrap = |source: sk_facl::Error| Error::Experiment {
-        id: id.clone(),
-        source: Box::new(source),
-    };
-    let mut game = PursuitGame::new(scenario.clone()).map_err(|e| wrap(e.into()))?;
-    let n = scenario.pursuers.len();
-    let Some(m) = method else {
-        let mut kc = LearningConfig::paper()
-            .build(Method::KnowledgeControl, apollonius(), n, 0)
-            .map_err(wrap)?;
-        let (metrics, t) =
-            evaluate_with_trajectory(&mut kc, &mut game, 0, Mode::Greedy).map_err(wrap)?;
-        return Ok(vec![run(tag, "kc", 0, &metrics, t, None)]);
-    };
-    let (policy, method) = METHODS[m];
-    let mut agent: Agent = LearningConfig::project_default()
-        .build(method, apollonius(), n, seed)
-        .map_err(wrap)?;
-    let config = TrainConfig {
-        episodes,
-        env_seed: seed,
-        ..TrainConfig::default()
-    };
-    if method != Method::SkFacl {
-        train(&mut agent, &mut game, &config, |_| {}).map_err(wrap)?;
-        progress(episodes as u64);
-        let (metrics, t) =
-            evaluate_with_trajectory(&mut agent, &mut game, 0, Mode::Greedy).map_err(wrap)?;
-        return Ok(vec![run(tag, policy, seed, &metrics, t, None)]);
-    }
-    let (_, guard) = train_guarded(
-        &mut agent,
-        &mut game,
-        &config,
-        &GuardParams::default(),
-        |_| {},
-    )
-    .map_err(wrap)?;
-    progress(episodes as u64);
-    let (metrics, t) =
-        evaluate_with_trajectory(&mut agent, &mut game, 0, Mode::Greedy).map_err(wrap)?;
-    let guarded = run(
-        tag,
-        "sk-facl",
-        seed,
-        &metrics,
-        t,
-        Some(guard.deployed_from.clone()),
-    );
-    for (i, learner) in guard.trained.iter().enumerate() {
-        if let Some(slot) = agent.learner_mut(i) {
-            slot.clone_from(learner);
+    /// `smart` or `scripted` (in run ids).
+    pub fn name(self) -> &'static str {
+        match self {
+            TurnReading::Smart => "smart",
+            TurnReading::Scripted => "scripted",
         }
     }
-    let (metrics, t) =
-        evaluate_with_trajectory(&mut agent, &mut game, 0, Mode::Greedy).map_err(wrap)?;
-    Ok(vec![
-        guarded,
-        run(tag, "sk-facl-unguarded", seed, &metrics, t, None),
-    ])
+
+    /// What the reading is, for people.
+    pub fn label(self) -> &'static str {
+        match self {
+            TurnReading::Smart => "smart evader",
+            TurnReading::Scripted => "two scripted turns",
+        }
+    }
+
+    /// The scenario.
+    pub fn scenario(self) -> Scenario {
+        match self {
+            TurnReading::Smart => Scenario::case3(),
+            TurnReading::Scripted => two_turns(),
+        }
+    }
 }
 
-const POLICIES: [(&str, &str); 5] = [
-    ("kc", "knowledge control"),
-    ("sk-facl", "SK-FACL (guarded: the default)"),
-    ("sk-facl-unguarded", "SK-FACL, unguarded"),
-    ("facl-los", "FACL, line-of-sight base"),
-    ("facl-abs", "FACL, absolute base"),
-];
+/// A policy of Case 3's turning readings.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum TurnPolicy {
+    /// Knowledge control.
+    Kc,
+    /// SK-FACL trained with the default guard ([`GuardParams::default`]).
+    SkFaclGuarded,
+    /// SK-FACL as trained.
+    SkFacl,
+    /// Pure FACL, line-of-sight base.
+    FaclLos,
+    /// Pure FACL, absolute base.
+    FaclAbs,
+}
 
-/// The figure's panels: these policies, seed 0.
-const FIGURE_POLICIES: [&str; 4] = ["kc", "sk-facl", "sk-facl-unguarded", "facl-los"];
+impl TurnPolicy {
+    /// Every policy, in the order of the summaries (a name that another starts
+    /// with comes after it, so ids read back).
+    pub const ALL: [TurnPolicy; 5] = [
+        TurnPolicy::Kc,
+        TurnPolicy::SkFaclGuarded,
+        TurnPolicy::SkFacl,
+        TurnPolicy::FaclLos,
+        TurnPolicy::FaclAbs,
+    ];
+
+    /// In run ids: `kc`, `sk-facl-guarded`, `sk-facl`, `facl-los`, `facl-abs`.
+    pub fn name(self) -> &'static str {
+        match self {
+            TurnPolicy::Kc => "kc",
+            TurnPolicy::SkFaclGuarded => "sk-facl-guarded",
+            TurnPolicy::SkFacl => "sk-facl",
+            TurnPolicy::FaclLos => "facl-los",
+            TurnPolicy::FaclAbs => "facl-abs",
+        }
+    }
+
+    /// What the policy is, for people.
+    pub fn label(self) -> &'static str {
+        match self {
+            TurnPolicy::Kc => "knowledge control",
+            TurnPolicy::SkFaclGuarded => "SK-FACL, guarded",
+            TurnPolicy::SkFacl => "SK-FACL, unguarded",
+            TurnPolicy::FaclLos => "FACL, line-of-sight base",
+            TurnPolicy::FaclAbs => "FACL, absolute base",
+        }
+    }
+
+    /// The method.
+    pub fn method(self) -> Method {
+        match self {
+            TurnPolicy::Kc => Method::KnowledgeControl,
+            TurnPolicy::SkFaclGuarded | TurnPolicy::SkFacl => Method::SkFacl,
+            TurnPolicy::FaclLos => Method::Facl(FaclBase::LineOfSight),
+            TurnPolicy::FaclAbs => Method::Facl(FaclBase::Absolute),
+        }
+    }
+
+    /// The learning configuration: the project default, for a learning policy.
+    pub fn config(self) -> Option<ConfigName> {
+        self.method().learns().then_some(ConfigName::Default)
+    }
+}
+
+/// Case 3's turning runs: per reading, knowledge control once and every learning
+/// policy for `seeds` seeds of `episodes` episodes; seed 0 records its
+/// trajectory.
+pub fn jobs(episodes: usize, seeds: usize) -> Vec<Job<ReproduceKey>> {
+    let mut jobs = Vec::new();
+    for reading in TurnReading::ALL {
+        for policy in TurnPolicy::ALL {
+            let runs = if policy.method().learns() { seeds } else { 1 };
+            for seed in 0..runs as u64 {
+                let config = policy
+                    .config()
+                    .map_or_else(LearningConfig::paper, ConfigName::config);
+                let mut spec = RunSpec::new(reading.scenario(), policy.method(), config, seed)
+                    .with_record(seed == 0);
+                if policy.method().learns() {
+                    spec = spec.trained(episodes, None);
+                }
+                if policy == TurnPolicy::SkFaclGuarded {
+                    spec = spec.with_guard(Some(GuardParams::default()));
+                }
+                jobs.push(Job {
+                    key: ReproduceKey::Case3Turn {
+                        reading,
+                        policy,
+                        seed,
+                    },
+                    spec,
+                });
+            }
+        }
+    }
+    jobs
+}
+
+/// The policies of the figures: seed 0 of each.
+const FIGURE_POLICIES: [TurnPolicy; 4] = [
+    TurnPolicy::Kc,
+    TurnPolicy::SkFaclGuarded,
+    TurnPolicy::SkFacl,
+    TurnPolicy::FaclLos,
+];
 
 /// Seconds shown in the figures: both turns and every pass of both readings.
 const FIGURE_SECONDS: f64 = 100.0;
 
-fn tracks(t: &Trajectory) -> Vec<AgentTrack> {
-    let events: Vec<(usize, String)> = t
-        .evader_turn_times()
-        .iter()
-        .filter(|&&time| time > 0.0)
-        .enumerate()
-        .filter_map(|(k, &time)| {
-            t.times
-                .iter()
-                .position(|&s| s >= time)
-                .map(|step| (step, format!("turn {}", k + 1)))
-        })
-        .collect();
-    let mut evader = AgentTrack::new(
-        "E0",
-        t.evader
-            .iter()
-            .map(|p| (p.position.x, p.position.y))
-            .collect(),
-        true,
-    );
-    evader.events = events;
-    let mut out = vec![evader];
-    for (i, poses) in t.pursuers.iter().enumerate() {
-        out.push(AgentTrack::new(
-            format!("P{i}"),
-            poses.iter().map(|p| (p.position.x, p.position.y)).collect(),
-            false,
-        ));
-    }
-    out
+/// One run of Case 3's turning readings, as `case3.json` lists it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TurnRun {
+    /// The reading.
+    pub reading: TurnReading,
+    /// The policy.
+    pub policy: TurnPolicy,
+    /// The learning seed.
+    pub seed: u64,
+    /// `(sampled, exact)` miss per pursuer.
+    pub misses: Vec<(f64, f64)>,
+    /// With the guard: per pursuer, the training episode of the deployed policy
+    /// (0: the guide).
+    pub deployed_from: Option<Vec<usize>>,
+    /// Start times of the evader's turns (s), when the trajectory was recorded.
+    pub turn_times: Option<Vec<f64>>,
 }
 
-/// Runs Case 3 (both readings; knowledge control once, every learning method for
-/// `seeds` seeds of `episodes` episodes, in parallel and deterministically) and
-/// writes `case3.md`, `case3.json`, `trajectories/case3-*.csv` and
-/// `figures/fig16_case3_{smart,scripted}_methods.{svg,png}` under `out`. Returns
-/// the files written, relative to `out`.
+fn turn_runs(runs: &[RunResult]) -> Vec<(TurnRun, &RunResult)> {
+    runs.iter()
+        .filter_map(|r| match r.key {
+            ReproduceKey::Case3Turn {
+                reading,
+                policy,
+                seed,
+            } => Some((
+                TurnRun {
+                    reading,
+                    policy,
+                    seed,
+                    misses: r
+                        .pursuers
+                        .iter()
+                        .map(|p| (p.min_distance, p.min_distance_exact))
+                        .collect(),
+                    deployed_from: r.deployed_from.clone(),
+                    turn_times: r.trajectory.as_ref().map(|t| {
+                        t.evader_turn_times()
+                            .into_iter()
+                            .filter(|&time| time > 0.0)
+                            .collect()
+                    }),
+                },
+                r,
+            )),
+            _ => None,
+        })
+        .collect()
+}
+
+/// Writes `case3.md`, `case3.json` and `figures/fig16_case3_{smart,scripted}_methods`
+/// from the reproduction's runs under `out`; returns the files written, relative
+/// to `out`. Without Case 3's turning runs, nothing.
 ///
 /// # Errors
-/// A failing run or an unwritable output.
-pub fn reproduce_case3(
-    out: &Path,
-    episodes: usize,
-    seeds: usize,
-    progress: &(dyn Fn(u64) + Sync),
-) -> Result<Vec<String>, Error> {
-    let mut tasks: Vec<(usize, Option<usize>, u64)> = Vec::new();
-    for reading in 0..readings().len() {
-        tasks.push((reading, None, 0));
-        for seed in 0..seeds as u64 {
-            for m in 0..METHODS.len() {
-                tasks.push((reading, Some(m), seed));
-            }
-        }
+/// A figure or a file that cannot be written.
+pub fn write(runs: &[RunResult], out: &Path) -> Result<Vec<String>, Error> {
+    let turns = turn_runs(runs);
+    if turns.is_empty() {
+        return Ok(Vec::new());
     }
-    let runs: Vec<Case3Run> = tasks
-        .par_iter()
-        .map(|&(reading, method, seed)| one_reading(reading, method, seed, episodes, progress))
-        .collect::<Result<Vec<_>, _>>()?
-        .into_iter()
-        .flatten()
-        .collect();
     let mut files = Vec::new();
-    let write = |name: &str, bytes: &[u8]| -> Result<(), Error> {
-        let path = out.join(name);
-        if let Some(dir) = path.parent() {
-            std::fs::create_dir_all(dir).map_err(|source| Error::Io {
-                path: dir.to_owned(),
-                source,
-            })?;
-        }
-        write_atomic(&path, bytes).map_err(|source| Error::Io { path, source })
-    };
-    for r in runs.iter().filter(|r| r.trajectory.is_some()) {
-        if let Some(t) = &r.trajectory {
-            let name = format!("trajectories/case3-{}-{}-s0.csv", r.reading, r.policy);
-            write(&name, trajectory_csv(t).as_bytes())?;
-            files.push(name);
-        }
-    }
     let dir = out.join("figures");
     std::fs::create_dir_all(&dir).map_err(|source| Error::Io {
         path: dir.clone(),
         source,
     })?;
-    for (tag, label, scenario) in readings() {
+    for reading in TurnReading::ALL {
+        let dt = reading.scenario().dt;
         let mut panels = Vec::new();
         for policy in FIGURE_POLICIES {
-            let Some(t) = runs
+            let Some(t) = turns
                 .iter()
-                .find(|r| r.reading == tag && r.policy == policy && r.seed == 0)
-                .and_then(|r| r.trajectory.as_ref())
+                .find(|(r, _)| r.reading == reading && r.policy == policy && r.seed == 0)
+                .and_then(|(_, run)| run.trajectory.as_ref())
             else {
                 continue;
             };
-            let end = ((FIGURE_SECONDS / scenario.dt) as usize).min(t.len().saturating_sub(1));
+            let end = ((FIGURE_SECONDS / dt) as usize).min(t.len().saturating_sub(1));
             let options = StageOptions {
-                dt: scenario.dt,
+                dt,
                 ..StageOptions::default()
             };
-            let figure = trajectory_stages_with("", &tracks(t), &[end], &options);
-            let title = POLICIES
-                .iter()
-                .find(|(key, _)| *key == policy)
-                .map_or(policy, |(_, l)| l);
+            let figure = trajectory_stages_with("", &tracks(t, &turn_events(t)), &[end], &options);
             for mut panel in figure.panels {
-                panel.title = format!("{title}, t = 0-{FIGURE_SECONDS} s");
+                panel.title = format!("{}, t = 0-{FIGURE_SECONDS} s", policy.label());
+                panel.x_label = format!("x ({LENGTH_UNIT})");
+                panel.y_label = format!("y ({LENGTH_UNIT})");
                 panels.push(panel);
             }
         }
         let figure = Figure::new(
-            format!("Fig. 16: Case 3, {label}, dv = 30 % (seed 0)"),
+            format!("Fig. 16: Case 3, {}, dv = 30 % (seed 0)", reading.label()),
             panels,
             2,
             StageOptions::default().panel_size,
         );
-        let stem = format!("fig16_case3_{tag}_methods");
+        let stem = format!("fig16_case3_{}_methods", reading.name());
         render(&figure, &dir.join(&stem))?;
         files.push(format!("figures/{stem}.svg"));
         files.push(format!("figures/{stem}.png"));
     }
-    write(
-        "case3.md",
-        case3_markdown(&runs, episodes, seeds).as_bytes(),
+    let listed: Vec<&TurnRun> = turns.iter().map(|(r, _)| r).collect();
+    let episodes = turns.iter().map(|(_, run)| run.episodes).max().unwrap_or(0);
+    write_file(
+        &out.join("case3.md"),
+        case3_markdown(&listed, episodes).as_bytes(),
     )?;
-    write(
-        "case3.json",
-        &serde_json::to_vec_pretty(&runs).map_err(Error::Json)?,
+    write_file(
+        &out.join("case3.json"),
+        &serde_json::to_vec_pretty(&listed).map_err(Error::Json)?,
     )?;
     files.push("case3.md".into());
     files.push("case3.json".into());
     Ok(files)
 }
 
-fn case3_markdown(runs: &[Case3Run], episodes: usize, seeds: usize) -> String {
+fn case3_markdown(runs: &[&TurnRun], episodes: usize) -> String {
     let mut s = String::from("# Case 3: the evader turns (Delta v = 30 % actuation)\n\n");
+    let seeds = runs
+        .iter()
+        .filter(|r| r.policy == TurnPolicy::SkFacl)
+        .count()
+        / TurnReading::ALL.len();
     let _ = writeln!(
         s,
-        "Each learning method trained {episodes} episodes on the scenario itself with the project default, {seeds} seeds; greedy sampled misses (exact in parentheses), mean over seeds and range. `guarded`: the guard's choice (the default of training); `unguarded`: the policy as trained.\n"
+        "Each learning method trained {episodes} episodes on the scenario itself with the project default, {seeds} seeds; greedy sampled misses (exact in parentheses), mean over seeds and range. `guarded`: SK-FACL trained with the default guard, which deploys per pursuer the last policy no worse than the guide on validation; `unguarded`: the policy as trained (the same training).\n"
     );
-    for (tag, label, _) in readings() {
-        let _ = writeln!(s, "## {label}\n");
+    for reading in TurnReading::ALL {
+        let _ = writeln!(s, "## {}\n", reading.label());
         let _ = writeln!(
             s,
             "| policy | P0 | P1 | P0 range | P1 range | turns at (s, seed 0) |\n|---|---|---|---|---|---|"
         );
-        for (key, name) in POLICIES {
-            let chosen: Vec<&Case3Run> = runs
+        for policy in TurnPolicy::ALL {
+            let chosen: Vec<&&TurnRun> = runs
                 .iter()
-                .filter(|r| r.reading == tag && r.policy == key)
+                .filter(|r| r.reading == reading && r.policy == policy)
                 .collect();
             let Some(first) = chosen.iter().find(|r| r.seed == 0) else {
                 continue;
             };
-            let stat = |i: usize, exact: bool| {
-                let v: Vec<f64> = chosen
+            let values = |i: usize, exact: bool| -> Vec<f64> {
+                chosen
                     .iter()
                     .map(|r| if exact { r.misses[i].1 } else { r.misses[i].0 })
-                    .collect();
-                let mean = v.iter().sum::<f64>() / v.len() as f64;
-                let lo = v.iter().copied().fold(f64::INFINITY, f64::min);
-                let hi = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-                (mean, lo, hi)
+                    .collect()
             };
             let cell = |i: usize| {
-                let (m, _, _) = stat(i, false);
-                let (x, _, _) = stat(i, true);
+                let (m, _) = crate::reproduce::mean_range(&values(i, false));
+                let (x, _) = crate::reproduce::mean_range(&values(i, true));
                 format!("{m:.1} ({x:.1})")
             };
             let span = |i: usize| {
-                let (_, lo, hi) = stat(i, false);
+                let (_, (lo, hi)) = crate::reproduce::mean_range(&values(i, false));
                 if chosen.len() > 1 {
                     format!("{lo:.1}–{hi:.1}")
                 } else {
                     String::from("—")
                 }
             };
-            let turns: Vec<String> = first.turn_times.iter().map(|t| format!("{t:.0}")).collect();
+            let turns: Vec<String> = first
+                .turn_times
+                .iter()
+                .flatten()
+                .map(|t| format!("{t:.0}"))
+                .collect();
             let _ = writeln!(
                 s,
-                "| {name} | {} | {} | {} | {} | {} |",
+                "| {} | {} | {} | {} | {} | {} |",
+                policy.label(),
                 cell(0),
                 cell(1),
                 span(0),
@@ -365,7 +353,7 @@ fn case3_markdown(runs: &[Case3Run], episodes: usize, seeds: usize) -> String {
         }
         let deployed: Vec<String> = runs
             .iter()
-            .filter(|r| r.reading == tag && r.policy == "sk-facl")
+            .filter(|r| r.reading == reading && r.policy == TurnPolicy::SkFaclGuarded)
             .filter_map(|r| {
                 r.deployed_from.as_ref().map(|d| {
                     let from: Vec<String> = d
@@ -389,4 +377,26 @@ fn case3_markdown(runs: &[Case3Run], episodes: usize, seeds: usize) -> String {
         );
     }
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_turn_key_reads_back_from_its_id() {
+        for job in jobs(10, 2) {
+            let id = job.key.to_string();
+            let back: ReproduceKey = id.parse().unwrap_or_else(|e| panic!("{id}: {e}"));
+            assert_eq!(back, job.key, "{id}");
+            assert!(id.starts_with("case3-smart-") || id.starts_with("case3-scripted-"));
+        }
+        // Per reading: knowledge control once, four learning policies twice.
+        assert_eq!(jobs(10, 2).len(), 2 * (1 + 4 * 2));
+        let guarded = jobs(10, 1)
+            .into_iter()
+            .filter(|j| j.spec.plan.guard.is_some())
+            .count();
+        assert_eq!(guarded, 2);
+    }
 }

@@ -10,6 +10,7 @@
 
 use crate::Error;
 use crate::atomic::write_atomic;
+pub use crate::case3::{TurnPolicy, TurnReading};
 use crate::plot::{
     AgentTrack, Figure, LineStyle, Marker, Panel, Series, learning_curves, render,
     trajectory_stages,
@@ -164,6 +165,16 @@ pub enum ReproduceKey {
         /// The learning seed.
         seed: u64,
     },
+    /// Case 3 under one reading of the turning evader (see [`crate::case3`]): one
+    /// policy, one learning seed.
+    Case3Turn {
+        /// The smart or the scripted reading.
+        reading: TurnReading,
+        /// Knowledge control, SK-FACL with or without the guard, or pure FACL.
+        policy: TurnPolicy,
+        /// The learning seed (0 for knowledge control).
+        seed: u64,
+    },
     /// Fig. 17, knowledge control at one Delta v from one perturbed start.
     Fig17Kc {
         /// Delta v in percent of v_p.
@@ -186,7 +197,9 @@ impl ReproduceKey {
         match self {
             ReproduceKey::Case1Kc { .. } => Case::Case1,
             ReproduceKey::Case2Kc { .. } | ReproduceKey::Case2 { .. } => Case::Case2,
-            ReproduceKey::Case3Kc | ReproduceKey::Case3 { .. } => Case::Case3,
+            ReproduceKey::Case3Kc | ReproduceKey::Case3 { .. } | ReproduceKey::Case3Turn { .. } => {
+                Case::Case3
+            }
             ReproduceKey::Fig17Kc { .. } | ReproduceKey::Fig17SkFacl { .. } => Case::Fig17,
         }
     }
@@ -197,6 +210,7 @@ impl ReproduceKey {
             ReproduceKey::Case2 { config, .. }
             | ReproduceKey::Case3 { config, .. }
             | ReproduceKey::Fig17SkFacl { config, .. } => Some(config),
+            ReproduceKey::Case3Turn { policy, .. } => policy.config(),
             _ => None,
         }
     }
@@ -237,6 +251,11 @@ impl std::fmt::Display for ReproduceKey {
             ReproduceKey::Case3 { config, seed } => {
                 write!(f, "case3-sk-facl-{}-s{seed}", config.name())
             }
+            ReproduceKey::Case3Turn {
+                reading,
+                policy,
+                seed,
+            } => write!(f, "case3-{}-{}-s{seed}", reading.name(), policy.name()),
             ReproduceKey::Fig17Kc { dv_percent, seed } => {
                 write!(f, "fig17-kc-dv{dv_percent:02}-s{seed}")
             }
@@ -272,6 +291,19 @@ impl std::str::FromStr for ReproduceKey {
                             seed: seed(rest.strip_prefix('s')?)?,
                         })
                     })
+                } else if let Some((reading, rest)) = id
+                    .strip_prefix("case3-")
+                    .and_then(|rest| strip_one(rest, &TurnReading::ALL, TurnReading::name, "-"))
+                {
+                    strip_one(rest, &TurnPolicy::ALL, TurnPolicy::name, "-").and_then(
+                        |(policy, rest)| {
+                            Some(ReproduceKey::Case3Turn {
+                                reading,
+                                policy,
+                                seed: seed(rest.strip_prefix('s')?)?,
+                            })
+                        },
+                    )
                 } else if let Some(rest) = id.strip_prefix("case3-sk-facl-") {
                     config(rest).and_then(|(config, rest)| {
                         Some(ReproduceKey::Case3 {
@@ -375,6 +407,10 @@ pub struct RunResult {
     pub curve: Vec<Vec<f64>>,
     /// Episodes per block of `curve`.
     pub curve_block: usize,
+    /// Trained with the guard: per pursuer, the training episode of the policy it
+    /// deployed (0: the guide).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub deployed_from: Option<Vec<usize>>,
     /// The final greedy trajectory, when recorded (not in `summary.json`; in
     /// `trajectories/<id>.csv` and in the run's result file).
     #[serde(skip)]
@@ -454,6 +490,7 @@ impl JobKey for ReproduceKey {
                 evaluations,
                 curve,
                 curve_block,
+                deployed_from: output.deployed_from,
                 trajectory: None,
             },
             trajectory: output.trajectory,
@@ -576,7 +613,8 @@ pub fn jobs(options: &ReproduceOptions) -> Result<Vec<Job<ReproduceKey>>, Error>
         }
     }
 
-    // Case 3 (Fig. 16): the smart evader.
+    // Case 3 (Fig. 16): the smart evader; then both readings of a turning evader,
+    // every method (crate::case3).
     jobs.push(kc(ReproduceKey::Case3Kc, Scenario::case3(), true));
     for config in ConfigName::ALL {
         let key = ReproduceKey::Case3 { config, seed: 0 };
@@ -589,6 +627,7 @@ pub fn jobs(options: &ReproduceOptions) -> Result<Vec<Job<ReproduceKey>>, Error>
             true,
         ));
     }
+    jobs.extend(crate::case3::jobs(episodes, options.seeds));
 
     // Fig. 17: P1's minimum distance against Delta v, over perturbed starts.
     for seed in 0..options.sweep_seeds as u64 {
@@ -706,6 +745,7 @@ impl Sweep for ReproduceOptions {
         };
         let mut files = write_figures(&repro, out)?;
         files.extend(write_tables(&repro, out)?);
+        files.extend(crate::case3::write(&repro.runs, out)?);
         files.push("summary.md".into());
         files.push("summary.json".into());
         repro.files = files;
@@ -755,6 +795,7 @@ fn seed_of(key: ReproduceKey) -> u64 {
     match key {
         ReproduceKey::Case2 { seed, .. }
         | ReproduceKey::Case3 { seed, .. }
+        | ReproduceKey::Case3Turn { seed, .. }
         | ReproduceKey::Fig17Kc { seed, .. }
         | ReproduceKey::Fig17SkFacl { seed, .. } => seed,
         ReproduceKey::Case1Kc { .. } | ReproduceKey::Case2Kc { .. } | ReproduceKey::Case3Kc => 0,
@@ -937,6 +978,21 @@ pub fn compare(runs: &[RunResult]) -> Result<Vec<Comparison>, Error> {
     Ok(out)
 }
 
+/// The evader's turns as events of its track: `(step, "turn k")`.
+pub(crate) fn turn_events(t: &Trajectory) -> Vec<(usize, String)> {
+    t.evader_turn_times()
+        .iter()
+        .filter(|&&time| time > 0.0)
+        .enumerate()
+        .filter_map(|(k, &time)| {
+            t.times
+                .iter()
+                .position(|&s| s >= time)
+                .map(|step| (step, format!("turn {}", k + 1)))
+        })
+        .collect()
+}
+
 pub(crate) fn tracks(t: &Trajectory, evader_events: &[(usize, String)]) -> Vec<AgentTrack> {
     let mut out = Vec::new();
     let mut evader = AgentTrack::new(
@@ -966,7 +1022,7 @@ fn stage_ends(t: &Trajectory) -> Vec<usize> {
 
 /// The length unit of positions and distances on the figures' axes: the paper
 /// gives none (speeds of "45/s"), so the axes say so.
-const LENGTH_UNIT: &str = "length units";
+pub(crate) const LENGTH_UNIT: &str = "length units";
 
 /// The colour of a method in every figure.
 fn method_colour(method: Method) -> usize {
@@ -1087,19 +1143,7 @@ fn write_figures(repro: &Reproduction, out: &Path) -> Result<Vec<String>, Error>
                 id: key.to_string(),
                 reason: "its figure needs its trajectory, which it did not record",
             })?;
-        let events: Vec<(usize, String)> = t
-            .evader_turn_times()
-            .iter()
-            .filter(|&&time| time > 0.0)
-            .enumerate()
-            .filter_map(|(k, &time)| {
-                t.times
-                    .iter()
-                    .position(|&s| s >= time)
-                    .map(|step| (step, format!("turn {}", k + 1)))
-            })
-            .collect();
-        let mut figure = trajectory_stages(title, &tracks(t, &events), &stage_ends(t));
+        let mut figure = trajectory_stages(title, &tracks(t, &turn_events(t)), &stage_ends(t));
         for panel in &mut figure.panels {
             panel.x_label = format!("x ({LENGTH_UNIT})");
             panel.y_label = format!("y ({LENGTH_UNIT})");
@@ -1450,17 +1494,20 @@ mod tests {
         };
         let jobs = jobs(&options).unwrap();
         // Case 1: 2; Case 2: 3 KC, 2 configs x 3 methods x 3 seeds under actuation
-        // and 2 configs x 1 under each estimate reading; Case 3: 3; Fig. 17:
-        // 2 starts x (7 KC + 2 SK-FACL).
-        assert_eq!(jobs.len(), 2 + 3 + 18 + 4 + 3 + 18);
+        // and 2 configs x 1 under each estimate reading; Case 3: 3, and per turning
+        // reading 1 KC + 4 learning policies x 3 seeds; Fig. 17: 2 starts x (7 KC +
+        // 2 SK-FACL).
+        assert_eq!(jobs.len(), 2 + 3 + 18 + 4 + 3 + 2 * (1 + 4 * 3) + 18);
         for job in &jobs {
             assert_eq!(job.spec.scenario.pursuers.len(), 2);
+            // Case 3's turning runs keep no learning curve.
+            let turning = matches!(job.key, ReproduceKey::Case3Turn { .. });
             match job.spec.plan.training {
                 Some(t) => {
                     assert!(job.spec.method.learns());
                     assert_eq!(
                         (t.episodes, t.eval_every, t.env_seed),
-                        (10, Some(2), job.spec.seed)
+                        (10, if turning { None } else { Some(2) }, job.spec.seed)
                     );
                 }
                 None => assert!(!job.spec.method.learns()),
@@ -1513,6 +1560,7 @@ mod tests {
                     .collect(),
                 curve: Vec::new(),
                 curve_block: 1,
+                deployed_from: None,
                 trajectory: None,
             })
             .collect()

@@ -29,8 +29,8 @@
 
 use serde::{Deserialize, Serialize};
 use sk_facl::{
-    FeatureMap, Guide, LearningConfig, Method, Mode, Reward, SkFacl, TrainConfig, TrainReport,
-    evaluate, evaluate_with_trajectory, train,
+    FeatureMap, GuardParams, Guide, LearningConfig, Method, Mode, Progress, Reward, SkFacl,
+    TrainConfig, TrainReport, evaluate, evaluate_with_trajectory, train, train_guarded,
 };
 use skfacl_apollonius::GuideLaw;
 use skfacl_facl::Learner;
@@ -49,6 +49,10 @@ pub struct Plan {
     pub evaluations: Vec<u64>,
     /// Record the trajectory of the first of those evaluations.
     pub record: bool,
+    /// Train with this guard ([`sk_facl::train_guarded`]): the evaluations are then
+    /// of the policy it deploys. `None` (the default) trains plainly.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub guard: Option<GuardParams>,
 }
 
 impl Plan {
@@ -57,19 +61,25 @@ impl Plan {
         self.training.map_or(0, |t| t.episodes)
     }
 
-    /// Episodes simulated in all: training, the periodic evaluations during it and
-    /// the evaluations after it.
+    /// Episodes simulated in all: training, the periodic evaluations during it, the
+    /// guard's validations (its planned checks and two more for the final
+    /// combination) and the evaluations after it.
     pub fn simulated_episodes(&self) -> u128 {
-        let (episodes, periodic) = self.training.map_or((0, 0), |t| {
+        let (episodes, periodic, guarded) = self.training.map_or((0, 0, 0), |t| {
             let episodes = t.episodes as u128;
             let periodic = t
                 .eval_every
                 .filter(|&k| k > 0)
                 .map_or(0, |k| episodes / k as u128 + 1);
-            (episodes, periodic)
+            let guarded = self.guard.map_or(0, |g| {
+                (g.planned_episodes(t.episodes) as u128)
+                    .saturating_add(2u128.saturating_mul(g.episodes as u128))
+            });
+            (episodes, periodic, guarded)
         });
         episodes
             .saturating_add(periodic)
+            .saturating_add(guarded)
             .saturating_add(self.evaluations.len() as u128)
     }
 }
@@ -110,6 +120,7 @@ impl RunSpec {
                 training: None,
                 evaluations: vec![0],
                 record: false,
+                guard: None,
             },
         }
     }
@@ -149,6 +160,13 @@ impl RunSpec {
         self
     }
 
+    /// This run trained with `guard` (none: trained plainly).
+    #[must_use]
+    pub fn with_guard(mut self, guard: Option<GuardParams>) -> Self {
+        self.plan.guard = guard;
+        self
+    }
+
     /// Builds the agent of [`RunSpec::method`] for the scenario's pursuers and runs
     /// [`RunSpec::plan`] ([`run_agent`]).
     ///
@@ -184,6 +202,9 @@ pub struct RunOutput {
     pub evaluations: Vec<EpisodeMetrics>,
     /// The first evaluation's trajectory, when [`Plan::record`] is set.
     pub trajectory: Option<Trajectory>,
+    /// With [`Plan::guard`]: per pursuer, the training episode of the policy the
+    /// guard deployed (0: the policy training started from).
+    pub deployed_from: Option<Vec<usize>>,
 }
 
 /// The stage of a run that failed.
@@ -239,24 +260,33 @@ pub fn run_agent<G, L, F, R>(
 ) -> Result<RunOutput, RunError>
 where
     G: GuideLaw,
-    L: Learner,
+    L: Learner + Clone,
     F: FeatureMap + Clone,
     R: Reward + Clone,
 {
     let fail = |stage| move |source| RunError { stage, source };
     let mut game = PursuitGame::new(scenario.clone())
         .map_err(|e| fail(Stage::Build)(sk_facl::Error::from(e)))?;
+    let mut deployed_from = None;
     let report = match plan.training {
         Some(config) if config.episodes > 0 => {
             let report_every = (config.episodes / 100).max(1);
-            let report = train(agent, &mut game, &config, |p| {
-                if p.done % report_every == 0 {
+            let show = |p: Progress| {
+                if p.done.is_multiple_of(report_every) {
                     progress(report_every as u64);
                 } else if p.done == p.total {
                     progress((p.done % report_every) as u64);
                 }
-            })
-            .map_err(fail(Stage::Train))?;
+            };
+            let report = match &plan.guard {
+                Some(guard) => {
+                    let (report, decision) = train_guarded(agent, &mut game, &config, guard, show)
+                        .map_err(fail(Stage::Train))?;
+                    deployed_from = Some(decision.deployed_from);
+                    report
+                }
+                None => train(agent, &mut game, &config, show).map_err(fail(Stage::Train))?,
+            };
             Some(report)
         }
         _ => None,
@@ -279,6 +309,7 @@ where
         report,
         evaluations,
         trajectory,
+        deployed_from,
     })
 }
 
@@ -322,6 +353,7 @@ mod tests {
             }),
             evaluations: vec![0, 1],
             record: true,
+            guard: None,
         }
     }
 
