@@ -32,10 +32,11 @@ pub(crate) struct TurningArgs {
     #[arg(long, value_parser = clap::value_parser!(u64).range(1..=100))]
     seeds: Option<u64>,
     /// Held-out evader behaviours [default: 100; 20 with --tune].
-    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=100_000))]
+    #[arg(long, conflicts_with = "diagnose", value_parser = clap::value_parser!(u64).range(1..=100_000))]
     held_out: Option<u64>,
-    /// Random candidates of --tune (four fixed ones are added).
-    #[arg(long, default_value_t = 24, value_parser = clap::value_parser!(u64).range(0..=10_000))]
+    /// Random candidates of --tune (the paper's, the default and the default's
+    /// parameters with the other objective are added).
+    #[arg(long, requires = "tune", default_value_t = 24, value_parser = clap::value_parser!(u64).range(0..=10_000))]
     trials: u64,
     /// `turning_tune.json` of `skfacl turning --tune`: each method then uses its best
     /// configuration from that search; otherwise every method uses the default.
@@ -44,6 +45,27 @@ pub(crate) struct TurningArgs {
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
+}
+
+impl TurningArgs {
+    /// Sets the sizes the flags give (the others keep the mode's defaults).
+    fn sizes(
+        &self,
+        episodes: &mut usize,
+        seeds: &mut usize,
+        held_out: Option<&mut usize>,
+    ) -> Result<(), Failure> {
+        if let Some(e) = self.episodes {
+            *episodes = usize::try_from(e)?;
+        }
+        if let Some(s) = self.seeds {
+            *seeds = usize::try_from(s)?;
+        }
+        if let (Some(h), Some(slot)) = (self.held_out, held_out) {
+            *slot = usize::try_from(h)?;
+        }
+        Ok(())
+    }
 }
 
 /// The lowest-scoring configuration of `method` in a `tune.json` or
@@ -75,12 +97,7 @@ pub(crate) fn run_turning(a: &TurningArgs) -> Result<(), Failure> {
     let start = Instant::now();
     let (summary, file) = if a.diagnose {
         let mut options = DiagnoseOptions::full();
-        if let Some(e) = a.episodes {
-            options.episodes = usize::try_from(e)?;
-        }
-        if let Some(s) = a.seeds {
-            options.seeds = usize::try_from(s)?;
-        }
+        a.sizes(&mut options.episodes, &mut options.seeds, None)?;
         let runs = (2 * turning::diagnosis_configs().len() * options.seeds) as u128;
         let episodes = options.episodes as u128;
         let guard = GuardParams::default().planned_episodes(options.episodes) as u128;
@@ -97,15 +114,11 @@ pub(crate) fn run_turning(a: &TurningArgs) -> Result<(), Failure> {
     } else if a.tune {
         let mut options = SearchOptions::full();
         options.trials = usize::try_from(a.trials)?;
-        if let Some(e) = a.episodes {
-            options.episodes = usize::try_from(e)?;
-        }
-        if let Some(s) = a.seeds {
-            options.seeds = usize::try_from(s)?;
-        }
-        if let Some(h) = a.held_out {
-            options.held_out = usize::try_from(h)?;
-        }
+        a.sizes(
+            &mut options.episodes,
+            &mut options.seeds,
+            Some(&mut options.held_out),
+        )?;
         let candidates = turning::search_candidates(0, 0).len() as u128 + u128::from(a.trials);
         let runs = product(&[candidates, 3, options.seeds as u128]);
         let episodes = options.episodes as u128;
@@ -124,15 +137,11 @@ pub(crate) fn run_turning(a: &TurningArgs) -> Result<(), Failure> {
         (format!("{} results", results.len()), "turning_tune.md")
     } else {
         let mut options = TurningOptions::full();
-        if let Some(e) = a.episodes {
-            options.episodes = usize::try_from(e)?;
-        }
-        if let Some(s) = a.seeds {
-            options.seeds = usize::try_from(s)?;
-        }
-        if let Some(h) = a.held_out {
-            options.held_out = usize::try_from(h)?;
-        }
+        a.sizes(
+            &mut options.episodes,
+            &mut options.seeds,
+            Some(&mut options.held_out),
+        )?;
         if let Some(path) = &a.tuned {
             options.sk_config = best_of("--tuned", path, Method::SkFacl)?;
             options.facl_los_config =

@@ -444,7 +444,12 @@ impl JobKey for ReproduceKey {
         })?;
         let episodes = job.spec.plan.episodes();
         let curve_block = (episodes / CURVE_POINTS).max(1);
-        let (evaluations, curve) = match &output.report {
+        // Case 3's turning runs keep no learning curve (no figure shows one).
+        let report = output
+            .report
+            .as_ref()
+            .filter(|_| !matches!(job.key, ReproduceKey::Case3Turn { .. }));
+        let (evaluations, curve) = match report {
             Some(report) => (
                 report
                     .evaluations

@@ -638,7 +638,7 @@ impl SearchOptions {
 }
 
 /// One candidate's result for one method. `method`, `score` and `config` are what
-/// `skfacl claims --tuned` reads.
+/// `skfacl turning --tuned` reads.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SearchResult {
     /// Method name.
