@@ -5,7 +5,7 @@
 //! scenario itself as in the paper, with the project default.
 //!
 //! The runs are jobs of the `reproduce` sweep ([`ReproduceKey::Case3Turn`]):
-//! [`jobs`] lists them, and [`write`] turns their rows into `case3.md`,
+//! [`jobs()`] lists them, and [`write()`] turns their rows into `case3.md`,
 //! `case3.json` and one figure per reading (their trajectories are written with
 //! the others, `trajectories/case3-*.csv`).
 

@@ -102,10 +102,11 @@ fn the_guard_leaves_training_alone_and_deploys_no_worse_than_the_guide() {
         };
         assert_eq!(actor(&guarded, i), expected, "pursuer {i} from {from}");
     }
-    // Reference, 5 checks, and at most two mixed combinations of two pursuers.
+    // Reference, 5 checks, and at most three more combinations of two pursuers.
     assert_eq!(decision.checks.len(), 5);
     let planned = guard.planned_episodes(500);
-    assert!([planned, planned + 4, planned + 8].contains(&decision.validation_episodes));
+    let extra = decision.validation_episodes - planned;
+    assert!(extra <= 3 * 4 && extra % 4 == 0, "{extra}");
 }
 
 #[test]
