@@ -11,8 +11,10 @@
 //!
 //! with the paper's state ([`Features`], section 4.2), its reward ([`PaperReward`],
 //! eq. 25, with every reading selectable) and objective-aligned alternatives
-//! ([`TerminalMiss`], [`ZemShaping`]), a [`train`]er that records learning curves
-//! and an [`evaluate`] function.
+//! ([`TerminalMiss`], [`ZemShaping`], [`MissPotential`]), a [`train`]er that records
+//! learning curves, a guarded trainer ([`train_guarded`]) that deploys a learned
+//! correction only where validation finds it no worse than the guide, and an
+//! [`evaluate`] function.
 //!
 //! Knowledge control, SK-FACL and pure FACL are one type, [`SkFacl`], with different
 //! parts ([`Method`]).
@@ -48,6 +50,7 @@ mod config;
 mod error;
 mod evader;
 mod features;
+mod guard;
 mod guide;
 mod learners;
 mod policy;
@@ -67,19 +70,20 @@ pub use evader::{EvaderFeatureParams, EvaderFeatures, EvaderReward, EvaderReward
 pub use features::{
     ANGLE_UNIVERSE, AngleFeature, DISTANCE_UNIVERSE, FeatureMap, FeatureParams, Features,
 };
+pub use guard::{GuardCheck, GuardParams, GuardReport, train_guarded};
 pub use guide::{Engagements, Guide, engagement, evader_engagement};
 pub use learners::{AnyLearner, NoLearning};
 pub use policy::{
     EvaderPolicy, PolicyError, Side, TEAM_POLICY_FORMAT, TEAM_POLICY_VERSION, TeamPolicy,
 };
 pub use reward::{
-    AnyReward, BonusTerm, GlobalTiming, LocalTerm, MissMeasure, PaperReward, PaperRewardParams,
-    Reward, RewardParams, TerminalMiss, ZemShaping, zero_effort_miss,
+    AnyReward, BonusTerm, GlobalTiming, LocalTerm, MissMeasure, MissPotential, PaperReward,
+    PaperRewardParams, Reward, RewardParams, TerminalMiss, ZemShaping, zero_effort_miss,
 };
 pub use rules::{InputMeaning, describe_inputs, input_meanings, rule_table};
 pub use teams::{Entry, Team, TeamsReport, evaluate_teams, run_teams, train_teams};
 pub use train::{
     Evaluation, LearningCurve, Progress, TrainConfig, TrainReport, episode_seed, evaluate,
-    evaluate_with_trajectory, train,
+    evaluate_with_trajectory, train, train_with_hook,
 };
 pub use two_sided::{SelfPlayConfig, SelfPlayReport, SelfPlayRound, selfplay};
