@@ -2,13 +2,18 @@
 
 use std::f64::consts::{PI, TAU};
 
-/// Wraps an angle in radians to the half-open interval `(-pi, pi]`.
+/// Wraps an angle in radians to the half-open interval `(-pi, pi]`: the workspace's
+/// one angle helper (`skfacl_pursuit_game::wrap_angle` is this function).
 ///
 /// Angles already in `(-pi, pi]` are returned unchanged (bit for bit), so wrapping
 /// twice is the same as wrapping once. `pi` stays `pi` and `-pi` becomes `pi`.
-/// Any finite input gives a finite output; NaN and infinities give NaN (there is no
-/// meaningful direction to return), so callers that accept user angles check
-/// finiteness first, as every law in this crate does.
+/// Otherwise the result is `a - TAU * round(a / TAU)`, moved by one more `TAU` if
+/// rounding left it on the wrong side of `±pi`; the error is that of one rounded
+/// product, well below `1e-12` rad for any heading a controller produces. Beyond
+/// `2^50` rad, where that product could miss by more than a turn, the exact remainder
+/// (`rem_euclid`) is used instead. Any finite input gives a finite output; NaN and
+/// infinities give NaN (there is no meaningful direction to return), so callers that
+/// accept user angles check finiteness first, as every law in this crate does.
 ///
 /// ```
 /// use skfacl_apollonius::wrap_angle;
@@ -24,31 +29,47 @@ pub fn wrap_angle(a: f64) -> f64 {
     if a > -PI && a <= PI {
         return a;
     }
-    // rem_euclid lies in [0, TAU] (it may round up to TAU itself), which maps to
-    // (-pi, pi] below; TAU maps to 0.
-    let r = if a > -TAU && a < 2.0 * TAU {
-        // What `rem_euclid` computes, without the `fmod` call: the remainder of `a`
-        // by TAU is `a` (for |a| < TAU) or `a - TAU` (for TAU <= a < 2 TAU, exact by
-        // Sterbenz), then a negative remainder gets TAU added, rounded as there.
-        if a >= TAU {
-            a - TAU
-        } else if a < 0.0 {
-            a + TAU
-        } else {
-            a
-        }
+    // Within 2.5 pi of zero, `(a / TAU).round()` is +-1 (`|a / TAU|` lies in
+    // [0.5, 1.25]), so the `round` call is skipped; the arithmetic is the same.
+    if a > PI && a <= 2.5 * PI {
+        fold(a - TAU)
+    } else if (-2.5 * PI..=-PI).contains(&a) {
+        fold(a + TAU)
     } else {
-        remainder_far(a)
-    };
-    if r > PI { r - TAU } else { r }
+        wrap_far(a)
+    }
 }
 
-/// `a.rem_euclid(TAU)`, out of line: kept as a call, the `fmod` is not hoisted out
-/// of a caller's loop and evaluated speculatively for angles that never need it.
+/// Where [`wrap_angle`] switches from the rounding formula to the exact remainder.
+const ROUNDING_LIMIT: f64 = 1_125_899_906_842_624.0; // 2^50
+
+/// Moves a value within one turn of `(-pi, pi]` into it.
+#[inline]
+fn fold(w: f64) -> f64 {
+    if w <= -PI {
+        w + TAU
+    } else if w > PI {
+        w - TAU
+    } else {
+        w
+    }
+}
+
+/// Beyond 2.5 pi, out of line: kept as a call, the `round` is not hoisted out of a
+/// caller's loop and evaluated speculatively for angles that never need it.
 #[cold]
 #[inline(never)]
-fn remainder_far(a: f64) -> f64 {
-    a.rem_euclid(TAU)
+fn wrap_far(a: f64) -> f64 {
+    // Below 2^50 one ulp of `a` is at most 1/4, so `a - TAU * round(a / TAU)` lies
+    // within a quarter of (-pi, pi] and one fold brings it in.
+    if a.abs() < ROUNDING_LIMIT {
+        fold(a - TAU * (a / TAU).round())
+    } else {
+        // NaN and infinities give NaN here; rem_euclid lies in [0, TAU] (it may round
+        // up to TAU itself, which maps to 0).
+        let r = a.rem_euclid(TAU);
+        if r > PI { r - TAU } else { r }
+    }
 }
 
 /// Signed difference `a - b` wrapped to `(-pi, pi]`: how far to turn from `b` to `a`.
@@ -111,15 +132,19 @@ mod tests {
     }
 
     #[test]
-    fn shortcut_matches_rem_euclid_bit_for_bit() {
-        let reference = |a: f64| {
-            let r = a.rem_euclid(TAU);
-            if r > PI { r - TAU } else { r }
-        };
-        let mut points = vec![-2.0 * TAU, -TAU, -PI, PI, TAU, 2.0 * TAU, 3.0 * PI];
-        for k in -400..=400 {
-            points.push(f64::from(k) * 0.037);
-        }
+    fn shortcut_is_the_rounding_formula_bit_for_bit() {
+        let reference = |a: f64| fold(a - TAU * (a / TAU).round());
+        let mut points = vec![
+            -2.0 * TAU,
+            -TAU,
+            -PI,
+            PI,
+            TAU,
+            2.0 * TAU,
+            2.5 * PI,
+            -2.5 * PI,
+        ];
+        points.extend((-400..=400).map(|k| f64::from(k) * 0.037));
         for p in points.clone() {
             let (mut up, mut down) = (p, p);
             for _ in 0..8 {
@@ -133,6 +158,34 @@ mod tests {
                 continue;
             }
             assert_eq!(wrap_angle(a).to_bits(), reference(a).to_bits(), "{a}");
+        }
+    }
+
+    #[test]
+    fn within_one_rounding_of_the_exact_remainder() {
+        // The exact remainder by TAU (the same f64 TAU), mapped to (-pi, pi].
+        let exact = |a: f64| {
+            let r = a.rem_euclid(TAU);
+            if r > PI { r - TAU } else { r }
+        };
+        for k in -2000..=2000 {
+            let a = f64::from(k) * 0.731 + 0.1;
+            let (w, e) = (wrap_angle(a), exact(a));
+            let d = (w - e).abs().min(TAU - (w - e).abs());
+            assert!(
+                d <= 4.0 * f64::EPSILON * a.abs().max(1.0),
+                "{a}: {w} vs {e}"
+            );
+        }
+        // On both sides of the switch to the exact remainder.
+        for a in [
+            ROUNDING_LIMIT.next_down(),
+            ROUNDING_LIMIT,
+            -ROUNDING_LIMIT,
+            1e20,
+        ] {
+            let w = wrap_angle(a);
+            assert!(w > -PI && w <= PI, "{a} -> {w}");
         }
     }
 }

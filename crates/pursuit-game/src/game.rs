@@ -1,6 +1,5 @@
 //! The pursuit-evasion game itself: state, eq. (1) stepping, metrics and recording.
 
-use std::f64::consts::{PI, TAU};
 use std::fmt;
 
 use nalgebra::{Point2, Vector2};
@@ -17,39 +16,9 @@ use crate::metrics::{
 use crate::scenario::{CaptureCheck, Goal, PursuerSpeeds, ValidScenario};
 use crate::trajectory::{Pose, Trajectory};
 
-/// Wraps an angle into `(-pi, pi]`. Idempotent: angles already in range are
-/// returned unchanged (bit for bit).
-#[inline]
-pub fn wrap_angle(angle: f64) -> f64 {
-    if angle > -PI && angle <= PI {
-        return angle;
-    }
-    // Within 2.5 pi of zero, `(angle / TAU).round()` is +-1 (`|angle / TAU|` lies in
-    // [0.5, 1.25]), so the `round` call is skipped; the arithmetic is the same.
-    let turns = if angle > PI && angle <= 2.5 * PI {
-        1.0
-    } else if (-2.5 * PI..=-PI).contains(&angle) {
-        -1.0
-    } else {
-        turns_far(angle)
-    };
-    let wrapped = angle - TAU * turns;
-    if wrapped <= -PI {
-        wrapped + TAU
-    } else if wrapped > PI {
-        wrapped - TAU
-    } else {
-        wrapped
-    }
-}
-
-/// `(angle / TAU).round()`, out of line: kept as a call, the `round` is not hoisted
-/// out of a caller's loop and evaluated speculatively for angles that never need it.
-#[cold]
-#[inline(never)]
-fn turns_far(angle: f64) -> f64 {
-    (angle / TAU).round()
-}
+/// Wraps an angle into `(-pi, pi]`: the workspace's one angle helper, from the
+/// geometry crate (angles in range are returned bit for bit).
+pub use skfacl_apollonius::wrap_angle;
 
 /// Position, heading and (true) speed of an agent.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -684,6 +653,7 @@ mod tests {
     use super::*;
     use crate::evader::BehaviourSpec;
     use crate::scenario::{EvaderSpec, PursuerSpec, Scenario};
+    use std::f64::consts::{PI, TAU};
 
     fn head_on(capture: Option<f64>, check: CaptureCheck) -> Scenario {
         // Pursuer at (100, 0) flying -x at 10, evader at (0, 0) flying +x at 20:
@@ -727,36 +697,6 @@ mod tests {
             assert!(((a - w) / TAU - ((a - w) / TAU).round()).abs() < 1e-12);
         }
         assert_eq!(wrap_angle(-PI), PI);
-    }
-
-    #[test]
-    fn wrap_angle_shortcut_is_the_rounding_formula_bit_for_bit() {
-        let reference = |angle: f64| {
-            let wrapped = angle - TAU * (angle / TAU).round();
-            if wrapped <= -PI {
-                wrapped + TAU
-            } else if wrapped > PI {
-                wrapped - TAU
-            } else {
-                wrapped
-            }
-        };
-        let mut points = vec![PI, -PI, 2.5 * PI, -2.5 * PI, TAU, -TAU, 3.0 * PI];
-        points.extend((-300..=300).map(|k| f64::from(k) * 0.031));
-        for p in points.clone() {
-            let (mut up, mut down) = (p, p);
-            for _ in 0..8 {
-                up = up.next_up();
-                down = down.next_down();
-                points.extend([up, down]);
-            }
-        }
-        for a in points {
-            if a > -PI && a <= PI {
-                continue;
-            }
-            assert_eq!(wrap_angle(a).to_bits(), reference(a).to_bits(), "{a}");
-        }
     }
 
     #[test]
