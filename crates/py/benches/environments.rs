@@ -5,7 +5,7 @@
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use sk_facl::{LearningConfig, apollonius};
-use skfacl_py::{ActionMode, AgentEnv, EnvConfig, ScenarioOptions, VectorEnv};
+use skfacl_py::{ActionMode, AgentEnv, EnvConfig, EvaderMode, ScenarioOptions, VectorEnv};
 use std::hint::black_box;
 
 fn config() -> EnvConfig {
@@ -16,6 +16,7 @@ fn config() -> EnvConfig {
         },
         guide: apollonius(),
         reward: LearningConfig::project_default().reward,
+        evader: EvaderMode::Scripted,
         record: false,
     }
 }

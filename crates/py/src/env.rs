@@ -1,13 +1,18 @@
 //! [`AgentEnv`]: the pursuit game as a learning environment for agents from
-//! elsewhere: one observation vector and one normalised action per pursuer,
-//! rewards from a configured [`Reward`], the guide law's heading for reference.
+//! elsewhere: one observation vector and one normalised action per pursuer (and per
+//! controlled evader), rewards from a configured [`Reward`], the guide law's heading
+//! for reference.
 
 use crate::error::Error;
 use crate::options::NamedScenario;
-use sk_facl::{AnyReward, Guide, Reward, RewardParams, engagement};
+use sk_facl::{
+    AnyReward, EvaderReward, EvaderRewardParams, Guide, Reward, RewardParams, engagement,
+    evader_engagement,
+};
 use skfacl_apollonius::GuideLaw;
 use skfacl_pursuit_game::{
-    Environment, EpisodeMetrics, Observation, PursuitGame, Scenario, Trajectory, wrap_angle,
+    BehaviourSpec, Environment, EpisodeMetrics, Observation, PursuitGame, Scenario, Trajectory,
+    wrap_angle,
 };
 use std::f64::consts::PI;
 
@@ -36,6 +41,71 @@ pub const OBSERVATION_FIELDS: [&str; 12] = [
 /// Length of one pursuer's observation vector.
 pub const OBS_DIM: usize = OBSERVATION_FIELDS.len();
 
+/// The fields of a controlled evader's observation vector for `pursuers` pursuers,
+/// in order: its own state (`x`, `y`, `heading`, `speed`: its true speed), its goal
+/// (`goal_x`, `goal_y`, `goal_radius`, `goal_distance` from the evader to the goal's
+/// centre), `guide_heading` (its goal-seeking guide: the line of sight to the goal),
+/// then for every pursuer `i` `pursuer_{i}_x`, `pursuer_{i}_y`, `pursuer_{i}_heading`,
+/// `pursuer_{i}_speed` (true speed) and `pursuer_{i}_distance`, and last `time` and
+/// `dt`. Units as in [`OBSERVATION_FIELDS`].
+pub fn evader_observation_fields(pursuers: usize) -> Vec<String> {
+    let own = [
+        "x",
+        "y",
+        "heading",
+        "speed",
+        "goal_x",
+        "goal_y",
+        "goal_radius",
+        "goal_distance",
+        "guide_heading",
+    ];
+    let mut fields: Vec<String> = own.iter().map(|f| (*f).to_owned()).collect();
+    for i in 0..pursuers {
+        for f in PURSUER_FIELDS {
+            fields.push(format!("pursuer_{i}_{f}"));
+        }
+    }
+    fields.extend(["time".to_owned(), "dt".to_owned()]);
+    fields
+}
+
+/// The values of each pursuer in the evader's observation.
+const PURSUER_FIELDS: [&str; 5] = ["x", "y", "heading", "speed", "distance"];
+
+/// Length of a controlled evader's observation vector for `pursuers` pursuers.
+pub fn evader_obs_dim(pursuers: usize) -> usize {
+    11 + PURSUER_FIELDS.len() * pursuers
+}
+
+/// The name of agent `i` of a game with `pursuers` pursuers: `pursuer_{i}`, then
+/// `evader_0`.
+fn agent_name(i: usize, pursuers: usize) -> String {
+    if i < pursuers {
+        format!("pursuer_{i}")
+    } else {
+        "evader_0".to_owned()
+    }
+}
+
+/// How the evader is played.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum EvaderMode {
+    /// By the scenario's behaviour (the duel's goal-seeking evader). A scenario whose
+    /// evader is controlled is played by the evader's guide instead: goal seeking
+    /// (straight on without a goal).
+    Scripted,
+    /// As agent `evader_0`, after the pursuers: one more observation vector
+    /// ([`evader_observation_fields`]), action and reward. The scenario must give the
+    /// evader a goal.
+    Agent {
+        /// What its action means, on its goal-seeking guide.
+        action: ActionMode,
+        /// Its reward (the two-sided game's, [`EvaderReward`]).
+        reward: EvaderRewardParams,
+    },
+}
+
 /// What a normalised action `a` in `[-1, 1]` commands.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum ActionMode {
@@ -56,6 +126,20 @@ impl ActionMode {
     /// # Errors
     /// [`Error::Option`] naming `action` or `max_correction`.
     pub fn parse(name: &str, max_correction: Option<f64>) -> Result<Self, Error> {
+        Self::parse_named(name, max_correction, ("action", "max_correction"))
+    }
+
+    /// As [`ActionMode::parse`], with errors naming `options` (the option of the
+    /// name, the option of the maximum correction).
+    ///
+    /// # Errors
+    /// [`Error::Option`] naming one of `options`.
+    pub fn parse_named(
+        name: &str,
+        max_correction: Option<f64>,
+        options: (&str, &str),
+    ) -> Result<Self, Error> {
+        let (action, max) = options;
         match name {
             "correction" => {
                 let max_correction = max_correction.unwrap_or(PI);
@@ -63,20 +147,28 @@ impl ActionMode {
                     Ok(ActionMode::Correction { max_correction })
                 } else {
                     Err(Error::option(
-                        "max_correction",
+                        max,
                         format!("{max_correction} is not in (0, pi]"),
                     ))
                 }
             }
             "heading" if max_correction.is_some() => Err(Error::option(
-                "max_correction",
-                "only action=\"correction\" has a maximum correction",
+                max,
+                format!("only {action}=\"correction\" has a maximum correction"),
             )),
             "heading" => Ok(ActionMode::Heading),
             other => Err(Error::option(
-                "action",
+                action,
                 format!("unknown action meaning {other:?}; use \"correction\" or \"heading\""),
             )),
+        }
+    }
+
+    /// The mode's name: `correction` or `heading`.
+    pub fn name(self) -> &'static str {
+        match self {
+            ActionMode::Correction { .. } => "correction",
+            ActionMode::Heading => "heading",
         }
     }
 
@@ -116,6 +208,8 @@ pub struct EnvConfig {
     pub guide: Guide,
     /// The reward of every pursuer.
     pub reward: RewardParams,
+    /// How the evader is played.
+    pub evader: EvaderMode,
     /// Record the trajectory (for frames).
     pub record: bool,
 }
@@ -163,18 +257,51 @@ pub fn observation_bounds(scenario: &Scenario) -> Result<([f64; OBS_DIM], [f64; 
     Ok((low, high))
 }
 
-/// One finite value per pursuer, or an error naming `option`.
-fn check_values(option: &str, values: &[f64], pursuers: usize) -> Result<(), Error> {
-    if values.len() != pursuers {
+/// Lower and upper bounds of a controlled evader's observation vector
+/// ([`evader_observation_fields`]) for a scenario with a goal, as
+/// [`observation_bounds`] for a pursuer's (the goal's values are constants).
+///
+/// # Errors
+/// [`Error::Option`] naming `evader` for a scenario without a goal.
+pub fn evader_observation_bounds(scenario: &Scenario) -> Result<(Vec<f64>, Vec<f64>), Error> {
+    let goal = scenario
+        .goal
+        .ok_or_else(|| Error::option("evader", "the scenario gives the evader no goal"))?;
+    let (low, high) = observation_bounds(scenario)?;
+    let g = goal.position;
+    // Every position lies within `high[0]` of the origin; the goal's distance from
+    // any of them is bounded through the goal's own coordinates.
+    let reach = high[0];
+    let far = core::f64::consts::SQRT_2 * (reach + g.x.abs().max(g.y.abs())) * 1.01 + 1.0;
+    let (speed, time, dt) = (high[7], high[10], high[11]);
+    let mut lo = vec![-reach, -reach, -PI, 0.0, g.x, g.y, goal.radius, 0.0, -PI];
+    let mut hi = vec![reach, reach, PI, speed, g.x, g.y, goal.radius, far, PI];
+    for _ in &scenario.pursuers {
+        lo.extend([-reach, -reach, -PI, 0.0, 0.0]);
+        hi.extend([reach, reach, PI, speed, high[6]]);
+    }
+    lo.extend([low[10], low[11]]);
+    hi.extend([time, dt]);
+    Ok((lo, hi))
+}
+
+/// One finite value per agent, or an error naming `option`.
+fn check_values(option: &str, values: &[f64], agents: usize, pursuers: usize) -> Result<(), Error> {
+    if values.len() != agents {
+        let who = if agents > pursuers {
+            format!("{pursuers} pursuers and the evader")
+        } else {
+            format!("{pursuers} pursuers")
+        };
         return Err(Error::option(
             option,
-            format!("{} values for {pursuers} pursuers", values.len()),
+            format!("{} values for {who}", values.len()),
         ));
     }
     match values.iter().position(|a| !a.is_finite()) {
         Some(i) => Err(Error::option(
             option,
-            format!("the value for pursuer_{i} is {}", values[i]),
+            format!("the value for {} is {}", agent_name(i, pursuers), values[i]),
         )),
         None => Ok(()),
     }
@@ -200,6 +327,11 @@ pub struct StepEnd {
 /// a pursuer's learning episode early (`stop_at_pass`) pays 0 from then on. A reset
 /// with `fresh = true` also restarts the rewards' memory (eq. 25 compares with the
 /// previous episode), so that a seeded reset replays an episode exactly.
+///
+/// With [`EvaderMode::Agent`] the evader is one more agent, after the pursuers: its
+/// action is the last of [`AgentEnv::step`], its observation vector
+/// [`AgentEnv::evader_observation`] and its reward [`AgentEnv::evader_reward`] (the
+/// two-sided game's [`EvaderReward`], as `skfacl train --side evader` pays it).
 pub struct AgentEnv {
     name: String,
     game: PursuitGame,
@@ -214,6 +346,52 @@ pub struct AgentEnv {
     rewards: Vec<f64>,
     low: [f64; OBS_DIM],
     high: [f64; OBS_DIM],
+    evader: Option<EvaderSlot>,
+}
+
+/// The evader's guide: goal seeking, pure pursuit of its goal on its engagement
+/// (`evader_engagement`), as the command line's evader learners use it.
+const EVADER_GUIDE: Guide = Guide::PurePursuit;
+
+/// A controlled evader as an agent of an [`AgentEnv`].
+#[derive(Debug)]
+struct EvaderSlot {
+    action: ActionMode,
+    /// The reward as configured (a fresh reset starts from it).
+    template: EvaderReward,
+    reward: EvaderReward,
+    /// The reward of the last step.
+    value: f64,
+    guide_heading: f64,
+    observation: Vec<f64>,
+    low: Vec<f64>,
+    high: Vec<f64>,
+}
+
+/// The scenario the evader mode plays: a controlled evader becomes an agent, or,
+/// scripted, flies its guide (goal seeking; straight on without a goal).
+fn scenario_for(scenario: Scenario, evader: &EvaderMode) -> Result<Scenario, Error> {
+    let has_goal = scenario.goal.is_some();
+    Ok(match evader {
+        EvaderMode::Agent { .. } if !has_goal => {
+            return Err(Error::option(
+                "evader",
+                "the scenario gives the evader no goal, so it cannot be an agent \
+                 (use preset \"duel\", set goal = { position = [x, y] } in the \
+                 scenario file, or evader=\"scripted\")",
+            ));
+        }
+        EvaderMode::Agent { .. } => scenario.with_evader_behaviour(BehaviourSpec::Controlled),
+        EvaderMode::Scripted if scenario.evader.behaviour == BehaviourSpec::Controlled => {
+            let guide = if has_goal {
+                BehaviourSpec::GoalSeeking
+            } else {
+                BehaviourSpec::Straight
+            };
+            scenario.with_evader_behaviour(guide)
+        }
+        EvaderMode::Scripted => scenario,
+    })
 }
 
 impl std::fmt::Debug for AgentEnv {
@@ -238,13 +416,35 @@ impl AgentEnv {
             action,
             guide,
             reward,
+            evader,
             record,
         } = config;
         let reward = reward
             .check()
             .map_err(|e| Error::option("reward", e.to_string()))?;
+        let scenario = scenario_for(scenario, &evader)?;
         let (low, high) = observation_bounds(&scenario)?;
         let n = scenario.pursuers.len();
+        let evader = match evader {
+            EvaderMode::Scripted => None,
+            EvaderMode::Agent { action, reward } => {
+                let reward = reward
+                    .check()
+                    .map_err(|e| Error::option("evader_reward", e.to_string()))?;
+                let (low, high) = evader_observation_bounds(&scenario)?;
+                Some(EvaderSlot {
+                    action,
+                    template: reward.clone(),
+                    reward,
+                    value: 0.0,
+                    guide_heading: 0.0,
+                    observation: vec![0.0; low.len()],
+                    low,
+                    high,
+                })
+            }
+        };
+        let agents = n + usize::from(evader.is_some());
         let mut game = PursuitGame::new(scenario)?;
         game.set_recording(record);
         let mut env = Self {
@@ -256,11 +456,12 @@ impl AgentEnv {
             reward,
             learning: vec![true; n],
             guide_headings: vec![0.0; n],
-            headings: vec![0.0; n],
+            headings: vec![0.0; agents],
             observations: vec![0.0; n * OBS_DIM],
             rewards: vec![0.0; n],
             low,
             high,
+            evader,
         };
         env.reset(0, true)?;
         Ok(env)
@@ -286,16 +487,44 @@ impl AgentEnv {
         self.action
     }
 
-    /// Number of pursuers (agents).
+    /// Number of pursuers.
     pub fn num_pursuers(&self) -> usize {
         self.rewards.len()
     }
 
-    /// The agents' names, in action order: `pursuer_0`, `pursuer_1`, ...
+    /// Number of agents: the pursuers, and the evader when it is one.
+    pub fn num_agents(&self) -> usize {
+        self.headings.len()
+    }
+
+    /// The agents' names, in action order: `pursuer_0`, `pursuer_1`, ..., then
+    /// `evader_0` when the evader is an agent.
     pub fn agent_names(&self) -> Vec<String> {
-        (0..self.num_pursuers())
-            .map(|i| format!("pursuer_{i}"))
-            .collect()
+        let n = self.num_pursuers();
+        (0..self.num_agents()).map(|i| agent_name(i, n)).collect()
+    }
+
+    /// What the evader's action means, when it is an agent.
+    pub fn evader_action_mode(&self) -> Option<ActionMode> {
+        self.evader.as_ref().map(|e| e.action)
+    }
+
+    /// The evader's observation vector ([`evader_observation_fields`]), when it is
+    /// an agent.
+    pub fn evader_observation(&self) -> Option<&[f64]> {
+        self.evader.as_ref().map(|e| e.observation.as_slice())
+    }
+
+    /// Bounds of the evader's observation vector, when it is an agent.
+    pub fn evader_observation_bounds(&self) -> Option<(&[f64], &[f64])> {
+        self.evader
+            .as_ref()
+            .map(|e| (e.low.as_slice(), e.high.as_slice()))
+    }
+
+    /// The evader's reward for the last step (0 after a reset), when it is an agent.
+    pub fn evader_reward(&self) -> Option<f64> {
+        self.evader.as_ref().map(|e| e.value)
     }
 
     /// Bounds of one pursuer's observation vector.
@@ -313,7 +542,7 @@ impl AgentEnv {
         &self.rewards
     }
 
-    /// The headings flown over the last step.
+    /// The headings flown over the last step, one per agent.
     pub fn headings(&self) -> &[f64] {
         &self.headings
     }
@@ -354,17 +583,27 @@ impl AgentEnv {
         for (h, p) in self.headings.iter_mut().zip(&obs.pursuers) {
             *h = p.heading;
         }
+        if let Some(ev) = &mut self.evader {
+            if fresh {
+                ev.reward.clone_from(&ev.template);
+            }
+            let n = obs.pursuers.len();
+            ev.reward.start_episode(obs, n);
+            ev.value = 0.0;
+            self.headings[n] = obs.evader.heading;
+        }
         self.observe()
     }
 
-    /// Applies one normalised action per pursuer (clipped to `[-1, 1]`) and
-    /// advances one step.
+    /// Applies one normalised action per agent (clipped to `[-1, 1]`; the pursuers'
+    /// first, then the evader's when it is an agent) and advances one step.
     ///
     /// # Errors
     /// [`Error::Option`] naming `actions` for a wrong count or a NaN;
     /// [`Error::State`] after the end of the episode; a failing guide law.
     pub fn step(&mut self, actions: &[f64]) -> Result<StepEnd, Error> {
-        check_values("actions", actions, self.num_pursuers())?;
+        let n = self.num_pursuers();
+        check_values("actions", actions, self.num_agents(), n)?;
         for ((h, &a), &g) in self
             .headings
             .iter_mut()
@@ -373,16 +612,19 @@ impl AgentEnv {
         {
             *h = self.action.heading(a, g);
         }
+        if let Some(ev) = &self.evader {
+            self.headings[n] = ev.action.heading(actions[n], ev.guide_heading);
+        }
         self.advance()
     }
 
-    /// Flies one heading (rad, any finite value) per pursuer for one step, whatever
+    /// Flies one heading (rad, any finite value) per agent for one step, whatever
     /// the action meaning: exact replays of headings computed elsewhere.
     ///
     /// # Errors
     /// As [`AgentEnv::step`], naming `headings`.
     pub fn step_headings(&mut self, headings: &[f64]) -> Result<StepEnd, Error> {
-        check_values("headings", headings, self.num_pursuers())?;
+        check_values("headings", headings, self.num_agents(), self.num_pursuers())?;
         self.headings.copy_from_slice(headings);
         self.advance()
     }
@@ -414,6 +656,9 @@ impl AgentEnv {
             } else {
                 0.0
             };
+        }
+        if let Some(ev) = &mut self.evader {
+            ev.value = ev.reward.reward(obs, obs.pursuers.len(), done);
         }
         self.observe()?;
         Ok(end)
@@ -448,8 +693,50 @@ impl AgentEnv {
                 obs.dt,
             ]);
         }
+        if let Some(ev) = &mut self.evader {
+            let n = obs.pursuers.len();
+            ev.guide_heading = EVADER_GUIDE
+                .heading(&evader_engagement(obs))
+                .map_err(|source| Error::engine(sk_facl::Error::Guide { agent: n, source }))?;
+            observe_evader(obs, ev.guide_heading, &mut ev.observation);
+        }
         Ok(())
     }
+}
+
+/// The evader's observation vector ([`evader_observation_fields`]) of `obs`.
+fn observe_evader(obs: &Observation, guide_heading: f64, row: &mut [f64]) {
+    let e = &obs.evader;
+    let (goal, radius) = obs
+        .goal
+        .map_or((e.position, 0.0), |g| (g.position, g.radius));
+    row[..9].copy_from_slice(&[
+        e.position.x,
+        e.position.y,
+        e.heading,
+        e.speed,
+        goal.x,
+        goal.y,
+        radius,
+        (goal - e.position).norm(),
+        wrap_angle(guide_heading),
+    ]);
+    for (p, out) in obs
+        .pursuers
+        .iter()
+        .zip(row[9..].chunks_exact_mut(PURSUER_FIELDS.len()))
+    {
+        out.copy_from_slice(&[
+            p.position.x,
+            p.position.y,
+            p.heading,
+            p.true_speed,
+            p.distance,
+        ]);
+    }
+    let k = row.len() - 2;
+    row[k] = obs.time;
+    row[k + 1] = obs.dt;
 }
 
 #[cfg(test)]
@@ -472,9 +759,32 @@ mod tests {
             action,
             guide: apollonius(),
             reward,
+            evader: EvaderMode::Scripted,
             record: false,
         })
         .unwrap()
+    }
+
+    /// The duel with `evader` (pursuers: corrections of up to pi, the default reward).
+    fn duel(scenario: Scenario, evader: EvaderMode) -> Result<AgentEnv, Error> {
+        AgentEnv::new(EnvConfig {
+            scenario: NamedScenario {
+                name: "duel".into(),
+                scenario,
+            },
+            action: ActionMode::Correction { max_correction: PI },
+            guide: apollonius(),
+            reward: LearningConfig::project_default().reward,
+            evader,
+            record: false,
+        })
+    }
+
+    fn agent(action: ActionMode) -> EvaderMode {
+        EvaderMode::Agent {
+            action,
+            reward: EvaderRewardParams::default(),
+        }
     }
 
     fn run(env: &mut AgentEnv, mut policy: impl FnMut(&[f64]) -> Vec<f64>) -> (usize, StepEnd) {
@@ -647,5 +957,204 @@ mod tests {
         assert_eq!(first, replay);
         // Eq. (25) compares with the previous episode: the second one differs.
         assert_ne!(first, second);
+    }
+
+    #[test]
+    fn a_goal_seeking_evader_agent_replays_the_scripted_duel_bit_for_bit() {
+        // The evader's guide is goal seeking: with no correction it flies the duel's
+        // scripted evader, against knowledge control (no pursuer correction).
+        let mut e = duel(
+            Scenario::duel(),
+            agent(ActionMode::Correction {
+                max_correction: 0.3,
+            }),
+        )
+        .unwrap();
+        assert_eq!(e.num_agents(), 3);
+        assert_eq!(e.agent_names(), ["pursuer_0", "pursuer_1", "evader_0"]);
+        let (steps, end) = run(&mut e, |_| vec![0.0; 3]);
+        let mut game = PursuitGame::new(Scenario::duel()).unwrap();
+        let mut kc = LearningConfig::project_default()
+            .build(Method::KnowledgeControl, apollonius(), 2, 0)
+            .unwrap();
+        let expected = evaluate(&mut kc, &mut game, 0, Mode::Greedy).unwrap();
+        assert_eq!(e.metrics(), &expected);
+        // It reached its goal, which ended the episode.
+        let evader = expected.evader.unwrap();
+        assert!(end.terminated && evader.reached_goal());
+        assert_eq!(evader.reached_goal_at, Some(steps as f64));
+        // The scripted evader of the same environment plays the same game.
+        let mut scripted = duel(Scenario::duel(), EvaderMode::Scripted).unwrap();
+        assert_eq!(scripted.num_agents(), 2);
+        assert!(scripted.evader_observation().is_none());
+        run(&mut scripted, |_| vec![0.0; 2]);
+        assert_eq!(scripted.metrics(), &expected);
+        // A scenario whose evader is controlled, played scripted, seeks its goal.
+        let controlled = Scenario::duel().with_evader_behaviour(BehaviourSpec::Controlled);
+        let mut scripted = duel(controlled, EvaderMode::Scripted).unwrap();
+        run(&mut scripted, |_| vec![0.0; 2]);
+        assert_eq!(scripted.metrics(), &expected);
+    }
+
+    #[test]
+    fn the_evader_is_rewarded_as_its_trainer_rewards_it() {
+        let mut e = duel(Scenario::duel(), agent(ActionMode::Heading)).unwrap();
+        // The two-sided trainer's reward for the same episode, computed independently.
+        let controlled = Scenario::duel().with_evader_behaviour(BehaviourSpec::Controlled);
+        let mut game = PursuitGame::new(controlled).unwrap();
+        let mut reward = EvaderRewardParams::default().check().unwrap();
+        reward.start_episode(Environment::reset(&mut game, 0).unwrap(), 2);
+        assert_eq!(e.evader_reward(), Some(0.0));
+        let mut total = 0.0;
+        for k in 0.. {
+            // Away from the goal for a while, then straight at the pursuers.
+            let a = if k < 40 { 0.9 } else { -0.1 };
+            let end = e.step(&[0.0, 0.0, a]).unwrap();
+            assert_eq!(e.headings()[2], a * PI);
+            let step = Environment::step(&mut game, e.headings()).unwrap();
+            let expected = reward.reward(step.observation, 2, step.done());
+            assert_eq!(e.evader_reward(), Some(expected));
+            assert_eq!(
+                (end.terminated, end.truncated),
+                (step.terminated, step.truncated)
+            );
+            total += expected;
+            if step.done() {
+                break;
+            }
+        }
+        assert_eq!(e.metrics(), game.metrics());
+        // It did not reach its goal: the failure penalty was paid.
+        assert!(
+            total < -EvaderRewardParams::default().scale * 1000.0,
+            "{total}"
+        );
+    }
+
+    #[test]
+    fn the_evader_observes_itself_its_goal_and_the_pursuers_within_bounds() {
+        let mut e = duel(Scenario::duel(), agent(ActionMode::Heading)).unwrap();
+        let fields = evader_observation_fields(2);
+        assert_eq!(fields.len(), evader_obs_dim(2));
+        assert_eq!(fields[9], "pursuer_0_x");
+        assert_eq!(fields[fields.len() - 3], "pursuer_1_distance");
+        let (low, high) = e
+            .evader_observation_bounds()
+            .map(|(l, h)| (l.to_vec(), h.to_vec()))
+            .unwrap();
+        assert_eq!((low.len(), high.len()), (fields.len(), fields.len()));
+        let goal = Scenario::duel().goal.unwrap();
+        let mut k = 0;
+        loop {
+            let obs = e.game().observation().clone();
+            let row = e.evader_observation().unwrap().to_vec();
+            for (i, v) in row.iter().enumerate() {
+                assert!(low[i] <= *v && *v <= high[i], "{} = {v}", fields[i]);
+            }
+            let value = |name: &str| row[fields.iter().position(|f| f == name).unwrap()];
+            assert_eq!(
+                (value("x"), value("y")),
+                (obs.evader.position.x, obs.evader.position.y)
+            );
+            assert_eq!(
+                (value("heading"), value("speed")),
+                (obs.evader.heading, 50.0)
+            );
+            assert_eq!(
+                (value("goal_x"), value("goal_y")),
+                (goal.position.x, goal.position.y)
+            );
+            assert_eq!(value("goal_radius"), goal.radius);
+            assert_eq!(
+                value("goal_distance"),
+                (goal.position - obs.evader.position).norm()
+            );
+            let to_goal = goal.position - obs.evader.position;
+            assert_eq!(value("guide_heading"), libm::atan2(to_goal.y, to_goal.x));
+            for (i, p) in obs.pursuers.iter().enumerate() {
+                assert_eq!(value(&format!("pursuer_{i}_x")), p.position.x);
+                assert_eq!(value(&format!("pursuer_{i}_heading")), p.heading);
+                // The evader sees the truth: the duel's pursuers move at 70 % of 45.
+                let speed = value(&format!("pursuer_{i}_speed"));
+                assert!((speed - 31.5).abs() < 1e-12, "{speed}");
+                assert_eq!(value(&format!("pursuer_{i}_distance")), p.distance);
+            }
+            assert_eq!((value("time"), value("dt")), (k as f64, 1.0));
+            if e.is_done() {
+                break;
+            }
+            // Fly round in a slow circle, far from the goal.
+            e.step(&[0.0, 0.0, f64::from(k % 40) / 20.0 - 1.0]).unwrap();
+            k += 1;
+        }
+        assert!(!e.metrics().evader.unwrap().reached_goal());
+    }
+
+    #[test]
+    fn evader_actions_are_checked_and_an_evader_agent_needs_a_goal() {
+        let mut e = duel(Scenario::duel(), agent(ActionMode::Heading)).unwrap();
+        let err = e.step(&[0.0, 0.0]).unwrap_err().to_string();
+        assert!(err.contains("2 pursuers and the evader"), "{err}");
+        let err = e.step(&[0.0, 0.0, f64::NAN]).unwrap_err().to_string();
+        assert!(
+            err.starts_with("actions") && err.contains("evader_0"),
+            "{err}"
+        );
+        let err = e
+            .step_headings(&[0.0, f64::INFINITY, 0.0])
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.starts_with("headings") && err.contains("pursuer_1"),
+            "{err}"
+        );
+        assert_eq!(e.game().observation().step, 0);
+        let err = duel(Scenario::case2(), agent(ActionMode::Heading)).unwrap_err();
+        assert!(
+            matches!(&err, Error::Option { option, .. } if option == "evader"),
+            "{err}"
+        );
+        let bad = EvaderMode::Agent {
+            action: ActionMode::Heading,
+            reward: EvaderRewardParams {
+                failure: -1.0,
+                ..EvaderRewardParams::default()
+            },
+        };
+        let err = duel(Scenario::duel(), bad).unwrap_err().to_string();
+        assert!(
+            err.starts_with("evader_reward") && err.contains("failure"),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn a_fresh_reset_replays_the_evaders_rewards() {
+        let mut e = duel(
+            Scenario::duel(),
+            agent(ActionMode::Correction {
+                max_correction: 1.0,
+            }),
+        )
+        .unwrap();
+        let episode = |e: &mut AgentEnv| {
+            let mut rewards = Vec::new();
+            let mut k = 0;
+            while !e.is_done() {
+                e.step(&[0.1, -0.1, f64::from(k % 7) / 7.0 - 0.5]).unwrap();
+                rewards.push(e.evader_reward().unwrap());
+                k += 1;
+            }
+            rewards
+        };
+        let first = episode(&mut e);
+        e.reset(0, true).unwrap();
+        assert_eq!(episode(&mut e), first);
+        e.reset(0, false).unwrap();
+        assert_eq!(
+            episode(&mut e),
+            first,
+            "the evader's reward has no memory of episodes"
+        );
     }
 }

@@ -6,7 +6,8 @@
 //!
 //! - [`AgentEnv`]: the pursuit game with one observation vector
 //!   ([`OBSERVATION_FIELDS`]) and one normalised action ([`ActionMode`]) per pursuer,
-//!   rewards from a configured reward, frames of the trajectories ([`render`]);
+//!   rewards from a configured reward, frames of the trajectories ([`render`]); in
+//!   the two-sided game the evader as one more agent ([`EvaderMode`]);
 //! - [`VectorEnv`]: many of them stepped in one call, with Gymnasium's next-step
 //!   automatic reset;
 //! - [`PolicyActor`]: a saved team policy acting on observation vectors;
@@ -16,7 +17,7 @@
 //! switches on; without it the crate needs no Python.
 //!
 //! ```
-//! use skfacl_py::{ActionMode, AgentEnv, EnvConfig, OBS_DIM, ScenarioOptions};
+//! use skfacl_py::{ActionMode, AgentEnv, EnvConfig, EvaderMode, OBS_DIM, ScenarioOptions};
 //! use skfacl::sk::{LearningConfig, apollonius};
 //!
 //! let mut env = AgentEnv::new(EnvConfig {
@@ -24,6 +25,7 @@
 //!     action: ActionMode::Correction { max_correction: 0.5 },
 //!     guide: apollonius(),
 //!     reward: LearningConfig::project_default().reward,
+//!     evader: EvaderMode::Scripted,
 //!     record: false,
 //! })?;
 //! let mut ret = 0.0;
@@ -52,12 +54,13 @@ mod vector;
 mod python;
 
 pub use env::{
-    ActionMode, AgentEnv, EnvConfig, OBS_DIM, OBSERVATION_FIELDS, StepEnd, observation_bounds,
+    ActionMode, AgentEnv, EnvConfig, EvaderMode, OBS_DIM, OBSERVATION_FIELDS, StepEnd,
+    evader_obs_dim, evader_observation_bounds, evader_observation_fields, observation_bounds,
 };
 pub use error::Error;
 pub use options::{
-    MAX_EPISODE_STEPS, MethodOptions, NamedScenario, ScenarioOptions, guide, learning_config,
-    reward,
+    EvaderOptions, MAX_EPISODE_STEPS, MethodOptions, NamedScenario, ScenarioOptions, evader_reward,
+    guide, learning_config, reward,
 };
 pub use policy::PolicyActor;
 pub use trainer::{MAX_TOTAL_STEPS, TrainOptions, TrainRun, train_run};

@@ -1,12 +1,15 @@
 //! The options of the Python functions, as typed Rust values, checked here with
 //! errors that name the option as the caller spells it.
 
+use crate::env::{ActionMode, EvaderMode};
 use crate::error::Error;
-use sk_facl::{FaclBase, Guide, LearningConfig, Method, RewardParams, apollonius};
+use sk_facl::{
+    EvaderRewardParams, FaclBase, Guide, LearningConfig, Method, RewardParams, apollonius,
+};
 use skfacl_apollonius::ProportionalNavigation;
 /// At most this many steps per episode (`horizon / dt`), as on the command line.
 pub use skfacl_pursuit_game::MAX_EPISODE_STEPS;
-use skfacl_pursuit_game::{DvReading, PRESETS, Scenario};
+use skfacl_pursuit_game::{BehaviourSpec, DvReading, PRESETS, Scenario};
 use std::path::PathBuf;
 
 /// Which scenario to play: a preset or a TOML file, with the command line's
@@ -103,6 +106,105 @@ fn dv_reading(text: &str) -> Result<DvReading, Error> {
             format!("unknown reading {text:?}; use actuation, estimate-own or estimate-evader"),
         )),
     }
+}
+
+/// How an environment plays the evader: the options `evader` (`"agent"` or
+/// `"scripted"`), `evader_action`, `evader_max_correction` and `evader_reward`.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct EvaderOptions {
+    /// `agent`: the evader is agent `evader_0`; `scripted`: it flies the scenario's
+    /// behaviour. Default: see [`EvaderOptions::resolve`].
+    pub evader: Option<String>,
+    /// The meaning of its action (`correction` or `heading`); default: the
+    /// pursuers'.
+    pub action: Option<String>,
+    /// Its maximum correction (rad); default: the pursuers' when its action meaning
+    /// is theirs, else pi.
+    pub max_correction: Option<f64>,
+    /// `default`, or an [`EvaderRewardParams`] as JSON
+    /// (`{"scale": 0.05, "goal_weight": 1.0, "failure": 1000.0}`).
+    pub reward: Option<String>,
+}
+
+impl EvaderOptions {
+    /// The evader mode for `scenario`, whose pursuers act with `pursuers`. Without
+    /// `evader`, the evader is an agent when `agent_by_default` holds and the
+    /// scenario gives it a goal (the duel) or makes it controlled, else scripted.
+    ///
+    /// # Errors
+    /// [`Error::Option`] naming `evader` (an unknown mode), `evader_action`,
+    /// `evader_max_correction` or `evader_reward` (a bad value, or one given for a
+    /// scripted evader).
+    pub fn resolve(
+        &self,
+        scenario: &Scenario,
+        pursuers: ActionMode,
+        agent_by_default: bool,
+    ) -> Result<EvaderMode, Error> {
+        let agent = match self.evader.as_deref() {
+            Some("agent") => true,
+            Some("scripted") => false,
+            Some(other) => {
+                return Err(Error::option(
+                    "evader",
+                    format!("unknown evader {other:?}; use \"agent\" or \"scripted\""),
+                ));
+            }
+            None => {
+                agent_by_default
+                    && (scenario.goal.is_some()
+                        || scenario.evader.behaviour == BehaviourSpec::Controlled)
+            }
+        };
+        if !agent {
+            let given = [
+                ("evader_action", self.action.is_some()),
+                ("evader_max_correction", self.max_correction.is_some()),
+                ("evader_reward", self.reward.is_some()),
+            ];
+            if let Some((option, _)) = given.iter().find(|(_, given)| *given) {
+                return Err(Error::option(
+                    *option,
+                    "the evader is scripted here; it acts and is rewarded only as an agent \
+                     (evader=\"agent\")",
+                ));
+            }
+            return Ok(EvaderMode::Scripted);
+        }
+        let names = ("evader_action", "evader_max_correction");
+        let action = match &self.action {
+            None if self.max_correction.is_none() => pursuers,
+            None => ActionMode::parse_named(pursuers.name(), self.max_correction, names)?,
+            Some(name) => ActionMode::parse_named(name, self.max_correction, names)?,
+        };
+        Ok(EvaderMode::Agent {
+            action,
+            reward: evader_reward(self.reward.as_deref())?,
+        })
+    }
+}
+
+/// `default` (the evader's reward of the two-sided game, as `skfacl train --side
+/// evader` pays it) or an [`EvaderRewardParams`] as JSON, checked.
+///
+/// # Errors
+/// [`Error::Option`] naming `evader_reward`.
+pub fn evader_reward(text: Option<&str>) -> Result<EvaderRewardParams, Error> {
+    let params = match text.unwrap_or("default") {
+        "default" => sk_facl::EvaderLearningConfig::evader_default().reward,
+        json if json.trim_start().starts_with('{') => serde_json::from_str(json)
+            .map_err(|e| Error::option("evader_reward", format!("not an evader reward: {e}")))?,
+        other => {
+            return Err(Error::option(
+                "evader_reward",
+                format!("unknown evader reward {other:?}; use \"default\" or a dict"),
+            ));
+        }
+    };
+    params
+        .check()
+        .map_err(|e| Error::option("evader_reward", e.to_string()))?;
+    Ok(params)
 }
 
 /// A guide law by its command-line name.
@@ -378,5 +480,127 @@ mod tests {
         let err = reward(Some(r#"{"kind": "zem-shaping", "scale": 1e400}"#)).unwrap_err();
         assert_eq!(option_of(err), "reward");
         assert_eq!(option_of(reward(Some("dense")).unwrap_err()), "reward");
+    }
+
+    #[test]
+    fn the_evader_is_an_agent_of_the_duel_by_default() {
+        let duel = Scenario::duel();
+        let pursuers = ActionMode::Correction {
+            max_correction: 0.5,
+        };
+        let resolve =
+            |o: &EvaderOptions, s: &Scenario, by_default: bool| o.resolve(s, pursuers, by_default);
+        let none = EvaderOptions::default();
+        // The duel's evader (a goal) and a controlled one are agents, with the
+        // pursuers' action meaning and the two-sided game's reward.
+        let expected = EvaderMode::Agent {
+            action: pursuers,
+            reward: EvaderRewardParams::default(),
+        };
+        assert_eq!(resolve(&none, &duel, true).unwrap(), expected);
+        let controlled = Scenario::case2().with_evader_behaviour(BehaviourSpec::Controlled);
+        assert_eq!(resolve(&none, &controlled, true).unwrap(), expected);
+        // Case 2's evader, or any evader where agents are not the default, is scripted.
+        assert_eq!(
+            resolve(&none, &Scenario::case2(), true).unwrap(),
+            EvaderMode::Scripted
+        );
+        assert_eq!(resolve(&none, &duel, false).unwrap(), EvaderMode::Scripted);
+        let given = |evader: Option<&str>, action: Option<&str>, max: Option<f64>| EvaderOptions {
+            evader: evader.map(Into::into),
+            action: action.map(Into::into),
+            max_correction: max,
+            reward: None,
+        };
+        assert_eq!(
+            resolve(&given(Some("scripted"), None, None), &duel, true).unwrap(),
+            EvaderMode::Scripted
+        );
+        let action = |o: EvaderOptions| match resolve(&o, &duel, true).unwrap() {
+            EvaderMode::Agent { action, .. } => action,
+            EvaderMode::Scripted => panic!("scripted"),
+        };
+        assert_eq!(
+            action(given(None, Some("heading"), None)),
+            ActionMode::Heading
+        );
+        assert_eq!(
+            action(given(Some("agent"), Some("correction"), None)),
+            ActionMode::Correction {
+                max_correction: std::f64::consts::PI
+            }
+        );
+        assert_eq!(
+            action(given(None, None, Some(0.25))),
+            ActionMode::Correction {
+                max_correction: 0.25
+            }
+        );
+        let r = EvaderOptions {
+            reward: Some(r#"{"failure": 10.0}"#.into()),
+            ..EvaderOptions::default()
+        };
+        assert!(matches!(
+            resolve(&r, &duel, true).unwrap(),
+            EvaderMode::Agent { reward, .. } if reward.failure.to_bits() == 10f64.to_bits()
+                && reward.scale.to_bits() == 0.05f64.to_bits()
+        ));
+    }
+
+    #[test]
+    fn bad_evader_options_name_the_option() {
+        let duel = Scenario::duel();
+        let option = |o: EvaderOptions, pursuers: ActionMode| {
+            option_of(o.resolve(&duel, pursuers, true).unwrap_err())
+        };
+        let heading = ActionMode::Heading;
+        let o =
+            |evader: Option<&str>, action: Option<&str>, max: Option<f64>, reward: Option<&str>| {
+                EvaderOptions {
+                    evader: evader.map(Into::into),
+                    action: action.map(Into::into),
+                    max_correction: max,
+                    reward: reward.map(Into::into),
+                }
+            };
+        assert_eq!(option(o(Some("boss"), None, None, None), heading), "evader");
+        assert_eq!(
+            option(o(None, Some("turn"), None, None), heading),
+            "evader_action"
+        );
+        assert_eq!(
+            option(o(None, Some("correction"), Some(9.0), None), heading),
+            "evader_max_correction"
+        );
+        // The pursuers fly headings: so does the evader, which has no correction then.
+        assert_eq!(
+            option(o(None, None, Some(0.5), None), heading),
+            "evader_max_correction"
+        );
+        assert_eq!(
+            option(o(None, None, None, Some("dense")), heading),
+            "evader_reward"
+        );
+        assert_eq!(
+            option(o(None, None, None, Some(r#"{"colour": 1}"#)), heading),
+            "evader_reward"
+        );
+        assert_eq!(
+            option(o(None, None, None, Some(r#"{"scale": 1e400}"#)), heading),
+            "evader_reward"
+        );
+        // Options of an evader agent, for a scripted evader.
+        assert_eq!(
+            option(o(Some("scripted"), Some("heading"), None, None), heading),
+            "evader_action"
+        );
+        let scripted = EvaderOptions {
+            reward: Some("default".into()),
+            ..EvaderOptions::default()
+        };
+        let err = scripted
+            .resolve(&Scenario::case2(), heading, true)
+            .unwrap_err();
+        assert_eq!(option_of(err), "evader_reward");
     }
 }

@@ -6,9 +6,11 @@
 //! `ValueError`, each naming the option); engine failures are `RuntimeError`s. No
 //! Rust panic is expected here, and PyO3 turns one into a Python exception.
 
-use crate::env::{ActionMode, AgentEnv, EnvConfig, OBS_DIM, OBSERVATION_FIELDS};
+use crate::env::{
+    ActionMode, AgentEnv, EnvConfig, OBS_DIM, OBSERVATION_FIELDS, evader_observation_fields,
+};
 use crate::error::Error;
-use crate::options::{self, MethodOptions, ScenarioOptions};
+use crate::options::{self, EvaderOptions, MethodOptions, ScenarioOptions};
 use crate::policy::PolicyActor;
 use crate::render;
 use crate::trainer::{TrainOptions, TrainRun, train_run};
@@ -154,25 +156,46 @@ impl<'py> Options<'py> {
         })
     }
 
-    fn env_config(&mut self) -> PyResult<(EnvConfig, (u32, u32))> {
+    /// The environment's options; without `evader`, the evader is an agent when
+    /// `agent_by_default` and the scenario has a goal ([`EvaderOptions::resolve`]).
+    fn env_config(&mut self, agent_by_default: bool) -> PyResult<(EnvConfig, (u32, u32))> {
         let scenario = self.scenario()?;
         let action: Option<String> = self.take("action")?;
         let max_correction: Option<f64> = self.take("max_correction")?;
         let guide: Option<String> = self.take("guide")?;
         let reward = self.take_text_or_dict("reward")?;
+        let evader = EvaderOptions {
+            evader: self.take("evader")?,
+            action: self.take("evader_action")?,
+            max_correction: self.take("evader_max_correction")?,
+            reward: self.take_text_or_dict("evader_reward")?,
+        };
         let record: Option<bool> = self.take("record")?;
         let size: Option<(u32, u32)> = self.take("render_size")?;
+        let scenario = scenario.load().map_err(py_err)?;
+        let action = ActionMode::parse(action.as_deref().unwrap_or("correction"), max_correction)
+            .map_err(py_err)?;
+        let evader = evader
+            .resolve(&scenario.scenario, action, agent_by_default)
+            .map_err(py_err)?;
         let config = EnvConfig {
-            scenario: scenario.load().map_err(py_err)?,
-            action: ActionMode::parse(action.as_deref().unwrap_or("correction"), max_correction)
-                .map_err(py_err)?,
+            scenario,
+            action,
             guide: options::guide("guide", guide.as_deref().unwrap_or("apollonius"))
                 .map_err(py_err)?,
             reward: options::reward(reward.as_deref()).map_err(py_err)?,
+            evader,
             record: record.unwrap_or(false),
         };
         let size = render::check_size(size.unwrap_or((600, 520))).map_err(py_err)?;
         Ok((config, size))
+    }
+}
+
+fn action_pair(mode: ActionMode) -> (&'static str, Option<f64>) {
+    match mode {
+        ActionMode::Correction { max_correction } => (mode.name(), Some(max_correction)),
+        ActionMode::Heading => (mode.name(), None),
     }
 }
 
@@ -291,7 +314,37 @@ impl PyEnv {
             info.set_item("captured_at", m.captured_at)?;
             infos.set_item(name, info)?;
         }
+        if let (Some(row), Some(name)) = (self.env.evader_observation(), self.names.last()) {
+            let name = name.bind(py);
+            observations.set_item(name, PyArray1::from_slice(py, row))?;
+            infos.set_item(name, self.evader_info(py, row)?)?;
+        }
         Ok((observations, infos))
+    }
+
+    /// The evader's info: the nearest pursuer's distance now, the episode's miss
+    /// so far, its capture, arrival and payoff, its distance to the goal.
+    fn evader_info<'py>(&self, py: Python<'py>, row: &[f64]) -> PyResult<Bound<'py, PyDict>> {
+        let info = PyDict::new(py);
+        let nearest = self
+            .env
+            .game()
+            .distances()
+            .iter()
+            .copied()
+            .fold(f64::INFINITY, f64::min);
+        info.set_item("distance", nearest)?;
+        if let Some(m) = &self.env.metrics().evader {
+            info.set_item("min_distance", m.min_distance)?;
+            info.set_item("min_distance_exact", m.min_distance_exact)?;
+            info.set_item("captured_at", m.captured_at)?;
+            info.set_item("reached_goal", m.reached_goal())?;
+            info.set_item("reached_goal_at", m.reached_goal_at)?;
+            info.set_item("payoff", m.payoff)?;
+        }
+        // `goal_distance`, the eighth value of the evader's observation.
+        info.set_item("goal_distance", row[7])?;
+        Ok(info)
     }
 
     fn step_result<'py>(
@@ -316,7 +369,12 @@ impl PyEnv {
         let rewards = PyDict::new(py);
         let terminations = PyDict::new(py);
         let truncations = PyDict::new(py);
-        for (name, r) in self.names.iter().zip(self.env.rewards()) {
+        let evader = self.env.evader_reward();
+        for (name, r) in self
+            .names
+            .iter()
+            .zip(self.env.rewards().iter().chain(&evader))
+        {
             let name = name.bind(py);
             rewards.set_item(name, r)?;
             terminations.set_item(name, end.terminated)?;
@@ -332,7 +390,7 @@ impl PyEnv {
     #[pyo3(signature = (**options))]
     fn new(options: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
         let mut opts = Options::new("Env", options);
-        let (config, size) = opts.env_config()?;
+        let (config, size) = opts.env_config(true)?;
         opts.finish()?;
         let env = AgentEnv::new(config).map_err(py_err)?;
         let names = Python::attach(|py| {
@@ -414,10 +472,38 @@ impl PyEnv {
     /// `("correction", max_correction)` or `("heading", None)`.
     #[getter]
     fn action(&self) -> (&'static str, Option<f64>) {
-        match self.env.action_mode() {
-            ActionMode::Correction { max_correction } => ("correction", Some(max_correction)),
-            ActionMode::Heading => ("heading", None),
-        }
+        action_pair(self.env.action_mode())
+    }
+
+    /// The evader's action meaning as `action`, or `None` when it is scripted.
+    #[getter]
+    fn evader_action(&self) -> Option<(&'static str, Option<f64>)> {
+        self.env.evader_action_mode().map(action_pair)
+    }
+
+    /// Number of agents (the pursuers, then the evader when it is one).
+    #[getter]
+    fn num_agents(&self) -> usize {
+        self.env.num_agents()
+    }
+
+    /// The fields of the evader's observation, or `None` when it is scripted.
+    #[getter]
+    fn evader_observation_fields(&self) -> Option<Vec<String>> {
+        self.env
+            .evader_observation()
+            .map(|_| evader_observation_fields(self.env.num_pursuers()))
+    }
+
+    /// Bounds `(low, high)` of the evader's observation, or `None` when it is
+    /// scripted.
+    fn evader_observation_bounds<'py>(&self, py: Python<'py>) -> Option<Pair<'py, PyArray1<f64>>> {
+        self.env.evader_observation_bounds().map(|(low, high)| {
+            (
+                PyArray1::from_slice(py, low),
+                PyArray1::from_slice(py, high),
+            )
+        })
     }
 
     /// The guide law's name.
@@ -520,7 +606,7 @@ impl PyVectorEnv {
     #[pyo3(signature = (num_envs, threads=1, **options))]
     fn new(num_envs: usize, threads: usize, options: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
         let mut opts = Options::new("VectorEnv", options);
-        let (config, _) = opts.env_config()?;
+        let (config, _) = opts.env_config(false)?;
         opts.finish()?;
         Ok(Self {
             vector: VectorEnv::new(&config, num_envs, threads).map_err(py_err)?,

@@ -227,7 +227,7 @@ impl TrainRun {
 #[allow(clippy::float_cmp)]
 mod tests {
     use super::*;
-    use crate::env::{ActionMode, AgentEnv, EnvConfig};
+    use crate::env::{ActionMode, AgentEnv, EnvConfig, EvaderMode};
     use sk_facl::apollonius;
 
     fn options(method: &str, episodes: u64) -> TrainOptions {
@@ -277,6 +277,7 @@ mod tests {
             action: ActionMode::Heading,
             guide: apollonius(),
             reward: run.config.reward,
+            evader: EvaderMode::Scripted,
             record: false,
         })
         .unwrap();

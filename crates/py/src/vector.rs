@@ -1,7 +1,7 @@
 //! [`VectorEnv`]: many [`AgentEnv`]s stepped in one call, for Gymnasium's vector
 //! API (one action row per environment, all pursuers' actions in a row).
 
-use crate::env::{AgentEnv, EnvConfig, OBS_DIM};
+use crate::env::{AgentEnv, EnvConfig, EvaderMode, OBS_DIM};
 use crate::error::Error;
 use rayon::prelude::*;
 use sk_facl::episode_seed;
@@ -129,7 +129,9 @@ impl VectorEnv {
     ///
     /// # Errors
     /// [`Error::Option`] naming `num_envs` outside `1..=MAX_ENVS` or `threads`
-    /// outside `1..=MAX_THREADS`; as [`AgentEnv::new`].
+    /// outside `1..=MAX_THREADS`, or `evader` for an evader agent
+    /// ([`EvaderMode::Agent`]: the vector steers the pursuers only); as
+    /// [`AgentEnv::new`].
     pub fn new(config: &EnvConfig, num_envs: usize, threads: usize) -> Result<Self, Error> {
         if !(1..=MAX_ENVS).contains(&num_envs) {
             return Err(Error::option(
@@ -141,6 +143,13 @@ impl VectorEnv {
             return Err(Error::option(
                 "threads",
                 format!("{threads}; give 1 to {MAX_THREADS} threads"),
+            ));
+        }
+        if config.evader != EvaderMode::Scripted {
+            return Err(Error::option(
+                "evader",
+                "the vector environment steers the pursuers only; its evader is scripted \
+                 (use evader=\"scripted\", or parallel_env for an evader agent)",
             ));
         }
         let pool = if threads > 1 {
@@ -354,7 +363,7 @@ impl VectorEnv {
 #[allow(clippy::float_cmp)]
 mod tests {
     use super::*;
-    use crate::env::ActionMode;
+    use crate::env::{ActionMode, EvaderMode};
     use crate::options::ScenarioOptions;
     use sk_facl::{LearningConfig, apollonius};
 
@@ -366,6 +375,7 @@ mod tests {
             },
             guide: apollonius(),
             reward: LearningConfig::project_default().reward,
+            evader: EvaderMode::Scripted,
             record: false,
         }
     }
@@ -431,6 +441,21 @@ mod tests {
             "{err}"
         );
         assert_eq!(name(v.reset(&[1]).unwrap_err()), "seed");
+        let mut duel = config();
+        duel.scenario = ScenarioOptions {
+            preset: Some("duel".into()),
+            ..ScenarioOptions::default()
+        }
+        .load()
+        .unwrap();
+        duel.evader = EvaderMode::Agent {
+            action: ActionMode::Heading,
+            reward: sk_facl::EvaderRewardParams::default(),
+        };
+        assert_eq!(name(VectorEnv::new(&duel, 2, 1).unwrap_err()), "evader");
+        // Its scripted evader seeks the goal.
+        duel.evader = EvaderMode::Scripted;
+        assert_eq!(VectorEnv::new(&duel, 2, 1).unwrap().num_pursuers(), 2);
         assert_eq!(v.first().game().observation().step, 0);
     }
 }
