@@ -1,7 +1,8 @@
 """SK-FACL from Python, on the Rust engine.
 
 - ``parallel_env(preset="case2", **options)`` / ``env(...)``: the pursuit-evasion
-  game as PettingZoo environments (parallel and AEC), one agent per pursuer.
+  game as PettingZoo environments (parallel and AEC), one agent per pursuer, and
+  the evader as agent ``evader_0`` in the two-sided game (``preset="duel"``).
 - ``gymnasium.make("skfacl/Pursuit-v0", preset=...)`` (registered here): one
   learner steering every pursuer; ``gymnasium.make_vec(..., num_envs=N,
   vectorization_mode="vector_entry_point")`` steps N of them in one call.

@@ -26,6 +26,19 @@ def _spaces(native):
     return observation, action
 
 
+def _scripted_evader(options):
+    """Sets ``evader="scripted"`` in ``options``; ValueError naming ``evader`` for
+    anything else: these environments steer the pursuers only."""
+    evader = options.get("evader")
+    if evader is not None and evader != "scripted":
+        raise ValueError(
+            f"evader: {evader!r}; the Gymnasium environments steer the pursuers and play "
+            "the evader scripted (evader=\"scripted\"); use skfacl.parallel_env for an "
+            "evader agent"
+        )
+    options["evader"] = "scripted"
+
+
 class PursuitEnv(gymnasium.Env):
     """The pursuit game for one learner that steers every pursuer.
 
@@ -33,7 +46,9 @@ class PursuitEnv(gymnasium.Env):
     12 values each) one after the other, a ``Box`` of ``12 * num_pursuers`` float64.
     Action: ``Box(-1, 1, (num_pursuers,))``, one normalised action per pursuer with
     the meaning ``action`` selects (see ``skfacl.parallel_env``). The evader flies
-    the scenario's behaviour. Reward: the sum of the pursuers' rewards. Info:
+    the scenario's behaviour (in the duel, goal seeking; a controlled evader flies
+    its goal-seeking guide): ``evader="scripted"`` always, as ``evader_0`` is an
+    agent of ``skfacl.parallel_env`` only. Reward: the sum of the pursuers' rewards. Info:
     ``rewards`` (per pursuer), ``distance``, ``min_distance``,
     ``min_distance_exact`` (arrays, per pursuer) and ``captured_at``.
 
@@ -46,6 +61,7 @@ class PursuitEnv(gymnasium.Env):
         self.render_mode = check_render_mode(render_mode)
         if "record" in options:
             raise TypeError("PursuitEnv() got an unexpected option 'record'; use render_mode")
+        _scripted_evader(options)
         self._native = _skfacl.Env(preset=preset, record=render_mode == "rgb_array", **options)
         self.observation_space, self.action_space = _spaces(self._native)
         self.num_pursuers = self._native.num_pursuers
@@ -134,6 +150,7 @@ class PursuitVectorEnv(VectorEnv):
         if render_mode is not None:
             raise ValueError("render_mode: the vector environment does not render; use None")
         self.render_mode = None
+        _scripted_evader(options)
         self._native = _skfacl.VectorEnv(num_envs, threads, preset=preset, **options)
         self.num_envs = num_envs
         self.single_observation_space, self.single_action_space = _spaces(self._native)

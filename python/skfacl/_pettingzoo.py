@@ -11,20 +11,33 @@ from pettingzoo.utils.conversions import parallel_to_aec
 from . import _skfacl
 from ._checks import integer, render_mode as check_render_mode
 
+#: The evader's agent name, when it is an agent.
+EVADER = "evader_0"
+
 
 class PursuitParallelEnv(ParallelEnv):
     """The pursuit-evasion game of SK-FACL as a PettingZoo ``ParallelEnv``.
 
-    One agent per pursuer, ``pursuer_0``, ``pursuer_1``, ...; the evader flies the
-    scenario's behaviour (with ``preset="duel"``, its scripted goal-seeking evader; a
-    controlled ``evader_0`` agent is not exposed to Python in this version).
+    One agent per pursuer, ``pursuer_0``, ``pursuer_1``, ...; in the two-sided game
+    (``preset="duel"``, or a scenario whose evader has a goal or is controlled) the
+    evader is one more agent, ``evader_0``, unless ``evader="scripted"`` keeps it on
+    the scenario's behaviour (the duel's goal-seeking evader).
 
-    Each agent observes a ``Box`` of the 12 values of ``skfacl.OBSERVATION_FIELDS``
+    Each pursuer observes a ``Box`` of the 12 values of ``skfacl.OBSERVATION_FIELDS``
     (float64, finite bounds from the scenario) and acts with a ``Box(-1, 1, (1,))``
     whose meaning is set by ``action``: ``"correction"`` (default) flies
     ``guide_heading + a * max_correction`` (``max_correction`` defaults to pi, so
     every heading is reachable; ``a = 0`` is the guide law alone), ``"heading"``
     flies the absolute heading ``a * pi``. Actions are clipped to ``[-1, 1]``.
+
+    ``evader_0`` observes its own ``Box`` (``observation_fields("evader_0")``: its
+    state, its goal, its goal-seeking guide heading and every pursuer) and acts with
+    a ``Box(-1, 1, (1,))`` on its goal-seeking guide (``evader_action``,
+    ``evader_max_correction``: the pursuers' meaning unless given). Its reward is the
+    two-sided game's (``evader_reward``); its info has the nearest pursuer's
+    ``distance``, the miss so far (``min_distance``, ``min_distance_exact``),
+    ``captured_at``, ``reached_goal``, ``reached_goal_at``, ``payoff`` and
+    ``goal_distance``.
 
     See ``skfacl.parallel_env`` for the options and ``docs/python.md`` for the
     details (rewards, seeds, infos).
@@ -50,6 +63,11 @@ class PursuitParallelEnv(ParallelEnv):
         self._observation_spaces = {
             a: spaces.Box(low, high, dtype=np.float64) for a in self.possible_agents
         }
+        self._fields = {a: list(_skfacl.OBSERVATION_FIELDS) for a in self.possible_agents}
+        if EVADER in self._observation_spaces:
+            low, high = self._native.evader_observation_bounds()
+            self._observation_spaces[EVADER] = spaces.Box(low, high, dtype=np.float64)
+            self._fields[EVADER] = list(self._native.evader_observation_fields)
         self._action_spaces = {
             a: spaces.Box(-1.0, 1.0, shape=(1,), dtype=np.float64) for a in self.possible_agents
         }
@@ -61,6 +79,10 @@ class PursuitParallelEnv(ParallelEnv):
 
     def action_space(self, agent):
         return self._action_spaces[agent]
+
+    def observation_fields(self, agent):
+        """The names of the values of ``agent``'s observation, in order."""
+        return list(self._fields[agent])
 
     def reset(self, seed=None, options=None):
         """Starts an episode.
@@ -120,8 +142,9 @@ def parallel_env(preset: str | None = None, render_mode: str | None = None, **op
     Options (all keywords; an unknown one is a ``TypeError``, a bad value a
     ``ValueError``, each naming the option):
 
-    - ``preset``: ``"case1"``, ``"case2"`` (the default) or ``"case3"``; or
-      ``scenario="path.toml"`` instead (``skfacl scenario`` writes a template).
+    - ``preset``: ``"case1"``, ``"case2"`` (the default), ``"case3"`` or ``"duel"``
+      (the two-sided game); or ``scenario="path.toml"`` instead (``skfacl scenario``
+      writes a template).
     - ``dv``, ``dv_reading``, ``dt``: as ``skfacl simulate --dv/--dv-reading/--dt``.
     - ``action``: ``"correction"`` (default) or ``"heading"``; ``max_correction``
       (rad, in (0, pi], default pi) for corrections.
@@ -130,6 +153,16 @@ def parallel_env(preset: str | None = None, render_mode: str | None = None, **op
     - ``reward``: ``"default"`` (zero-effort-miss shaping, the project's default),
       ``"paper"`` (eq. 25) or a dict, e.g.
       ``{"kind": "terminal-miss", "scale": 0.01, "miss": "exact"}``.
+    - ``evader``: ``"agent"`` (the evader is agent ``evader_0``; the default when
+      the scenario gives it a goal, as the duel does, or makes it controlled) or
+      ``"scripted"`` (it flies the scenario's behaviour; a controlled evader then
+      flies its goal-seeking guide). An agent needs a goal.
+    - ``evader_action``, ``evader_max_correction``: the meaning of ``evader_0``'s
+      action, as ``action`` and ``max_correction`` on its goal-seeking guide
+      (default: the pursuers').
+    - ``evader_reward``: ``"default"`` (the two-sided game's shaping with the
+      predicted payoff, as ``skfacl train --side evader`` pays it) or a dict, e.g.
+      ``{"scale": 0.05, "goal_weight": 1.0, "failure": 1000.0}``.
     - ``render_mode``: ``None`` or ``"rgb_array"``; ``render_size=(width, height)``.
     """
     return PursuitParallelEnv(preset=preset, render_mode=render_mode, **options)

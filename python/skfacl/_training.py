@@ -21,7 +21,8 @@ class Policy:
     observation), and the result is turned into the normalised actions of an
     environment made with the same ``action`` and ``max_correction``:
 
-    - a PettingZoo observation dict ``{agent: obs}`` gives ``{agent: array([a])}``;
+    - a PettingZoo observation dict ``{agent: obs}`` gives ``{agent: array([a])}``
+      for the pursuers (an ``evader_0`` entry is ignored: its action is yours);
     - a Gymnasium observation ``(12 * num_pursuers,)`` gives ``(num_pursuers,)``;
     - a batch ``(num_envs, 12 * num_pursuers)`` gives ``(num_envs, num_pursuers)``.
 

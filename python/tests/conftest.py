@@ -1,4 +1,4 @@
-"""Shared fixtures: the command-line binary and a scenario with random starts."""
+"""Shared fixtures: the command-line binary and scenarios with random starts."""
 
 from __future__ import annotations
 
@@ -42,6 +42,50 @@ position = [3200.0, 2500.0]
 heading = 3.0
 speed = 45.0
 """
+
+
+# The duel (the two-sided game) with start noise: the evader has a goal, the
+# scripted evader seeks it, and seeds matter.
+NOISY_DUEL = """\
+dt = 1.0
+horizon = 200.0
+capture_distance = 10.0
+capture_check = "sampled"
+start_noise = { position = 100.0, heading = 0.05 }
+
+[goal]
+position = [7251.299373685158, 1479.2316740361834]
+radius = 100.0
+
+[delta_v]
+reading = "actuation"
+fraction = 0.3
+
+[evader]
+position = [-500.0, -500.0]
+heading = 0.25
+speed = 50.0
+
+[evader.behaviour]
+kind = "goal_seeking"
+
+[[pursuers]]
+position = [2500.0, -1500.0]
+heading = 0.0
+speed = 45.0
+
+[[pursuers]]
+position = [3200.0, 2500.0]
+heading = 3.0
+speed = 45.0
+"""
+
+
+@pytest.fixture
+def noisy_duel(tmp_path):
+    path = tmp_path / "noisy_duel.toml"
+    path.write_text(NOISY_DUEL)
+    return path
 
 
 @pytest.fixture

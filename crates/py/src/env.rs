@@ -259,7 +259,7 @@ pub fn observation_bounds(scenario: &Scenario) -> Result<([f64; OBS_DIM], [f64; 
 
 /// Lower and upper bounds of a controlled evader's observation vector
 /// ([`evader_observation_fields`]) for a scenario with a goal, as
-/// [`observation_bounds`] for a pursuer's (the goal's values are constants).
+/// [`observation_bounds`] for a pursuer's.
 ///
 /// # Errors
 /// [`Error::Option`] naming `evader` for a scenario without a goal.
@@ -274,8 +274,11 @@ pub fn evader_observation_bounds(scenario: &Scenario) -> Result<(Vec<f64>, Vec<f
     let reach = high[0];
     let far = core::f64::consts::SQRT_2 * (reach + g.x.abs().max(g.y.abs())) * 1.01 + 1.0;
     let (speed, time, dt) = (high[7], high[10], high[11]);
-    let mut lo = vec![-reach, -reach, -PI, 0.0, g.x, g.y, goal.radius, 0.0, -PI];
-    let mut hi = vec![reach, reach, PI, speed, g.x, g.y, goal.radius, far, PI];
+    // The goal's values are constants; their bounds are intervals around them (a
+    // box with a zero-width side puzzles some checkers).
+    let at = reach.max((g.x.abs().max(g.y.abs()) + 1.0) * 1.01);
+    let mut lo = vec![-reach, -reach, -PI, 0.0, -at, -at, 0.0, 0.0, -PI];
+    let mut hi = vec![reach, reach, PI, speed, at, at, goal.radius, far, PI];
     for _ in &scenario.pursuers {
         lo.extend([-reach, -reach, -PI, 0.0, 0.0]);
         hi.extend([reach, reach, PI, speed, high[6]]);
