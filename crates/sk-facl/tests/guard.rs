@@ -106,7 +106,7 @@ fn the_guard_leaves_training_alone_and_deploys_no_worse_than_the_guide() {
     assert_eq!(decision.checks.len(), 5);
     let planned = guard.planned_episodes(500);
     let extra = decision.validation_episodes - planned;
-    assert!(extra <= 3 * 4 && extra % 4 == 0, "{extra}");
+    assert!(extra <= 3 * 4 && extra.is_multiple_of(4), "{extra}");
 }
 
 #[test]
