@@ -44,41 +44,19 @@ speed = 45.0
 """
 
 
-# The duel (the two-sided game) with start noise: the evader has a goal, the
-# scripted evader seeks it, and seeds matter.
-NOISY_DUEL = """\
-dt = 1.0
-horizon = 200.0
-capture_distance = 10.0
-capture_check = "sampled"
-start_noise = { position = 100.0, heading = 0.05 }
-
+# The duel (the two-sided game: Case 2's start, a goal for the evader, capture
+# distance 10) with start noise: the scripted evader seeks the goal, and seeds
+# matter.
+NOISY_DUEL = (
+    NOISY_SCENARIO.replace("capture_distance = 60.0", "capture_distance = 10.0")
+    .replace("{ position = 300.0, heading = 0.3 }", "{ position = 100.0, heading = 0.05 }")
+    .replace('kind = "straight"', 'kind = "goal_seeking"')
+    + """
 [goal]
 position = [7251.299373685158, 1479.2316740361834]
 radius = 100.0
-
-[delta_v]
-reading = "actuation"
-fraction = 0.3
-
-[evader]
-position = [-500.0, -500.0]
-heading = 0.25
-speed = 50.0
-
-[evader.behaviour]
-kind = "goal_seeking"
-
-[[pursuers]]
-position = [2500.0, -1500.0]
-heading = 0.0
-speed = 45.0
-
-[[pursuers]]
-position = [3200.0, 2500.0]
-heading = 3.0
-speed = 45.0
 """
+)
 
 
 @pytest.fixture

@@ -184,29 +184,6 @@ impl EvaderOptions {
     }
 }
 
-/// `default` (the evader's reward of the two-sided game, as `skfacl train --side
-/// evader` pays it) or an [`EvaderRewardParams`] as JSON, checked.
-///
-/// # Errors
-/// [`Error::Option`] naming `evader_reward`.
-pub fn evader_reward(text: Option<&str>) -> Result<EvaderRewardParams, Error> {
-    let params = match text.unwrap_or("default") {
-        "default" => sk_facl::EvaderLearningConfig::evader_default().reward,
-        json if json.trim_start().starts_with('{') => serde_json::from_str(json)
-            .map_err(|e| Error::option("evader_reward", format!("not an evader reward: {e}")))?,
-        other => {
-            return Err(Error::option(
-                "evader_reward",
-                format!("unknown evader reward {other:?}; use \"default\" or a dict"),
-            ));
-        }
-    };
-    params
-        .check()
-        .map_err(|e| Error::option("evader_reward", e.to_string()))?;
-    Ok(params)
-}
-
 /// A guide law by its command-line name.
 ///
 /// # Errors
@@ -301,18 +278,15 @@ impl MethodOptions {
 /// # Errors
 /// [`Error::Option`] naming `option` and the field.
 pub fn learning_config(option: &str, text: Option<&str>) -> Result<LearningConfig, Error> {
-    let config = match text.unwrap_or("default") {
-        "default" => LearningConfig::project_default(),
-        "paper" => LearningConfig::paper(),
-        json if json.trim_start().starts_with('{') => serde_json::from_str(json)
-            .map_err(|e| Error::option(option, format!("not a learning configuration: {e}")))?,
-        other => {
-            return Err(Error::option(
-                option,
-                format!("unknown configuration {other:?}; use \"default\", \"paper\" or a dict"),
-            ));
-        }
-    };
+    let config = named_or_json(
+        option,
+        text,
+        &[
+            ("default", LearningConfig::project_default()),
+            ("paper", LearningConfig::paper()),
+        ],
+        ("configuration", "a learning configuration"),
+    )?;
     config
         .check()
         .map_err(|e| Error::option(option, e.to_string()))?;
@@ -325,22 +299,68 @@ pub fn learning_config(option: &str, text: Option<&str>) -> Result<LearningConfi
 /// # Errors
 /// [`Error::Option`] naming `reward`.
 pub fn reward(text: Option<&str>) -> Result<RewardParams, Error> {
-    let params = match text.unwrap_or("default") {
-        "default" => LearningConfig::project_default().reward,
-        "paper" => LearningConfig::paper().reward,
-        json if json.trim_start().starts_with('{') => serde_json::from_str(json)
-            .map_err(|e| Error::option("reward", format!("not a reward: {e}")))?,
-        other => {
-            return Err(Error::option(
-                "reward",
-                format!("unknown reward {other:?}; use \"default\", \"paper\" or a dict"),
-            ));
-        }
-    };
+    let params = named_or_json(
+        "reward",
+        text,
+        &[
+            ("default", LearningConfig::project_default().reward),
+            ("paper", LearningConfig::paper().reward),
+        ],
+        ("reward", "a reward"),
+    )?;
     params
         .check()
         .map_err(|e| Error::option("reward", e.to_string()))?;
     Ok(params)
+}
+
+/// `default` (the evader's reward of the two-sided game, as `skfacl train --side
+/// evader` pays it) or an [`EvaderRewardParams`] as JSON, checked.
+///
+/// # Errors
+/// [`Error::Option`] naming `evader_reward`.
+pub fn evader_reward(text: Option<&str>) -> Result<EvaderRewardParams, Error> {
+    let params = named_or_json(
+        "evader_reward",
+        text,
+        &[(
+            "default",
+            sk_facl::EvaderLearningConfig::evader_default().reward,
+        )],
+        ("evader reward", "an evader reward"),
+    )?;
+    params
+        .check()
+        .map_err(|e| Error::option("evader_reward", e.to_string()))?;
+    Ok(params)
+}
+
+/// The value `text` names in `named` (the first one without `text`), or `text` as
+/// JSON (unknown fields are errors); `what` is the noun of the messages, bare and
+/// with its article.
+fn named_or_json<T: Clone + serde::de::DeserializeOwned>(
+    option: &str,
+    text: Option<&str>,
+    named: &[(&str, T)],
+    what: (&str, &str),
+) -> Result<T, Error> {
+    let text = text.unwrap_or(named[0].0);
+    if let Some((_, value)) = named.iter().find(|(name, _)| *name == text) {
+        return Ok(value.clone());
+    }
+    if text.trim_start().starts_with('{') {
+        return serde_json::from_str(text)
+            .map_err(|e| Error::option(option, format!("not {}: {e}", what.1)));
+    }
+    let names: Vec<String> = named.iter().map(|(name, _)| format!("{name:?}")).collect();
+    Err(Error::option(
+        option,
+        format!(
+            "unknown {} {text:?}; use {} or a dict",
+            what.0,
+            names.join(", ")
+        ),
+    ))
 }
 
 #[cfg(test)]
