@@ -70,6 +70,9 @@ pub fn evader_observation_fields(pursuers: usize) -> Vec<String> {
     fields
 }
 
+/// Index of `goal_distance` in the evader's observation.
+const EVADER_GOAL_DISTANCE: usize = 7;
+
 /// The values of each pursuer in the evader's observation.
 const PURSUER_FIELDS: [&str; 5] = ["x", "y", "heading", "speed", "distance"];
 
@@ -523,6 +526,13 @@ impl AgentEnv {
         self.evader
             .as_ref()
             .map(|e| (e.low.as_slice(), e.high.as_slice()))
+    }
+
+    /// The evader's distance to its goal's centre, when it is an agent.
+    pub fn evader_goal_distance(&self) -> Option<f64> {
+        self.evader
+            .as_ref()
+            .map(|e| e.observation[EVADER_GOAL_DISTANCE])
     }
 
     /// The evader's reward for the last step (0 after a reset), when it is an agent.
@@ -1040,6 +1050,9 @@ mod tests {
         let fields = evader_observation_fields(2);
         assert_eq!(fields.len(), evader_obs_dim(2));
         assert_eq!(fields[9], "pursuer_0_x");
+        assert_eq!(fields[EVADER_GOAL_DISTANCE], "goal_distance");
+        // 160 s at 50 ahead on the start course, up to rounding.
+        assert!((e.evader_goal_distance().unwrap() - 8000.0).abs() < 1e-9);
         assert_eq!(fields[fields.len() - 3], "pursuer_1_distance");
         let (low, high) = e
             .evader_observation_bounds()

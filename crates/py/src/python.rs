@@ -317,14 +317,14 @@ impl PyEnv {
         if let (Some(row), Some(name)) = (self.env.evader_observation(), self.names.last()) {
             let name = name.bind(py);
             observations.set_item(name, PyArray1::from_slice(py, row))?;
-            infos.set_item(name, self.evader_info(py, row)?)?;
+            infos.set_item(name, self.evader_info(py)?)?;
         }
         Ok((observations, infos))
     }
 
     /// The evader's info: the nearest pursuer's distance now, the episode's miss
     /// so far, its capture, arrival and payoff, its distance to the goal.
-    fn evader_info<'py>(&self, py: Python<'py>, row: &[f64]) -> PyResult<Bound<'py, PyDict>> {
+    fn evader_info<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let info = PyDict::new(py);
         let nearest = self
             .env
@@ -342,8 +342,7 @@ impl PyEnv {
             info.set_item("reached_goal_at", m.reached_goal_at)?;
             info.set_item("payoff", m.payoff)?;
         }
-        // `goal_distance`, the eighth value of the evader's observation.
-        info.set_item("goal_distance", row[7])?;
+        info.set_item("goal_distance", self.env.evader_goal_distance())?;
         Ok(info)
     }
 
