@@ -1,4 +1,4 @@
-"""Shared fixtures: the command-line binary and a scenario with random starts."""
+"""Shared fixtures: the command-line binary and scenarios with random starts."""
 
 from __future__ import annotations
 
@@ -42,6 +42,28 @@ position = [3200.0, 2500.0]
 heading = 3.0
 speed = 45.0
 """
+
+
+# The duel (the two-sided game: Case 2's start, a goal for the evader, capture
+# distance 10) with start noise: the scripted evader seeks the goal, and seeds
+# matter.
+NOISY_DUEL = (
+    NOISY_SCENARIO.replace("capture_distance = 60.0", "capture_distance = 10.0")
+    .replace("{ position = 300.0, heading = 0.3 }", "{ position = 100.0, heading = 0.05 }")
+    .replace('kind = "straight"', 'kind = "goal_seeking"')
+    + """
+[goal]
+position = [7251.299373685158, 1479.2316740361834]
+radius = 100.0
+"""
+)
+
+
+@pytest.fixture
+def noisy_duel(tmp_path):
+    path = tmp_path / "noisy_duel.toml"
+    path.write_text(NOISY_DUEL)
+    return path
 
 
 @pytest.fixture
