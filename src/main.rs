@@ -910,11 +910,8 @@ fn run_train(a: &TrainArgs) -> Result<(), Failure> {
         episodes: usize::try_from(a.guard_episodes).unwrap_or(usize::MAX),
         ..GuardParams::default()
     });
-    // The reference, the periodic checks, the one at the end and at most one more
-    // per pursuer for a mixed combination.
-    let validations = guard.map_or(0, |_| {
-        let checks = u128::from(a.episodes / a.guard_every) + 2 + pursuers as u128;
-        product(&[checks, u128::from(a.guard_episodes)])
+    let validations = guard.map_or(0, |g| {
+        g.max_validation_episodes(usize::try_from(a.episodes).unwrap_or(usize::MAX), pursuers)
     });
     let mut work = Work::default();
     work.add(
@@ -975,6 +972,7 @@ fn run_train(a: &TrainArgs) -> Result<(), Failure> {
             report: &report,
             metrics: &metrics,
             evaluations: a.eval_every.is_some(),
+            guard: decision.as_ref(),
         });
         two_sided_cli::add_evader_json(&mut object, &metrics, evader);
         if a.eval_every.is_some() {
@@ -991,14 +989,6 @@ fn run_train(a: &TrainArgs) -> Result<(), Failure> {
                     .collect(),
             );
         }
-        object["guard"] = decision.as_ref().map_or(Value::Null, |d| {
-            json!({
-                "reference": d.reference,
-                "deployed": d.deployed,
-                "deployed_from": d.deployed_from,
-                "validation_episodes": d.validation_episodes,
-            })
-        });
         out(&format!("{object}\n"))
     } else {
         let guard = decision.as_ref().map_or(String::new(), |d| {

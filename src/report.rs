@@ -4,7 +4,7 @@
 //! a result reads the same from either side.
 
 use serde_json::{Value, json};
-use sk_facl::{AnyLearner, Guide, Method, PolicyError, TeamPolicy, TrainReport};
+use sk_facl::{AnyLearner, GuardReport, Guide, Method, PolicyError, TeamPolicy, TrainReport};
 use skfacl_pursuit_game::EpisodeMetrics;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -86,10 +86,14 @@ pub struct TrainSummary<'a> {
     pub metrics: &'a EpisodeMetrics,
     /// Report the periodic evaluations (`--eval-every` was given).
     pub evaluations: bool,
+    /// What the guard decided, for a guarded run (`null` in the JSON otherwise).
+    pub guard: Option<&'a GuardReport<AnyLearner>>,
 }
 
 /// The object of `skfacl train --json`: [`simulate_json`]'s fields plus episodes,
-/// training steps and seed, and the periodic evaluations when asked for.
+/// training steps and seed, the guard's decision (`reference`, `deployed`,
+/// `deployed_from`, `validation_episodes`; `null` for an unguarded run), and the
+/// periodic evaluations when asked for.
 pub fn train_json(summary: &TrainSummary<'_>) -> Value {
     let mut object = json!({
         "scenario": summary.scenario,
@@ -99,6 +103,12 @@ pub fn train_json(summary: &TrainSummary<'_>) -> Value {
         "steps": summary.report.steps,
         "seed": summary.seed,
         "pursuers": pursuers_json(summary.metrics),
+        "guard": summary.guard.map_or(Value::Null, |d| json!({
+            "reference": d.reference,
+            "deployed": d.deployed,
+            "deployed_from": d.deployed_from,
+            "validation_episodes": d.validation_episodes,
+        })),
     });
     if summary.evaluations {
         object["evaluations"] = Value::Array(

@@ -146,6 +146,9 @@ def train(
     guide: str | None = None,
     facl_base: str | None = None,
     eval_every: int | None = None,
+    guard: bool = True,
+    guard_every: int = 2000,
+    guard_episodes: int = 100,
     progress=None,
     **options,
 ) -> TrainResult:
@@ -160,6 +163,11 @@ def train(
     - ``config``: ``"default"`` (the project's), ``"paper"``, or a dict of the
       learning configuration (as in a ``skfacl tune`` result).
     - ``eval_every``: a greedy evaluation every this many episodes.
+    - ``guard`` (default ``True``, as ``skfacl train``): validate the policy every
+      ``guard_every`` episodes on ``guard_episodes`` greedy episodes and deploy, per
+      pursuer, the last one no worse than the untrained policy (for SK-FACL: the
+      guide alone); ``summary["guard"]`` says what was deployed. ``guard=False`` is
+      ``--no-guard``: the policy as trained.
     - ``progress``: called as ``progress(done, total)`` every 100 episodes.
 
     The training runs in Rust without the interpreter lock; it cannot be
@@ -169,6 +177,10 @@ def train(
     seed = integer("seed", seed)
     if eval_every is not None:
         eval_every = integer("eval_every", eval_every, minimum=1)
+    if not isinstance(guard, bool):
+        raise TypeError(f"guard: expected True or False, got {type(guard).__name__}")
+    guard_every = integer("guard_every", guard_every, minimum=1)
+    guard_episodes = integer("guard_episodes", guard_episodes, minimum=1, limit=100_001)
     if progress is not None and not callable(progress):
         raise TypeError(f"progress: expected a callable, got {type(progress).__name__}")
     native = _skfacl.train(
@@ -181,6 +193,9 @@ def train(
         guide=guide,
         facl_base=facl_base,
         eval_every=eval_every,
+        guard=guard,
+        guard_every=guard_every,
+        guard_episodes=guard_episodes,
         **options,
     )
     return TrainResult(native)

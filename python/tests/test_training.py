@@ -27,6 +27,17 @@ RUNS = [
         ["--preset", "case1", "--method", "facl", "--facl-base", "abs", "--config", "paper",
          "--episodes", "25", "--seed", "1", "--dv", "0.2", "--dt", "0.5"],
     ),
+    (
+        {"preset": "case2", "method": "sk-facl", "episodes": 40, "seed": 2,
+         "guard_every": 10, "guard_episodes": 3},
+        ["--preset", "case2", "--method", "sk-facl", "--episodes", "40", "--seed", "2",
+         "--guard-every", "10", "--guard-episodes", "3"],
+    ),
+    (
+        {"preset": "case2", "method": "facl-los", "episodes": 30, "seed": 4, "guard": False},
+        ["--preset", "case2", "--method", "facl", "--facl-base", "los", "--episodes", "30",
+         "--seed", "4", "--no-guard"],
+    ),
 ]
 
 
@@ -45,6 +56,12 @@ def test_training_is_the_command_lines_bit_for_bit(cli, tmp_path, keywords, flag
     saved, curve = tmp_path / "cli.json", tmp_path / "curve.csv"
     expected = cli.json("train", *flags, "--quiet", "--save", str(saved), "--curve", str(curve))
     assert result.summary == expected
+    if keywords.get("guard", True):
+        guard = result.summary["guard"]
+        assert len(guard["deployed_from"]) == 2
+        assert guard["validation_episodes"] >= keywords.get("guard_episodes", 100) * 2
+    else:
+        assert result.summary["guard"] is None
     minimum, exact = read_curve(curve, 2)
     assert np.array_equal(result.min_distance, minimum)
     assert np.array_equal(result.min_distance_exact, exact)
@@ -160,6 +177,9 @@ def test_the_learning_curve_and_progress():
         ({"dt": 0.0}, ValueError, "dt"),
         ({"colour": 1}, TypeError, "colour"),
         ({"progress": 3}, TypeError, "progress"),
+        ({"guard": "yes"}, TypeError, "guard"),
+        ({"guard_every": 0}, ValueError, "guard_every"),
+        ({"guard_episodes": 10**6}, ValueError, "guard_episodes"),
     ],
 )
 def test_bad_training_options_name_the_option(keywords, kind, name):

@@ -19,6 +19,7 @@ use numpy::{PyArray1, PyArray2, PyArray3, PyArrayMethods, PyReadonlyArrayDyn};
 use pyo3::exceptions::{PyRuntimeError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyFloat, PyInt, PyString};
+use sk_facl::GuardParams;
 use skfacl_pursuit_game::PRESETS;
 use std::path::PathBuf;
 
@@ -868,6 +869,13 @@ fn train(
         config: opts.take_text_or_dict("config")?,
     };
     let eval_every = opts.take("eval_every")?;
+    // `skfacl train`'s guard and its defaults, unless `guard=False`.
+    let guarded = opts.take::<bool>("guard")?.unwrap_or(true);
+    let defaults = GuardParams::default();
+    let every = opts.take::<usize>("guard_every")?.unwrap_or(defaults.every);
+    let guard_episodes = opts
+        .take::<usize>("guard_episodes")?
+        .unwrap_or(defaults.episodes);
     opts.finish()?;
     let train_options = TrainOptions {
         scenario,
@@ -875,6 +883,11 @@ fn train(
         episodes,
         seed,
         eval_every,
+        guard: guarded.then_some(GuardParams {
+            every,
+            episodes: guard_episodes,
+            ..defaults
+        }),
     };
     let mut callback_error = None;
     let run = py.detach(|| {

@@ -7,8 +7,8 @@ use crate::options::{MethodOptions, NamedScenario, ScenarioOptions};
 use crate::policy::PolicyActor;
 use serde_json::Value;
 use sk_facl::{
-    Agent, Guide, LearningConfig, Method, Mode, TeamPolicy, TrainConfig, TrainReport,
-    evaluate_with_trajectory, train,
+    Agent, AnyLearner, GuardParams, GuardReport, Guide, LearningConfig, Method, Mode, TeamPolicy,
+    TrainConfig, TrainReport, evaluate_with_trajectory, train, train_guarded,
 };
 use skfacl::report::{TrainSummary, simulate_json, team_rules, train_json};
 use skfacl_pursuit_game::{EpisodeMetrics, PursuitGame};
@@ -31,6 +31,9 @@ pub struct TrainOptions {
     pub seed: u64,
     /// Greedy evaluation every this many episodes (and before training).
     pub eval_every: Option<u64>,
+    /// Train with this guard (`skfacl train`'s default: [`GuardParams::default`];
+    /// `None` is `--no-guard`). Ignored for a method that learns nothing.
+    pub guard: Option<GuardParams>,
 }
 
 /// A finished training run.
@@ -54,8 +57,10 @@ pub struct TrainRun {
     pub report: TrainReport,
     /// The greedy evaluation after training (`skfacl train --json`'s `pursuers`).
     pub metrics: EpisodeMetrics,
-    /// The trained agent.
+    /// The trained agent, with the guard's choice deployed.
     pub agent: Agent,
+    /// What the guard decided, for a guarded run.
+    pub guard: Option<GuardReport<AnyLearner>>,
 }
 
 /// Trains as `skfacl train` does with the same options: the same seed gives the
@@ -81,12 +86,30 @@ pub fn train_run(
             "evaluate every 1 or more episodes",
         ));
     }
+    let guard = options.guard.filter(|_| method.learns());
+    if let Some(g) = &guard {
+        g.check().map_err(|e| match e {
+            sk_facl::Error::InvalidParameter {
+                field,
+                value,
+                reason,
+            } => Error::option(field.replace('.', "_"), format!("{value}: {reason}")),
+            other => Error::option("guard", other.to_string()),
+        })?;
+    }
+    let pursuers = scenario.scenario.pursuers.len();
     let steps = scenario.scenario.num_steps() as f64;
     let episodes = options.episodes as f64;
     let evaluations = options
         .eval_every
         .map_or(0.0, |k| (options.episodes / k) as f64 + 1.0);
-    let total = (episodes + evaluations + 1.0) * steps;
+    let validations = guard.map_or(0.0, |g| {
+        g.max_validation_episodes(
+            usize::try_from(options.episodes).unwrap_or(usize::MAX),
+            pursuers,
+        ) as f64
+    });
+    let total = (episodes + evaluations + validations + 1.0) * steps;
     if total > MAX_TOTAL_STEPS {
         return Err(Error::option(
             "episodes",
@@ -104,7 +127,6 @@ pub fn train_run(
         .eval_every
         .map(|k| to_usize("eval_every", k))
         .transpose()?;
-    let pursuers = scenario.scenario.pursuers.len();
     let mut game = PursuitGame::new(scenario.scenario.clone())?;
     let mut agent = config.build(method, guide, pursuers, options.seed)?;
     let train_config = TrainConfig {
@@ -113,9 +135,14 @@ pub fn train_run(
         eval_every,
         eval_seed: options.seed,
     };
-    let report = train(&mut agent, &mut game, &train_config, |p| {
-        progress(p.done, p.total);
-    })?;
+    let show = |p: sk_facl::Progress| progress(p.done, p.total);
+    let (report, guard) = match &guard {
+        Some(g) => {
+            let (report, decision) = train_guarded(&mut agent, &mut game, &train_config, g, show)?;
+            (report, Some(decision))
+        }
+        None => (train(&mut agent, &mut game, &train_config, show)?, None),
+    };
     let (metrics, _) = evaluate_with_trajectory(&mut agent, &mut game, options.seed, Mode::Greedy)?;
     Ok(TrainRun {
         scenario,
@@ -128,6 +155,7 @@ pub fn train_run(
         report,
         metrics,
         agent,
+        guard,
     })
 }
 
@@ -143,6 +171,7 @@ impl TrainRun {
             report: &self.report,
             metrics: &self.metrics,
             evaluations: self.eval_every.is_some(),
+            guard: self.guard.as_ref(),
         })
     }
 
@@ -313,5 +342,52 @@ mod tests {
         let mut o = options("sk-facl", 5);
         o.eval_every = Some(0);
         assert_eq!(name(o), "eval_every");
+        let mut o = options("sk-facl", 5);
+        o.guard = Some(GuardParams {
+            every: 0,
+            ..GuardParams::default()
+        });
+        assert_eq!(name(o), "guard_every");
+    }
+
+    #[test]
+    fn a_guarded_run_reports_and_deploys_the_guards_choice() {
+        let mut o = options("sk-facl", 12);
+        o.guard = Some(GuardParams {
+            every: 4,
+            episodes: 2,
+            ..GuardParams::default()
+        });
+        let run = train_run(&o, |_, _| {}).unwrap();
+        let decision = run.guard.as_ref().unwrap();
+        let summary = run.summary();
+        assert_eq!(
+            summary["guard"]["validation_episodes"],
+            decision.validation_episodes
+        );
+        // Training is the unguarded run's; what is deployed is the guard's choice.
+        let plain = train_run(&options("sk-facl", 12), |_, _| {}).unwrap();
+        assert_eq!(plain.report, run.report);
+        assert!(plain.summary()["guard"].is_null());
+        // Per pursuer the deployed policy is the trained one (from the last episode)
+        // or the untrained one (from episode 0); checks at 4 and 8 may give others.
+        let deployed = run.policy().unwrap();
+        let trained = plain.policy().unwrap();
+        let start = TeamPolicy::of(
+            &run.config
+                .build(run.method, run.guide, 2, run.seed)
+                .unwrap(),
+            run.method,
+            run.config,
+        )
+        .unwrap();
+        for (i, &from) in decision.deployed_from.iter().enumerate() {
+            let expected = match from {
+                12 => &trained.pursuers[i],
+                0 => &start.pursuers[i],
+                _ => continue,
+            };
+            assert_eq!(&deployed.pursuers[i], expected, "pursuer {i}");
+        }
     }
 }

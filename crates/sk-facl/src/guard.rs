@@ -85,6 +85,25 @@ impl GuardParams {
         let checks = 1 + episodes / every + usize::from(!episodes.is_multiple_of(every));
         checks * self.episodes
     }
+
+    /// At most this many validation episodes in a guarded run of `episodes` training
+    /// episodes with `agents` learning agents: the planned checks
+    /// ([`GuardParams::planned_episodes`]) and the final choice of a combination. For
+    /// limits on the work a run may ask for; [`GuardReport::validation_episodes`] gives
+    /// the exact count of a run.
+    pub fn max_validation_episodes(&self, episodes: usize, agents: usize) -> u128 {
+        let every = self.every.max(1) as u128;
+        let episodes = episodes as u128;
+        let checks = 2 + episodes / every;
+        let combinations = if agents <= EXHAUSTIVE_AGENTS {
+            1u128 << agents
+        } else {
+            agents as u128 + 1
+        };
+        checks
+            .saturating_add(combinations)
+            .saturating_mul(self.episodes as u128)
+    }
 }
 
 /// One validation during a guarded training run.

@@ -107,6 +107,7 @@ fn the_guard_leaves_training_alone_and_deploys_no_worse_than_the_guide() {
     let planned = guard.planned_episodes(500);
     let extra = decision.validation_episodes - planned;
     assert!(extra <= 3 * 4 && extra.is_multiple_of(4), "{extra}");
+    assert!(decision.validation_episodes as u128 <= guard.max_validation_episodes(500, 2));
 }
 
 #[test]
