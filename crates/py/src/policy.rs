@@ -4,47 +4,35 @@
 use crate::env::{ActionMode, OBS_DIM};
 use crate::error::Error;
 use crate::options::NamedScenario;
-use rand::SeedableRng;
-use rand_chacha::ChaCha8Rng;
 use serde_json::Value;
-use sk_facl::{
-    AnyLearner, FeatureMap, Features, Guide, Method, Mode, Replan, TeamPolicy, engagement,
-    evaluate_with_trajectory,
-};
-use skfacl_apollonius::GuideLaw;
-use skfacl_facl::Learner;
-use skfacl_pursuit_game::{
-    AgentState, Observation, Point2, PursuerObservation, PursuitGame, wrap_angle,
-};
+use sk_facl::{Agent, Method, Mode, TeamPolicy, evaluate_with_trajectory};
+use skfacl_pursuit_game::{AgentState, Observation, Point2, PursuerObservation, PursuitGame};
 use std::path::{Path, PathBuf};
 
-/// One pursuer's memory in one environment of a batch.
+/// The trained agent of one row of a batch, and whether it has begun an episode.
 #[derive(Debug, Clone)]
-struct Slot {
-    features: Features,
-    state: Vec<f64>,
-    guide_heading: f64,
+struct Row {
+    agent: Agent,
+    started: bool,
 }
 
 /// A saved team policy (`skfacl train --save`) that maps observation vectors to
 /// headings and actions.
 ///
-/// Each pursuer steers as the trained agent does in greedy evaluation: the guide
-/// law's heading (replanned as configured) plus its learner's greedy correction,
-/// from the paper's features of the observation. The features remember the
-/// previous step's angle, so the actor keeps one memory per pursuer and per row of
-/// a batch; an observation at time 0 starts a new episode for its row.
+/// Each row of a batch is played by its own copy of the trained agent, stepped in
+/// greedy mode as evaluation steps it (`SkFacl::begin_episode`, then
+/// `SkFacl::after_step` for every later observation): the guide law's heading
+/// (replanned as configured) plus its learner's greedy correction, from the
+/// paper's features of the observation. The features remember the previous step's
+/// angle, so each row keeps its memory; an observation at time 0, or the first one a
+/// row sees, starts a new episode for that row.
 #[derive(Debug, Clone)]
 pub struct PolicyActor {
     policy: TeamPolicy,
     path: PathBuf,
-    guide: Guide,
-    replan: Replan,
-    learners: Vec<AnyLearner>,
-    template: Features,
-    slots: Vec<Slot>,
+    agent: Agent,
+    rows: Vec<Row>,
     scratch: Observation,
-    rng: ChaCha8Rng,
 }
 
 impl PolicyActor {
@@ -63,16 +51,10 @@ impl PolicyActor {
     /// [`Error::Option`] naming `path` for learners that do not fit the paper's grid.
     pub fn new(policy: TeamPolicy, path: &Path) -> Result<Self, Error> {
         let n = policy.pursuers.len();
-        let template = policy
-            .config
-            .features
-            .check()
-            .map_err(|e| Error::option("path", e.to_string()))?;
         let agent = policy
             .clone()
             .into_agent(n, 0, path)
             .map_err(|e| Error::option("path", e.to_string()))?;
-        let learners = (0..n).filter_map(|i| agent.learner(i).cloned()).collect();
         let zero = Point2::origin();
         let pursuer = PursuerObservation {
             position: zero,
@@ -83,13 +65,10 @@ impl PolicyActor {
             distance: 0.0,
         };
         Ok(Self {
-            guide: *agent.guide(),
-            replan: policy.config.replan,
             policy,
             path: path.to_owned(),
-            learners,
-            template,
-            slots: Vec::new(),
+            agent,
+            rows: Vec::new(),
             scratch: Observation {
                 step: 0,
                 time: 0.0,
@@ -104,7 +83,6 @@ impl PolicyActor {
                 evader_controlled: false,
                 goal_reached: false,
             },
-            rng: ChaCha8Rng::seed_from_u64(0),
         })
     }
 
@@ -120,12 +98,12 @@ impl PolicyActor {
 
     /// Number of pursuers it steers.
     pub fn num_pursuers(&self) -> usize {
-        self.learners.len()
+        self.agent.num_pursuers()
     }
 
     /// Forgets every row's memory (the next observations start episodes).
     pub fn reset(&mut self) {
-        self.slots.clear();
+        self.rows.clear();
     }
 
     /// The headings of every pursuer of every row of `obs` (`rows x num_pursuers x
@@ -147,55 +125,25 @@ impl PolicyActor {
             ));
         }
         let rows = obs.len() / row_len;
-        if self.slots.len() != rows * n {
-            let slot = Slot {
-                features: self.template,
-                state: vec![0.0; self.template.dim()],
-                guide_heading: 0.0,
+        if self.rows.len() != rows {
+            let row = Row {
+                agent: self.agent.clone(),
+                started: false,
             };
-            self.slots = vec![slot; rows * n];
+            self.rows = vec![row; rows];
         }
         out.clear();
-        for (b, row) in obs.chunks_exact(row_len).enumerate() {
-            self.fill_scratch(row);
-            let obs = &self.scratch;
-            let start = obs.time == 0.0;
-            let step = if obs.dt > 0.0 {
-                (obs.time / obs.dt).round() as usize
+        for (row, values) in self.rows.iter_mut().zip(obs.chunks_exact(row_len)) {
+            fill_observation(&mut self.scratch, values);
+            if !row.started || self.scratch.time == 0.0 {
+                row.agent.begin_episode(&self.scratch, 0, Mode::Greedy)
             } else {
-                0
-            };
-            let due = match self.replan {
-                Replan::EveryStep => true,
-                Replan::Every(k) => step.is_multiple_of(k.max(1)),
-                Replan::OncePerEpisode => step == 0,
-            };
-            for (i, learner) in self.learners.iter_mut().enumerate() {
-                let slot = &mut self.slots[b * n + i];
-                let mut line_of_sight = None;
-                if due || start {
-                    let (heading, los) = self
-                        .guide
-                        .heading_and_line_of_sight(&engagement(obs, i))
-                        .map_err(|source| {
-                            Error::engine(sk_facl::Error::Guide { agent: i, source })
-                        })?;
-                    slot.guide_heading = heading;
-                    line_of_sight = los;
-                }
-                if start {
-                    slot.features.reset(obs, i);
-                }
-                slot.features
-                    .features_with_line_of_sight(obs, i, line_of_sight, &mut slot.state);
-                let action = learner.act(&slot.state, &mut self.rng).map_err(|e| {
-                    Error::engine(sk_facl::Error::Learner {
-                        agent: i,
-                        source: sk_facl::LearnerError::new(e),
-                    })
-                })?;
-                out.push(wrap_angle(slot.guide_heading + action.greedy));
+                row.agent
+                    .after_step(&self.scratch, false, false, Mode::Greedy)
             }
+            .map_err(Error::engine)?;
+            row.started = true;
+            out.extend_from_slice(row.agent.headings());
         }
         Ok(())
     }
@@ -240,27 +188,28 @@ impl PolicyActor {
             &metrics,
         ))
     }
+}
 
-    fn fill_scratch(&mut self, row: &[f64]) {
-        let o = &mut self.scratch;
-        let first = &row[..OBS_DIM];
-        o.time = first[10];
-        o.dt = first[11];
-        o.step = if o.dt > 0.0 {
-            (o.time / o.dt).round() as usize
-        } else {
-            0
-        };
-        o.evader.position = Point2::new(first[3], first[4]);
-        o.evader.heading = first[5];
-        o.evader.speed = first[8];
-        for (p, f) in o.pursuers.iter_mut().zip(row.chunks_exact(OBS_DIM)) {
-            p.position = Point2::new(f[0], f[1]);
-            p.heading = f[2];
-            p.distance = f[6];
-            p.true_speed = f[7];
-            p.believed_speed = f[7];
-            p.believed_evader_speed = f[8];
-        }
+/// The observation of one row of values (`num_pursuers x OBS_DIM`) into `o`: what
+/// the trained agent reads of it.
+fn fill_observation(o: &mut Observation, row: &[f64]) {
+    let first = &row[..OBS_DIM];
+    o.time = first[10];
+    o.dt = first[11];
+    o.step = if o.dt > 0.0 {
+        (o.time / o.dt).round() as usize
+    } else {
+        0
+    };
+    o.evader.position = Point2::new(first[3], first[4]);
+    o.evader.heading = first[5];
+    o.evader.speed = first[8];
+    for (p, f) in o.pursuers.iter_mut().zip(row.chunks_exact(OBS_DIM)) {
+        p.position = Point2::new(f[0], f[1]);
+        p.heading = f[2];
+        p.distance = f[6];
+        p.true_speed = f[7];
+        p.believed_speed = f[7];
+        p.believed_evader_speed = f[8];
     }
 }
