@@ -27,7 +27,8 @@ class Policy:
     - a batch ``(num_envs, 12 * num_pursuers)`` gives ``(num_envs, num_pursuers)``.
 
     The features remember the previous step, so the policy keeps one memory per
-    row; an observation at time 0 starts a new episode for its row. ``headings``
+    row; an observation at time 0 (or the first a row sees, or the first after
+    ``reset()``) starts a new episode for its row. ``headings``
     gives the headings (rad) themselves, which ``step_headings`` of the native
     environment flies exactly.
     """
