@@ -10,7 +10,8 @@
 use crate::Error;
 use crate::run::{RunSpec, config_for, misses};
 use crate::sweep::{
-    Job, JobKey, Sweep, UnknownKey, at_least_one, key_as_id, method_name, strip_one, write_files,
+    Job, JobKey, Sweep, UnknownKey, at_least_one, canonical, key_as_id, method_name, strip_one,
+    write_files,
 };
 use serde::{Deserialize, Serialize};
 use sk_facl::{FaclBase, LearningConfig, Method, TrainConfig};
@@ -214,12 +215,7 @@ impl std::str::FromStr for ClaimsKey {
                 _ => None,
             }
         };
-        parse()
-            .filter(|k| k.to_string() == id)
-            .ok_or_else(|| UnknownKey {
-                id: id.to_owned(),
-                sweep: "claims",
-            })
+        canonical(id, "claims", parse())
     }
 }
 

@@ -18,7 +18,7 @@ use crate::plot::{
 use crate::reference::{Measured, PAPER_VALUES, PaperValue};
 use crate::run::RunSpec;
 use crate::sweep::{
-    Job, JobKey, Sweep, UnknownKey, at_least_one, key_as_id, method_name, strip_one,
+    Job, JobKey, Sweep, UnknownKey, at_least_one, canonical, key_as_id, method_name, strip_one,
 };
 use serde::{Deserialize, Serialize};
 use sk_facl::{FaclBase, LearningConfig, Method};
@@ -331,11 +331,7 @@ impl std::str::FromStr for ReproduceKey {
             }
         };
         // Only the canonical spelling (`dv05`, `s3`): one id per run.
-        key.filter(|k| k.to_string() == id)
-            .ok_or_else(|| UnknownKey {
-                id: id.to_owned(),
-                sweep: "reproduce",
-            })
+        canonical(id, "reproduce", key)
     }
 }
 

@@ -10,7 +10,7 @@
 use crate::Error;
 use crate::run::{RunSpec, misses};
 use crate::sweep::{
-    Job, JobKey, Sweep, UnknownKey, key_as_id, method_name, strip_one, write_files,
+    Job, JobKey, Sweep, UnknownKey, canonical, key_as_id, method_name, strip_one, write_files,
 };
 use serde::{Deserialize, Serialize};
 use sk_facl::{
@@ -166,12 +166,7 @@ impl std::str::FromStr for StudyKey {
                 seed: rest.parse().ok()?,
             })
         };
-        parse()
-            .filter(|k| k.to_string() == id)
-            .ok_or_else(|| UnknownKey {
-                id: id.to_owned(),
-                sweep: "study",
-            })
+        canonical(id, "study", parse())
     }
 }
 

@@ -509,6 +509,21 @@ pub struct UnknownKey {
     pub sweep: &'static str,
 }
 
+/// The key read from `id`, if it writes `id` back exactly: the common end of the
+/// keys' `FromStr`, so that every run has one id (`dv05`, `s3`; not `dv5`, `s03`).
+pub(crate) fn canonical<K: std::fmt::Display>(
+    id: &str,
+    sweep: &'static str,
+    parsed: Option<K>,
+) -> Result<K, UnknownKey> {
+    parsed
+        .filter(|k| k.to_string() == id)
+        .ok_or_else(|| UnknownKey {
+            id: id.to_owned(),
+            sweep,
+        })
+}
+
 /// Serialises a key as its id (`Display`) and reads it back with `FromStr`.
 macro_rules! key_as_id {
     ($key:ty) => {

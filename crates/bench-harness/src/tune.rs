@@ -10,8 +10,8 @@
 use crate::Error;
 use crate::run::{RunSpec, Stage};
 use crate::sweep::{
-    Job, JobKey, Sweep, UnknownKey, at_least_one, key_as_id, method_name, null_as_infinity,
-    strip_one, write_files,
+    Job, JobKey, Sweep, UnknownKey, at_least_one, canonical, key_as_id, method_name,
+    null_as_infinity, strip_one, write_files,
 };
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -163,12 +163,7 @@ impl std::str::FromStr for TuneKey {
                 seed: seed.parse().ok()?,
             })
         };
-        parse()
-            .filter(|k| k.to_string() == id)
-            .ok_or_else(|| UnknownKey {
-                id: id.to_owned(),
-                sweep: "tune",
-            })
+        canonical(id, "tune", parse())
     }
 }
 
@@ -201,12 +196,7 @@ impl std::str::FromStr for AblationKey {
                 seed: seed.parse().ok()?,
             })
         };
-        parse()
-            .filter(|k| k.to_string() == id)
-            .ok_or_else(|| UnknownKey {
-                id: id.to_owned(),
-                sweep: "ablation",
-            })
+        canonical(id, "ablation", parse())
     }
 }
 
