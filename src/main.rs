@@ -16,7 +16,8 @@ use skfacl_bench_harness::atomic::{AtomicWriteError, write_atomic};
 use skfacl_bench_harness::reproduce;
 use skfacl_facl::Facl;
 use skfacl_pursuit_game::{
-    DvReading, EpisodeMetrics, Pose, PursuerMetrics, PursuitGame, Scenario, ValidScenario,
+    DvReading, EpisodeMetrics, Pose, PursuerMetrics, PursuitGame, Scenario, Trajectory,
+    ValidScenario,
 };
 use std::error::Error as StdError;
 use std::fmt::Write as _;
@@ -635,6 +636,14 @@ fn metrics_text(m: &EpisodeMetrics) -> String {
     text
 }
 
+/// Writes `simulate --trajectory`'s CSV of a greedy episode, if it was asked for.
+fn write_trajectory(path: Option<&Path>, trajectory: &Trajectory) -> Result<(), Failure> {
+    match path {
+        Some(path) => write_text("--trajectory", path, &reproduce::trajectory_csv(trajectory)),
+        None => Ok(()),
+    }
+}
+
 /// Writes `text` to `path`, the value of `option`, and reports it on stderr.
 fn write_text(option: &str, path: &Path, text: &str) -> Result<(), Failure> {
     // A pipe, a terminal or a device (`--trajectory /dev/stdout`) is written in
@@ -819,13 +828,7 @@ fn run_simulate(a: &SimulateArgs) -> Result<(), Failure> {
     let (metrics, trajectory) =
         evaluate_with_trajectory(&mut agent, &mut game, a.seed, Mode::Greedy)?;
     let evader = two_sided_cli::behaviour_name(&game.scenario().evader.behaviour);
-    if let Some(path) = &a.trajectory {
-        write_text(
-            "--trajectory",
-            path,
-            &reproduce::trajectory_csv(&trajectory),
-        )?;
-    }
+    write_trajectory(a.trajectory.as_deref(), &trajectory)?;
     if a.json {
         let mut object = simulate_json(&name, method, &guide, &metrics);
         two_sided_cli::add_evader_json(&mut object, &metrics, evader);

@@ -5,7 +5,7 @@ use super::{
     BaseArg, ConfigArg, Failure, Loaded, MethodArg, MethodChoice, ScenarioChoice, SimulateArgs,
     TrainArgs, Work, check_output_file, check_output_folder, curve_bytes, evaluation_bytes,
     evaluations, guide_used, load_scenario, method_label, method_of, metrics_text, out, product,
-    progress_bar, pursuers_json, warn, write_error, write_text, wrote,
+    progress_bar, pursuers_json, warn, write_error, write_text, write_trajectory, wrote,
 };
 use clap::{Args, ValueEnum};
 use serde_json::{Value, json};
@@ -14,7 +14,6 @@ use sk_facl::{
     Method, Mode, SelfPlayConfig, Side, Team, TeamPolicy, TeamsReport, TrainConfig, apollonius,
     evaluate_teams, selfplay, train_teams,
 };
-use skfacl_bench_harness::reproduce;
 use skfacl_facl::FaclParams;
 use skfacl_pursuit_game::{
     BehaviourSpec, EpisodeMetrics, EvaderMetrics, Observation, PursuitGame, Scenario,
@@ -326,13 +325,7 @@ pub(super) fn run_simulate_two_sided(
     ];
     let metrics = evaluate_teams(&mut game, &mut teams, a.seed)?;
     let trajectory = game.take_trajectory().unwrap_or_default();
-    if let Some(path) = &a.trajectory {
-        write_text(
-            "--trajectory",
-            path,
-            &reproduce::trajectory_csv(&trajectory),
-        )?;
-    }
+    write_trajectory(a.trajectory.as_deref(), &trajectory)?;
     if a.json {
         let mut object = json!({
             "scenario": name,

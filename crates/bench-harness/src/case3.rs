@@ -10,9 +10,9 @@
 //! the others, `trajectories/case3-*.csv`).
 
 use crate::Error;
-use crate::plot::{Figure, StageOptions, render, trajectory_stages_with};
+use crate::plot::{Figure, StageOptions, trajectory_stages_with};
 use crate::reproduce::{
-    ConfigName, LENGTH_UNIT, ReproduceKey, RunResult, tracks, turn_events, write_file,
+    ConfigName, FigureDir, LENGTH_UNIT, ReproduceKey, RunResult, tracks, turn_events, write_file,
 };
 use crate::run::RunSpec;
 use crate::sweep::Job;
@@ -234,12 +234,7 @@ pub fn write(runs: &[RunResult], out: &Path) -> Result<Vec<String>, Error> {
     if turns.is_empty() {
         return Ok(Vec::new());
     }
-    let mut files = Vec::new();
-    let dir = out.join("figures");
-    std::fs::create_dir_all(&dir).map_err(|source| Error::Io {
-        path: dir.clone(),
-        source,
-    })?;
+    let mut figures = FigureDir::create(out)?;
     for reading in TurnReading::ALL {
         let dt = reading.scenario().dt;
         let mut panels = Vec::new();
@@ -271,10 +266,9 @@ pub fn write(runs: &[RunResult], out: &Path) -> Result<Vec<String>, Error> {
             StageOptions::default().panel_size,
         );
         let stem = format!("fig16_case3_{}_methods", reading.name());
-        render(&figure, &dir.join(&stem))?;
-        files.push(format!("figures/{stem}.svg"));
-        files.push(format!("figures/{stem}.png"));
+        figures.emit(&stem, &figure)?;
     }
+    let mut files = figures.into_files();
     let listed: Vec<&TurnRun> = turns.iter().map(|(r, _)| r).collect();
     let episodes = turns.iter().map(|(_, run)| run.episodes).max().unwrap_or(0);
     write_file(

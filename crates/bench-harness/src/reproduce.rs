@@ -24,7 +24,7 @@ use serde::{Deserialize, Serialize};
 use sk_facl::{FaclBase, LearningConfig, Method};
 use skfacl_pursuit_game::{DvReading, EpisodeMetrics, Scenario, Trajectory};
 use std::fmt::Write as _;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// Which learning configuration a run uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -1123,19 +1123,43 @@ fn trajectory_figures() -> [(&'static str, ReproduceKey, &'static str); 12] {
     ]
 }
 
-fn write_figures(repro: &Reproduction, out: &Path) -> Result<Vec<String>, Error> {
-    let dir = out.join("figures");
-    std::fs::create_dir_all(&dir).map_err(|source| Error::Io {
-        path: dir.clone(),
-        source,
-    })?;
-    let mut files = Vec::new();
-    let mut emit = |stem: &str, figure: Figure| -> Result<(), Error> {
-        render(&figure, &dir.join(stem))?;
-        files.push(format!("figures/{stem}.svg"));
-        files.push(format!("figures/{stem}.png"));
+/// `OUT/figures`, and the files written into it (as `figures/STEM.svg` and
+/// `.png`, relative to `OUT`), for the sweeps' lists of written files.
+pub(crate) struct FigureDir {
+    dir: PathBuf,
+    files: Vec<String>,
+}
+
+impl FigureDir {
+    /// Creates `out/figures` if it does not exist.
+    pub(crate) fn create(out: &Path) -> Result<Self, Error> {
+        let dir = out.join("figures");
+        std::fs::create_dir_all(&dir).map_err(|source| Error::Io {
+            path: dir.clone(),
+            source,
+        })?;
+        Ok(Self {
+            dir,
+            files: Vec::new(),
+        })
+    }
+
+    /// Renders `figure` as `STEM.svg` and `STEM.png`.
+    pub(crate) fn emit(&mut self, stem: &str, figure: &Figure) -> Result<(), Error> {
+        render(figure, &self.dir.join(stem))?;
+        self.files.push(format!("figures/{stem}.svg"));
+        self.files.push(format!("figures/{stem}.png"));
         Ok(())
-    };
+    }
+
+    /// The files written, in order.
+    pub(crate) fn into_files(self) -> Vec<String> {
+        self.files
+    }
+}
+
+fn write_figures(repro: &Reproduction, out: &Path) -> Result<Vec<String>, Error> {
+    let mut figures = FigureDir::create(out)?;
     for (stem, key, title) in trajectory_figures() {
         let t = need(&repro.runs, key)?
             .trajectory
@@ -1149,14 +1173,14 @@ fn write_figures(repro: &Reproduction, out: &Path) -> Result<Vec<String>, Error>
             panel.x_label = format!("x ({LENGTH_UNIT})");
             panel.y_label = format!("y ({LENGTH_UNIT})");
         }
-        emit(stem, figure)?;
+        figures.emit(stem, &figure)?;
     }
     for config in ConfigName::ALL {
         let stem = format!("fig15_learning_curves_{}", config.name());
-        emit(&stem, learning_curve_figure(repro, config)?)?;
+        figures.emit(&stem, &learning_curve_figure(repro, config)?)?;
     }
-    emit("fig17_dv_sweep", sweep_figure(repro)?)?;
-    Ok(files)
+    figures.emit("fig17_dv_sweep", &sweep_figure(repro)?)?;
+    Ok(figures.into_files())
 }
 
 /// Fig. 15 for `config`: the greedy evaluations during training of seed 0 of

@@ -8,8 +8,8 @@
 //! options give the same bytes whatever the thread count.
 
 use crate::Error;
-use crate::plot::{Annotation, Figure, GREY, Marker, Panel, Series, render, trajectory_stages};
-use crate::reproduce::{mean_range, tracks, write_file};
+use crate::plot::{Annotation, Figure, GREY, Marker, Panel, Series, trajectory_stages};
+use crate::reproduce::{FigureDir, mean_range, tracks, write_file};
 use rayon::prelude::*;
 use serde::Serialize;
 use sk_facl::{
@@ -775,18 +775,7 @@ fn flat(label: &str, y: f64, x_max: f64, color: usize) -> Series {
 }
 
 fn write_figures(study: &TwoSided, out: &Path) -> Result<Vec<String>, Error> {
-    let dir = out.join("figures");
-    std::fs::create_dir_all(&dir).map_err(|source| Error::Io {
-        path: dir.clone(),
-        source,
-    })?;
-    let mut files = Vec::new();
-    let mut emit = |stem: &str, figure: Figure| -> Result<(), Error> {
-        render(&figure, &dir.join(stem))?;
-        files.push(format!("figures/{stem}.svg"));
-        files.push(format!("figures/{stem}.png"));
-        Ok(())
-    };
+    let mut figures = FigureDir::create(out)?;
     let seeds = study.results.len();
 
     // Trajectories of seed 0's matchups, with the goal.
@@ -815,9 +804,9 @@ fn write_figures(study: &TwoSided, out: &Path) -> Result<Vec<String>, Error> {
                 Some(panel)
             })
             .collect();
-        emit(
+        figures.emit(
             "duel_trajectories",
-            Figure::new(
+            &Figure::new(
                 "The duel: trajectories (seed 0, greedy)",
                 panels,
                 2,
@@ -871,9 +860,9 @@ fn write_figures(study: &TwoSided, out: &Path) -> Result<Vec<String>, Error> {
         flat("KC", kc_mean, x_max, GREY),
         flat("0.7 x KC", TARGET_FRACTION * kc_mean, x_max, 4),
     ];
-    emit(
+    figures.emit(
         "duel_learning",
-        Figure::new(
+        &Figure::new(
             format!("The duel: greedy payoff while learning (mean of {seeds} seeds)"),
             vec![evader_panel, pursuer_panel],
             2,
@@ -913,16 +902,16 @@ fn write_figures(study: &TwoSided, out: &Path) -> Result<Vec<String>, Error> {
         );
     }
     misses.log_y = true;
-    emit(
+    figures.emit(
         "duel_selfplay",
-        Figure::new(
+        &Figure::new(
             "The duel: self-play, the evader learning in odd rounds, the pursuers in even ones",
             vec![payoffs, misses],
             2,
             (600, 460),
         ),
     )?;
-    Ok(files)
+    Ok(figures.into_files())
 }
 
 fn fmt_range(values: &[f64]) -> String {
