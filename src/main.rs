@@ -73,6 +73,9 @@ enum Command {
     /// Self-play in the two-sided game (`--preset duel`): pursuers and evader learn in
     /// turns, each against the other's latest policy.
     Selfplay(two_sided_cli::SelfplayArgs),
+    /// Play a pair of policies (or mixtures) of the two-sided game on held-out starts
+    /// and report the mean payoff.
+    Evaluate(two_sided_cli::EvaluateArgs),
     /// The measurements of the two-sided game (docs/two-sided.md): the learned
     /// evader, the pursuers retrained against it, self-play and a cross table.
     TwoSided(two_sided_cli::TwoSidedArgs),
@@ -143,6 +146,12 @@ enum GuideArg {
     PurePursuit,
     Parallel,
     Pn,
+    /// The evader's law of the duel: to its goal, out of the pursuers' Apollonius
+    /// discs (the evader's default; with --side evader).
+    Evasion,
+    /// A pursuers' law for an evader with a goal: the Apollonius intercept of the
+    /// evader's course to its goal (the duel).
+    GoalGuard,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -421,6 +430,7 @@ fn main() -> ExitCode {
         Command::RunJob(a) => sweeps::run_run_job(&a),
         Command::Collect(a) => sweeps::run_collect(&a),
         Command::Selfplay(a) => two_sided_cli::run_selfplay(&a),
+        Command::Evaluate(a) => two_sided_cli::run_evaluate(&a),
         Command::TwoSided(a) => two_sided_cli::run_two_sided(&a),
         Command::Turning(a) => turning_cli::run_turning(&a),
     };
@@ -613,6 +623,15 @@ fn method_of(choice: &MethodChoice) -> Result<(Method, Guide, LearningConfig), F
         GuideArg::PurePursuit => Guide::PurePursuit,
         GuideArg::Parallel => Guide::Parallel,
         GuideArg::Pn => Guide::Proportional(ProportionalNavigation::new(3.0)?),
+        GuideArg::GoalGuard => Guide::GoalGuard(skfacl_apollonius::GoalGuard::default()),
+        GuideArg::Evasion => {
+            return Err(
+                "--guide evasion: the evasion law is the evader's (the duel's \
+                        `train --side evader`); the pursuers' laws are apollonius, \
+                        pure-pursuit, parallel and pn"
+                    .into(),
+            );
+        }
     };
     let config = match choice.config.unwrap_or(ConfigArg::Default) {
         ConfigArg::Paper => LearningConfig::paper(),
@@ -799,9 +818,11 @@ fn run_simulate(a: &SimulateArgs) -> Result<(), Failure> {
     let mut game = PursuitGame::new(scenario)?;
     let (mut agent, method, guide): (Agent, Method, Guide) = match &a.policy {
         Some(path) => {
-            let policy = TeamPolicy::load(path)?;
-            let (method, guide) = (policy.method, policy.guide);
-            (policy.into_agent(pursuers, a.seed, path)?, method, guide)
+            // A policy or a mixture file: the member the episode's seed draws.
+            let loaded = sk_facl::load_pursuers(path, pursuers, a.seed)?;
+            let member = loaded.mixture.draw(a.seed);
+            let agent = loaded.mixture.members()[member].clone();
+            (agent, loaded.method, loaded.guide)
         }
         None => {
             let (method, guide, config) = method_of(&a.method)?;

@@ -2,21 +2,23 @@
 //! `train --side evader | --opponent`, `selfplay` and `two-sided` (docs/two-sided.md).
 
 use super::{
-    BaseArg, ConfigArg, Failure, Loaded, MethodArg, MethodChoice, ScenarioChoice, SimulateArgs,
-    TrainArgs, Work, check_output_file, check_output_folder, curve_bytes, evaluation_bytes,
-    evaluations, guide_used, load_scenario, method_label, method_of, metrics_text, out, product,
-    progress_bar, pursuers_json, warn, write_error, write_text, write_trajectory, wrote,
+    BaseArg, ConfigArg, Failure, GuideArg, Loaded, MethodArg, MethodChoice, ScenarioChoice,
+    SimulateArgs, TrainArgs, Work, check_output_file, check_output_folder, curve_bytes,
+    evaluation_bytes, evaluations, guide_used, load_scenario, method_label, method_of,
+    metrics_text, out, product, progress_bar, pursuers_json, warn, write_error, write_text,
+    write_trajectory, wrote,
 };
 use clap::{Args, ValueEnum};
 use serde_json::{Value, json};
 use sk_facl::{
     Agent, Entry, EvaderAgent, EvaderLearningConfig, EvaderPolicy, FaclBase, Guide, LearningConfig,
-    Method, Mode, SelfPlayConfig, Side, Team, TeamPolicy, TeamsReport, TrainConfig, apollonius,
-    evaluate_teams, selfplay, train_teams,
+    Method, Mixture, Mode, SelfPlayConfig, Side, Team, TeamPolicy, TeamsReport, TrainConfig,
+    apollonius, evaluate_teams, selfplay, train_teams,
 };
+use skfacl_apollonius::ApolloniusEvasion;
 use skfacl_facl::FaclParams;
 use skfacl_pursuit_game::{
-    BehaviourSpec, EpisodeMetrics, EvaderMetrics, Observation, PursuitGame, Scenario,
+    BehaviourSpec, EpisodeMetrics, EvaderMetrics, Observation, PursuitGame, Scenario, StartNoise,
 };
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -43,39 +45,74 @@ impl SideArg {
 /// The evader's learning method.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub(super) enum EvaderMethodArg {
-    /// SK-FACL: the goal-seeking guide plus a FACL correction.
+    /// SK-FACL: the evasion guide plus a FACL correction.
     SkFacl,
     /// Pure FACL over the absolute base (its line-of-sight base, to the goal, is
     /// the goal-seeking guide of sk-facl).
     Facl,
 }
 
+/// How self-play trains.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub(super) enum SelfplayMethodArg {
+    /// Fictitious self-play: in every round each side trains a fresh best response
+    /// to the uniform mixture of the other side's members so far, and adds it to its
+    /// own; the final strategies are the uniform mixtures.
+    Fictitious,
+    /// The sides take turns, each learning on against the other's latest policy.
+    Alternating,
+}
+
 #[derive(Debug, Args)]
 pub(super) struct SelfplayArgs {
     #[command(flatten)]
     scenario: ScenarioChoice,
-    /// The pursuers' method (their guide, base and configuration as for `train`).
-    #[command(flatten)]
-    method: MethodChoice,
+    /// How self-play trains.
+    #[arg(long, value_enum, default_value = "fictitious")]
+    method: SelfplayMethodArg,
+    /// The pursuers' method.
+    #[arg(long, value_enum, default_value = "sk-facl")]
+    pursuers_method: MethodArg,
+    /// The pursuers' guide law [default: apollonius].
+    #[arg(long, value_enum)]
+    guide: Option<GuideArg>,
+    /// Learning configuration of both sides [default: default].
+    #[arg(long, value_enum)]
+    config: Option<ConfigArg>,
     /// The evader's method.
     #[arg(long, value_enum, default_value = "sk-facl")]
     evader_method: EvaderMethodArg,
-    /// Rounds of self-play.
+    /// Rounds of self-play [default: 2 fictitious, 10 alternating].
     #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
-    rounds: u64,
-    /// Training episodes per round (every round together within the limit of 10^10
-    /// simulated steps per command).
+    rounds: Option<u64>,
+    /// Training episodes per round and side [default: 50000 fictitious, 5000
+    /// alternating] (every round together within the limit of 10^10 simulated steps
+    /// per command).
     #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
-    episodes: u64,
+    episodes: Option<u64>,
+    /// Fictitious: training episodes of the fresh best responses that measure each
+    /// round's exploitability; 0 measures none.
+    #[arg(long, default_value_t = 50_000)]
+    best_response_episodes: u64,
+    /// Fictitious: held-out starts of every payoff (seeds from 1,000,000; start
+    /// noise +-100 per axis and +-0.05 rad unless the scenario has its own).
+    #[arg(long, default_value_t = 100, value_parser = clap::value_parser!(u64).range(1..=1_000_000))]
+    starts: u64,
     /// Seed of both sides' exploration (and of random starts).
     #[arg(long, default_value_t = 0)]
     seed: u64,
-    /// The side that learns in the first round; the sides then take turns.
+    /// Alternating: the side that learns in the first round; the sides then take
+    /// turns.
     #[arg(long, value_enum, default_value = "evader")]
     first: SideArg,
-    /// Both sides learn in every round, instead of taking turns.
+    /// Alternating: both sides learn in every round, instead of taking turns.
     #[arg(long, conflicts_with = "first")]
     simultaneous: bool,
+    /// Write the final strategies to DIR/pursuers.json and DIR/evader.json
+    /// (fictitious: mixture files of the members DIR/pursuers-K.json and
+    /// DIR/evader-K.json).
+    #[arg(long)]
+    save_dir: Option<PathBuf>,
     /// Save the pursuers' final policy (JSON).
     #[arg(long)]
     save_pursuers: Option<PathBuf>,
@@ -88,6 +125,41 @@ pub(super) struct SelfplayArgs {
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub(super) enum EvaderGuideArg {
+    /// To the goal, out of the pursuers' Apollonius discs (margin 250).
+    Evasion,
+    /// Straight for the goal.
+    GoalSeeking,
+}
+
+#[derive(Debug, Args)]
+pub(super) struct EvaluateArgs {
+    #[command(flatten)]
+    scenario: ScenarioChoice,
+    /// The pursuers' policy or mixture file [default: knowledge control, the
+    /// Apollonius law alone].
+    #[arg(long)]
+    policy: Option<PathBuf>,
+    /// The evader's policy or mixture file [default: the scenario's scripted evader].
+    #[arg(long, conflicts_with = "evader_guide")]
+    evader_policy: Option<PathBuf>,
+    /// A controlled evader flying this guide alone, instead of a policy.
+    #[arg(long, value_enum)]
+    evader_guide: Option<EvaderGuideArg>,
+    /// Held-out starts: start `j` resets with seed `episode_seed(SEED, j)`, its
+    /// positions and headings perturbed by the scenario's start noise, or (without
+    /// one) by +-100 per axis and +-0.05 rad.
+    #[arg(long, default_value_t = 100, value_parser = clap::value_parser!(u64).range(1..=1_000_000))]
+    starts: u64,
+    /// Seed of the starts (and of the policies' evaluation streams).
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Print one JSON object instead of text.
+    #[arg(long)]
+    json: bool,
 }
 
 #[derive(Debug, Args)]
@@ -182,10 +254,24 @@ pub(super) fn evader_text(metrics: &EpisodeMetrics) -> String {
 fn evader_method_of(
     choice: &MethodChoice,
 ) -> Result<(Method, Guide, EvaderLearningConfig), Failure> {
-    if choice.guide.is_some() {
+    let guide = match choice.guide {
+        None | Some(GuideArg::Evasion) => Guide::Evasion(ApolloniusEvasion::default()),
+        Some(GuideArg::PurePursuit) => Guide::PurePursuit,
+        Some(other) => {
+            return Err(format!(
+                "--guide {}: the evader's guides are evasion (the default) and \
+                 pure-pursuit (goal seeking); the others are the pursuers' laws",
+                other
+                    .to_possible_value()
+                    .map_or_else(String::new, |v| v.get_name().to_owned())
+            )
+            .into());
+        }
+    };
+    if matches!(choice.method, MethodArg::Facl) && choice.guide.is_some() {
         return Err(
-            "--guide: the evader's guide is goal seeking; --guide chooses the \
-                    pursuers' law"
+            "--guide: pure FACL (--method facl) uses no guide law; the evader's base is \
+             the absolute heading"
                 .into(),
         );
     }
@@ -197,8 +283,8 @@ fn evader_method_of(
             Some(BaseArg::Los) => {
                 return Err(
                     "--facl-base los: the evader's line of sight to its goal is the \
-                            goal-seeking guide of --method sk-facl; pure FACL for the evader \
-                            uses the absolute base"
+                            goal-seeking guide (--guide pure-pursuit); pure FACL for the \
+                            evader uses the absolute base"
                         .into(),
                 );
             }
@@ -206,8 +292,8 @@ fn evader_method_of(
     };
     if choice.facl_base.is_some() && !matches!(method, Method::Facl(_)) {
         return Err(format!(
-            "--facl-base: only pure FACL (--method facl) has a base; --method {} uses the \
-             goal-seeking guide",
+            "--facl-base: only pure FACL (--method facl) has a base; --method {} uses \
+             --guide",
             method.name()
         )
         .into());
@@ -219,21 +305,25 @@ fn evader_method_of(
         },
         ConfigArg::Default => EvaderLearningConfig::evader_default(),
     };
-    Ok((method, Guide::PurePursuit, config))
+    Ok((method, guide, config))
 }
 
-/// The label of the evader's method: `sk-facl (goal-seeking)`, `facl-abs`.
-fn evader_label(method: Method) -> String {
-    match evader_guide(method) {
+/// The label of the evader's method: `sk-facl (evasion)`, `sk-facl (goal-seeking)`,
+/// `facl-abs`.
+fn evader_label(method: Method, guide: &Guide) -> String {
+    match evader_guide(method, guide) {
         Some(g) => format!("{} ({g})", method.name()),
         None => method.name().to_owned(),
     }
 }
 
-fn evader_guide(method: Method) -> Option<&'static str> {
-    match method {
-        Method::Facl(_) => None,
-        Method::KnowledgeControl | Method::SkFacl => Some("goal-seeking"),
+/// The name of the evader's guide (`goal-seeking` for pure pursuit of its goal),
+/// `None` for pure FACL.
+fn evader_guide(method: Method, guide: &Guide) -> Option<&'static str> {
+    match (method, guide) {
+        (Method::Facl(_), _) => None,
+        (_, Guide::PurePursuit) => Some("goal-seeking"),
+        (_, guide) => Some(guide.name()),
     }
 }
 
@@ -251,20 +341,26 @@ fn controlled(scenario: &Scenario, option: &str) -> Result<Scenario, Failure> {
         .with_evader_behaviour(BehaviourSpec::Controlled))
 }
 
-fn load_evader(path: &Path, evader: usize, seed: u64) -> Result<(EvaderAgent, Method), Failure> {
-    let policy = EvaderPolicy::load(path)?;
-    let method = policy.method;
-    Ok((policy.into_agent(evader, seed, path)?, method))
+/// An evader's policy or mixture file, as the team that plays it, its method and
+/// guide (of the first member).
+fn load_evader(
+    path: &Path,
+    evader: usize,
+    seed: u64,
+) -> Result<(Mixture<EvaderAgent>, Method, Guide), Failure> {
+    let loaded = sk_facl::load_evader(path, evader, seed)?;
+    Ok((loaded.mixture, loaded.method, loaded.guide))
 }
 
+/// A pursuers' policy or mixture file, as the team that plays it, its method and
+/// guide (of the first member).
 fn load_pursuers(
     path: &Path,
     pursuers: usize,
     seed: u64,
-) -> Result<(Agent, Method, Guide), Failure> {
-    let policy = TeamPolicy::load(path)?;
-    let (method, guide) = (policy.method, policy.guide);
-    Ok((policy.into_agent(pursuers, seed, path)?, method, guide))
+) -> Result<(Mixture<Agent>, Method, Guide), Failure> {
+    let loaded = sk_facl::load_pursuers(path, pursuers, seed)?;
+    Ok((loaded.mixture, loaded.method, loaded.guide))
 }
 
 /// Knowledge-control pursuers (the Apollonius law alone).
@@ -291,7 +387,7 @@ pub(super) fn run_simulate_two_sided(
     let pursuers = scenario.pursuers.len();
     let scenario = controlled(scenario, "--evader-policy")?;
     let evader_path = a.evader_policy.as_deref().unwrap_or(Path::new(""));
-    let (mut evader, evader_method) = load_evader(evader_path, pursuers, a.seed)?;
+    let (mut evader, evader_method, evader_guide_law) = load_evader(evader_path, pursuers, a.seed)?;
     let (mut agent, method, guide) = match &a.policy {
         Some(path) => load_pursuers(path, pursuers, a.seed)?,
         None => {
@@ -305,7 +401,7 @@ pub(super) fn run_simulate_two_sided(
                 ));
             }
             (
-                config.build(method, guide, pursuers, a.seed)?,
+                Mixture::single(config.build(method, guide, pursuers, a.seed)?),
                 method,
                 guide,
             )
@@ -339,7 +435,7 @@ pub(super) fn run_simulate_two_sided(
         out(&format!(
             "{name}, pursuers {}, evader {}\n{}{}",
             method_label(method, &guide),
-            evader_label(evader_method),
+            evader_label(evader_method, &evader_guide_law),
             metrics_text(&metrics),
             evader_text(&metrics)
         ))
@@ -434,11 +530,11 @@ pub(super) fn run_train_two_sided(a: &TrainArgs) -> Result<(), Failure> {
         Side::Pursuers => {
             let (method, guide, config) = method_of(&a.method)?;
             let agent = config.build(method, guide, pursuers, a.seed)?;
-            (agent, method, guide, Some(config))
+            (Mixture::single(agent), method, guide, Some(config))
         }
         Side::Evader => match opponent {
             None | Some("kc") => (
-                knowledge_control(pursuers)?,
+                Mixture::single(knowledge_control(pursuers)?),
                 Method::KnowledgeControl,
                 apollonius(),
                 None,
@@ -454,7 +550,7 @@ pub(super) fn run_train_two_sided(a: &TrainArgs) -> Result<(), Failure> {
             }
         },
     };
-    let (mut evader_team, evader_method, evader_config) = match side {
+    let (mut evader_team, evader_method, evader_guide_law, evader_config) = match side {
         Side::Evader => {
             let (method, guide, config) = evader_method_of(&a.method)?;
             if !method.learns() {
@@ -467,7 +563,7 @@ pub(super) fn run_train_two_sided(a: &TrainArgs) -> Result<(), Failure> {
             let agent = config
                 .build(method, guide, 1, a.seed)?
                 .with_first_agent(pursuers);
-            (agent, method, Some(config))
+            (Mixture::single(agent), method, guide, Some(config))
         }
         Side::Pursuers => {
             let path = opponent.unwrap_or_default();
@@ -478,8 +574,8 @@ pub(super) fn run_train_two_sided(a: &TrainArgs) -> Result<(), Failure> {
                         .into(),
                 );
             }
-            let (agent, method) = load_evader(Path::new(path), pursuers, a.seed)?;
-            (agent, method, None)
+            let (agent, method, guide) = load_evader(Path::new(path), pursuers, a.seed)?;
+            (agent, method, guide, None)
         }
     };
     if !matches!(side, Side::Evader) && !pursuer_method.learns() && a.save.is_some() {
@@ -521,10 +617,10 @@ pub(super) fn run_train_two_sided(a: &TrainArgs) -> Result<(), Failure> {
     if let Some(path) = &a.save {
         match (side, pursuer_config, evader_config) {
             (Side::Pursuers, Some(config), _) => {
-                TeamPolicy::of(&pursuer_team, pursuer_method, config)?.save(path)
+                TeamPolicy::of(&pursuer_team.members()[0], pursuer_method, config)?.save(path)
             }
             (Side::Evader, _, Some(config)) => {
-                EvaderPolicy::of(&evader_team, evader_method, config)?.save(path)
+                EvaderPolicy::of(&evader_team.members()[0], evader_method, config)?.save(path)
             }
             _ => Ok(()),
         }
@@ -550,7 +646,7 @@ pub(super) fn run_train_two_sided(a: &TrainArgs) -> Result<(), Failure> {
         });
         if side == Side::Evader {
             object["method"] = json!(evader_method.name());
-            object["guide"] = json!(evader_guide(evader_method));
+            object["guide"] = json!(evader_guide(evader_method, &evader_guide_law));
             object["pursuers_method"] = json!(pursuer_method.name());
         }
         add_evader_json(&mut object, &metrics, evader_method.name());
@@ -572,7 +668,7 @@ pub(super) fn run_train_two_sided(a: &TrainArgs) -> Result<(), Failure> {
     } else {
         let learner = match side {
             Side::Pursuers => format!("pursuers {}", method_label(pursuer_method, &guide)),
-            Side::Evader => format!("evader {}", evader_label(evader_method)),
+            Side::Evader => format!("evader {}", evader_label(evader_method, &evader_guide_law)),
         };
         out(&format!(
             "{name}, {learner} against {opponent_name}, {} episodes, seed {}: greedy \
@@ -586,6 +682,7 @@ pub(super) fn run_train_two_sided(a: &TrainArgs) -> Result<(), Failure> {
 }
 
 pub(super) fn run_selfplay(a: &SelfplayArgs) -> Result<(), Failure> {
+    let fictitious = a.method == SelfplayMethodArg::Fictitious;
     let Loaded {
         name,
         scenario,
@@ -594,6 +691,22 @@ pub(super) fn run_selfplay(a: &SelfplayArgs) -> Result<(), Failure> {
     } = load_scenario(&a.scenario)?;
     let pursuers = scenario.pursuers.len();
     let scenario = controlled(&scenario, "selfplay")?;
+    if fictitious {
+        for (option, given) in [
+            ("--first", a.first != SideArg::Evader),
+            ("--simultaneous", a.simultaneous),
+            ("--save-pursuers", a.save_pursuers.is_some()),
+            ("--save-evader", a.save_evader.is_some()),
+        ] {
+            if given {
+                return Err(format!(
+                    "{option}: only with --method alternating (fictitious self-play \
+                     saves with --save-dir)"
+                )
+                .into());
+            }
+        }
+    }
     for (option, path) in [
         ("--save-pursuers", &a.save_pursuers),
         ("--save-evader", &a.save_evader),
@@ -602,20 +715,46 @@ pub(super) fn run_selfplay(a: &SelfplayArgs) -> Result<(), Failure> {
             check_output_file(option, path)?;
         }
     }
-    let rounds = u128::from(a.rounds);
-    let episodes = product(&[rounds, u128::from(a.episodes)]);
+    if let Some(dir) = &a.save_dir {
+        check_output_folder("--save-dir", dir)?;
+    }
+    let (default_rounds, default_episodes) = if fictitious { (2, 50_000) } else { (10, 5000) };
+    let rounds_n = a.rounds.unwrap_or(default_rounds);
+    let episodes_n = a.episodes.unwrap_or(default_episodes);
+    let rounds = u128::from(rounds_n);
+    let episodes = if fictitious {
+        // Two members per round, and two best responses per measured round.
+        product(&[2 * rounds, u128::from(episodes_n)]).saturating_add(product(&[
+            2 * (rounds + 1),
+            u128::from(a.best_response_episodes),
+        ]))
+    } else {
+        product(&[rounds, u128::from(episodes_n)])
+    };
+    let evals = if fictitious {
+        product(&[3 * (rounds + 1), u128::from(a.starts)])
+    } else {
+        rounds + 1
+    };
     check_work(
         steps,
         pursuers + 1,
         episodes,
-        rounds + 1,
+        evals,
         a.json,
         &format!(
-            "--rounds {} with --episodes {} ({source})",
-            a.rounds, a.episodes
+            "--rounds {rounds_n} with --episodes {episodes_n} and --best-response-episodes {} \
+             ({source})",
+            a.best_response_episodes
         ),
     )?;
-    let (pursuer_method, guide, pursuer_config) = method_of(&a.method)?;
+    let pursuer_choice = MethodChoice {
+        method: a.pursuers_method,
+        guide: a.guide,
+        facl_base: None,
+        config: a.config,
+    };
+    let (pursuer_method, guide, pursuer_config) = method_of(&pursuer_choice)?;
     let evader_choice = MethodChoice {
         method: match a.evader_method {
             EvaderMethodArg::SkFacl => MethodArg::SkFacl,
@@ -623,9 +762,27 @@ pub(super) fn run_selfplay(a: &SelfplayArgs) -> Result<(), Failure> {
         },
         guide: None,
         facl_base: None,
-        config: a.method.config,
+        config: a.config,
     };
     let (evader_method, evader_guide_law, evader_config) = evader_method_of(&evader_choice)?;
+    if fictitious {
+        return run_fictitious(
+            a,
+            &FictitiousSetup {
+                name: &name,
+                scenario: &scenario,
+                pursuers,
+                pursuer_method,
+                guide,
+                pursuer_config,
+                evader_method,
+                evader_guide_law,
+                evader_config,
+                rounds: usize::try_from(rounds_n)?,
+                episodes: usize::try_from(episodes_n)?,
+            },
+        );
+    }
     if a.save_pursuers.is_some() && !pursuer_method.learns() {
         return Err(
             "--save-pursuers: knowledge control (--method kc) learns nothing to save".into(),
@@ -637,14 +794,14 @@ pub(super) fn run_selfplay(a: &SelfplayArgs) -> Result<(), Failure> {
         .with_first_agent(pursuers);
     let mut game = PursuitGame::new(scenario)?;
     let config = SelfPlayConfig {
-        rounds: usize::try_from(a.rounds)?,
-        episodes: usize::try_from(a.episodes)?,
+        rounds: usize::try_from(rounds_n)?,
+        episodes: usize::try_from(episodes_n)?,
         env_seed: a.seed,
         eval_seed: a.seed,
         first: a.first.side(),
         simultaneous: a.simultaneous,
     };
-    let bar = progress_bar(a.rounds.saturating_mul(a.episodes), a.quiet, "selfplay");
+    let bar = progress_bar(rounds_n.saturating_mul(episodes_n), a.quiet, "selfplay");
     let start = Instant::now();
     let report = selfplay(
         &mut game,
@@ -658,13 +815,17 @@ pub(super) fn run_selfplay(a: &SelfplayArgs) -> Result<(), Failure> {
         },
     )?;
     bar.finish_and_clear();
-    if let Some(path) = &a.save_pursuers {
+    let in_dir = |file: &str| a.save_dir.as_ref().map(|d| d.join(file));
+    if let Some(dir) = &a.save_dir {
+        std::fs::create_dir_all(dir).map_err(|e| format!("--save-dir {}: {e}", dir.display()))?;
+    }
+    for path in in_dir("pursuers.json").iter().chain(&a.save_pursuers) {
         TeamPolicy::of(&pursuer_team, pursuer_method, pursuer_config)?
             .save(path)
             .map_err(|e| write_error("--save-pursuers", path, &e))?;
         wrote(path);
     }
-    if let Some(path) = &a.save_evader {
+    for path in in_dir("evader.json").iter().chain(&a.save_evader) {
         EvaderPolicy::of(&evader_team, evader_method, evader_config)?
             .save(path)
             .map_err(|e| write_error("--save-evader", path, &e))?;
@@ -704,7 +865,7 @@ pub(super) fn run_selfplay(a: &SelfplayArgs) -> Result<(), Failure> {
             "episodes": config.episodes,
             "simultaneous": a.simultaneous,
             "pursuers": pursuers_label(pursuer_method, &guide),
-            "evader": {"method": evader_method.name(), "guide": evader_guide(evader_method)},
+            "evader": {"method": evader_method.name(), "guide": evader_guide(evader_method, &evader_guide_law)},
             "initial": round_json(&report.initial),
             "rounds": rounds,
             "steps": report.steps,
@@ -715,9 +876,9 @@ pub(super) fn run_selfplay(a: &SelfplayArgs) -> Result<(), Failure> {
             "{name}, pursuers {} against evader {}, {} rounds of {} episodes, seed {} \
              ({:.1} s)\nbefore: payoff {:.1}\n",
             method_label(pursuer_method, &guide),
-            evader_label(evader_method),
-            a.rounds,
-            a.episodes,
+            evader_label(evader_method, &evader_guide_law),
+            rounds_n,
+            episodes_n,
             a.seed,
             start.elapsed().as_secs_f64(),
             report
@@ -753,7 +914,7 @@ pub(super) fn evader_rules(path: &Path) -> Result<(), Failure> {
     let policy = EvaderPolicy::load(path)?;
     let method = policy.method;
     let agent = policy.into_agent(0, 0, path)?;
-    let mut text = match evader_guide(method) {
+    let mut text = match evader_guide(method, agent.guide()) {
         Some(g) => format!(
             "# evader, {} over the {g} guide; consequents are heading corrections in radians\n",
             method.name()
@@ -796,4 +957,301 @@ pub(super) fn run_two_sided(a: &TwoSidedArgs) -> Result<(), Failure> {
         start.elapsed().as_secs_f64(),
         a.out.join("two_sided.md").display()
     ))
+}
+
+/// Start noise of held-out starts when the scenario has none (as the cross table's).
+const HELD_OUT_NOISE: StartNoise = StartNoise {
+    position: 100.0,
+    heading: 0.05,
+};
+
+pub(super) fn run_evaluate(a: &EvaluateArgs) -> Result<(), Failure> {
+    let Loaded {
+        name,
+        scenario,
+        steps,
+        source,
+    } = load_scenario(&a.scenario)?;
+    let mut scenario = scenario.into_inner();
+    if scenario.start_noise.is_none() {
+        scenario = scenario.with_start_noise(Some(HELD_OUT_NOISE));
+    }
+    let pursuers = scenario.pursuers.len();
+    check_work(
+        steps,
+        pursuers + 1,
+        0,
+        u128::from(a.starts),
+        a.json,
+        &format!("--starts {} ({source})", a.starts),
+    )?;
+    let controlled_evader = a.evader_policy.is_some() || a.evader_guide.is_some();
+    if controlled_evader {
+        scenario = controlled(&scenario, "--evader-policy")?;
+    } else {
+        require_scripted_evader(&scenario, "--evader-policy or --evader-guide")?;
+    }
+    let (mut pursuer_team, pursuer_method, guide) = match &a.policy {
+        Some(path) => load_pursuers(path, pursuers, a.seed)?,
+        None => (
+            Mixture::single(knowledge_control(pursuers)?),
+            Method::KnowledgeControl,
+            apollonius(),
+        ),
+    };
+    let evader = match (&a.evader_policy, a.evader_guide) {
+        (Some(path), _) => Some(load_evader(path, pursuers, a.seed)?),
+        (None, Some(g)) => {
+            let guide = match g {
+                EvaderGuideArg::Evasion => Guide::Evasion(ApolloniusEvasion::default()),
+                EvaderGuideArg::GoalSeeking => Guide::PurePursuit,
+            };
+            let agent = EvaderLearningConfig::evader_default()
+                .build(Method::KnowledgeControl, guide, 1, a.seed)?
+                .with_first_agent(pursuers);
+            Some((Mixture::single(agent), Method::KnowledgeControl, guide))
+        }
+        (None, None) => None,
+    };
+    let mut game = PursuitGame::new(scenario.clone())?;
+    let starts = usize::try_from(a.starts)?;
+    let (result, evader_label_json) = match evader {
+        Some((mut team, method, evader_guide_law)) => (
+            sk_facl::evaluate_pair(&mut game, &mut pursuer_team, &mut team, starts, a.seed)?,
+            json!({"method": method.name(), "guide": evader_guide(method, &evader_guide_law)}),
+        ),
+        None => {
+            let mut teams = [Entry {
+                team: &mut pursuer_team as &mut dyn Team<Observation>,
+                mode: Mode::Greedy,
+            }];
+            (
+                sk_facl::evaluate_starts(&mut game, &mut teams, starts, a.seed)?,
+                json!({"method": "scripted", "behaviour": behaviour_name(&scenario.evader.behaviour)}),
+            )
+        }
+    };
+    if a.json {
+        let object = json!({
+            "scenario": name,
+            "payoff": result.payoff,
+            "reached_goal": result.reached_goal,
+            "captured": result.captured,
+            "min_distance": result.min_distance,
+            "starts": result.starts,
+            "seed": a.seed,
+            "pursuers": pursuers_label(pursuer_method, &guide),
+            "evader": evader_label_json,
+        });
+        out(&format!("{object}\n"))
+    } else {
+        out(&format!(
+            "{name}, pursuers {} against evader {}, {} held-out starts, seed {}: payoff \
+             {:.1}, goal reached {:.0} %, captured {:.0} %, mean miss {:.1}\n",
+            method_label(pursuer_method, &guide),
+            evader_label_json["method"].as_str().unwrap_or("?"),
+            result.starts,
+            a.seed,
+            result.payoff,
+            100.0 * result.reached_goal,
+            100.0 * result.captured,
+            result.min_distance
+        ))
+    }
+}
+
+/// Everything fictitious self-play needs, resolved from the arguments.
+struct FictitiousSetup<'a> {
+    name: &'a str,
+    scenario: &'a Scenario,
+    pursuers: usize,
+    pursuer_method: Method,
+    guide: Guide,
+    pursuer_config: LearningConfig,
+    evader_method: Method,
+    evader_guide_law: Guide,
+    evader_config: EvaderLearningConfig,
+    rounds: usize,
+    episodes: usize,
+}
+
+fn pair_json(p: &sk_facl::PairEvaluation) -> Value {
+    json!({
+        "payoff": p.payoff,
+        "reached_goal": p.reached_goal,
+        "captured": p.captured,
+        "min_distance": p.min_distance,
+        "starts": p.starts,
+    })
+}
+
+fn run_fictitious(a: &SelfplayArgs, s: &FictitiousSetup<'_>) -> Result<(), Failure> {
+    let mut game = PursuitGame::new(s.scenario.clone())?;
+    let mut noisy = s.scenario.clone();
+    if noisy.start_noise.is_none() {
+        noisy = noisy.with_start_noise(Some(HELD_OUT_NOISE));
+    }
+    let mut eval_game = PursuitGame::new(noisy)?;
+    let config = sk_facl::FictitiousConfig {
+        rounds: s.rounds,
+        episodes: s.episodes,
+        env_seed: a.seed,
+        best_response_episodes: usize::try_from(a.best_response_episodes)?,
+        starts: usize::try_from(a.starts)?,
+        eval_seed: 1_000_000,
+    };
+    let total = fictitious_episodes(&config);
+    let bar = progress_bar(total, a.quiet, "selfplay");
+    let start = Instant::now();
+    let seed = a.seed;
+    let report = sk_facl::fictitious_selfplay(
+        &mut game,
+        &mut eval_game,
+        |k| {
+            s.pursuer_config.build(
+                s.pursuer_method,
+                s.guide,
+                s.pursuers,
+                sk_facl::episode_seed(seed, 2 * k as usize),
+            )
+        },
+        |k| {
+            Ok(s.evader_config
+                .build(
+                    s.evader_method,
+                    s.evader_guide_law,
+                    1,
+                    sk_facl::episode_seed(seed, 2 * k as usize + 1),
+                )?
+                .with_first_agent(s.pursuers))
+        },
+        &config,
+        |n| bar.inc(n as u64),
+    )?;
+    bar.finish_and_clear();
+    if let Some(dir) = &a.save_dir {
+        save_mixtures(dir, &report, s)?;
+    }
+    let rounds: Vec<Value> = report
+        .rounds
+        .iter()
+        .map(|r| {
+            let mut entry = pair_json(&r.payoff);
+            entry["round"] = json!(r.round);
+            entry["members"] = json!(r.members);
+            entry["exploitability"] = r.exploitability.as_ref().map_or(Value::Null, |x| {
+                json!({
+                    "nash_conv": x.nash_conv,
+                    "best_response_evader": pair_json(&x.best_evader),
+                    "evader_against_best_response_pursuers": pair_json(&x.best_pursuers),
+                })
+            });
+            entry
+        })
+        .collect();
+    if a.json {
+        let object = json!({
+            "scenario": s.name,
+            "method": "fictitious",
+            "seed": a.seed,
+            "episodes": s.episodes,
+            "best_response_episodes": config.best_response_episodes,
+            "pursuers": pursuers_label(s.pursuer_method, &s.guide),
+            "evader": {"method": s.evader_method.name(), "guide": evader_guide(s.evader_method, &s.evader_guide_law)},
+            "rounds": rounds,
+            "steps": report.steps,
+        });
+        out(&format!("{object}\n"))
+    } else {
+        let mut text = format!(
+            "{}, fictitious self-play, pursuers {} against evader {}, {} rounds of {} episodes \
+             per side, seed {} ({:.1} s)\n",
+            s.name,
+            method_label(s.pursuer_method, &s.guide),
+            evader_label(s.evader_method, &s.evader_guide_law),
+            s.rounds,
+            s.episodes,
+            a.seed,
+            start.elapsed().as_secs_f64(),
+        );
+        for r in &report.rounds {
+            let _ = write!(
+                text,
+                "round {} ({} members per side): payoff {:.1}, goal reached {:.0} %",
+                r.round,
+                r.members,
+                r.payoff.payoff,
+                100.0 * r.payoff.reached_goal
+            );
+            if let Some(x) = &r.exploitability {
+                let _ = write!(
+                    text,
+                    ", exploitability {:.1} (best-response evader {:.1}, best-response \
+                     pursuers {:.1})",
+                    x.nash_conv, x.best_evader.payoff, x.best_pursuers.payoff
+                );
+            }
+            text.push('\n');
+        }
+        out(&text)
+    }
+}
+
+/// Training episodes of a fictitious self-play run (members and best responses).
+fn fictitious_episodes(c: &sk_facl::FictitiousConfig) -> u64 {
+    let members = 2 * c.rounds * c.episodes;
+    let measured = if c.best_response_episodes == 0 {
+        0
+    } else if c.best_response_episodes == c.episodes {
+        2 * c.best_response_episodes
+    } else {
+        2 * (c.rounds + 1) * c.best_response_episodes
+    };
+    (members + measured) as u64
+}
+
+/// Writes every member and the two uniform mixtures into `dir`.
+fn save_mixtures(
+    dir: &Path,
+    report: &sk_facl::FictitiousReport<Agent, EvaderAgent>,
+    s: &FictitiousSetup<'_>,
+) -> Result<(), Failure> {
+    std::fs::create_dir_all(dir).map_err(|e| format!("--save-dir {}: {e}", dir.display()))?;
+    let weight = |n: usize| 1.0 / n as f64;
+    let mut members = Vec::new();
+    let n = report.pursuers.len();
+    for (k, agent) in report.pursuers.iter().enumerate() {
+        let file = format!("pursuers-{k}.json");
+        let path = dir.join(&file);
+        TeamPolicy::of(agent, s.pursuer_method, s.pursuer_config)?
+            .save(&path)
+            .map_err(|e| write_error("--save-dir", &path, &e))?;
+        members.push(sk_facl::MixtureMember {
+            policy: file.into(),
+            weight: weight(n),
+        });
+    }
+    let path = dir.join("pursuers.json");
+    sk_facl::MixturePolicy::new(Side::Pursuers, members)
+        .save(&path)
+        .map_err(|e| write_error("--save-dir", &path, &e))?;
+    let mut members = Vec::new();
+    let n = report.evaders.len();
+    for (k, agent) in report.evaders.iter().enumerate() {
+        let file = format!("evader-{k}.json");
+        let path = dir.join(&file);
+        EvaderPolicy::of(agent, s.evader_method, s.evader_config)?
+            .save(&path)
+            .map_err(|e| write_error("--save-dir", &path, &e))?;
+        members.push(sk_facl::MixtureMember {
+            policy: file.into(),
+            weight: weight(n),
+        });
+    }
+    let path = dir.join("evader.json");
+    sk_facl::MixturePolicy::new(Side::Evader, members)
+        .save(&path)
+        .map_err(|e| write_error("--save-dir", &path, &e))?;
+    wrote(dir);
+    Ok(())
 }

@@ -71,7 +71,7 @@ fn the_two_sides_train_save_and_play_each_other() {
     ]));
     assert_eq!(v["side"], "evader");
     assert_eq!(v["method"], "sk-facl");
-    assert_eq!(v["guide"], "goal-seeking");
+    assert_eq!(v["guide"], "evasion");
     let evals = v["evaluations"].as_array().expect("evaluations");
     let episodes: Vec<u64> = evals.iter().filter_map(|e| e["episode"].as_u64()).collect();
     assert_eq!(episodes, [0, 10, 20]);
@@ -175,6 +175,8 @@ fn the_two_sides_train_save_and_play_each_other() {
 fn selfplay_is_deterministic_for_a_seed() {
     let args = [
         "selfplay",
+        "--method",
+        "alternating",
         "--preset",
         "duel",
         "--rounds",
@@ -197,6 +199,8 @@ fn selfplay_is_deterministic_for_a_seed() {
     }
     let both = json(&skfacl(&[
         "selfplay",
+        "--method",
+        "alternating",
         "--preset",
         "duel",
         "--rounds",
@@ -340,6 +344,8 @@ fn bad_two_sided_input_fails_cleanly() {
     // Work beyond the limits is refused before it starts.
     let o = skfacl(&[
         "selfplay",
+        "--method",
+        "alternating",
         "--preset",
         "duel",
         "--rounds",
@@ -351,6 +357,8 @@ fn bad_two_sided_input_fails_cleanly() {
     // A closed standard output ends quietly.
     let o = skfacl_into_closed_pipe(&[
         "selfplay",
+        "--method",
+        "alternating",
         "--preset",
         "duel",
         "--rounds",
@@ -360,4 +368,203 @@ fn bad_two_sided_input_fails_cleanly() {
         "--json",
     ]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+}
+
+#[test]
+fn fictitious_selfplay_measures_exploitability_and_saves_mixtures() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let save = dir.path().join("fsp");
+    let save_str = save.to_str().expect("utf-8");
+    let args = [
+        "selfplay",
+        "--preset",
+        "duel",
+        "--method",
+        "fictitious",
+        "--rounds",
+        "2",
+        "--episodes",
+        "20",
+        "--best-response-episodes",
+        "20",
+        "--starts",
+        "3",
+        "--seed",
+        "4",
+        "--json",
+        "--save-dir",
+        save_str,
+    ];
+    let a = json(&skfacl(&args));
+    let rounds = a["rounds"].as_array().expect("rounds");
+    assert_eq!(rounds.len(), 3);
+    for (k, r) in rounds.iter().enumerate() {
+        assert_eq!(r["round"].as_u64(), Some(k as u64));
+        assert_eq!(r["members"].as_u64(), Some(k as u64 + 1));
+        let x = &r["exploitability"];
+        let nash_conv = x["nash_conv"].as_f64().expect("nash_conv");
+        let best_evader = x["best_response_evader"]["payoff"]
+            .as_f64()
+            .expect("br evader");
+        let against = x["evader_against_best_response_pursuers"]["payoff"]
+            .as_f64()
+            .expect("br pursuers");
+        assert!((nash_conv - (best_evader - against)).abs() < 1e-9, "{x}");
+    }
+    // Deterministic for a seed (the saved files are rewritten identically).
+    let first = std::fs::read(save.join("evader-1.json")).expect("member");
+    assert_eq!(json(&skfacl(&args)), a);
+    assert_eq!(
+        std::fs::read(save.join("evader-1.json")).expect("member"),
+        first
+    );
+    // The mixtures play wherever a policy does.
+    let pursuers = save.join("pursuers.json");
+    let evader = save.join("evader.json");
+    let mixture: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&evader).expect("mixture")).expect("json");
+    assert_eq!(mixture["members"].as_array().map(Vec::len), Some(3));
+    let e = json(&skfacl(&[
+        "evaluate",
+        "--preset",
+        "duel",
+        "--policy",
+        pursuers.to_str().expect("utf-8"),
+        "--evader-policy",
+        evader.to_str().expect("utf-8"),
+        "--starts",
+        "3",
+        "--seed",
+        "1000000",
+        "--json",
+    ]));
+    let last = &rounds[2];
+    assert_eq!(e["payoff"], last["payoff"], "{e} vs {last}");
+    assert_eq!(e["starts"], 3);
+    let o = skfacl(&[
+        "simulate",
+        "--preset",
+        "duel",
+        "--policy",
+        pursuers.to_str().expect("utf-8"),
+        "--evader-policy",
+        evader.to_str().expect("utf-8"),
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = skfacl(&[
+        "train",
+        "--preset",
+        "duel",
+        "--side",
+        "pursuers",
+        "--opponent",
+        evader.to_str().expect("utf-8"),
+        "--episodes",
+        "5",
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+}
+
+#[test]
+fn evaluate_reports_the_payoff_on_held_out_starts() {
+    let args = [
+        "evaluate",
+        "--preset",
+        "duel",
+        "--evader-guide",
+        "evasion",
+        "--starts",
+        "4",
+        "--seed",
+        "9",
+        "--json",
+    ];
+    let a = json(&skfacl(&args));
+    assert_eq!(a, json(&skfacl(&args)));
+    assert_eq!(a["starts"], 4);
+    assert_eq!(a["evader"]["guide"], "evasion");
+    let payoff = a["payoff"].as_f64().expect("payoff");
+    assert!(payoff >= 0.0);
+    // Another seed, other starts.
+    let mut other = args;
+    other[8] = "10";
+    assert_ne!(json(&skfacl(&other))["min_distance"], a["min_distance"]);
+    // Without an evader policy: the scripted goal-seeking evader.
+    let s = json(&skfacl(&[
+        "evaluate", "--preset", "duel", "--starts", "2", "--json",
+    ]));
+    assert_eq!(s["evader"]["method"], "scripted");
+    let o = skfacl(&["evaluate", "--preset", "duel", "--starts", "0"]);
+    assert_clean_failure(&o, "--starts");
+    let o = skfacl(&["evaluate", "--preset", "duel", "--starts", "99999999999"]);
+    assert_clean_failure(&o, "--starts");
+}
+
+#[test]
+fn bad_mixture_files_name_the_file_and_the_member() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let evader = dir.path().join("evader.json");
+    let o = skfacl(&[
+        "train",
+        "--preset",
+        "duel",
+        "--side",
+        "evader",
+        "--episodes",
+        "2",
+        "--save",
+        evader.to_str().expect("utf-8"),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let write = |name: &str, text: &str| {
+        let path = dir.path().join(name);
+        std::fs::write(&path, text).expect("write");
+        path
+    };
+    let cases = [
+        (
+            "weights.json",
+            r#"{"format": "skfacl-mixture", "version": 1, "side": "evader", "members": [{"policy": "evader.json", "weight": 0.5}, {"policy": "evader.json", "weight": 0.4}]}"#,
+            "sum to",
+        ),
+        (
+            "missing.json",
+            r#"{"format": "skfacl-mixture", "version": 1, "side": "evader", "members": [{"policy": "evader.json", "weight": 0.5}, {"policy": "gone.json", "weight": 0.5}]}"#,
+            "member 1",
+        ),
+        (
+            "side.json",
+            r#"{"format": "skfacl-mixture", "version": 1, "side": "pursuers", "members": [{"policy": "evader.json", "weight": 1.0}]}"#,
+            "side.json",
+        ),
+        (
+            "member-side.json",
+            r#"{"format": "skfacl-mixture", "version": 1, "side": "pursuers", "members": [{"policy": "evader.json", "weight": 1.0}]}"#,
+            "member 0",
+        ),
+    ];
+    for (name, text, expected) in cases {
+        let path = write(name, text);
+        let path = path.to_str().expect("utf-8");
+        let o = if name == "member-side.json" {
+            // A pursuers' mixture whose member is the evader's policy.
+            skfacl(&[
+                "evaluate", "--preset", "duel", "--policy", path, "--starts", "1",
+            ])
+        } else {
+            skfacl(&[
+                "evaluate",
+                "--preset",
+                "duel",
+                "--evader-policy",
+                path,
+                "--starts",
+                "1",
+            ])
+        };
+        assert_clean_failure(&o, expected);
+        assert!(stderr(&o).contains(name), "{name}: {}", stderr(&o));
+    }
 }

@@ -161,8 +161,8 @@ def parallel_env(preset: str | None = None, render_mode: str | None = None, **op
       action, as ``action`` and ``max_correction`` on its goal-seeking guide
       (default: the pursuers').
     - ``evader_reward``: ``"default"`` (the two-sided game's shaping with the
-      predicted payoff, as ``skfacl train --side evader`` pays it) or a dict, e.g.
-      ``{"scale": 0.05, "goal_weight": 1.0, "failure": 1000.0}``.
+      payoff, as ``skfacl train --side evader`` pays it) or a dict, e.g.
+      ``{"scale": 0.05, "goal_weight": 1.0, "failure": 1000.0, "predicted": false}``.
     - ``render_mode``: ``None`` or ``"rgb_array"``; ``render_size=(width, height)``.
     """
     return PursuitParallelEnv(preset=preset, render_mode=render_mode, **options)

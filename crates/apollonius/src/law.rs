@@ -77,6 +77,58 @@ pub trait GuideLaw {
         }
         Ok(())
     }
+
+    /// Whether the law reads more than its own engagement: the [`Context`] of
+    /// [`GuideLaw::heading_in_context`]. A caller that runs laws for a team (such as
+    /// SK-FACL's agent) gathers the context only for laws that return true, and
+    /// calls [`GuideLaw::headings_and_lines_of_sight`] for the others.
+    ///
+    /// The default is false: a law reads one engagement.
+    fn reads_context(&self) -> bool {
+        false
+    }
+
+    /// The heading (and line of sight, as [`GuideLaw::heading_and_line_of_sight`])
+    /// of an agent that also sees a [`Context`]: other engagements that bear on its
+    /// choice (threats), for example every pursuer chasing an evader whose own
+    /// engagement is its course to a goal
+    /// ([`ApolloniusEvasion`](crate::ApolloniusEvasion)), and the time. What a threat
+    /// means is the law's to document.
+    ///
+    /// The default ignores the context and returns
+    /// [`GuideLaw::heading_and_line_of_sight`], so every law that reads one
+    /// engagement is a law of this kind too.
+    ///
+    /// # Errors
+    /// As [`GuideLaw::heading`], for the own engagement or a threat.
+    fn heading_in_context(
+        &self,
+        engagement: &Engagement,
+        context: &Context<'_>,
+    ) -> Result<(f64, Option<f64>), Error> {
+        let _ = context;
+        self.heading_and_line_of_sight(engagement)
+    }
+}
+
+/// What an agent sees besides its own engagement, for laws that read it
+/// ([`GuideLaw::heading_in_context`]).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[non_exhaustive]
+pub struct Context<'a> {
+    /// Other engagements that bear on the agent's choice; their meaning is the
+    /// law's to document (for an evader, one per pursuer chasing it).
+    pub threats: &'a [Engagement],
+    /// The time since the start of the episode (s), if known.
+    pub time: Option<f64>,
+}
+
+impl<'a> Context<'a> {
+    /// A context of `threats` at `time`.
+    #[must_use]
+    pub fn new(threats: &'a [Engagement], time: Option<f64>) -> Self {
+        Self { threats, time }
+    }
 }
 
 impl<F: Fn(&Engagement) -> Result<f64, Error>> GuideLaw for F {
@@ -98,6 +150,18 @@ impl GuideLaw for Box<dyn GuideLaw + '_> {
         (**self).heading(engagement)
     }
 
+    fn reads_context(&self) -> bool {
+        (**self).reads_context()
+    }
+
+    fn heading_in_context(
+        &self,
+        engagement: &Engagement,
+        context: &Context<'_>,
+    ) -> Result<(f64, Option<f64>), Error> {
+        (**self).heading_in_context(engagement, context)
+    }
+
     fn heading_and_line_of_sight(
         &self,
         engagement: &Engagement,
@@ -117,6 +181,18 @@ impl GuideLaw for Box<dyn GuideLaw + '_> {
 impl GuideLaw for Box<dyn GuideLaw + Send + Sync + '_> {
     fn heading(&self, engagement: &Engagement) -> Result<f64, Error> {
         (**self).heading(engagement)
+    }
+
+    fn reads_context(&self) -> bool {
+        (**self).reads_context()
+    }
+
+    fn heading_in_context(
+        &self,
+        engagement: &Engagement,
+        context: &Context<'_>,
+    ) -> Result<(f64, Option<f64>), Error> {
+        (**self).heading_in_context(engagement, context)
     }
 
     fn heading_and_line_of_sight(

@@ -14,6 +14,10 @@
 //! - Laws: [`Apollonius`] (eq. 24), [`PurePursuit`], [`ParallelNavigation`],
 //!   [`ProportionalNavigation`], [`Fixed`]; any closure
 //!   `Fn(&Engagement) -> Result<f64, Error>` is a law too.
+//! - An evader's law that reads several engagements (its goal and every pursuer, see
+//!   [`GuideLaw::heading_in_context`]): [`ApolloniusEvasion`], which keeps out of
+//!   the pursuers' Apollonius discs on its way to a goal; and the pursuers'
+//!   counterpart, [`GoalGuard`], which intercepts the evader's course to its goal.
 //!
 //! Every law returns either a finite heading in `(-pi, pi]` or a typed [`Error`]
 //! (tested for arbitrary finite inputs):
@@ -89,7 +93,9 @@ mod angle;
 mod apollonius;
 mod engagement;
 mod error;
+mod evasion;
 mod geometry;
+mod guard;
 mod law;
 mod navigation;
 #[cfg(feature = "serde")]
@@ -101,6 +107,8 @@ pub use angle::{angle_difference, wrap_angle};
 pub use apollonius::{Apollonius, ApolloniusSolution, Branch};
 pub use engagement::{Engagement, heading_vector};
 pub use error::Error;
+pub use evasion::ApolloniusEvasion;
 pub use geometry::{ApolloniusCircle, CaptureCone, HeadingInterval, Intercept, Locus};
-pub use law::{Fixed, GuideLaw, PurePursuit};
+pub use guard::GoalGuard;
+pub use law::{Context, Fixed, GuideLaw, PurePursuit};
 pub use navigation::{ParallelNavigation, ProportionalNavigation};

@@ -7,7 +7,10 @@
 use nalgebra::Point2;
 use serde::{Deserialize, Serialize};
 
-use crate::{Apollonius, ApolloniusCircle, CaptureCone, Error, Fixed, ProportionalNavigation};
+use crate::{
+    Apollonius, ApolloniusCircle, ApolloniusEvasion, CaptureCone, Error, Fixed,
+    ProportionalNavigation,
+};
 
 /// `Apollonius` on disk: `{ "lead_time": null | seconds }`.
 #[derive(Debug, Clone, Copy, Serialize, Deserialize)]
@@ -176,5 +179,27 @@ mod tests {
             ApolloniusCircle::new(Point2::new(1.0, 2.0), Point2::new(-3.0, 0.5), 0.8).unwrap();
         let again = ApolloniusCircle::try_from(CircleSpec::from(circle)).unwrap();
         assert_eq!(again, circle);
+    }
+}
+
+/// `ApolloniusEvasion` on disk: `{ "margin": distance }`.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EvasionSpec {
+    margin: f64,
+}
+
+impl TryFrom<EvasionSpec> for ApolloniusEvasion {
+    type Error = Error;
+    fn try_from(spec: EvasionSpec) -> Result<Self, Error> {
+        Self::new(spec.margin)
+    }
+}
+
+impl From<ApolloniusEvasion> for EvasionSpec {
+    fn from(law: ApolloniusEvasion) -> Self {
+        Self {
+            margin: law.margin(),
+        }
     }
 }

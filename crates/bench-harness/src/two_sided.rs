@@ -308,7 +308,10 @@ fn pursuers(method: Method, seed: u64) -> Result<Agent, sk_facl::Error> {
 }
 
 fn evader(method: Method, seed: u64) -> Result<EvaderAgent, sk_facl::Error> {
-    Ok(EvaderLearningConfig::evader_default()
+    // The configuration this study was measured with (goal-seeking guide, the
+    // predicted-miss reward, sigma 0.05); `skfacl selfplay` and `train --side evader`
+    // use the evader's default.
+    Ok(EvaderLearningConfig::predicted_miss()
         .build(method, Guide::PurePursuit, 1, seed)?
         .with_first_agent(2))
 }

@@ -515,7 +515,7 @@ mod tests {
         // pursuers' action meaning and the two-sided game's reward.
         let expected = EvaderMode::Agent {
             action: pursuers,
-            reward: EvaderRewardParams::default(),
+            reward: sk_facl::EvaderLearningConfig::evader_default().reward,
         };
         assert_eq!(resolve(&none, &duel, true).unwrap(), expected);
         let controlled = Scenario::case2().with_evader_behaviour(BehaviourSpec::Controlled);

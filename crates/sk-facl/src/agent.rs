@@ -6,7 +6,7 @@ use crate::guide::Engagements;
 use crate::reward::{AnyReward, Reward};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
-use skfacl_apollonius::{Engagement, GuideLaw};
+use skfacl_apollonius::{Context, Engagement, GuideLaw};
 use skfacl_facl::{Action, Learner, Transition};
 use skfacl_pursuit_game::{Environment, wrap_angle};
 
@@ -97,6 +97,8 @@ pub struct SkFacl<G, L, F = Features, R = AnyReward> {
     /// Scratch for the guide's batch: one engagement and one result per pursuer.
     engagements: Vec<Engagement>,
     guided: Vec<(f64, Option<f64>)>,
+    /// Scratch for the threats of laws that read them.
+    threats: Vec<Engagement>,
     /// Steps of the current episode.
     steps: usize,
     /// Seed of the exploration noise.
@@ -148,6 +150,7 @@ where
             headings: vec![0.0; n],
             engagements: Vec::with_capacity(n),
             guided: vec![(0.0, None); n],
+            threats: Vec::new(),
             steps: 0,
             seed,
         }
@@ -390,12 +393,27 @@ where
         for (i, slot) in self.engagements.iter_mut().enumerate() {
             *slot = obs.engagement(first + i);
         }
-        self.guide
-            .headings_and_lines_of_sight(&self.engagements, &mut self.guided)
-            .map_err(|(i, source)| Error::Guide {
-                agent: first + i,
-                source,
-            })?;
+        if self.guide.reads_context() {
+            // Agent by agent, each with the threats it sees.
+            let time = obs.time();
+            for (i, (own, slot)) in self.engagements.iter().zip(&mut self.guided).enumerate() {
+                obs.threats(first + i, &mut self.threats);
+                *slot = self
+                    .guide
+                    .heading_in_context(own, &Context::new(&self.threats, time))
+                    .map_err(|source| Error::Guide {
+                        agent: first + i,
+                        source,
+                    })?;
+            }
+        } else {
+            self.guide
+                .headings_and_lines_of_sight(&self.engagements, &mut self.guided)
+                .map_err(|(i, source)| Error::Guide {
+                    agent: first + i,
+                    source,
+                })?;
+        }
         for (a, &(heading, line_of_sight)) in self.agents.iter_mut().zip(&self.guided) {
             a.guide_heading = heading;
             a.line_of_sight = line_of_sight;

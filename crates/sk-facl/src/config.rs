@@ -181,10 +181,27 @@ impl<Fe: Default, Re: Default> Default for LearningConfig<Fe, Re> {
 
 impl EvaderLearningConfig {
     /// The evader's default: the pursuers' default learner
-    /// ([`LearningConfig::project_default`]: rates 0.001, `gamma = 0.95`,
-    /// `sigma = 0.05`, one-step), the evader's features and its reward with their
-    /// defaults.
+    /// ([`LearningConfig::project_default`]: rates 0.001, `gamma = 0.95`, one-step)
+    /// with four times its exploration (`sigma = 0.2` rad), the evader's features,
+    /// and its reward on the nearest distance so far
+    /// ([`EvaderRewardParams::predicted`] off). Against the duel's
+    /// knowledge-control pursuers each change was measured (`docs/two-sided.md`):
+    /// with the predicted miss the learner trades the goal for a course that
+    /// predicts a large miss; with `sigma = 0.05` it does not find the wide detour
+    /// that the payoff rewards; a longer horizon (`gamma` 0.98 to 1, with or
+    /// without traces) made it lose the goal in training.
     pub fn evader_default() -> Self {
+        let mut config = Self::predicted_miss();
+        config.facl = config.facl.with_sigma(0.2);
+        config.reward.predicted = false;
+        config
+    }
+
+    /// The evader's first configuration, kept for the studies measured with it
+    /// (`skfacl two-sided`): the pursuers' default learner (`sigma = 0.05`), the
+    /// evader's features, and its reward with the predicted miss
+    /// ([`EvaderRewardParams::predicted`] on).
+    pub fn predicted_miss() -> Self {
         Self {
             facl: LearningConfig::project_default().facl,
             ..Self::default()

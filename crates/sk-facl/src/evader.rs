@@ -191,6 +191,13 @@ pub struct EvaderRewardParams {
     pub goal_weight: f64,
     /// Extra penalty (a distance) for failing the goal: captured, or at the horizon.
     pub failure: f64,
+    /// Predict the miss from every pursuer's zero-effort miss (true), or read only
+    /// the nearest distance so far (false). The prediction pays for a turn at once,
+    /// but it jumps with every turn of the evader (a course that misses the
+    /// pursuers' straight lines predicts a large miss that the next turn takes
+    /// back); the nearest distance so far only falls, so each step's reward is
+    /// never larger than its progress to the goal.
+    pub predicted: bool,
 }
 
 impl Default for EvaderRewardParams {
@@ -200,6 +207,7 @@ impl Default for EvaderRewardParams {
             scale: 0.05,
             goal_weight: 1.0,
             failure: 1000.0,
+            predicted: true,
         }
     }
 }
@@ -313,9 +321,11 @@ impl Reward for EvaderReward {
         for (previous, p) in self.pursuers.iter_mut().zip(&obs.pursuers) {
             let velocity = (p.position - *previous) / dt;
             *previous = p.position;
-            predicted = predicted
-                .min(p.distance)
-                .min(zero_effort_miss(p.position - e, velocity - evader_velocity));
+            predicted = predicted.min(p.distance);
+            if self.params.predicted {
+                predicted =
+                    predicted.min(zero_effort_miss(p.position - e, velocity - evader_velocity));
+            }
             self.running_min = self.running_min.min(p.distance);
         }
         let p = self.params;

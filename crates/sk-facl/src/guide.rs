@@ -1,8 +1,8 @@
 //! Guide laws as a runtime choice, and the engagement a pursuer believes in.
 
 use skfacl_apollonius::{
-    Apollonius, Engagement, Error as GuideError, Fixed, GuideLaw, ParallelNavigation,
-    ProportionalNavigation, PurePursuit,
+    Apollonius, ApolloniusEvasion, Context, Engagement, Error as GuideError, Fixed, GoalGuard,
+    GuideLaw, ParallelNavigation, ProportionalNavigation, PurePursuit,
 };
 use skfacl_pursuit_game::{Observation, Vector2};
 
@@ -51,6 +51,27 @@ pub fn evader_engagement(obs: &Observation) -> Engagement {
     }
 }
 
+/// The threats a controlled evader sees, for guide laws that read them
+/// ([`GuideLaw::heading_in_context`]): one engagement per pursuer, that pursuer
+/// chasing the evader, with the speeds the evader believes. The evader observes
+/// every agent's motion, so it believes the true speeds: each pursuer's
+/// [`true_speed`](skfacl_pursuit_game::PursuerObservation::true_speed) and its own.
+/// Written into `out` (cleared first; no allocation once it has grown).
+#[inline]
+pub fn evader_threats(obs: &Observation, out: &mut Vec<Engagement>) {
+    out.clear();
+    let e = &obs.evader;
+    out.extend(obs.pursuers.iter().map(|p| Engagement {
+        pursuer: p.position,
+        pursuer_heading: p.heading,
+        evader: e.position,
+        evader_heading: e.heading,
+        pursuer_speed: p.true_speed,
+        evader_speed: e.speed,
+        dt: obs.dt,
+    }));
+}
+
 /// An observation from which each agent's [`Engagement`] can be read: what
 /// [`SkFacl`](crate::SkFacl) needs of an environment's observation to run a guide
 /// law for every agent it controls.
@@ -65,6 +86,20 @@ pub trait Engagements {
     fn num_agents(&self) -> usize;
     /// Agent `agent`'s engagement as it believes it (`agent < num_agents()`).
     fn engagement(&self, agent: usize) -> Engagement;
+
+    /// The other engagements agent `agent` sees (its threats), into `out`, for guide
+    /// laws that read them ([`GuideLaw::reads_context`]); called only for such laws.
+    /// The default has none (it clears `out`).
+    fn threats(&self, agent: usize, out: &mut Vec<Engagement>) {
+        let _ = agent;
+        out.clear();
+    }
+
+    /// The time of the observation (s since the start), if the environment has
+    /// one; read with the threats. The default is `None`.
+    fn time(&self) -> Option<f64> {
+        None
+    }
 }
 
 impl Engagements for Observation {
@@ -78,6 +113,25 @@ impl Engagements for Observation {
             engagement(self, agent)
         } else {
             evader_engagement(self)
+        }
+    }
+
+    fn time(&self) -> Option<f64> {
+        Some(self.time)
+    }
+
+    /// The evader (agent `n`) sees every pursuer ([`evader_threats`]); a pursuer
+    /// sees the evader's course to its goal ([`evader_engagement`]), when the game
+    /// has a goal, and nothing otherwise.
+    #[inline]
+    fn threats(&self, agent: usize, out: &mut Vec<Engagement>) {
+        if agent < self.pursuers.len() {
+            out.clear();
+            if self.goal.is_some() {
+                out.push(evader_engagement(self));
+            }
+        } else {
+            evader_threats(self, out);
         }
     }
 }
@@ -98,6 +152,12 @@ pub enum Guide {
     Proportional(ProportionalNavigation),
     /// A constant heading (`Fixed::zero()`: the absolute base of pure FACL).
     Fixed(Fixed),
+    /// An evader's law: to the goal, out of the pursuers' Apollonius discs (it reads
+    /// the threats of [`Engagements::threats`]).
+    Evasion(ApolloniusEvasion),
+    /// A pursuers' law against an evader with a goal: the Apollonius intercept of
+    /// its goal course (it reads the evader's goal engagement as the threat).
+    GoalGuard(GoalGuard),
 }
 
 impl Default for Guide {
@@ -115,6 +175,8 @@ impl Guide {
             Guide::Parallel => "parallel",
             Guide::Proportional(_) => "pn",
             Guide::Fixed(_) => "zero",
+            Guide::Evasion(_) => "evasion",
+            Guide::GoalGuard(_) => "goal-guard",
         }
     }
 }
@@ -128,6 +190,8 @@ impl GuideLaw for Guide {
             Guide::Parallel => ParallelNavigation.heading(e),
             Guide::Proportional(g) => g.heading(e),
             Guide::Fixed(g) => g.heading(e),
+            Guide::Evasion(g) => g.heading(e),
+            Guide::GoalGuard(g) => g.heading(e),
         }
     }
 
@@ -139,6 +203,8 @@ impl GuideLaw for Guide {
             Guide::Parallel => ParallelNavigation.heading_and_line_of_sight(e),
             Guide::Proportional(g) => g.heading_and_line_of_sight(e),
             Guide::Fixed(g) => g.heading_and_line_of_sight(e),
+            Guide::Evasion(g) => g.heading_and_line_of_sight(e),
+            Guide::GoalGuard(g) => g.heading_and_line_of_sight(e),
         }
     }
 
@@ -154,6 +220,78 @@ impl GuideLaw for Guide {
             Guide::Parallel => ParallelNavigation.headings_and_lines_of_sight(engagements, out),
             Guide::Proportional(g) => g.headings_and_lines_of_sight(engagements, out),
             Guide::Fixed(g) => g.headings_and_lines_of_sight(engagements, out),
+            Guide::Evasion(g) => g.headings_and_lines_of_sight(engagements, out),
+            Guide::GoalGuard(g) => g.headings_and_lines_of_sight(engagements, out),
+        }
+    }
+
+    #[inline]
+    fn reads_context(&self) -> bool {
+        matches!(self, Guide::Evasion(_) | Guide::GoalGuard(_))
+    }
+
+    #[inline]
+    fn heading_in_context(
+        &self,
+        engagement: &Engagement,
+        context: &Context<'_>,
+    ) -> Result<(f64, Option<f64>), GuideError> {
+        match self {
+            Guide::Evasion(g) => g.heading_in_context(engagement, context),
+            Guide::GoalGuard(g) => g.heading_in_context(engagement, context),
+            other => other.heading_and_line_of_sight(engagement),
+        }
+    }
+}
+
+#[cfg(test)]
+#[allow(clippy::float_cmp)] // the agent's heading is the law's, bit for bit
+mod tests {
+    use super::*;
+    use crate::{EvaderLearningConfig, LearningConfig, Method, Mode};
+    use skfacl_pursuit_game::{BehaviourSpec, Environment, PursuitGame, Scenario};
+
+    #[test]
+    fn laws_that_read_the_context_get_the_threats_and_the_time() {
+        let duel = Scenario::duel().with_evader_behaviour(BehaviourSpec::Controlled);
+        let mut game = PursuitGame::new(duel).unwrap();
+        let obs = game.reset(0).unwrap().clone();
+        let law = ApolloniusEvasion::new(400.0).unwrap();
+        let mut evader = EvaderLearningConfig::evader_default()
+            .build(Method::KnowledgeControl, Guide::Evasion(law), 1, 0)
+            .unwrap()
+            .with_first_agent(2);
+        evader.begin_episode(&obs, 0, Mode::Greedy).unwrap();
+        let mut threats = Vec::new();
+        obs.threats(2, &mut threats);
+        assert_eq!(threats.len(), 2);
+        assert_eq!(threats[1].pursuer_speed, obs.pursuers[1].true_speed);
+        let (expected, _) = law
+            .heading_in_context(
+                &evader_engagement(&obs),
+                &Context::new(&threats, Some(obs.time)),
+            )
+            .unwrap();
+        assert_eq!(evader.headings(), [expected]);
+        // The evasion law turns off the goal course here (a pursuer is on it).
+        assert_ne!(
+            expected,
+            PurePursuit.heading(&evader_engagement(&obs)).unwrap()
+        );
+
+        // A pursuer sees the evader's goal course.
+        let guard = GoalGuard::default();
+        let mut pursuers = LearningConfig::project_default()
+            .build(Method::KnowledgeControl, Guide::GoalGuard(guard), 2, 0)
+            .unwrap();
+        pursuers.begin_episode(&obs, 0, Mode::Greedy).unwrap();
+        obs.threats(0, &mut threats);
+        assert_eq!(threats, [evader_engagement(&obs)]);
+        for (i, heading) in pursuers.headings().iter().enumerate() {
+            let (expected, _) = guard
+                .heading_in_context(&engagement(&obs, i), &Context::new(&threats, None))
+                .unwrap();
+            assert_eq!(*heading, expected);
         }
     }
 }

@@ -53,6 +53,7 @@ mod features;
 mod guard;
 mod guide;
 mod learners;
+mod mixture;
 mod policy;
 mod reward;
 mod rules;
@@ -71,8 +72,12 @@ pub use features::{
     ANGLE_UNIVERSE, AngleFeature, DISTANCE_UNIVERSE, FeatureMap, FeatureParams, Features,
 };
 pub use guard::{GuardCheck, GuardParams, GuardReport, train_guarded};
-pub use guide::{Engagements, Guide, engagement, evader_engagement};
+pub use guide::{Engagements, Guide, engagement, evader_engagement, evader_threats};
 pub use learners::{AnyLearner, NoLearning};
+pub use mixture::{
+    LoadedPolicy, MIXTURE_FORMAT, MIXTURE_VERSION, Mixture, MixtureMember, MixturePolicy,
+    is_mixture, load_evader, load_pursuers,
+};
 pub use policy::{
     EvaderPolicy, PolicyError, Side, TEAM_POLICY_FORMAT, TEAM_POLICY_VERSION, TeamPolicy,
 };
@@ -86,4 +91,8 @@ pub use train::{
     Evaluation, LearningCurve, Progress, TrainConfig, TrainReport, episode_seed, evaluate,
     evaluate_with_trajectory, train, train_with_hook,
 };
-pub use two_sided::{SelfPlayConfig, SelfPlayReport, SelfPlayRound, selfplay};
+pub use two_sided::{
+    Exploitability, FictitiousConfig, FictitiousReport, FictitiousRound, PairEvaluation,
+    SelfPlayConfig, SelfPlayReport, SelfPlayRound, evaluate_pair, evaluate_starts,
+    fictitious_selfplay, selfplay, start_seed,
+};

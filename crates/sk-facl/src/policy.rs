@@ -150,6 +150,19 @@ pub enum PolicyError {
         /// The method's name.
         method: &'static str,
     },
+    /// A mixture policy file that is not valid: no members, weights that do not
+    /// sum to 1, or a member (by index) that is missing, of the wrong side, another
+    /// mixture or not a valid policy.
+    #[error("mixture file `{}`{}: {reason}", path.display(),
+            member.map_or_else(String::new, |m| format!(", member {m}")))]
+    Mixture {
+        /// The mixture file.
+        path: std::path::PathBuf,
+        /// The member at fault (index in `members`), if one is.
+        member: Option<usize>,
+        /// What is wrong, for a user.
+        reason: String,
+    },
     /// Building the agent failed.
     #[error(transparent)]
     Agent(#[from] Error),
