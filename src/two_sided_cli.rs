@@ -82,6 +82,9 @@ pub(super) struct SelfplayArgs {
     /// The evader's method.
     #[arg(long, value_enum, default_value = "sk-facl")]
     evader_method: EvaderMethodArg,
+    /// The evader's guide [default: evasion].
+    #[arg(long, value_enum)]
+    evader_guide: Option<EvaderGuideArg>,
     /// Rounds of self-play [default: 2 fictitious, 10 alternating].
     #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
     rounds: Option<u64>,
@@ -149,6 +152,10 @@ pub(super) struct EvaluateArgs {
     /// A controlled evader flying this guide alone, instead of a policy.
     #[arg(long, value_enum)]
     evader_guide: Option<EvaderGuideArg>,
+    /// The evasion guide's margin (a distance kept outside the pursuers' Apollonius
+    /// discs) [default: 250]; only with --evader-guide evasion.
+    #[arg(long)]
+    margin: Option<f64>,
     /// Held-out starts: start `j` resets with seed `episode_seed(SEED, j)`, its
     /// positions and headings perturbed by the scenario's start noise, or (without
     /// one) by +-100 per axis and +-0.05 rad.
@@ -170,6 +177,11 @@ pub(super) struct TwoSidedArgs {
     /// Fewer episodes and seeds (a first look; what the tests run).
     #[arg(long)]
     quick: bool,
+    /// Instead, the study of knowledge for both sides: the evader's evasion guide,
+    /// its learner's configuration, fictitious self-play and its exploitability
+    /// (duel_knowledge.md, duel_knowledge.json, figures/).
+    #[arg(long)]
+    knowledge: bool,
     /// Worker threads (default: all cores). Results do not depend on it.
     #[arg(long, value_parser = clap::value_parser!(u64).range(1..=256))]
     threads: Option<u64>,
@@ -760,7 +772,10 @@ pub(super) fn run_selfplay(a: &SelfplayArgs) -> Result<(), Failure> {
             EvaderMethodArg::SkFacl => MethodArg::SkFacl,
             EvaderMethodArg::Facl => MethodArg::Facl,
         },
-        guide: None,
+        guide: a.evader_guide.map(|g| match g {
+            EvaderGuideArg::Evasion => GuideArg::Evasion,
+            EvaderGuideArg::GoalSeeking => GuideArg::PurePursuit,
+        }),
         facl_base: None,
         config: a.config,
     };
@@ -933,6 +948,9 @@ pub(super) fn evader_rules(path: &Path) -> Result<(), Failure> {
 pub(super) fn run_two_sided(a: &TwoSidedArgs) -> Result<(), Failure> {
     use skfacl_bench_harness::two_sided::{TwoSidedOptions, total_episodes, two_sided};
     check_output_folder("--out", &a.out)?;
+    if a.knowledge {
+        return run_knowledge(a);
+    }
     let options = if a.quick {
         TwoSidedOptions::quick(&a.out)
     } else {
@@ -999,12 +1017,21 @@ pub(super) fn run_evaluate(a: &EvaluateArgs) -> Result<(), Failure> {
             apollonius(),
         ),
     };
+    if a.margin.is_some() && a.evader_guide.is_none() {
+        return Err("--margin: only with --evader-guide evasion".into());
+    }
     let evader = match (&a.evader_policy, a.evader_guide) {
         (Some(path), _) => Some(load_evader(path, pursuers, a.seed)?),
         (None, Some(g)) => {
-            let guide = match g {
-                EvaderGuideArg::Evasion => Guide::Evasion(ApolloniusEvasion::default()),
-                EvaderGuideArg::GoalSeeking => Guide::PurePursuit,
+            let guide = match (g, a.margin) {
+                (EvaderGuideArg::Evasion, None) => Guide::Evasion(ApolloniusEvasion::default()),
+                (EvaderGuideArg::Evasion, Some(m)) => {
+                    Guide::Evasion(ApolloniusEvasion::new(m).map_err(|e| format!("--margin: {e}"))?)
+                }
+                (EvaderGuideArg::GoalSeeking, None) => Guide::PurePursuit,
+                (EvaderGuideArg::GoalSeeking, Some(_)) => {
+                    return Err("--margin: only the evasion guide has a margin".into());
+                }
             };
             let agent = EvaderLearningConfig::evader_default()
                 .build(Method::KnowledgeControl, guide, 1, a.seed)?
@@ -1018,7 +1045,11 @@ pub(super) fn run_evaluate(a: &EvaluateArgs) -> Result<(), Failure> {
     let (result, evader_label_json) = match evader {
         Some((mut team, method, evader_guide_law)) => (
             sk_facl::evaluate_pair(&mut game, &mut pursuer_team, &mut team, starts, a.seed)?,
-            json!({"method": method.name(), "guide": evader_guide(method, &evader_guide_law)}),
+            json!({
+                "method": method.name(),
+                "guide": evader_guide(method, &evader_guide_law),
+                "label": evader_label(method, &evader_guide_law),
+            }),
         ),
         None => {
             let mut teams = [Entry {
@@ -1027,7 +1058,11 @@ pub(super) fn run_evaluate(a: &EvaluateArgs) -> Result<(), Failure> {
             }];
             (
                 sk_facl::evaluate_starts(&mut game, &mut teams, starts, a.seed)?,
-                json!({"method": "scripted", "behaviour": behaviour_name(&scenario.evader.behaviour)}),
+                json!({
+                    "method": "scripted",
+                    "behaviour": behaviour_name(&scenario.evader.behaviour),
+                    "label": format!("scripted ({})", behaviour_name(&scenario.evader.behaviour)),
+                }),
             )
         }
     };
@@ -1049,7 +1084,7 @@ pub(super) fn run_evaluate(a: &EvaluateArgs) -> Result<(), Failure> {
             "{name}, pursuers {} against evader {}, {} held-out starts, seed {}: payoff \
              {:.1}, goal reached {:.0} %, captured {:.0} %, mean miss {:.1}\n",
             method_label(pursuer_method, &guide),
-            evader_label_json["method"].as_str().unwrap_or("?"),
+            evader_label_json["label"].as_str().unwrap_or("?"),
             result.starts,
             a.seed,
             result.payoff,
@@ -1254,4 +1289,32 @@ fn save_mixtures(
         .map_err(|e| write_error("--save-dir", &path, &e))?;
     wrote(dir);
     Ok(())
+}
+
+fn run_knowledge(a: &TwoSidedArgs) -> Result<(), Failure> {
+    use skfacl_bench_harness::duel_knowledge::{KnowledgeOptions, knowledge, knowledge_episodes};
+    let options = if a.quick {
+        KnowledgeOptions::quick(&a.out)
+    } else {
+        KnowledgeOptions::full(&a.out)
+    };
+    let bar = progress_bar(knowledge_episodes(&options), a.quiet, "knowledge");
+    let start = Instant::now();
+    let run = || knowledge(&options, &|n| bar.inc(n));
+    let files = match a.threads {
+        Some(t) => rayon::ThreadPoolBuilder::new()
+            .num_threads(usize::try_from(t)?)
+            .build()?
+            .install(run)?,
+        None => run()?,
+    };
+    bar.finish_and_clear();
+    wrote(&a.out);
+    out(&format!(
+        "wrote {} files to {} in {:.1} s\n{}\n",
+        files.len(),
+        a.out.display(),
+        start.elapsed().as_secs_f64(),
+        a.out.join("duel_knowledge.md").display()
+    ))
 }

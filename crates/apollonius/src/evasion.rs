@@ -235,9 +235,9 @@ impl ApolloniusEvasion {
 
 impl Default for ApolloniusEvasion {
     /// A margin of 250, no deadline. Against the duel's knowledge-control pursuers
-    /// (`docs/two-sided.md`) the miss grows with the margin (87 at 0, 260 at 250,
-    /// 299 at 300) until the detour no longer reaches the goal within the horizon
-    /// (from 350 on); 250 keeps 11 s of the horizon in hand.
+    /// (`docs/paper-mapping.md`) the miss grows with the margin until the detour
+    /// no longer reaches the goal within the horizon: 250 is the largest margin
+    /// tried that reaches it from every held-out start.
     fn default() -> Self {
         Self {
             margin: 250.0,

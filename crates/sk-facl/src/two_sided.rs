@@ -292,8 +292,10 @@ impl Default for FictitiousConfig {
 /// The exploitability of a pair of mixed strategies (NashConv of a two-player
 /// zero-sum game): what a best-response evader gets against the pursuers, minus
 /// what the evader gets against best-response pursuers; 0 at an equilibrium (for
-/// exact best responses). Best responses are fresh learners trained against the
-/// pair's other side, so the figure is a lower bound of the true one.
+/// exact best responses). A best response is the better of a fresh learner trained
+/// against the pair's other side and every member of its own side's population (any
+/// policy's payoff bounds the best response's), so the figure is a lower bound of
+/// the true one.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Exploitability {
     /// A best-response evader against the pursuers.
@@ -480,20 +482,29 @@ where
                 fresh_e,
                 &mut progress,
             )?;
-            let best_evader = evaluate_pair(
-                eval_env,
-                &mut p_mix,
-                &mut br_e,
-                config.starts,
-                config.eval_seed,
-            )?;
-            let best_pursuers = evaluate_pair(
-                eval_env,
-                &mut br_p,
-                &mut e_mix,
-                config.starts,
-                config.eval_seed,
-            )?;
+            // Any policy's payoff bounds the best response's: the trained one or
+            // a member of the population, whichever does best.
+            let (starts, eval_seed) = (config.starts, config.eval_seed);
+            let mut best_evader =
+                evaluate_pair(eval_env, &mut p_mix, &mut br_e, starts, eval_seed)?;
+            for member in &evaders {
+                let mut member = member.clone();
+                let candidate =
+                    evaluate_pair(eval_env, &mut p_mix, &mut member, starts, eval_seed)?;
+                if candidate.payoff > best_evader.payoff {
+                    best_evader = candidate;
+                }
+            }
+            let mut best_pursuers =
+                evaluate_pair(eval_env, &mut br_p, &mut e_mix, starts, eval_seed)?;
+            for member in &pursuers {
+                let mut member = member.clone();
+                let candidate =
+                    evaluate_pair(eval_env, &mut member, &mut e_mix, starts, eval_seed)?;
+                if candidate.payoff < best_pursuers.payoff {
+                    best_pursuers = candidate;
+                }
+            }
             exploitability = Some(Exploitability {
                 best_evader,
                 best_pursuers,
