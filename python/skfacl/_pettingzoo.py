@@ -60,25 +60,42 @@ class PursuitParallelEnv(ParallelEnv):
         self.possible_agents = list(self._native.agents)
         self.agents = []
         low, high = self._native.observation_bounds()
-        self._observation_spaces = {
+        self.observation_spaces = {
             a: spaces.Box(low, high, dtype=np.float64) for a in self.possible_agents
         }
         self._fields = {a: list(_skfacl.OBSERVATION_FIELDS) for a in self.possible_agents}
-        if EVADER in self._observation_spaces:
+        if EVADER in self.observation_spaces:
             low, high = self._native.evader_observation_bounds()
-            self._observation_spaces[EVADER] = spaces.Box(low, high, dtype=np.float64)
+            self.observation_spaces[EVADER] = spaces.Box(low, high, dtype=np.float64)
             self._fields[EVADER] = list(self._native.evader_observation_fields)
-        self._action_spaces = {
+        self.action_spaces = {
             a: spaces.Box(-1.0, 1.0, shape=(1,), dtype=np.float64) for a in self.possible_agents
         }
+        # The global state of centralised critics (MAPPO, QMIX): every agent's
+        # observation, one after the other in the order of ``possible_agents``.
+        self.state_space = spaces.Box(
+            np.concatenate([self.observation_spaces[a].low for a in self.possible_agents]),
+            np.concatenate([self.observation_spaces[a].high for a in self.possible_agents]),
+            dtype=np.float64,
+        )
+        self._observations = None
         self._np_random = None
         self.max_cycles = self._native.num_steps
 
     def observation_space(self, agent):
-        return self._observation_spaces[agent]
+        return self.observation_spaces[agent]
 
     def action_space(self, agent):
-        return self._action_spaces[agent]
+        return self.action_spaces[agent]
+
+    def state(self):
+        """The global state: every agent's latest observation, concatenated in the
+        order of ``possible_agents`` (a point of ``state_space``). After the last
+        step of an episode it is the final observations'; before the first
+        ``reset`` it is a ``RuntimeError``."""
+        if self._observations is None:
+            raise RuntimeError("state: no episode has started; call reset() first")
+        return np.concatenate([self._observations[a] for a in self.possible_agents])
 
     def observation_fields(self, agent):
         """The names of the values of ``agent``'s observation, in order."""
@@ -102,6 +119,7 @@ class PursuitParallelEnv(ParallelEnv):
             episode = int(self._np_random.integers(2**63))
             observations, infos = self._native.reset_agents(episode, False)
         self.agents = self.possible_agents[:]
+        self._observations = observations
         return observations, infos
 
     def step(self, actions):
@@ -120,6 +138,7 @@ class PursuitParallelEnv(ParallelEnv):
         if not self.agents:
             raise RuntimeError("step: the episode is over; call reset() first")
         result = self._native.step_agents(values, headings)
+        self._observations = result[0]
         if result[2][self.agents[0]] or result[3][self.agents[0]]:
             self.agents = []
         return result
