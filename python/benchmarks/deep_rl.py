@@ -511,6 +511,9 @@ def train_ppo(game: Game, method: str, seed: int, episodes: int, eval_every: int
         curve.add(done, steps, training_s, score, parts)
 
     evaluate(0, 0)
+    # As skrl's SequentialTrainer.train does; the loop below is its body for
+    # vectorised environments, with the evaluations added.
+    agent.enable_training_mode(True)
     observations, _ = env.reset()
     states = env.state()
     done, steps, timestep, next_eval = 0, 0, 0, eval_every
@@ -562,8 +565,13 @@ class Cli:
         return json.loads(done.stdout)
 
 
-def method_args(method: str) -> list:
-    return ["--method", "sk-facl"] if method == "sk-facl" else ["--method", "facl", "--facl-base", "los"]
+def method_args(method: str, game: Game) -> list:
+    """SK-FACL, or pure FACL over the line of sight; the duel's evader has no line
+    of sight of its own (its line of sight to the goal is its guide), so its pure
+    FACL learns over the absolute base, as in docs/two-sided.md."""
+    if method == "sk-facl":
+        return ["--method", "sk-facl"]
+    return ["--method", "facl", "--facl-base", "abs" if game.metric == "payoff" else "los"]
 
 
 def train_rust(cli: Cli, game: Game, method: str, seed: int, episodes: int, eval_every: int,
@@ -573,7 +581,7 @@ def train_rust(cli: Cli, game: Game, method: str, seed: int, episodes: int, eval
     turning game the command line evaluates one behaviour only, so each point of
     the curve is a separate run of that many episodes (the same seed trains the
     same prefix), saved and played on the held-out behaviours."""
-    common = ["--seed", str(seed), "--no-guard", "--config", "default", "--quiet"] + method_args(method)
+    common = ["--seed", str(seed), "--no-guard", "--config", "default", "--quiet"] + method_args(method, game)
     curve = Curve()
     start = time.perf_counter()
     if game.name == "turning":
@@ -611,9 +619,12 @@ def train_rust(cli: Cli, game: Game, method: str, seed: int, episodes: int, eval
     else:
         out = cli.json("train", "--preset", "duel", "--side", "evader", "--opponent", "kc",
                        "--episodes", str(episodes), "--eval-every", str(eval_every), *common)
+        # Duel episodes end at the goal or a capture: the environment steps of an
+        # evaluation point are counted at the run's mean episode length.
+        per_episode = out["steps"] / max(1, out["episodes"])
         for ev in out["evaluations"]:
             payoff = ev["evader"]["payoff"]
-            curve.add(ev["episode"], None, 0.0, payoff, [payoff])
+            curve.add(ev["episode"], round(ev["episode"] * per_episode), 0.0, payoff, [payoff])
     wall = time.perf_counter() - start
     return curve, {"wall_s": wall}
 
@@ -690,7 +701,7 @@ def write_atomic(path: Path, data: bytes):
 
 LABELS = {
     "sk-facl": "SK-FACL",
-    "facl": "pure FACL (line of sight)",
+    "facl": "pure FACL",
     "ppo-residual": "PPO residual on the guide",
     "ppo-scratch": "PPO from scratch",
 }
@@ -756,25 +767,33 @@ def versions() -> dict:
 
 @dataclasses.dataclass(frozen=True)
 class Budget:
-    """Training episodes and evaluation period per game."""
+    """Training episodes and evaluation periods per game."""
 
     ppo_episodes: dict
     rust_episodes: dict
-    eval_every: int
+    #: PPO is evaluated once per batch of episodes (every copy ends together in
+    #: Case 2), the Rust trainer every ``rust_eval_every`` episodes.
+    ppo_eval_every: int
+    rust_eval_every: int
     turning_checkpoints: list
+    ppo: PpoParams
 
 
 FULL = Budget(
-    ppo_episodes={"case2": 6400, "turning": 3200, "duel-evader": 3200},
+    ppo_episodes={"case2": 5120, "turning": 2560, "duel-evader": 2560},
     rust_episodes={"case2": 50_000, "turning": 50_000, "duel-evader": 50_000},
-    eval_every=64,
-    turning_checkpoints=[0, 64, 128, 256, 512, 1024, 2048, 3200, 6400, 12800, 25600, 50000],
+    ppo_eval_every=256,
+    rust_eval_every=64,
+    turning_checkpoints=[0, 64, 128, 256, 512, 1024, 2048, 2560, 5120, 10240, 25600, 50000],
+    ppo=PpoParams(num_envs=256),
 )
 QUICK = Budget(
     ppo_episodes={"case2": 4, "turning": 4, "duel-evader": 4},
     rust_episodes={"case2": 64, "turning": 64, "duel-evader": 64},
-    eval_every=2,
+    ppo_eval_every=2,
+    rust_eval_every=16,
     turning_checkpoints=[0, 32, 64],
+    ppo=PpoParams(num_envs=4),
 )
 
 
@@ -796,9 +815,7 @@ def kc_reference(cli: Cli, game: Game, scenario_path: str, seeds: list) -> list:
 
 def run(args):
     budget = QUICK if args.quick else FULL
-    params = PpoParams(num_envs=2) if args.quick else PpoParams()
-    if args.quick:
-        params = dataclasses.replace(params, rollouts=8)
+    params = budget.ppo
     cli = Cli(Path(args.cli))
     with tempfile.TemporaryDirectory() as tmp:
         scenario_path = str(Path(tmp) / "turning.toml")
@@ -814,7 +831,7 @@ def run(args):
                     t0 = time.perf_counter()
                     if method.startswith("ppo"):
                         curve, timing = train_ppo(
-                            game, method, seed, budget.ppo_episodes[g], budget.eval_every, params
+                            game, method, seed, budget.ppo_episodes[g], budget.ppo_eval_every, params
                         )
                         extra = {
                             "learner": "skrl IPPO (JAX, CPU)",
@@ -826,7 +843,7 @@ def run(args):
                         }
                     else:
                         curve, timing = train_rust(
-                            cli, game, method, seed, budget.rust_episodes[g], budget.eval_every,
+                            cli, game, method, seed, budget.rust_episodes[g], budget.rust_eval_every,
                             scenario_path, budget.turning_checkpoints,
                         )
                         extra = {
@@ -841,7 +858,6 @@ def run(args):
                         f"({time.perf_counter() - t0:.1f} s)",
                         file=sys.stderr,
                     )
-    out = {"records": records}
     return records
 
 
