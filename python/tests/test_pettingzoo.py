@@ -217,3 +217,43 @@ def test_bad_actions_and_steps_after_the_end():
     # The environment is still usable.
     obs, _ = env.reset(seed=0)
     assert obs["pursuer_0"][10] == 0.0
+
+
+@pytest.mark.parametrize("preset", ["case2", "duel"])
+def test_space_dicts_and_the_global_state(preset):
+    # The attributes multi-agent libraries read every step (skrl's PettingZoo
+    # wrapper, MAPPO's centralised critic): the space dicts and the state.
+    env = skfacl.parallel_env(preset)
+    assert set(env.observation_spaces) == set(env.possible_agents) == set(env.action_spaces)
+    for agent in env.possible_agents:
+        assert env.observation_spaces[agent] is env.observation_space(agent)
+        assert env.action_spaces[agent] is env.action_space(agent)
+    sizes = [env.observation_spaces[a].shape[0] for a in env.possible_agents]
+    assert env.state_space.shape == (sum(sizes),) and env.state_space.dtype == np.float64
+    assert sizes == ([12, 12, 21] if preset == "duel" else [12, 12])
+    with pytest.raises(RuntimeError, match="reset"):
+        env.state()
+    obs, _ = env.reset(seed=0)
+    states = [env.state()]
+    while env.agents:
+        obs, *_ = env.step({a: env.action_space(a).sample() for a in env.agents})
+        states.append(env.state())
+        expected = np.concatenate([obs[a] for a in env.possible_agents])
+        assert np.array_equal(states[-1], expected)
+    assert all(s in env.state_space for s in states)
+    # After the episode, the state is the final observations' until the next reset.
+    assert np.array_equal(env.state(), states[-1])
+    env.reset(seed=0)
+    assert np.array_equal(env.state(), states[0])
+
+
+def test_pettingzoos_state_test(noisy_scenario):
+    from pettingzoo.test import state_test
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        state_test(skfacl.env("case2"), skfacl.parallel_env("case2"), num_cycles=300)
+        state_test(
+            skfacl.env(scenario=str(noisy_scenario)), skfacl.parallel_env(scenario=str(noisy_scenario))
+        )
+        state_test(skfacl.env("duel"), skfacl.parallel_env("duel"), num_cycles=300)
