@@ -661,6 +661,7 @@ def record(game: Game, method: str, seed: int, curve: Curve, reference: list, ex
         "metric": "payoff" if game.metric == "payoff" else "mean sampled miss over pursuers",
         "kc": float(np.mean(reference)),
         "kc_parts": [float(r) for r in reference],
+        "eval_episodes": len(game.eval_seeds),
         "episodes_to_0.7kc": first_at(curve, reference, 0.7, game.metric),
         "episodes_to_0.5kc": first_at(curve, reference, 0.5, game.metric),
         "final": curve.score[-1],
@@ -753,6 +754,72 @@ def figure(records: list, path: Path):
     fig.savefig(buffer, format="png", dpi=110, metadata={"Software": None})
     plt.close(fig)
     write_atomic(path, buffer.getvalue())
+
+
+def _fmt(x, digits=1):
+    return "never" if x is None else (f"{x:,.{digits}f}" if isinstance(x, float) else f"{x:,}")
+
+
+def _spread(values, digits=1):
+    values = [v for v in values]
+    if any(v is None for v in values):
+        done = [v for v in values if v is not None]
+        return f"{len(done)} of {len(values)} seeds" + (f" ({', '.join(_fmt(v, digits) for v in done)})" if done else "")
+    if len(values) == 1:
+        return _fmt(values[0], digits)
+    mean = sum(values) / len(values)
+    return f"{_fmt(float(mean), digits)} ({_fmt(min(values), digits)}–{_fmt(max(values), digits)})"
+
+
+GAME_TITLES = {
+    "case2": "Case 2, both pursuers learn (greedy miss, mean of P0 and P1; lower is better)",
+    "turning": "Turning evaders, held-out behaviours (mean held-out miss of P0 and P1; lower is better)",
+    "duel-evader": "The duel's evader against knowledge-control pursuers (payoff; higher is better)",
+}
+
+
+def summary_markdown(records: list, quick: bool) -> str:
+    """The tables of docs/baselines.md, from the records alone."""
+    lines = [
+        "# Deep-RL baselines: the script's tables",
+        "",
+        "Written by `python python/benchmarks/deep_rl.py" + (" --quick" if quick else "")
+        + "` with docs/data/baselines.json. Per method: mean over seeds (range); episodes to a threshold "
+        "per seed (the first evaluation at which every pursuer's miss is at most that fraction of knowledge "
+        "control's; for the evader, the first at which its payoff is at least KC's divided by it: 1.43x "
+        "and 2x the goal-seeking payoff).",
+        "",
+    ]
+    for game in ["case2", "turning", "duel-evader"]:
+        rows = [r for r in records if r["game"] == game]
+        if not rows:
+            continue
+        kc = rows[0]
+        lines += [
+            f"## {GAME_TITLES[game]}",
+            "",
+            f"Knowledge control: {_fmt(kc['kc'])} (" + " / ".join(_fmt(p) for p in kc["kc_parts"]) + ")"
+            f" over {kc['eval_episodes']} greedy evaluation episode" + ("s." if kc["eval_episodes"] > 1 else "."),
+            "",
+            "| method | seeds | episodes to 0.7x KC | episodes to 0.5x KC | final | best | episodes | env steps | wall s | env steps/s (training) |",
+            "|---|---:|---|---|---|---|---:|---:|---:|---:|",
+        ]
+        for method in LABELS:
+            runs = [r for r in rows if r["method"] == method]
+            if not runs:
+                continue
+            rate = [r.get("env_steps_per_s") for r in runs]
+            lines.append(
+                f"| {LABELS[method]} | {len(runs)} "
+                f"| {', '.join(_fmt(r['episodes_to_0.7kc']) for r in runs)} "
+                f"| {', '.join(_fmt(r['episodes_to_0.5kc']) for r in runs)} "
+                f"| {_spread([r['final'] for r in runs])} | {_spread([r['best'] for r in runs])} "
+                f"| {_fmt(runs[0]['episodes'])} | {_fmt(runs[0]['env_steps'])} "
+                f"| {_spread([r['wall_s'] for r in runs])} "
+                f"| {_spread(rate, 0) if rate[0] is not None else '—'} |"
+            )
+        lines.append("")
+    return "\n".join(lines)
 
 
 def versions() -> dict:
@@ -861,6 +928,61 @@ def run(args):
     return records
 
 
+def run_search(args) -> list:
+    """The hyperparameter search on Case 2 with ``skfacl tune``'s budget rule: the
+    same number of candidates (the library's defaults and ``trials + 1`` random
+    draws, against tune's paper, default and ``trials`` random configurations),
+    seeds and training episodes for every method, scored by tune's score (the mean
+    over seeds and pursuers of the worse of the final greedy miss and the worst of
+    the last quarter of evaluations; about 20 evaluations per run). SK-FACL and
+    pure FACL are searched by ``skfacl tune`` itself with the same numbers."""
+    cli = Cli(Path(args.cli))
+    games = make_games(args.quick, "unused.toml")
+    game = games["case2"]
+    candidates = random_candidates(args.trials + 1, seed=0)
+    # About 20 evaluations per run, as tune's: one batch of copies per evaluation.
+    num_envs = max(2, min(256, args.search_episodes // 20))
+    results = []
+    for method in ["ppo-residual", "ppo-scratch"]:
+        for index, candidate in enumerate(candidates):
+            candidate = dataclasses.replace(candidate, num_envs=num_envs)
+            scores, finals, wall = [], [], 0.0
+            for seed in range(args.search_seeds):
+                curve, timing = train_ppo(game, method, seed, args.search_episodes, num_envs, candidate)
+                scores.append(search_score(curve, game.metric))
+                finals.append(curve.score[-1])
+                wall += timing["wall_s"]
+            results.append({
+                "method": method,
+                "candidate": index,
+                "hyperparameters": dataclasses.asdict(candidate)
+                | {"initial_std_used": math.exp(initial_log_std(candidate, method == "ppo-residual"))},
+                "score": float(np.mean(scores)),
+                "mean_final": float(np.mean(finals)),
+                "wall_s": round(wall, 1),
+            })
+            print(f"search {method} candidate {index}: score {results[-1]['score']:.1f} "
+                  f"final {results[-1]['mean_final']:.1f} ({wall:.0f} s)", file=sys.stderr)
+    with tempfile.TemporaryDirectory() as tmp:
+        done = subprocess.run(
+            [str(cli.path), "tune", "--trials", str(args.trials), "--episodes", str(args.search_episodes),
+             "--seeds", str(args.search_seeds), "--out", tmp, "--quiet"],
+            capture_output=True, text=True,
+        )
+        if done.returncode != 0:
+            raise SystemExit(f"skfacl tune failed: {done.stderr.strip()}")
+        tuned = json.loads((Path(tmp) / "tune.json").read_text())
+    for row in tuned:
+        results.append({
+            "method": {"sk-facl": "sk-facl", "facl-los": "facl", "facl-abs": "facl-abs"}.get(row["method"], row["method"]),
+            "candidate": row["candidate"],
+            "hyperparameters": row["config"],
+            "score": row["score"],
+            "mean_final": row["mean_final"],
+        })
+    return results
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="a few hundred steps per method (CI)")
@@ -871,17 +993,37 @@ def main(argv=None):
                         help="the skfacl binary (default: target/release/skfacl)")
     parser.add_argument("--out", default=None, help="records (default docs/data/baselines.json)")
     parser.add_argument("--figure", default=None, help="figure (default docs/figures/baselines.png)")
+    parser.add_argument("--search", action="store_true",
+                        help="run the hyperparameter search instead (docs/data/baselines_search.json)")
+    parser.add_argument("--trials", type=int, default=24,
+                        help="search: random candidates as skfacl tune counts them (default 24: 26 candidates)")
+    parser.add_argument("--search-episodes", type=int, default=3000,
+                        help="search: training episodes per candidate and seed (default 3000, as tune)")
+    parser.add_argument("--search-seeds", type=int, default=2, help="search: seeds per candidate (default 2)")
     args = parser.parse_args(argv)
+    for name in ["trials", "search_episodes", "search_seeds"]:
+        if getattr(args, name) < (0 if name == "trials" else 1):
+            parser.error(f"--{name.replace('_', '-')} {getattr(args, name)}: too small")
     if args.seeds is None:
         args.seeds = 1 if args.quick else 3
     if args.seeds < 1:
         parser.error(f"--seeds {args.seeds}: expected at least 1")
     start = time.perf_counter()
+    if args.search:
+        results = run_search(args)
+        out = Path(args.out) if args.out else REPO / "docs" / "data" / "baselines_search.json"
+        write_atomic(out, (json.dumps(results, indent=1) + "\n").encode())
+        print(f"wrote {out}", file=sys.stderr)
+        print(f"total {time.perf_counter() - start:.1f} s", file=sys.stderr)
+        return
     records = run(args)
     out = Path(args.out) if args.out else REPO / "docs" / "data" / "baselines.json"
     fig = Path(args.figure) if args.figure else REPO / "docs" / "figures" / "baselines.png"
     write_atomic(out, (json.dumps(records, indent=1) + "\n").encode())
     print(f"wrote {out}", file=sys.stderr)
+    tables = out.with_suffix(".md")
+    write_atomic(tables, (summary_markdown(records, args.quick) + "\n").encode())
+    print(f"wrote {tables}", file=sys.stderr)
     figure(records, fig)
     print(f"wrote {fig}", file=sys.stderr)
     print(f"total {time.perf_counter() - start:.1f} s", file=sys.stderr)
