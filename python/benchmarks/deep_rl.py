@@ -577,7 +577,8 @@ def method_args(method: str, game: Game) -> list:
 def train_rust(cli: Cli, game: Game, method: str, seed: int, episodes: int, eval_every: int,
                scenario_path: str, checkpoints: list) -> tuple[Curve, dict]:
     """``skfacl train`` (default configuration, unguarded: the learner as trained,
-    as PPO is) with greedy evaluations every ``eval_every`` episodes. On the
+    as PPO is) with greedy evaluations every ``eval_every`` episodes (the last at
+    the largest multiple of ``eval_every``, which is the curve's end). On the
     turning game the command line evaluates one behaviour only, so each point of
     the curve is a separate run of that many episodes (the same seed trains the
     same prefix), saved and played on the held-out behaviours."""
@@ -710,48 +711,50 @@ COLOURS = {"sk-facl": "C0", "facl": "C2", "ppo-residual": "C3", "ppo-scratch": "
 
 
 def figure(records: list, path: Path):
-    """One panel per game: the greedy score against environment steps (log
-    scale); each method's median over seeds as a line and the seeds' range as a
-    band; knowledge control dashed."""
+    """One column per game, the greedy score against environment steps (top) and
+    training episodes (bottom), both on log scales: each method's median over
+    seeds as a line and the seeds' range as a band, from the first evaluation
+    after training starts; knowledge control dashed (where residuals start)."""
+    import io
+
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     games = [g for g in ["case2", "turning", "duel-evader"] if any(r["game"] == g for r in records)]
-    fig, axes = plt.subplots(1, len(games), figsize=(5.2 * len(games), 4.2), squeeze=False)
+    fig, axes = plt.subplots(2, len(games), figsize=(5.2 * len(games), 7.6), squeeze=False)
     titles = {
         "case2": "Case 2: mean miss of both pursuers",
         "turning": "Turning evaders: mean held-out miss",
         "duel-evader": "Duel, evader vs KC pursuers: payoff",
     }
-    for ax, g in zip(axes[0], games):
+    for column, g in enumerate(games):
         rows = [r for r in records if r["game"] == g]
-        kc = rows[0]["kc"]
-        for method in LABELS:
-            runs = [r for r in rows if r["method"] == method]
-            if not runs:
-                continue
-            n = min(len(r["curve"]["score"]) for r in runs)
-            x = np.array(runs[0]["curve"]["env_steps"][:n], dtype=float)
-            ys = np.array([r["curve"]["score"][:n] for r in runs])
-            x = np.maximum(x, 1.0)
-            ax.plot(x, np.median(ys, axis=0), color=COLOURS[method],
-                    label=f"{LABELS[method]} ({len(runs)} seeds)")
-            ax.fill_between(x, ys.min(axis=0), ys.max(axis=0), color=COLOURS[method], alpha=0.2)
-        ax.axhline(kc, color="k", linestyle="--", linewidth=1, label="knowledge control")
-        ax.set_xscale("log")
-        ax.set_xlabel("environment steps")
-        ax.set_title(titles[g], fontsize=10)
-        ax.grid(alpha=0.3)
-        if g != "duel-evader":
-            ax.set_yscale("log")
-        ax.legend(fontsize=7)
+        for row, key in enumerate(["env_steps", "episodes"]):
+            ax = axes[row][column]
+            for method in LABELS:
+                runs = [r for r in rows if r["method"] == method]
+                if not runs:
+                    continue
+                n = min(len(r["curve"]["score"]) for r in runs)
+                x = np.array(runs[0]["curve"][key][1:n], dtype=float)
+                ys = np.array([r["curve"]["score"][1:n] for r in runs])
+                ax.plot(x, np.median(ys, axis=0), color=COLOURS[method],
+                        label=f"{LABELS[method]} ({len(runs)} seeds)")
+                ax.fill_between(x, ys.min(axis=0), ys.max(axis=0), color=COLOURS[method], alpha=0.2)
+            ax.axhline(rows[0]["kc"], color="k", linestyle="--", linewidth=1, label="knowledge control")
+            ax.set_xscale("log")
+            ax.set_xlabel("environment steps" if key == "env_steps" else "training episodes")
+            ax.set_title(titles[g], fontsize=10)
+            ax.grid(alpha=0.3)
+            if g != "duel-evader":
+                ax.set_yscale("log")
+            if row == 0:
+                ax.legend(fontsize=7)
     fig.tight_layout()
-    import io
-
     buffer = io.BytesIO()
-    fig.savefig(buffer, format="png", dpi=110, metadata={"Software": None})
+    fig.savefig(buffer, format="png", dpi=100, metadata={"Software": None})
     plt.close(fig)
     write_atomic(path, buffer.getvalue())
 
@@ -778,6 +781,12 @@ GAME_TITLES = {
 }
 
 
+def at_episodes(rec: dict, episodes: int):
+    """The score of the last evaluation after at most ``episodes`` episodes."""
+    done = [s for e, s in zip(rec["curve"]["episodes"], rec["curve"]["score"]) if e <= episodes]
+    return done[-1] if done else None
+
+
 def summary_markdown(records: list, quick: bool) -> str:
     """The tables of docs/baselines.md, from the records alone."""
     lines = [
@@ -795,14 +804,16 @@ def summary_markdown(records: list, quick: bool) -> str:
         if not rows:
             continue
         kc = rows[0]
+        # PPO's budget: every method's score after that many episodes, side by side.
+        budget = max([r["episodes"] for r in rows if r["method"].startswith("ppo")] or [0])
         lines += [
             f"## {GAME_TITLES[game]}",
             "",
             f"Knowledge control: {_fmt(kc['kc'])} (" + " / ".join(_fmt(p) for p in kc["kc_parts"]) + ")"
             f" over {kc['eval_episodes']} greedy evaluation episode" + ("s." if kc["eval_episodes"] > 1 else "."),
             "",
-            "| method | seeds | episodes to 0.7x KC | episodes to 0.5x KC | final | best | episodes | env steps | wall s | env steps/s (training) |",
-            "|---|---:|---|---|---|---|---:|---:|---:|---:|",
+            f"| method | seeds | episodes to 0.7x KC | episodes to 0.5x KC | at {_fmt(budget)} episodes | final | best | episodes | env steps | wall s | env steps/s (training) |",
+            "|---|---:|---|---|---|---|---|---:|---:|---:|---:|",
         ]
         for method in LABELS:
             runs = [r for r in rows if r["method"] == method]
@@ -813,6 +824,7 @@ def summary_markdown(records: list, quick: bool) -> str:
                 f"| {LABELS[method]} | {len(runs)} "
                 f"| {', '.join(_fmt(r['episodes_to_0.7kc']) for r in runs)} "
                 f"| {', '.join(_fmt(r['episodes_to_0.5kc']) for r in runs)} "
+                f"| {_spread([at_episodes(r, budget) for r in runs])} "
                 f"| {_spread([r['final'] for r in runs])} | {_spread([r['best'] for r in runs])} "
                 f"| {_fmt(runs[0]['episodes'])} | {_fmt(runs[0]['env_steps'])} "
                 f"| {_spread([r['wall_s'] for r in runs])} "
@@ -993,6 +1005,8 @@ def main(argv=None):
                         help="the skfacl binary (default: target/release/skfacl)")
     parser.add_argument("--out", default=None, help="records (default docs/data/baselines.json)")
     parser.add_argument("--figure", default=None, help="figure (default docs/figures/baselines.png)")
+    parser.add_argument("--tables-from", default=None, metavar="RECORDS",
+                        help="write the tables (RECORDS with .md) and the figure from a records file, without training")
     parser.add_argument("--search", action="store_true",
                         help="run the hyperparameter search instead (docs/data/baselines_search.json)")
     parser.add_argument("--trials", type=int, default=24,
@@ -1009,6 +1023,17 @@ def main(argv=None):
     if args.seeds < 1:
         parser.error(f"--seeds {args.seeds}: expected at least 1")
     start = time.perf_counter()
+    print("versions: " + ", ".join(f"{k} {v}" for k, v in versions().items()), file=sys.stderr)
+    if args.tables_from:
+        # The tables and the figure again from a records file, without training.
+        records = json.loads(Path(args.tables_from).read_text())
+        out = Path(args.tables_from)
+        fig = Path(args.figure) if args.figure else REPO / "docs" / "figures" / "baselines.png"
+        write_atomic(out.with_suffix(".md"), (summary_markdown(records, args.quick) + "\n").encode())
+        print(f"wrote {out.with_suffix('.md')}", file=sys.stderr)
+        figure(records, fig)
+        print(f"wrote {fig}", file=sys.stderr)
+        return
     if args.search:
         results = run_search(args)
         out = Path(args.out) if args.out else REPO / "docs" / "data" / "baselines_search.json"
