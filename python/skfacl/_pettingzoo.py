@@ -39,6 +39,11 @@ class PursuitParallelEnv(ParallelEnv):
     ``captured_at``, ``reached_goal``, ``reached_goal_at``, ``payoff`` and
     ``goal_distance``.
 
+    ``observation_spaces`` and ``action_spaces`` are dicts over ``possible_agents``;
+    ``state()`` is the global state of centralised critics, every agent's latest
+    observation concatenated in the order of ``possible_agents`` (a point of
+    ``state_space``).
+
     See ``skfacl.parallel_env`` for the options and ``docs/python.md`` for the
     details (rewards, seeds, infos).
     """
