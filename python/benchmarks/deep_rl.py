@@ -834,6 +834,36 @@ def summary_markdown(records: list, quick: bool) -> str:
     return "\n".join(lines)
 
 
+def search_markdown(results: list) -> str:
+    """The search's ranked table per method, from its results alone."""
+    lines = [
+        "# Hyperparameter search on Case 2: the script's table",
+        "",
+        "Written by `python python/benchmarks/deep_rl.py --search` with docs/data/baselines_search.json. "
+        "Score: `skfacl tune`'s (mean over seeds and pursuers of the worse of the final greedy miss and the "
+        "worst of the last quarter of evaluations; lower is better). Candidate 0 is skrl's defaults for PPO, "
+        "the paper's configuration for the Rust methods (1 is the project's default).",
+        "",
+        "| method | candidate | score | mean final miss | what |",
+        "|---|---:|---:|---:|---|",
+    ]
+    for method in ["sk-facl", "facl", "facl-abs", "ppo-residual", "ppo-scratch"]:
+        rows = sorted((r for r in results if r["method"] == method), key=lambda r: r["score"])
+        for r in rows:
+            h = r["hyperparameters"]
+            if method.startswith("ppo"):
+                what = (f"rollouts {h['rollouts']}, epochs {h['learning_epochs']}, mini-batches {h['mini_batches']}, "
+                        f"gamma {h['discount_factor']}, lambda {h['gae_lambda']}, lr {h['learning_rate']:.2g}, "
+                        f"entropy {h['entropy_loss_scale']}, width {h['hidden']}, initial std {h['initial_std_used']:.3g}")
+            else:
+                f = h["facl"]
+                what = (f"reward {h['reward']['kind']}, s2 {h['features']['angle']}, rates {f['critic_rate']:.3g} / "
+                        f"{f['actor_rate']:.3g}, gamma {f['gamma']}, sigma {f['sigma']}, "
+                        f"traces {'none' if h['traces'] is None else h['traces']}")
+            lines.append(f"| {method} | {r['candidate']} | {r['score']:.1f} | {r['mean_final']:.1f} | {what} |")
+    return "\n".join(lines)
+
+
 def versions() -> dict:
     out = {"python": sys.version.split()[0]}
     for name in ["skfacl", "skrl", "jax", "jaxlib", "flax", "optax", "numpy", "pettingzoo", "gymnasium"]:
@@ -1028,6 +1058,10 @@ def main(argv=None):
         # The tables and the figure again from a records file, without training.
         records = json.loads(Path(args.tables_from).read_text())
         out = Path(args.tables_from)
+        if records and "score" in records[0] and "candidate" in records[0]:
+            write_atomic(out.with_suffix(".md"), (search_markdown(records) + "\n").encode())
+            print(f"wrote {out.with_suffix('.md')}", file=sys.stderr)
+            return
         fig = Path(args.figure) if args.figure else REPO / "docs" / "figures" / "baselines.png"
         write_atomic(out.with_suffix(".md"), (summary_markdown(records, args.quick) + "\n").encode())
         print(f"wrote {out.with_suffix('.md')}", file=sys.stderr)
@@ -1039,6 +1073,8 @@ def main(argv=None):
         out = Path(args.out) if args.out else REPO / "docs" / "data" / "baselines_search.json"
         write_atomic(out, (json.dumps(results, indent=1) + "\n").encode())
         print(f"wrote {out}", file=sys.stderr)
+        write_atomic(out.with_suffix(".md"), (search_markdown(results) + "\n").encode())
+        print(f"wrote {out.with_suffix('.md')}", file=sys.stderr)
         print(f"total {time.perf_counter() - start:.1f} s", file=sys.stderr)
         return
     records = run(args)
