@@ -925,6 +925,11 @@ def kc_reference(cli: Cli, game: Game, scenario_path: str, seeds: list) -> list:
 def run(args):
     budget = QUICK if args.quick else FULL
     params = budget.ppo
+    if args.ppo_candidate:
+        # A candidate of the search (the same draws as --search --trials), with the
+        # run's number of copies.
+        draws = random_candidates(max(args.trials + 1, args.ppo_candidate), seed=0)
+        params = dataclasses.replace(draws[args.ppo_candidate], num_envs=params.num_envs)
     cli = Cli(Path(args.cli))
     with tempfile.TemporaryDirectory() as tmp:
         scenario_path = str(Path(tmp) / "turning.toml")
@@ -935,6 +940,7 @@ def run(args):
             game = games[g]
             reference = kc_reference(cli, game, scenario_path, game.eval_seeds)
             methods = ["sk-facl", "facl", "ppo-residual"] + (["ppo-scratch"] if g == "case2" else [])
+            methods = [m for m in methods if args.methods is None or m in args.methods]
             for method in methods:
                 for seed in range(args.seeds):
                     t0 = time.perf_counter()
@@ -1035,6 +1041,11 @@ def main(argv=None):
                         help="the skfacl binary (default: target/release/skfacl)")
     parser.add_argument("--out", default=None, help="records (default docs/data/baselines.json)")
     parser.add_argument("--figure", default=None, help="figure (default docs/figures/baselines.png)")
+    parser.add_argument("--methods", nargs="+", default=None,
+                        choices=["sk-facl", "facl", "ppo-residual", "ppo-scratch"],
+                        help="only these methods (default: every method of each row)")
+    parser.add_argument("--ppo-candidate", type=int, default=0,
+                        help="PPO's hyperparameters: this candidate of the search (default 0: skrl's defaults)")
     parser.add_argument("--tables-from", default=None, metavar="RECORDS",
                         help="write the tables (RECORDS with .md) and the figure from a records file, without training")
     parser.add_argument("--search", action="store_true",
@@ -1045,8 +1056,8 @@ def main(argv=None):
                         help="search: training episodes per candidate and seed (default 3000, as tune)")
     parser.add_argument("--search-seeds", type=int, default=2, help="search: seeds per candidate (default 2)")
     args = parser.parse_args(argv)
-    for name in ["trials", "search_episodes", "search_seeds"]:
-        if getattr(args, name) < (0 if name == "trials" else 1):
+    for name in ["trials", "search_episodes", "search_seeds", "ppo_candidate"]:
+        if getattr(args, name) < (0 if name in ("trials", "ppo_candidate") else 1):
             parser.error(f"--{name.replace('_', '-')} {getattr(args, name)}: too small")
     if args.seeds is None:
         args.seeds = 1 if args.quick else 3
