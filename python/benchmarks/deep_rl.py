@@ -570,7 +570,10 @@ def method_args(method: str, game: Game) -> list:
     of sight of its own (its line of sight to the goal is its guide), so its pure
     FACL learns over the absolute base, as in docs/two-sided.md."""
     if method == "sk-facl":
-        return ["--method", "sk-facl"]
+        # The duel's evader corrects the goal-seeking guide, the one the residual
+        # PPO corrects (the package's evader_0), not the evader's default guide.
+        guide = ["--guide", "pure-pursuit"] if game.metric == "payoff" else []
+        return ["--method", "sk-facl", *guide]
     return ["--method", "facl", "--facl-base", "abs" if game.metric == "payoff" else "los"]
 
 
