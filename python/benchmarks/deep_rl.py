@@ -896,7 +896,7 @@ class Budget:
 
 
 FULL = Budget(
-    ppo_episodes={"case2": 5120, "turning": 2560, "duel-evader": 2560},
+    ppo_episodes={"case2": 5120, "turning": 2560, "duel-evader": 10240},
     rust_episodes={"case2": 50_000, "turning": 50_000, "duel-evader": 50_000},
     ppo_eval_every=256,
     rust_eval_every=64,
