@@ -59,6 +59,10 @@ pub(super) enum SelfplayMethodArg {
     /// to the uniform mixture of the other side's members so far, and adds it to its
     /// own; the final strategies are the uniform mixtures.
     Fictitious,
+    /// PSRO (the default): as fictitious self-play, but every pair of members plays
+    /// on starts of its own (seeds from 2,000,000) and each side mixes its members by the equilibrium of that matrix
+    /// game (regret matching); new members best-respond to the equilibrium.
+    Psro,
     /// The sides take turns, each learning on against the other's latest policy.
     Alternating,
 }
@@ -68,7 +72,7 @@ pub(super) struct SelfplayArgs {
     #[command(flatten)]
     scenario: ScenarioChoice,
     /// How self-play trains.
-    #[arg(long, value_enum, default_value = "fictitious")]
+    #[arg(long, value_enum, default_value = "psro")]
     method: SelfplayMethodArg,
     /// The pursuers' method.
     #[arg(long, value_enum, default_value = "sk-facl")]
@@ -85,19 +89,20 @@ pub(super) struct SelfplayArgs {
     /// The evader's guide [default: evasion].
     #[arg(long, value_enum)]
     evader_guide: Option<EvaderGuideArg>,
-    /// Rounds of self-play [default: 2 fictitious, 10 alternating].
+    /// Rounds of self-play [default: 2 psro and fictitious, 10 alternating].
     #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
     rounds: Option<u64>,
-    /// Training episodes per round and side [default: 50000 fictitious, 5000
+    /// Training episodes per round and side [default: 50000 psro and fictitious, 5000
     /// alternating] (every round together within the limit of 10^10 simulated steps
     /// per command).
     #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
     episodes: Option<u64>,
-    /// Fictitious: training episodes of the fresh best responses that measure each
+    /// Fictitious and PSRO: training episodes of the fresh best responses that measure each
     /// round's exploitability; 0 measures none.
     #[arg(long, default_value_t = 50_000)]
     best_response_episodes: u64,
-    /// Fictitious: held-out starts of every payoff (seeds from 1,000,000; start
+    /// Fictitious and PSRO: held-out starts of every payoff (seeds from 1,000,000;
+    /// PSRO's meta-game plays as many from 2,000,000; start
     /// noise +-100 per axis and +-0.05 rad unless the scenario has its own).
     #[arg(long, default_value_t = 100, value_parser = clap::value_parser!(u64).range(1..=1_000_000))]
     starts: u64,
@@ -112,7 +117,7 @@ pub(super) struct SelfplayArgs {
     #[arg(long, conflicts_with = "first")]
     simultaneous: bool,
     /// Write the final strategies to DIR/pursuers.json and DIR/evader.json
-    /// (fictitious: mixture files of the members DIR/pursuers-K.json and
+    /// (fictitious and PSRO: mixture files of the members DIR/pursuers-K.json and
     /// DIR/evader-K.json).
     #[arg(long)]
     save_dir: Option<PathBuf>,
@@ -128,6 +133,16 @@ pub(super) struct SelfplayArgs {
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
+}
+
+impl SelfplayArgs {
+    fn method_name(&self) -> &'static str {
+        match self.method {
+            SelfplayMethodArg::Fictitious => "fictitious",
+            SelfplayMethodArg::Psro => "psro",
+            SelfplayMethodArg::Alternating => "alternating",
+        }
+    }
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -178,7 +193,7 @@ pub(super) struct TwoSidedArgs {
     #[arg(long)]
     quick: bool,
     /// Instead, the study of knowledge for both sides: the evader's evasion guide,
-    /// its learner's configuration, fictitious self-play and its exploitability
+    /// its learner's configuration, fictitious self-play and PSRO with their exploitability
     /// (duel_knowledge.md, duel_knowledge.json, figures/).
     #[arg(long)]
     knowledge: bool,
@@ -694,7 +709,12 @@ pub(super) fn run_train_two_sided(a: &TrainArgs) -> Result<(), Failure> {
 }
 
 pub(super) fn run_selfplay(a: &SelfplayArgs) -> Result<(), Failure> {
-    let fictitious = a.method == SelfplayMethodArg::Fictitious;
+    let solver = match a.method {
+        SelfplayMethodArg::Fictitious => Some(sk_facl::MetaSolver::Uniform),
+        SelfplayMethodArg::Psro => Some(sk_facl::MetaSolver::Nash),
+        SelfplayMethodArg::Alternating => None,
+    };
+    let population = solver.is_some();
     let Loaded {
         name,
         scenario,
@@ -703,7 +723,7 @@ pub(super) fn run_selfplay(a: &SelfplayArgs) -> Result<(), Failure> {
     } = load_scenario(&a.scenario)?;
     let pursuers = scenario.pursuers.len();
     let scenario = controlled(&scenario, "selfplay")?;
-    if fictitious {
+    if population {
         for (option, given) in [
             ("--first", a.first != SideArg::Evader),
             ("--simultaneous", a.simultaneous),
@@ -712,8 +732,9 @@ pub(super) fn run_selfplay(a: &SelfplayArgs) -> Result<(), Failure> {
         ] {
             if given {
                 return Err(format!(
-                    "{option}: only with --method alternating (fictitious self-play \
-                     saves with --save-dir)"
+                    "{option}: only with --method alternating ({} self-play saves with \
+                     --save-dir)",
+                    a.method_name()
                 )
                 .into());
             }
@@ -730,11 +751,11 @@ pub(super) fn run_selfplay(a: &SelfplayArgs) -> Result<(), Failure> {
     if let Some(dir) = &a.save_dir {
         check_output_folder("--save-dir", dir)?;
     }
-    let (default_rounds, default_episodes) = if fictitious { (2, 50_000) } else { (10, 5000) };
+    let (default_rounds, default_episodes) = if population { (2, 50_000) } else { (10, 5000) };
     let rounds_n = a.rounds.unwrap_or(default_rounds);
     let episodes_n = a.episodes.unwrap_or(default_episodes);
     let rounds = u128::from(rounds_n);
-    let episodes = if fictitious {
+    let episodes = if population {
         // Two members per round, and two best responses per measured round.
         product(&[2 * rounds, u128::from(episodes_n)]).saturating_add(product(&[
             2 * (rounds + 1),
@@ -743,8 +764,16 @@ pub(super) fn run_selfplay(a: &SelfplayArgs) -> Result<(), Failure> {
     } else {
         product(&[rounds, u128::from(episodes_n)])
     };
-    let evals = if fictitious {
-        product(&[3 * (rounds + 1), u128::from(a.starts)])
+    let evals = if population {
+        // The pair and the best responses per round; for PSRO, every pair of
+        // members of the meta-game (at most (rounds + 1)^2 in all).
+        product(&[3 * (rounds + 1), u128::from(a.starts)]).saturating_add(
+            if solver == Some(sk_facl::MetaSolver::Nash) {
+                product(&[(rounds + 1) * (rounds + 1), u128::from(a.starts)])
+            } else {
+                0
+            },
+        )
     } else {
         rounds + 1
     };
@@ -780,10 +809,11 @@ pub(super) fn run_selfplay(a: &SelfplayArgs) -> Result<(), Failure> {
         config: a.config,
     };
     let (evader_method, evader_guide_law, evader_config) = evader_method_of(&evader_choice)?;
-    if fictitious {
-        return run_fictitious(
+    if let Some(solver) = solver {
+        return run_population(
             a,
             &FictitiousSetup {
+                solver,
                 name: &name,
                 scenario: &scenario,
                 pursuers,
@@ -1095,8 +1125,9 @@ pub(super) fn run_evaluate(a: &EvaluateArgs) -> Result<(), Failure> {
     }
 }
 
-/// Everything fictitious self-play needs, resolved from the arguments.
+/// Everything population self-play needs, resolved from the arguments.
 struct FictitiousSetup<'a> {
+    solver: sk_facl::MetaSolver,
     name: &'a str,
     scenario: &'a Scenario,
     pursuers: usize,
@@ -1120,7 +1151,7 @@ fn pair_json(p: &sk_facl::PairEvaluation) -> Value {
     })
 }
 
-fn run_fictitious(a: &SelfplayArgs, s: &FictitiousSetup<'_>) -> Result<(), Failure> {
+fn run_population(a: &SelfplayArgs, s: &FictitiousSetup<'_>) -> Result<(), Failure> {
     let mut game = PursuitGame::new(s.scenario.clone())?;
     let mut noisy = s.scenario.clone();
     if noisy.start_noise.is_none() {
@@ -1134,12 +1165,16 @@ fn run_fictitious(a: &SelfplayArgs, s: &FictitiousSetup<'_>) -> Result<(), Failu
         best_response_episodes: usize::try_from(a.best_response_episodes)?,
         starts: usize::try_from(a.starts)?,
         eval_seed: 1_000_000,
+        solver: s.solver,
+        // The meta-game's entries: as many starts, from another seed.
+        meta_starts: usize::try_from(a.starts)?,
+        meta_seed: 2_000_000,
     };
-    let total = fictitious_episodes(&config);
+    let total = population_episodes(&config);
     let bar = progress_bar(total, a.quiet, "selfplay");
     let start = Instant::now();
     let seed = a.seed;
-    let report = sk_facl::fictitious_selfplay(
+    let report = sk_facl::population_selfplay(
         &mut game,
         &mut eval_game,
         |k| {
@@ -1174,6 +1209,17 @@ fn run_fictitious(a: &SelfplayArgs, s: &FictitiousSetup<'_>) -> Result<(), Failu
             let mut entry = pair_json(&r.payoff);
             entry["round"] = json!(r.round);
             entry["members"] = json!(r.members);
+            entry["weights"] = json!({
+                "pursuers": r.pursuer_weights,
+                "evader": r.evader_weights,
+            });
+            if let Some(meta) = &r.meta {
+                entry["meta_game"] = json!({
+                    "value": meta.value,
+                    "gap": meta.gap,
+                    "iterations": meta.iterations,
+                });
+            }
             entry["exploitability"] = r.exploitability.as_ref().map_or(Value::Null, |x| {
                 json!({
                     "nash_conv": x.nash_conv,
@@ -1187,7 +1233,7 @@ fn run_fictitious(a: &SelfplayArgs, s: &FictitiousSetup<'_>) -> Result<(), Failu
     if a.json {
         let object = json!({
             "scenario": s.name,
-            "method": "fictitious",
+            "method": s.solver.method_name(),
             "seed": a.seed,
             "episodes": s.episodes,
             "best_response_episodes": config.best_response_episodes,
@@ -1199,9 +1245,10 @@ fn run_fictitious(a: &SelfplayArgs, s: &FictitiousSetup<'_>) -> Result<(), Failu
         out(&format!("{object}\n"))
     } else {
         let mut text = format!(
-            "{}, fictitious self-play, pursuers {} against evader {}, {} rounds of {} episodes \
+            "{}, {} self-play, pursuers {} against evader {}, {} rounds of {} episodes \
              per side, seed {} ({:.1} s)\n",
             s.name,
+            s.solver.method_name(),
             method_label(s.pursuer_method, &s.guide),
             evader_label(s.evader_method, &s.evader_guide_law),
             s.rounds,
@@ -1218,6 +1265,21 @@ fn run_fictitious(a: &SelfplayArgs, s: &FictitiousSetup<'_>) -> Result<(), Failu
                 r.payoff.payoff,
                 100.0 * r.payoff.reached_goal
             );
+            if let Some(meta) = &r.meta {
+                let weights = |w: &[f64]| {
+                    w.iter()
+                        .map(|w| format!("{w:.2}"))
+                        .collect::<Vec<_>>()
+                        .join(" ")
+                };
+                let _ = write!(
+                    text,
+                    ", weights pursuers [{}] evader [{}] (meta-game value {:.1})",
+                    weights(&r.pursuer_weights),
+                    weights(&r.evader_weights),
+                    meta.value
+                );
+            }
             if let Some(x) = &r.exploitability {
                 let _ = write!(
                     text,
@@ -1232,8 +1294,8 @@ fn run_fictitious(a: &SelfplayArgs, s: &FictitiousSetup<'_>) -> Result<(), Failu
     }
 }
 
-/// Training episodes of a fictitious self-play run (members and best responses).
-fn fictitious_episodes(c: &sk_facl::FictitiousConfig) -> u64 {
+/// Training episodes of a population self-play run (members and best responses).
+fn population_episodes(c: &sk_facl::FictitiousConfig) -> u64 {
     let members = 2 * c.rounds * c.episodes;
     let measured = if c.best_response_episodes == 0 {
         0
@@ -1245,17 +1307,21 @@ fn fictitious_episodes(c: &sk_facl::FictitiousConfig) -> u64 {
     (members + measured) as u64
 }
 
-/// Writes every member and the two uniform mixtures into `dir`.
+/// Writes every member and the two final mixtures into `dir`.
 fn save_mixtures(
     dir: &Path,
     report: &sk_facl::FictitiousReport<Agent, EvaderAgent>,
     s: &FictitiousSetup<'_>,
 ) -> Result<(), Failure> {
     std::fs::create_dir_all(dir).map_err(|e| format!("--save-dir {}: {e}", dir.display()))?;
-    let weight = |n: usize| 1.0 / n as f64;
+    let last = report.rounds.last().ok_or("self-play ran no round")?;
     let mut members = Vec::new();
-    let n = report.pursuers.len();
-    for (k, agent) in report.pursuers.iter().enumerate() {
+    for (k, (agent, &weight)) in report
+        .pursuers
+        .iter()
+        .zip(&last.pursuer_weights)
+        .enumerate()
+    {
         let file = format!("pursuers-{k}.json");
         let path = dir.join(&file);
         TeamPolicy::of(agent, s.pursuer_method, s.pursuer_config)?
@@ -1263,7 +1329,7 @@ fn save_mixtures(
             .map_err(|e| write_error("--save-dir", &path, &e))?;
         members.push(sk_facl::MixtureMember {
             policy: file.into(),
-            weight: weight(n),
+            weight,
         });
     }
     let path = dir.join("pursuers.json");
@@ -1271,8 +1337,7 @@ fn save_mixtures(
         .save(&path)
         .map_err(|e| write_error("--save-dir", &path, &e))?;
     let mut members = Vec::new();
-    let n = report.evaders.len();
-    for (k, agent) in report.evaders.iter().enumerate() {
+    for (k, (agent, &weight)) in report.evaders.iter().zip(&last.evader_weights).enumerate() {
         let file = format!("evader-{k}.json");
         let path = dir.join(&file);
         EvaderPolicy::of(agent, s.evader_method, s.evader_config)?
@@ -1280,7 +1345,7 @@ fn save_mixtures(
             .map_err(|e| write_error("--save-dir", &path, &e))?;
         members.push(sk_facl::MixtureMember {
             policy: file.into(),
-            weight: weight(n),
+            weight,
         });
     }
     let path = dir.join("evader.json");

@@ -372,15 +372,32 @@ fn bad_two_sided_input_fails_cleanly() {
 
 #[test]
 fn fictitious_selfplay_measures_exploitability_and_saves_mixtures() {
+    population_round_trip("fictitious");
+}
+
+#[test]
+fn psro_measures_exploitability_and_saves_its_equilibrium_mixtures() {
+    let rounds = population_round_trip("psro");
+    for r in &rounds {
+        let meta = &r["meta_game"];
+        assert!(meta["gap"].as_f64().expect("gap") >= -1e-9, "{meta}");
+        assert!(meta["value"].as_f64().expect("value").is_finite(), "{meta}");
+    }
+}
+
+/// Runs a population method on a small budget and checks its rounds, its
+/// determinism and that its saved mixtures play as they did in the run; returns the
+/// rounds.
+fn population_round_trip(method: &str) -> Vec<serde_json::Value> {
     let dir = tempfile::tempdir().expect("temp dir");
-    let save = dir.path().join("fsp");
+    let save = dir.path().join(method);
     let save_str = save.to_str().expect("utf-8");
     let args = [
         "selfplay",
         "--preset",
         "duel",
         "--method",
-        "fictitious",
+        method,
         "--rounds",
         "2",
         "--episodes",
@@ -396,11 +413,23 @@ fn fictitious_selfplay_measures_exploitability_and_saves_mixtures() {
         save_str,
     ];
     let a = json(&skfacl(&args));
+    assert_eq!(a["method"], method);
     let rounds = a["rounds"].as_array().expect("rounds");
     assert_eq!(rounds.len(), 3);
     for (k, r) in rounds.iter().enumerate() {
         assert_eq!(r["round"].as_u64(), Some(k as u64));
         assert_eq!(r["members"].as_u64(), Some(k as u64 + 1));
+        for side in ["pursuers", "evader"] {
+            let w: Vec<f64> = r["weights"][side]
+                .as_array()
+                .expect("weights")
+                .iter()
+                .map(|w| w.as_f64().expect("weight"))
+                .collect();
+            assert_eq!(w.len(), k + 1, "{r}");
+            assert!(w.iter().all(|&w| w >= 0.0), "{r}");
+            assert!((w.iter().sum::<f64>() - 1.0).abs() < 1e-9, "{r}");
+        }
         let x = &r["exploitability"];
         let nash_conv = x["nash_conv"].as_f64().expect("nash_conv");
         let best_evader = x["best_response_evader"]["payoff"]
@@ -424,6 +453,18 @@ fn fictitious_selfplay_measures_exploitability_and_saves_mixtures() {
     let mixture: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&evader).expect("mixture")).expect("json");
     assert_eq!(mixture["members"].as_array().map(Vec::len), Some(3));
+    let saved: Vec<&serde_json::Value> = mixture["members"]
+        .as_array()
+        .expect("members")
+        .iter()
+        .map(|m| &m["weight"])
+        .collect();
+    let last_weights: Vec<&serde_json::Value> = rounds[2]["weights"]["evader"]
+        .as_array()
+        .expect("weights")
+        .iter()
+        .collect();
+    assert_eq!(saved, last_weights);
     let e = json(&skfacl(&[
         "evaluate",
         "--preset",
@@ -465,6 +506,7 @@ fn fictitious_selfplay_measures_exploitability_and_saves_mixtures() {
         "--json",
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
+    rounds.clone()
 }
 
 #[test]

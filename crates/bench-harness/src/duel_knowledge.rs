@@ -1,7 +1,8 @@
 //! Knowledge for both sides of the duel, measured (`skfacl two-sided --knowledge`,
 //! `docs/two-sided.md`): the evader's Apollonius evasion guide alone and with
 //! SK-FACL against knowledge-control pursuers, the learner's configuration changes
-//! one at a time, and fictitious self-play with its exploitability per round.
+//! one at a time, and the two population methods, fictitious self-play and PSRO,
+//! with their exploitability per round.
 //!
 //! Every run is the command line's (`skfacl train --side evader ...`,
 //! `skfacl selfplay ...`, `skfacl evaluate ...`) with the same seeds, so each
@@ -14,9 +15,9 @@ use crate::reproduce::{FigureDir, mean_range, write_file};
 use rayon::prelude::*;
 use serde::Serialize;
 use sk_facl::{
-    Agent, Entry, EvaderAgent, EvaderLearningConfig, FaclBase, FictitiousConfig, Guide,
-    LearningConfig, Method, Mixture, Mode, PairEvaluation, Team, TrainConfig, apollonius,
-    episode_seed, evaluate_pair, evaluate_teams, fictitious_selfplay, train_teams,
+    Agent, Entry, EvaderAgent, EvaderLearningConfig, FaclBase, FictitiousConfig, FictitiousReport,
+    Guide, LearningConfig, MetaSolver, Method, Mixture, Mode, PairEvaluation, Team, TrainConfig,
+    apollonius, episode_seed, evaluate_pair, evaluate_teams, population_selfplay, train_teams,
 };
 use skfacl_apollonius::ApolloniusEvasion;
 use skfacl_pursuit_game::{
@@ -36,7 +37,8 @@ pub struct KnowledgeOptions {
     pub evader_episodes: usize,
     /// Greedy evaluation period of those runs (the resolution of the first pass).
     pub eval_every: usize,
-    /// Fictitious self-play: rounds, episodes per member, best-response episodes.
+    /// Fictitious self-play and PSRO: rounds, episodes per member, best-response
+    /// episodes.
     pub fictitious: (usize, usize, usize),
     /// Held-out starts of every payoff on held-out starts.
     pub starts: usize,
@@ -79,7 +81,8 @@ pub fn knowledge_episodes(o: &KnowledgeOptions) -> u64 {
         } else {
             2 * (rounds + 1) * best
         };
-    (o.seeds * (VARIANTS.len() * o.evader_episodes + fictitious)) as u64
+    // Fictitious self-play and PSRO train as much.
+    (o.seeds * (VARIANTS.len() * o.evader_episodes + 2 * fictitious)) as u64
 }
 
 /// Held-out starts: the cross table's perturbation, seeds from 1,000,000.
@@ -169,11 +172,15 @@ pub struct EvaderRun {
     pub held_out: PairEvaluation,
 }
 
-/// One round of fictitious self-play.
+/// One round of fictitious self-play or PSRO.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct RoundRow {
     /// Round (0: before training).
     pub round: usize,
+    /// The pursuers' weights over their members.
+    pub pursuer_weights: Vec<f64>,
+    /// The evader's weights over its members.
+    pub evader_weights: Vec<f64>,
     /// The pair's payoff on the held-out starts.
     pub payoff: f64,
     /// Best-response evader against the pursuers.
@@ -193,9 +200,12 @@ pub struct SeedResult {
     pub evaders: Vec<EvaderRun>,
     /// Fictitious self-play, round by round.
     pub rounds: Vec<RoundRow>,
-    /// Cross table: rows KC and the fictitious pursuers; columns the goal-seeking
-    /// guide, the evasion guide, the SK-FACL evader trained against KC, the
-    /// fictitious evader. Payoff and the share reaching the goal.
+    /// PSRO, round by round.
+    pub psro: Vec<RoundRow>,
+    /// Cross table: rows KC, the fictitious and the PSRO pursuers; columns the
+    /// goal-seeking guide, the evasion guide, the SK-FACL evader trained against
+    /// KC, the fictitious and the PSRO evader. Payoff and the share reaching the
+    /// goal.
     pub cross: Vec<Vec<(f64, f64)>>,
 }
 
@@ -222,13 +232,99 @@ pub struct Knowledge {
     pub results: Vec<SeedResult>,
 }
 
-const PURSUER_ROWS: [&str; 2] = ["KC", "fictitious self-play"];
-const EVADER_COLUMNS: [&str; 4] = [
+const PURSUER_ROWS: [&str; 3] = ["KC", "fictitious self-play", "PSRO"];
+const EVADER_COLUMNS: [&str; 5] = [
     "goal-seeking guide",
     "evasion guide",
     "SK-FACL vs KC",
     "fictitious self-play",
+    "PSRO",
 ];
+
+/// The rounds of one population method in a seed's result.
+type Rounds = fn(&SeedResult) -> &[RoundRow];
+
+/// As `skfacl selfplay --preset duel --method M --seed S`.
+fn population(
+    o: &KnowledgeOptions,
+    seed: u64,
+    solver: MetaSolver,
+    game: &mut PursuitGame,
+    eval: &mut PursuitGame,
+    progress: &(dyn Fn(u64) + Sync),
+) -> Result<FictitiousReport<Agent, EvaderAgent>, sk_facl::Error> {
+    let (rounds, episodes, best) = o.fictitious;
+    let config = FictitiousConfig {
+        rounds,
+        episodes,
+        env_seed: seed,
+        best_response_episodes: best,
+        starts: o.starts,
+        eval_seed: HELD_OUT_SEED,
+        solver,
+        meta_starts: o.starts,
+        ..FictitiousConfig::default()
+    };
+    let pursuer_config = LearningConfig::project_default();
+    let evader_config = EvaderLearningConfig::evader_default();
+    population_selfplay(
+        game,
+        eval,
+        |k| {
+            pursuer_config.build(
+                Method::SkFacl,
+                apollonius(),
+                2,
+                episode_seed(seed, 2 * k as usize),
+            )
+        },
+        |k| {
+            Ok(evader_config
+                .build(
+                    Method::SkFacl,
+                    Guide::Evasion(ApolloniusEvasion::default()),
+                    1,
+                    episode_seed(seed, 2 * k as usize + 1),
+                )?
+                .with_first_agent(2))
+        },
+        &config,
+        |n| progress(n as u64),
+    )
+}
+
+fn round_rows<P, V>(report: &FictitiousReport<P, V>) -> Vec<RoundRow> {
+    report
+        .rounds
+        .iter()
+        .map(|r| {
+            let x = r.exploitability;
+            RoundRow {
+                round: r.round,
+                pursuer_weights: r.pursuer_weights.clone(),
+                evader_weights: r.evader_weights.clone(),
+                payoff: r.payoff.payoff,
+                best_evader: x.map_or(f64::NAN, |x| x.best_evader.payoff),
+                best_pursuers: x.map_or(f64::NAN, |x| x.best_pursuers.payoff),
+                nash_conv: x.map_or(f64::NAN, |x| x.nash_conv),
+            }
+        })
+        .collect()
+}
+
+/// The final mixtures of a population method.
+fn final_mixtures(
+    report: &FictitiousReport<Agent, EvaderAgent>,
+) -> Result<(Mixture<Agent>, Mixture<EvaderAgent>), sk_facl::Error> {
+    let (p, e) = report.rounds.last().map_or_else(
+        || (Vec::new(), Vec::new()),
+        |r| (r.pursuer_weights.clone(), r.evader_weights.clone()),
+    );
+    Ok((
+        Mixture::new(report.pursuers.clone(), p)?,
+        Mixture::new(report.evaders.clone(), e)?,
+    ))
+}
 
 fn run_seed(
     o: &KnowledgeOptions,
@@ -286,67 +382,23 @@ fn run_seed(
         trained.push(evader);
     }
 
-    // As `skfacl selfplay --preset duel --seed S` (fictitious).
-    let (rounds, episodes, best) = o.fictitious;
-    let config = FictitiousConfig {
-        rounds,
-        episodes,
-        env_seed: seed,
-        best_response_episodes: best,
-        starts: o.starts,
-        eval_seed: HELD_OUT_SEED,
-    };
-    let pursuer_config = LearningConfig::project_default();
-    let evader_config = EvaderLearningConfig::evader_default();
-    let report = fictitious_selfplay(
-        &mut game,
-        &mut eval,
-        |k| {
-            pursuer_config.build(
-                Method::SkFacl,
-                apollonius(),
-                2,
-                episode_seed(seed, 2 * k as usize),
-            )
-        },
-        |k| {
-            Ok(evader_config
-                .build(
-                    Method::SkFacl,
-                    Guide::Evasion(ApolloniusEvasion::default()),
-                    1,
-                    episode_seed(seed, 2 * k as usize + 1),
-                )?
-                .with_first_agent(2))
-        },
-        &config,
-        |n| progress(n as u64),
-    )?;
-    let round_rows = report
-        .rounds
-        .iter()
-        .map(|r| {
-            let x = r.exploitability;
-            RoundRow {
-                round: r.round,
-                payoff: r.payoff.payoff,
-                best_evader: x.map_or(f64::NAN, |x| x.best_evader.payoff),
-                best_pursuers: x.map_or(f64::NAN, |x| x.best_pursuers.payoff),
-                nash_conv: x.map_or(f64::NAN, |x| x.nash_conv),
-            }
-        })
-        .collect();
+    let fictitious = population(o, seed, MetaSolver::Uniform, &mut game, &mut eval, progress)?;
+    let psro = population(o, seed, MetaSolver::Nash, &mut game, &mut eval, progress)?;
+    let (fsp_p, fsp_e) = final_mixtures(&fictitious)?;
+    let (psro_p, psro_e) = final_mixtures(&psro)?;
 
     // Cross table on the held-out starts.
     let mut p_rows: Vec<Box<dyn Team<Observation>>> = vec![
         Box::new(knowledge_control()?),
-        Box::new(Mixture::uniform(report.pursuers.clone())?),
+        Box::new(fsp_p),
+        Box::new(psro_p),
     ];
     let mut e_columns: Vec<Box<dyn Team<Observation>>> = vec![
         Box::new(guide_alone(Guide::PurePursuit)?),
         Box::new(guide_alone(Guide::Evasion(ApolloniusEvasion::default()))?),
         Box::new(trained.swap_remove(0)),
-        Box::new(Mixture::uniform(report.evaders.clone())?),
+        Box::new(fsp_e),
+        Box::new(psro_e),
     ];
     let mut cross = Vec::with_capacity(p_rows.len());
     for p in &mut p_rows {
@@ -360,7 +412,8 @@ fn run_seed(
     Ok(SeedResult {
         seed,
         evaders,
-        rounds: round_rows,
+        rounds: round_rows(&fictitious),
+        psro: round_rows(&psro),
         cross,
     })
 }
@@ -447,16 +500,17 @@ pub fn knowledge(
     Ok(files)
 }
 
-/// Payoff and exploitability per round: the mean over seeds with the seeds' range.
+/// Payoff and exploitability per round of both population methods: the mean over
+/// seeds with the seeds' range.
 fn selfplay_figure(s: &Knowledge) -> Figure {
-    let rounds = s.results.first().map_or(0, |r| r.rounds.len());
-    let series = |label: &str, get: fn(&RoundRow) -> f64, color: usize| {
+    let series = |label: &str, rows: Rounds, get: fn(&RoundRow) -> f64, color: usize| {
+        let rounds = s.results.first().map_or(0, |r| rows(r).len());
         let (points, ranges): (Vec<_>, Vec<_>) = (0..rounds)
             .map(|k| {
                 let values: Vec<f64> = s
                     .results
                     .iter()
-                    .filter_map(|r| r.rounds.get(k).map(get))
+                    .filter_map(|r| rows(r).get(k).map(get))
                     .collect();
                 let (mean, (lo, hi)) = mean_range(&values);
                 ((k as f64, mean), (k as f64, lo, hi))
@@ -464,30 +518,42 @@ fn selfplay_figure(s: &Knowledge) -> Figure {
             .unzip();
         Series::line(label, points, color).with_ranges(ranges)
     };
-    let mut payoff = Panel::new(
-        "(a) payoff of the pair",
-        "round",
-        "payoff (held-out starts)",
-    );
-    payoff.series.push(series("payoff", |r| r.payoff, 0));
-    payoff
-        .series
-        .push(series("best-response evader", |r| r.best_evader, 1));
-    payoff.series.push(series(
-        "against best-response pursuers",
-        |r| r.best_pursuers,
-        2,
-    ));
-    let mut nash = Panel::new("(b) exploitability", "round", "NashConv");
-    nash.series.push(series("NashConv", |r| r.nash_conv, 3));
+    fn fsp(r: &SeedResult) -> &[RoundRow] {
+        &r.rounds
+    }
+    fn psro(r: &SeedResult) -> &[RoundRow] {
+        &r.psro
+    }
+    let pair_panel = |title: &str, rows: Rounds| {
+        let mut panel = Panel::new(title, "round", "payoff (held-out starts)");
+        panel.series.push(series("payoff", rows, |r| r.payoff, 0));
+        panel
+            .series
+            .push(series("best-response evader", rows, |r| r.best_evader, 1));
+        panel.series.push(series(
+            "against best-response pursuers",
+            rows,
+            |r| r.best_pursuers,
+            2,
+        ));
+        panel
+    };
+    let mut nash = Panel::new("(c) exploitability", "round", "NashConv");
+    nash.series
+        .push(series("fictitious self-play", fsp, |r| r.nash_conv, 3));
+    nash.series.push(series("PSRO", psro, |r| r.nash_conv, 4));
     Figure::new(
         format!(
-            "Fictitious self-play in the duel ({} seeds, mean and range)",
+            "Population self-play in the duel ({} seeds, mean and range)",
             s.seeds
         ),
-        vec![payoff, nash],
-        2,
-        (560, 420),
+        vec![
+            pair_panel("(a) fictitious self-play", fsp),
+            pair_panel("(b) PSRO", psro),
+            nash,
+        ],
+        3,
+        (480, 400),
     )
 }
 
@@ -575,36 +641,66 @@ fn markdown(s: &Knowledge) -> String {
         md.push('\n');
     }
     let (rounds, episodes, best) = s.fictitious;
-    let _ = writeln!(
-        md,
-        "\n## Fictitious self-play\n\n{rounds} rounds; each round both sides add a fresh SK-FACL \
-         member trained {episodes} episodes against the other side's uniform mixture. \
-         Exploitability (NashConv) of the pair after each round: a best-response evader's \
-         payoff against the pursuers minus the evader's payoff against best-response pursuers; \
-         a best response is the better of a fresh SK-FACL learner trained {best} episodes and \
-         every member of its side. On the held-out starts.\n\n\
-         | seed | round | payoff | best-response evader | against best-response pursuers | \
-         NashConv |\n|---|---:|---:|---:|---:|---:|"
-    );
-    for r in &s.results {
-        for g in &r.rounds {
-            let _ = writeln!(
-                md,
-                "| {} | {} | {:.1} | {:.1} | {:.1} | {:.1} |",
-                r.seed, g.round, g.payoff, g.best_evader, g.best_pursuers, g.nash_conv
-            );
+    let methods: [(&str, &str, Rounds); 2] = [
+        (
+            "Fictitious self-play",
+            "the other side's uniform mixture",
+            |r| &r.rounds,
+        ),
+        (
+            "PSRO",
+            "the other side's mixture by the equilibrium of the meta-game (every pair of \
+             members played on as many starts from seed 2,000,000, solved by regret matching)",
+            |r| &r.psro,
+        ),
+    ];
+    for (title, mixture, rows) in methods {
+        let _ = writeln!(
+            md,
+            "\n## {title}\n\n{rounds} rounds; each round both sides add a fresh SK-FACL \
+             member trained {episodes} episodes against {mixture}. Exploitability (NashConv) of \
+             the pair after each round: a best-response evader's payoff against the pursuers \
+             minus the evader's payoff against best-response pursuers; a best response is the \
+             better of a fresh SK-FACL learner trained {best} episodes and every member of its \
+             side. On the held-out starts. Weights: of the members, in the order they were \
+             added (0: the guide alone).\n\n\
+             | seed | round | pursuers' weights | evader's weights | payoff | best-response \
+             evader | against best-response pursuers | NashConv |\n\
+             |---|---:|---|---|---:|---:|---:|---:|"
+        );
+        let weights = |w: &[f64]| {
+            w.iter()
+                .map(|w| format!("{w:.2}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        for r in &s.results {
+            for g in rows(r) {
+                let _ = writeln!(
+                    md,
+                    "| {} | {} | {} | {} | {:.1} | {:.1} | {:.1} | {:.1} |",
+                    r.seed,
+                    g.round,
+                    weights(&g.pursuer_weights),
+                    weights(&g.evader_weights),
+                    g.payoff,
+                    g.best_evader,
+                    g.best_pursuers,
+                    g.nash_conv
+                );
+            }
         }
+        let last: Vec<f64> = s
+            .results
+            .iter()
+            .filter_map(|r| rows(r).last().map(|g| g.nash_conv))
+            .collect();
+        let _ = writeln!(
+            md,
+            "\nNashConv of the final pair: {} over the seeds.\n",
+            fmt_range(&last)
+        );
     }
-    let last: Vec<f64> = s
-        .results
-        .iter()
-        .filter_map(|r| r.rounds.last().map(|g| g.nash_conv))
-        .collect();
-    let _ = writeln!(
-        md,
-        "\nNashConv of the final pair: {} over the seeds.\n",
-        fmt_range(&last)
-    );
     let _ = writeln!(
         md,
         "## Cross table (held-out starts)\n\nMean payoff over the seeds and the share of games \
@@ -657,8 +753,10 @@ mod tests {
         let goal = study["goal_seeking"].as_f64().expect("goal");
         assert!((study["target"].as_f64().expect("target") - 5.0 * goal).abs() < 1e-9);
         let rounds = study["results"][0]["rounds"].as_array().expect("rounds");
+        let psro = study["results"][0]["psro"].as_array().expect("psro");
         assert_eq!(rounds.len(), options.fictitious.0 + 1);
-        for r in rounds {
+        assert_eq!(psro.len(), options.fictitious.0 + 1);
+        for r in rounds.iter().chain(psro) {
             let x = r["nash_conv"].as_f64().expect("nash_conv");
             let e = r["best_evader"].as_f64().expect("best evader");
             let p = r["best_pursuers"].as_f64().expect("best pursuers");

@@ -53,8 +53,10 @@ mod features;
 mod guard;
 mod guide;
 mod learners;
+mod meta;
 mod mixture;
 mod policy;
+mod population;
 mod reward;
 mod rules;
 mod teams;
@@ -74,12 +76,17 @@ pub use features::{
 pub use guard::{GuardCheck, GuardParams, GuardReport, train_guarded};
 pub use guide::{Engagements, Guide, engagement, evader_engagement, evader_threats};
 pub use learners::{AnyLearner, NoLearning};
+pub use meta::{META_ITERATIONS, META_PRUNE, MetaGame, MetaSolution};
 pub use mixture::{
     LoadedPolicy, MIXTURE_FORMAT, MIXTURE_VERSION, Mixture, MixtureMember, MixturePolicy,
     is_mixture, load_evader, load_pursuers,
 };
 pub use policy::{
     EvaderPolicy, PolicyError, Side, TEAM_POLICY_FORMAT, TEAM_POLICY_VERSION, TeamPolicy,
+};
+pub use population::{
+    Exploitability, FictitiousConfig, FictitiousReport, FictitiousRound, MetaSolver,
+    fictitious_selfplay, population_selfplay, psro,
 };
 pub use reward::{
     AnyReward, BonusTerm, GlobalTiming, LocalTerm, MissMeasure, MissPotential, PaperReward,
@@ -92,7 +99,6 @@ pub use train::{
     evaluate_with_trajectory, train, train_with_hook,
 };
 pub use two_sided::{
-    Exploitability, FictitiousConfig, FictitiousReport, FictitiousRound, PairEvaluation,
-    SelfPlayConfig, SelfPlayReport, SelfPlayRound, evaluate_pair, evaluate_starts,
-    fictitious_selfplay, selfplay, start_seed,
+    PairEvaluation, SelfPlayConfig, SelfPlayReport, SelfPlayRound, evaluate_pair, evaluate_starts,
+    selfplay, start_seed,
 };

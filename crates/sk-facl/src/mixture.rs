@@ -73,8 +73,11 @@ impl<T> Mixture<T> {
             total += w / sum;
             cumulative.push(total);
         }
-        if let Some(last) = cumulative.last_mut() {
-            *last = 1.0;
+        // The last member that plays (and any weightless ones after it) closes the
+        // interval at 1, so that rounding never draws a member of weight 0.
+        let last = weights.iter().rposition(|&w| w > 0.0).unwrap_or(0);
+        for c in &mut cumulative[last..] {
+            *c = 1.0;
         }
         Ok(Self {
             members,
@@ -425,6 +428,12 @@ mod tests {
         assert!((counts[1] as i64 - 5_000).abs() < 400, "{counts:?}");
         let zero = Mixture::new(vec!['a', 'b'], vec![0.0, 1.0]).unwrap();
         assert!((0..1000).all(|s| zero.draw(s) == 1));
+        // A weightless member after the last one that plays is never drawn, and the
+        // members that play are drawn as without it.
+        let tail = Mixture::new(vec!['a', 'b', 'c'], vec![0.7, 0.3, 0.0]).unwrap();
+        let two = Mixture::new(vec!['a', 'b'], vec![0.7, 0.3]).unwrap();
+        assert_eq!(tail.cumulative, vec![0.7, 1.0, 1.0]);
+        assert!((0..5000).all(|s| tail.draw(s) == two.draw(s)));
     }
 
     #[test]
