@@ -5,7 +5,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use crate::env::{Environment, Misses};
-use crate::game::Observation;
+use crate::observation::Observation;
 
 /// An observation that can be written out as a flat list of numbers, so the
 /// checker can test it for finiteness and compare two of them bit for bit.

@@ -62,11 +62,19 @@ mod check;
 mod env;
 mod error;
 mod evader;
+mod file;
 mod game;
 mod metrics;
+mod observation;
+mod outcome;
+mod presets;
+mod rules;
 mod scenario;
+mod speeds;
 mod template;
 mod trajectory;
+mod valid;
+mod validate;
 
 pub use check::{BoxError, CheckConfig, ConformanceError, ConformanceReport, Flatten, check_env};
 pub use env::{Environment, Misses, Payoff, Step};
@@ -75,12 +83,16 @@ pub use evader::{
     BehaviourSpec, EvaderBehaviour, GoalSeeking, HeadingChange, MAX_RANDOM_TURNS, RandomEvader,
     RandomEvaderParams, Scripted, SmartEvader, SmartEvaderParams, StraightLine, TurnRule,
 };
-pub use game::{AgentState, Observation, PursuerObservation, PursuitGame, wrap_angle};
+pub use game::{PursuitGame, wrap_angle};
 pub use metrics::{EpisodeMetrics, EvaderMetrics, PursuerMetrics, closest_approach, first_contact};
 pub use nalgebra::{Point2, Vector2};
-pub use scenario::{
-    CaptureCheck, DEFAULT_DT, DEFAULT_GOAL_RADIUS, DEFAULT_HORIZON, DUEL_CAPTURE_DISTANCE,
-    DUEL_GOAL_TIME, DeltaV, DvReading, EvaderSpec, Goal, MAX_EPISODE_STEPS, ModelError, PRESETS,
-    PursuerSpec, PursuerSpeeds, Scenario, SpeedDistortion, StartNoise, ValidScenario,
+pub use observation::{AgentState, Observation, PursuerObservation};
+pub use presets::{DUEL_CAPTURE_DISTANCE, DUEL_GOAL_TIME, PRESETS};
+pub use rules::{
+    CaptureCheck, DEFAULT_DT, DEFAULT_GOAL_RADIUS, DEFAULT_HORIZON, Goal, MAX_EPISODE_STEPS,
+    StartNoise,
 };
+pub use scenario::{EvaderSpec, PursuerSpec, Scenario};
+pub use speeds::{DeltaV, DvReading, ModelError, PursuerSpeeds, SpeedDistortion};
 pub use trajectory::{Pose, Trajectory};
+pub use valid::ValidScenario;

@@ -16,10 +16,9 @@ use crate::error::Error;
 use crate::evader::{
     BehaviourSpec, HeadingChange, RandomEvaderParams, SmartEvaderParams, TurnRule,
 };
-use crate::scenario::{
-    CaptureCheck, DEFAULT_DT, DEFAULT_HORIZON, DvReading, MAX_EPISODE_STEPS, ModelError, Scenario,
-    StartNoise,
-};
+use crate::rules::{CaptureCheck, DEFAULT_DT, DEFAULT_HORIZON, MAX_EPISODE_STEPS, StartNoise};
+use crate::scenario::Scenario;
+use crate::speeds::{DvReading, ModelError};
 
 const INTRO: &str = "\
 # skfacl pursuit-game scenario (TOML). Positions in one length unit of your choice,

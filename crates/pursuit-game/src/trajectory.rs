@@ -3,6 +3,8 @@
 use nalgebra::Point2;
 use serde::{Deserialize, Serialize};
 
+use crate::observation::Observation;
+
 /// Position and heading of one agent at one step instant.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Pose {
@@ -44,6 +46,21 @@ impl Trajectory {
         self.evader.clear();
         for p in &mut self.pursuers {
             p.clear();
+        }
+    }
+
+    /// Appends the poses of `obs`, at its instant.
+    pub(crate) fn push_observation(&mut self, obs: &Observation) {
+        self.times.push(obs.time);
+        self.evader.push(Pose {
+            position: obs.evader.position,
+            heading: obs.evader.heading,
+        });
+        for (track, p) in self.pursuers.iter_mut().zip(&obs.pursuers) {
+            track.push(Pose {
+                position: p.position,
+                heading: p.heading,
+            });
         }
     }
 
