@@ -5,11 +5,12 @@
 
 use std::path::Path;
 
+use crate::strategies::rich;
 use crate::text_mutation::{apply, entries, mutation};
+use crate::tree_edit::{self, Edit, Step, Tree, edit};
 use proptest::prelude::*;
 use skfacl_pursuit_game::{
-    BehaviourSpec, CaptureCheck, DvReading, Environment, Error, HeadingChange, ModelError,
-    PursuitGame, Scenario, SpeedDistortion, StartNoise, ValidScenario,
+    BehaviourSpec, Environment, Error, HeadingChange, PursuitGame, Scenario, ValidScenario,
 };
 
 /// Steps run on a loaded scenario: enough to exercise the dynamics and the evader
@@ -18,27 +19,6 @@ const STEPS: usize = 5;
 
 /// Every valid file the mutations start from, as the library writes it.
 fn seeds() -> Vec<String> {
-    let mut rich = Scenario::case3()
-        .with_capture_distance(Some(12.5))
-        .with_start_noise(Some(StartNoise {
-            position: 30.0,
-            heading: 0.05,
-        }))
-        .with_speed_error(DvReading::EstimateEvader, 0.2)
-        .with_dt(0.5)
-        .with_horizon(150.0);
-    rich.capture_check = CaptureCheck::Continuous;
-    rich.pursuers[1].model_error = Some(ModelError {
-        actuation: SpeedDistortion {
-            factor: 0.8,
-            offset: -1.0,
-        },
-        own_estimate: SpeedDistortion::IDENTITY,
-        evader_estimate: SpeedDistortion {
-            factor: 1.0,
-            offset: 3.0,
-        },
-    });
     let scripted = Scenario::case1().with_evader_behaviour(BehaviourSpec::Scripted {
         changes: vec![
             HeadingChange {
@@ -55,7 +35,7 @@ fn seeds() -> Vec<String> {
         Scenario::case1(),
         Scenario::case2(),
         Scenario::case3(),
-        rich,
+        rich(),
         scripted,
     ]
     .iter()
@@ -106,16 +86,6 @@ const INSERTIONS: &[&str] = &[
     "\"\"\"",
 ];
 
-/// A structural mutation of the parsed document: one value replaced, removed or
-/// duplicated, or an unknown key added.
-#[derive(Debug, Clone)]
-enum Edit {
-    Set(usize, ValueKind),
-    Remove(usize),
-    AddUnknown(usize),
-    DuplicateElement(usize),
-}
-
 #[derive(Debug, Clone, Copy)]
 enum ValueKind {
     Nan,
@@ -132,8 +102,10 @@ enum ValueKind {
     Bool,
 }
 
-fn edit() -> impl Strategy<Value = Edit> {
-    let kind = prop::sample::select(vec![
+/// A structural mutation of the parsed document (see `tree_edit.rs`): one value
+/// replaced, removed or duplicated, or an unknown key added.
+fn toml_edit() -> impl Strategy<Value = Edit<ValueKind>> {
+    edit(prop::sample::select(vec![
         ValueKind::Nan,
         ValueKind::Inf,
         ValueKind::NegInf,
@@ -146,13 +118,7 @@ fn edit() -> impl Strategy<Value = Edit> {
         ValueKind::EmptyArray,
         ValueKind::EmptyTable,
         ValueKind::Bool,
-    ]);
-    prop_oneof![
-        4 => (any::<usize>(), kind).prop_map(|(at, k)| Edit::Set(at, k)),
-        2 => any::<usize>().prop_map(Edit::Remove),
-        1 => any::<usize>().prop_map(Edit::AddUnknown),
-        1 => any::<usize>().prop_map(Edit::DuplicateElement),
-    ]
+    ]))
 }
 
 fn make(kind: ValueKind) -> toml::Value {
@@ -173,101 +139,13 @@ fn make(kind: ValueKind) -> toml::Value {
     }
 }
 
-/// A step of a path into a TOML document.
-#[derive(Debug, Clone)]
-enum Step {
-    Key(String),
-    Index(usize),
-}
-
-fn paths(value: &toml::Value, prefix: &mut Vec<Step>, out: &mut Vec<Vec<Step>>) {
-    match value {
-        toml::Value::Table(t) => {
-            for (k, v) in t {
-                prefix.push(Step::Key(k.clone()));
-                out.push(prefix.clone());
-                paths(v, prefix, out);
-                prefix.pop();
-            }
-        }
-        toml::Value::Array(a) => {
-            for (i, v) in a.iter().enumerate() {
-                prefix.push(Step::Index(i));
-                out.push(prefix.clone());
-                paths(v, prefix, out);
-                prefix.pop();
-            }
-        }
-        _ => {}
-    }
-}
-
-fn at_mut<'a>(root: &'a mut toml::Value, path: &[Step]) -> &'a mut toml::Value {
-    path.iter().fold(root, |v, step| match (step, v) {
-        (Step::Key(k), toml::Value::Table(t)) => t.get_mut(k).expect("path from paths()"),
-        (Step::Index(i), toml::Value::Array(a)) => &mut a[*i],
-        _ => unreachable!("path from paths()"),
-    })
-}
+impl_tree!(toml::Value, Table);
 
 /// Applies `edit` to the document; returns the edited text and the name of the key
 /// it touched (the last key on the path), if any.
-fn apply_edit(text: &str, edit: &Edit) -> (String, Option<String>) {
+fn apply_edit(text: &str, edit: &Edit<ValueKind>) -> (String, Option<String>) {
     let mut root = toml::Value::Table(toml::from_str(text).expect("a seed file parses"));
-    let mut all = Vec::new();
-    paths(&root, &mut Vec::new(), &mut all);
-    let last_key = |p: &[Step]| {
-        p.iter().rev().find_map(|s| match s {
-            Step::Key(k) => Some(k.clone()),
-            Step::Index(_) => None,
-        })
-    };
-    let touched = match *edit {
-        Edit::Set(at, kind) => {
-            let path = &all[at % all.len()];
-            *at_mut(&mut root, path) = make(kind);
-            last_key(path)
-        }
-        Edit::Remove(at) => {
-            let path = &all[at % all.len()];
-            let (last, parent) = path.split_last().expect("non-empty path");
-            match (at_mut(&mut root, parent), last) {
-                (toml::Value::Table(t), Step::Key(k)) => {
-                    t.remove(k);
-                }
-                (toml::Value::Array(a), Step::Index(i)) => {
-                    a.remove(*i);
-                }
-                _ => unreachable!("path from paths()"),
-            }
-            None
-        }
-        Edit::AddUnknown(at) => {
-            let tables: Vec<_> = std::iter::once(Vec::new())
-                .chain(all.iter().cloned())
-                .filter(|p| at_mut(&mut root, p).is_table())
-                .collect();
-            let path = &tables[at % tables.len()];
-            if let toml::Value::Table(t) = at_mut(&mut root, path) {
-                t.insert("unknown_field".into(), toml::Value::Integer(1));
-            }
-            Some("unknown_field".into())
-        }
-        Edit::DuplicateElement(at) => {
-            let arrays: Vec<_> = all
-                .iter()
-                .filter(|p| at_mut(&mut root, p).is_array())
-                .cloned()
-                .collect();
-            if let Some(path) = arrays.get(at % arrays.len().max(1))
-                && let toml::Value::Array(a) = at_mut(&mut root, path)
-                && let Some(first) = a.first().cloned()
-            {
-                a.push(first);
-            }
-            None
-        }
-    };
+    let touched = tree_edit::apply(&mut root, edit, |value, &kind| *value = make(kind));
     (
         toml::to_string(&root).unwrap_or_else(|e| format!("unserialisable edit: {e}")),
         touched,
@@ -367,7 +245,7 @@ proptest! {
     }
 
     #[test]
-    fn edited_scenario_values_never_panic(seed in 0usize..5, edits in prop::collection::vec(edit(), 1..=2)) {
+    fn edited_scenario_values_never_panic(seed in 0usize..5, edits in prop::collection::vec(toml_edit(), 1..=2)) {
         let mut text = seeds()[seed].clone();
         let mut touched = None;
         for e in &edits {

@@ -7,6 +7,11 @@
 // representable (times k * dt with dt = 1, preset constants, bitwise replays).
 #![allow(clippy::float_cmp)]
 
+// First: its `impl_tree!` macro is used by the modules below.
+#[macro_use]
+#[path = "../../../tests/support/tree_edit.rs"]
+mod tree_edit;
+
 mod cases;
 mod conformance;
 mod duel;

@@ -1,35 +1,12 @@
 //! Scenario TOML: round trips, templates, atomic writes and bad input.
 
 use skfacl_pursuit_game::{
-    BehaviourSpec, CaptureCheck, DEFAULT_DT, DEFAULT_HORIZON, DvReading, Error, HeadingChange,
-    MAX_EPISODE_STEPS, ModelError, PursuitGame, RandomEvaderParams, Scenario, SmartEvaderParams,
-    SpeedDistortion, StartNoise, TurnRule, ValidScenario,
+    BehaviourSpec, DEFAULT_DT, DEFAULT_HORIZON, DvReading, Error, HeadingChange, MAX_EPISODE_STEPS,
+    ModelError, PursuitGame, RandomEvaderParams, Scenario, SmartEvaderParams, TurnRule,
+    ValidScenario,
 };
 
-fn rich() -> Scenario {
-    let mut s = Scenario::case3()
-        .with_capture_distance(Some(12.5))
-        .with_start_noise(Some(StartNoise {
-            position: 30.0,
-            heading: 0.05,
-        }))
-        .with_speed_error(DvReading::EstimateEvader, 0.2)
-        .with_dt(0.5)
-        .with_horizon(150.0);
-    s.capture_check = CaptureCheck::Continuous;
-    s.pursuers[1].model_error = Some(ModelError {
-        actuation: SpeedDistortion {
-            factor: 0.8,
-            offset: -1.0,
-        },
-        own_estimate: SpeedDistortion::IDENTITY,
-        evader_estimate: SpeedDistortion {
-            factor: 1.0,
-            offset: 3.0,
-        },
-    });
-    s
-}
+use crate::strategies::rich;
 
 #[test]
 fn toml_round_trips() {
@@ -91,23 +68,11 @@ fn template_documents_and_minimal_file_uses_defaults() {
     ] {
         assert!(text.contains(key), "missing {key} in\n{text}");
     }
-    let minimal = r#"
-        [evader]
-        position = [-500.0, -500.0]
-        heading = 0.25
-        speed = 50.0
-
-        [[pursuers]]
-        position = [2500.0, -1500.0]
-        heading = 0.0
-        speed = 45.0
-
-        [[pursuers]]
-        position = [3200.0, 2500.0]
-        heading = 3.0
-        speed = 45.0
-    "#;
-    assert_eq!(Scenario::from_toml_str(minimal).unwrap(), Scenario::case1());
+    let minimal = case1_with("", "", "45.0");
+    assert_eq!(
+        Scenario::from_toml_str(&minimal).unwrap(),
+        Scenario::case1()
+    );
 }
 
 fn case1_with(extra_top: &str, evader_extra: &str, p1_speed: &str) -> String {

@@ -2,8 +2,9 @@
 
 use proptest::prelude::*;
 use skfacl_pursuit_game::{
-    BehaviourSpec, DeltaV, DvReading, Environment, EvaderSpec, Observation, Point2, PursuerSpec,
-    PursuitGame, Scenario, SmartEvaderParams, StartNoise, TurnRule,
+    BehaviourSpec, CaptureCheck, DeltaV, DvReading, Environment, EvaderSpec, ModelError,
+    Observation, Point2, PursuerSpec, PursuitGame, Scenario, SmartEvaderParams, SpeedDistortion,
+    StartNoise, TurnRule,
 };
 
 /// Pure pursuit, computed here (independently of the crate): head for the evader.
@@ -114,4 +115,32 @@ pub fn scenario() -> impl Strategy<Value = Scenario> {
         )
         // EstimateEvader with a fast pursuer can make the believed evader speed <= 0.
         .prop_filter("valid scenario", |s| s.check().is_ok())
+}
+
+/// A scenario with every optional part set: Case 3's smart evader, a capture
+/// distance under the continuous check, start noise, an evader-speed error, a finer
+/// step and a pursuer with its own model error.
+pub fn rich() -> Scenario {
+    let mut s = Scenario::case3()
+        .with_capture_distance(Some(12.5))
+        .with_start_noise(Some(StartNoise {
+            position: 30.0,
+            heading: 0.05,
+        }))
+        .with_speed_error(DvReading::EstimateEvader, 0.2)
+        .with_dt(0.5)
+        .with_horizon(150.0);
+    s.capture_check = CaptureCheck::Continuous;
+    s.pursuers[1].model_error = Some(ModelError {
+        actuation: SpeedDistortion {
+            factor: 0.8,
+            offset: -1.0,
+        },
+        own_estimate: SpeedDistortion::IDENTITY,
+        evader_estimate: SpeedDistortion {
+            factor: 1.0,
+            offset: 3.0,
+        },
+    });
+    s
 }

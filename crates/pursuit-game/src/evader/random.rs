@@ -99,6 +99,7 @@ impl RandomEvader {
         Ok(Self::new_unchecked(params))
     }
 
+    /// A random evader from parameters that passed [`RandomEvaderParams::validate`].
     pub(super) fn new_unchecked(params: RandomEvaderParams) -> Self {
         Self {
             params,
