@@ -21,6 +21,7 @@ pub(crate) struct Span {
 
 impl Span {
     /// The instant `s` into the step: `t0 + s` may round above `t1 = (k + 1) dt`.
+    #[inline]
     fn at(self, s: f64) -> f64 {
         (self.t0 + s).min(self.t1)
     }
@@ -77,6 +78,7 @@ impl StepOutcome {
     /// One pursuer's segment: relative position `dp` and velocity `dv` to the evader
     /// at the start of the step, distance `d1` at its end. Updates its metrics `m`
     /// and records its capture within `capture`, if any.
+    #[inline]
     pub(crate) fn pursuer(
         &mut self,
         m: &mut PursuerMetrics,
