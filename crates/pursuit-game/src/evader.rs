@@ -4,10 +4,11 @@
 //!
 //! The submodules depend on each other one way only: the trait and the simple
 //! behaviours, then the scripted and smart evaders, the random evader's parameters,
-//! the spec, the random evader that draws specs, and last the builder.
+//! the spec, the random evader that draws specs, and last the builder
+//! (`BehaviourSpec::build`).
 
 mod behaviour;
-mod build;
+mod builder;
 mod random;
 mod random_params;
 mod scripted;
