@@ -256,11 +256,8 @@ impl<F: FuzzyInference, U: Update> Learner for Facl<F, U> {
 #[cfg(test)]
 #[allow(
     clippy::float_cmp,
-    reason = "hand-computed values are exact dyadic rationals"
-)]
-#[allow(
     clippy::disallowed_methods,
-    reason = "tests make up states with std's math"
+    reason = "hand-computed values are exact dyadic rationals; tests make up states with std's math"
 )]
 mod tests {
     use super::*;
