@@ -1,7 +1,7 @@
 //! Builders for the reproduction's figure styles (paper section 5).
 
-use super::layout::format_value;
-use super::{Annotation, Figure, GREY, Marker, Panel, Series};
+use crate::figure::{Annotation, Figure, GREY, Marker, Panel, Series};
+use crate::layout::format_value;
 
 /// One agent's path for [`trajectory_stages`].
 #[derive(Clone, Debug, Default, PartialEq)]

@@ -1,8 +1,9 @@
 //! From a [`Panel`] to what will be drawn: drawable values in plotting space
 //! (log10 on a log axis), the axis intervals, ticks and the legend corner.
 
-use super::layout::{self, Corner, Interval, MAX_MAGNITUDE, Rect, Ticks};
-use super::{Panel, PanelRanges};
+use crate::figure::Panel;
+use crate::layout::{self, Corner, Interval, MAX_MAGNITUDE, Rect, Ticks};
+use crate::plan::PanelRanges;
 
 /// One range bar in plotting space. `lo` is `-inf` when the bar runs down to the
 /// bottom edge (a bar reaching `y <= 0` on a log axis).

@@ -1,106 +1,29 @@
 //! Drawing a planned figure with plotters, generic over the backend (SVG and
 //! bitmap draw the same way).
-
-use std::ops::Range;
-
 use plotters::coord::Shift;
-use plotters::coord::ranged1d::{KeyPointHint, NoDefaultFormatting, ValueFormatter};
-use plotters::coord::types::RangedCoordf64;
-use plotters::element::ComposedElement;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use super::data::{self, LegendBox, LegendSpot, PanelLayout, Prepared};
-use super::layout::{Ticks, clipped_polylines, dashes, decimate, format_value, split_sharp_turns};
-use super::{Figure, Marker, Panel, PanelRanges, Plan, Series, Style, palette_color};
+use crate::data::{self, LegendSpot, PanelLayout, Prepared};
+use crate::figure::{Figure, Marker, Panel, Series};
+use crate::layout::{clipped_polylines, dashes, decimate, split_sharp_turns};
+use crate::plan::{PanelRanges, Plan};
+use crate::style::Style;
+use crate::text::{
+    AXIS_FONT, CAPTION_FONT, CAPTION_PAD, DrawResult, LEGEND_FONT, NOTE_FONT, TICK_FONT, TITLE_PAD,
+    fitted_size, font, has_text, titled,
+};
 
-type DrawResult<T, DB> = Result<T, DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
+mod axis;
+mod legend;
+mod look;
 
-/// Outline of filled markers, so that a marker stays visible on a line of its
-/// own colour.
-const OUTLINE: RGBColor = RGBColor(30, 30, 30);
+use axis::Axis;
+use legend::{LegendKeys, draw_legend, legend_box};
+use look::{Look, glyph, look_of, rgb};
+
 /// Shown in a panel with nothing drawable.
 const EMPTY_NOTE: &str = "no finite data";
-
-/// Font sizes at the reference panel size (see [`Style`]).
-const TITLE_FONT: f64 = 24.0;
-const CAPTION_FONT: f64 = 19.0;
-const AXIS_FONT: f64 = 17.0;
-const TICK_FONT: f64 = 14.0;
-const LEGEND_FONT: f64 = 15.0;
-const NOTE_FONT: f64 = 14.0;
-
-fn has_text(text: &str) -> bool {
-    !text.trim().is_empty()
-}
-
-fn font(size: f64) -> TextStyle<'static> {
-    ("sans-serif", size).into_font().color(&BLACK)
-}
-
-fn rgb(index: usize) -> RGBColor {
-    let (r, g, b) = palette_color(index);
-    RGBColor(r, g, b)
-}
-
-/// Padding above and below a title, at the reference size.
-const TITLE_PAD: f64 = 10.0;
-/// Padding above and below a panel caption, at the reference size.
-const CAPTION_PAD: f64 = 6.0;
-
-/// Smallest font a title or caption shrinks to when it is wider than its space.
-const MIN_FONT: f64 = 9.0;
-
-/// `size`, reduced so that `text` fits in `max_width` pixels (down to
-/// [`MIN_FONT`]; longer text overflows).
-pub(crate) fn fitted_size(text: &str, size: f64, max_width: u32) -> f64 {
-    let width = ("sans-serif", size)
-        .into_font()
-        .box_size(text)
-        .map_or(0, |(width, _)| width);
-    if width <= max_width {
-        size
-    } else {
-        (size * f64::from(max_width) / f64::from(width))
-            .floor()
-            .max(MIN_FONT)
-    }
-}
-
-/// Font size of the figure title on a canvas `canvas_width` wide.
-pub(crate) fn title_size(title: &str, style: Style, canvas_width: u32) -> f64 {
-    let room = canvas_width.saturating_sub(2 * style.px(TITLE_PAD));
-    fitted_size(title, style.font(TITLE_FONT), room)
-}
-
-/// Height of the figure's title band (text height plus padding) at font `size`,
-/// zero without a title.
-pub(crate) fn title_band(title: &str, size: f64, style: Style) -> u32 {
-    if !has_text(title) {
-        return 0;
-    }
-    let height = ("sans-serif", size)
-        .into_font()
-        .box_size(title)
-        .map_or(size as u32, |(_, height)| height);
-    height + 2 * style.px(TITLE_PAD)
-}
-
-/// Draws `text` centred at the top of `area` with `pad` pixels above and below,
-/// and returns the rest of the area. (plotters' own `titled` pads by at most
-/// 5 px, which crowds the edge.)
-fn titled<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    text: &str,
-    size: f64,
-    pad: u32,
-) -> DrawResult<DrawingArea<DB, Shift>, DB> {
-    let style = font(size).pos(Pos::new(HPos::Center, VPos::Top));
-    let (_, height) = area.estimate_text_size(text, &style)?;
-    let (width, _) = area.dim_in_pixel();
-    area.draw_text(text, &style, ((width / 2) as i32, pad as i32))?;
-    Ok(area.split_vertically(height + 2 * pad).1)
-}
 
 /// What the drawing is for; the bitmap needs help with wide polylines.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -157,6 +80,22 @@ impl Geometry {
         }
     }
 
+    /// A chart builder on `area` with these margins and label areas.
+    fn chart_on<'a, 'b, DB: DrawingBackend>(
+        self,
+        area: &'a DrawingArea<DB, Shift>,
+    ) -> ChartBuilder<'a, 'b, DB> {
+        let mut builder = ChartBuilder::on(area);
+        builder
+            .margin_left(self.left)
+            .margin_right(self.right)
+            .margin_top(self.top)
+            .margin_bottom(self.bottom)
+            .x_label_area_size(self.x_labels)
+            .y_label_area_size(self.y_labels);
+        builder
+    }
+
     /// Size of the plotting area (inside the axes) of a chart built with these
     /// margins on an area of `area` pixels.
     pub(crate) fn plot_px(self, area: (u32, u32)) -> (u32, u32) {
@@ -169,219 +108,6 @@ impl Geometry {
                 .max(1),
         )
     }
-}
-
-/// A linear axis with precomputed ticks and labels (see [`Ticks`]).
-struct Axis {
-    coord: RangedCoordf64,
-    ticks: Ticks,
-}
-
-impl Axis {
-    fn new(range: super::layout::Interval, ticks: Ticks) -> Self {
-        Self {
-            coord: (range.lo..range.hi).into(),
-            ticks,
-        }
-    }
-}
-
-impl Ranged for Axis {
-    type FormatOption = NoDefaultFormatting;
-    type ValueType = f64;
-
-    fn map(&self, value: &f64, limit: (i32, i32)) -> i32 {
-        self.coord.map(value, limit)
-    }
-
-    fn key_points<Hint: KeyPointHint>(&self, hint: Hint) -> Vec<f64> {
-        if hint.weight().allow_light_points() {
-            self.ticks.minor.clone()
-        } else {
-            self.ticks.positions()
-        }
-    }
-
-    fn range(&self) -> Range<f64> {
-        self.coord.range()
-    }
-}
-
-impl ValueFormatter<f64> for Axis {
-    fn format(value: &f64) -> String {
-        format_value(*value)
-    }
-
-    fn format_ext(&self, value: &f64) -> String {
-        self.ticks.label(*value)
-    }
-}
-
-/// How one series or annotation looks: colour, stroke and marker size.
-#[derive(Clone, Copy, Debug)]
-struct Look {
-    color: RGBColor,
-    line: bool,
-    /// Dash pattern `(on, off)` in pixels; `None` for a solid line.
-    dash: Option<(f64, f64)>,
-    marker: Marker,
-    width: u32,
-    radius: i32,
-}
-
-/// A marker glyph: a line (legend keys only), a filled shape and its outline or
-/// stroke, all in pixels relative to the anchor. One concrete type for every
-/// marker, so that any mix can go into one series or legend.
-type Glyph<C, DB> = ComposedElement<
-    C,
-    DB,
-    PathElement<(i32, i32)>,
-    ComposedElement<(i32, i32), DB, Polygon<(i32, i32)>, PathElement<(i32, i32)>>,
->;
-
-/// Vertices of a marker of radius `r` centred at `(cx, 0)`, and whether it is
-/// stroked (the cross) rather than filled.
-fn marker_outline(marker: Marker, r: i32, cx: i32) -> (Vec<(i32, i32)>, bool) {
-    let r = f64::from(r);
-    let at = |x: f64, y: f64| (cx + x.round() as i32, y.round() as i32);
-    let regular = |n: u32, radius: f64, phase: f64| -> Vec<(i32, i32)> {
-        (0..n)
-            .map(|k| {
-                let angle = phase + 2.0 * std::f64::consts::PI * f64::from(k) / f64::from(n);
-                at(radius * angle.cos(), radius * angle.sin())
-            })
-            .collect()
-    };
-    match marker {
-        Marker::None => (Vec::new(), false),
-        Marker::Circle => (regular(20, r, 0.0), false),
-        // A slightly larger triangle has about the area of the circle.
-        Marker::Triangle => (regular(3, r * 1.3, -std::f64::consts::FRAC_PI_2), false),
-        Marker::Square => {
-            let h = r * 0.9;
-            (vec![at(-h, -h), at(h, -h), at(h, h), at(-h, h)], false)
-        }
-        // Both diagonals in one stroke, through the centre twice.
-        Marker::Cross => (
-            vec![at(-r, -r), at(r, r), at(0.0, 0.0), at(r, -r), at(-r, r)],
-            true,
-        ),
-    }
-}
-
-/// The glyph of `look` anchored at `at`, centred `offset` pixels right of it,
-/// over a line of half-length `line_half` when `look.line` (legend keys).
-fn glyph<C, DB: DrawingBackend>(at: C, look: Look, line_half: i32, offset: i32) -> Glyph<C, DB> {
-    let line_style = if look.line && line_half > 0 {
-        look.color.stroke_width(look.width)
-    } else {
-        TRANSPARENT.into()
-    };
-    let line = PathElement::new(
-        vec![(offset - line_half, 0), (offset + line_half, 0)],
-        line_style,
-    );
-    let (vertices, stroked) = marker_outline(look.marker, look.radius, offset);
-    let (fill, edge) = if vertices.is_empty() {
-        (TRANSPARENT.into(), TRANSPARENT.into())
-    } else if stroked {
-        (
-            TRANSPARENT.into(),
-            look.color.stroke_width(look.width.max(2)),
-        )
-    } else {
-        (look.color.filled(), OUTLINE.stroke_width(1))
-    };
-    let mut edge_path = vertices.clone();
-    if !stroked && let Some(&first) = vertices.first() {
-        edge_path.push(first);
-    }
-    EmptyElement::at(at) + line + Polygon::new(vertices, fill) + PathElement::new(edge_path, edge)
-}
-
-/// Size of the legend box [`draw_legend`] draws for `labels`: lines 1.25 font
-/// sizes apart (plotters' rule for its own legends), plus the key column and
-/// margins.
-fn legend_box<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    labels: &[&str],
-    style: &TextStyle,
-    key_width: u32,
-    margin: u32,
-) -> DrawResult<LegendBox, DB> {
-    let line_height = style.font.get_size() * 1.25;
-    let (mut width, mut height) = (0, 0);
-    for (index, label) in labels.iter().enumerate() {
-        let (w, h) = area.estimate_text_size(label, style)?;
-        width = width.max(w as i32);
-        height = height.max((index as f64 * line_height).round() as i32 + h as i32);
-    }
-    Ok(LegendBox {
-        size: (
-            width + (key_width + 2 * margin) as i32,
-            height + 2 * margin as i32,
-        ),
-        pad: 4.0,
-    })
-}
-
-/// Sizes of the legend's key column, in pixels.
-#[derive(Clone, Copy, Debug)]
-struct LegendKeys {
-    width: u32,
-    margin: u32,
-    line_half: i32,
-}
-
-/// Draws the legend box of `size` (from [`legend_box`]) with its top-left corner
-/// at `origin` of `area`: one line per series, its key glyph then its label.
-fn draw_legend<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    origin: (i32, i32),
-    size: (i32, i32),
-    series: &[&Series],
-    text: &TextStyle,
-    keys: LegendKeys,
-    style: Style,
-) -> DrawResult<(), DB> {
-    let (x0, y0) = origin;
-    let corners = [(x0, y0), (x0 + size.0, y0 + size.1)];
-    area.draw(&Rectangle::new(corners, WHITE.mix(0.92).filled()))?;
-    area.draw(&Rectangle::new(corners, BLACK.mix(0.35)))?;
-    let line_height = text.font.get_size() * 1.25;
-    let margin = keys.margin as i32;
-    let top_left = text.pos(Pos::new(HPos::Left, VPos::Top));
-    for (index, entry) in series.iter().enumerate() {
-        let y = y0 + margin + (index as f64 * line_height).round() as i32;
-        let (_, height) = area.estimate_text_size(&entry.label, text)?;
-        let centre = y + height as i32 / 2;
-        let mut look = look_of(entry, style);
-        if let (true, Some(pattern)) = (look.line, look.dash) {
-            // The key's line in the series' pattern, then the marker alone.
-            let x = f64::from(x0 + margin);
-            let key = [(x, 0.0), (x + f64::from(2 * keys.line_half), 0.0)];
-            for dash in dashes(&key, |p| p, pattern) {
-                let ends: Vec<(i32, i32)> = dash
-                    .iter()
-                    .map(|&(px, _)| (px.round() as i32, centre))
-                    .collect();
-                area.draw(&PathElement::new(ends, look.color.stroke_width(look.width)))?;
-            }
-            look.line = false;
-        }
-        area.draw(&glyph::<_, DB>(
-            (x0 + margin, centre),
-            look,
-            keys.line_half,
-            keys.line_half,
-        ))?;
-        area.draw(&Text::new(
-            entry.label.as_str(),
-            (x0 + margin + keys.width as i32, y),
-            top_left.clone(),
-        ))?;
-    }
-    Ok(())
 }
 
 /// Draws one panel into `cell`.
@@ -464,17 +190,10 @@ fn panel<DB: DrawingBackend>(
         }
     }
 
-    let mut chart = ChartBuilder::on(&area)
-        .margin_left(geometry.left)
-        .margin_right(geometry.right)
-        .margin_top(geometry.top)
-        .margin_bottom(geometry.bottom)
-        .x_label_area_size(geometry.x_labels)
-        .y_label_area_size(geometry.y_labels)
-        .build_cartesian_2d(
-            Axis::new(layout.rect.x, layout.x_ticks.clone()),
-            Axis::new(layout.rect.y, layout.y_ticks.clone()),
-        )?;
+    let mut chart = geometry.chart_on(&area).build_cartesian_2d(
+        Axis::new(layout.rect.x, layout.x_ticks.clone()),
+        Axis::new(layout.rect.y, layout.y_ticks.clone()),
+    )?;
     {
         let mut mesh = chart.configure_mesh();
         mesh.label_style(tick_font.clone())
@@ -542,20 +261,6 @@ fn panel<DB: DrawingBackend>(
         chart.draw_series(std::iter::once(Text::new(EMPTY_NOTE, centre, note)))?;
     }
     Ok(())
-}
-
-fn look_of(series: &Series, style: Style) -> Look {
-    Look {
-        color: rgb(series.color),
-        line: series.line,
-        dash: series
-            .line_style
-            .pattern()
-            .map(|(on, off)| (on * style.scale, off * style.scale)),
-        marker: series.marker,
-        width: style.px(2.0),
-        radius: style.px(4.5) as i32,
-    }
 }
 
 type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<Axis, Axis>>;
@@ -695,13 +400,8 @@ mod tests {
         let mut buffer = vec![0; 600 * 460 * 3];
         let root = BitMapBackend::with_buffer(&mut buffer, (600, 460)).into_drawing_area();
         let area = titled(&root, "caption", style.font(CAPTION_FONT), 6).unwrap();
-        let chart = ChartBuilder::on(&area)
-            .margin_left(geometry.left)
-            .margin_right(geometry.right)
-            .margin_top(geometry.top)
-            .margin_bottom(geometry.bottom)
-            .x_label_area_size(geometry.x_labels)
-            .y_label_area_size(geometry.y_labels)
+        let chart = geometry
+            .chart_on(&area)
             .build_cartesian_2d(0.0..1.0, 0.0..1.0)
             .unwrap();
         assert_eq!(
