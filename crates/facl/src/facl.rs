@@ -261,7 +261,9 @@ impl<F: FuzzyInference, U: Update> Learner for Facl<F, U> {
 )]
 mod tests {
     use super::*;
-    use crate::test_systems::{Doubled, grid1};
+    use crate::test_systems::{
+        Doubled, assert_diverged_to_infinity, grid1, half_rates, huge_exploration,
+    };
     use crate::{FaclParams, OneStep, Quantity, TraceKind};
     use rand::SeedableRng;
     use rand_chacha::ChaCha8Rng;
@@ -304,14 +306,7 @@ mod tests {
             explored: 1.6e308,
         };
         let t = Transition::new(&[0.0], action, 1.0, &[0.0], true);
-        match doubled.learn(&t) {
-            Err(Error::Diverged {
-                quantity: Quantity::ActorConsequent,
-                index: Some(1),
-                value,
-            }) => assert_eq!(value, f64::INFINITY),
-            other => panic!("{other:?}"),
-        }
+        assert_diverged_to_infinity(doubled.learn(&t), Quantity::ActorConsequent, Some(1));
         // The critic had moved too (0.25 per half-step) and is restored as well.
         assert_eq!(doubled.actor(), &big);
         assert_eq!(doubled.critic(), &[0.0; 3]);
@@ -340,14 +335,7 @@ mod tests {
             Facl::with_consequents(Amplified, FaclValidParams::default(), &[f64::MAX], &[0.0])
                 .unwrap();
         let mut rng = ChaCha8Rng::seed_from_u64(0);
-        match facl.act(&[0.0], &mut rng) {
-            Err(Error::Diverged {
-                quantity: Quantity::Action,
-                index: None,
-                value,
-            }) => assert_eq!(value, f64::INFINITY),
-            other => panic!("{other:?}"),
-        }
+        assert_diverged_to_infinity(facl.act(&[0.0], &mut rng), Quantity::Action, None);
     }
 
     /// Hand computation on peaks -1, 0, 1: s = 0.5 fires rules 1 and 2 with 0.5 each,
@@ -455,17 +443,10 @@ mod tests {
 
     #[test]
     fn divergence_restores_the_consequents() {
-        let params = FaclParams::default()
-            .with_critic_rate(0.5)
-            .with_actor_rate(0.5)
-            .check()
-            .unwrap();
+        let params = half_rates();
         let mut facl =
             Facl::with_consequents(grid1(), params, &[1.0, 2.0, 3.0], &[-1.0, 0.0, 1.0]).unwrap();
-        let action = Action {
-            greedy: 0.0,
-            explored: 1e300,
-        };
+        let action = huge_exploration();
         // delta = 1e300 is finite, but beta*delta*eps = 5e599 overflows.
         let err = facl
             .learn(&Transition::new(&[0.3], action, 1e300, &[0.3], true))

@@ -3,6 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::setters::setters;
 use crate::{Error, FaclParams, FaclValidParams, TraceKind};
 
 /// FACL(lambda)'s hyperparameters in their earlier, nested form: the one-step
@@ -59,25 +60,13 @@ impl From<FaclLambdaParams> for FaclParams {
 }
 
 impl FaclLambdaParams {
-    /// Sets the one-step hyperparameters (rates, `gamma`, `sigma`, strict mode).
-    #[must_use]
-    pub fn with_facl(mut self, facl: FaclParams) -> Self {
-        self.facl = facl;
-        self
-    }
-
-    /// Sets the trace decay `lambda`.
-    #[must_use]
-    pub fn with_lambda(mut self, lambda: f64) -> Self {
-        self.lambda = lambda;
-        self
-    }
-
-    /// Sets the trace kind.
-    #[must_use]
-    pub fn with_trace(mut self, trace: TraceKind) -> Self {
-        self.trace = trace;
-        self
+    setters! {
+        /// Sets the one-step hyperparameters (rates, `gamma`, `sigma`, strict mode).
+        with_facl => facl: FaclParams;
+        /// Sets the trace decay `lambda`.
+        with_lambda => lambda: f64;
+        /// Sets the trace kind.
+        with_trace => trace: TraceKind;
     }
 
     /// Validates the parameters as the flat [`FaclParams`] they stand for.

@@ -121,37 +121,30 @@ pub trait Learner {
     fn start_episode(&mut self) {}
 }
 
-impl<L: Learner + ?Sized> Learner for &mut L {
-    type Error = L::Error;
+/// Implements [`Learner`] for pointers to a learner, forwarding every method.
+macro_rules! forward_learner {
+    ($($pointer:ty),*) => {
+        $(
+            impl<L: Learner + ?Sized> Learner for $pointer {
+                type Error = L::Error;
 
-    fn act(&mut self, state: &[f64], rng: &mut dyn RngCore) -> Result<Action, Self::Error> {
-        (**self).act(state, rng)
-    }
+                fn act(&mut self, state: &[f64], rng: &mut dyn RngCore) -> Result<Action, Self::Error> {
+                    (**self).act(state, rng)
+                }
 
-    fn learn(&mut self, transition: &Transition<'_>) -> Result<f64, Self::Error> {
-        (**self).learn(transition)
-    }
+                fn learn(&mut self, transition: &Transition<'_>) -> Result<f64, Self::Error> {
+                    (**self).learn(transition)
+                }
 
-    fn start_episode(&mut self) {
-        (**self).start_episode();
-    }
+                fn start_episode(&mut self) {
+                    (**self).start_episode();
+                }
+            }
+        )*
+    };
 }
 
-impl<L: Learner + ?Sized> Learner for Box<L> {
-    type Error = L::Error;
-
-    fn act(&mut self, state: &[f64], rng: &mut dyn RngCore) -> Result<Action, Self::Error> {
-        (**self).act(state, rng)
-    }
-
-    fn learn(&mut self, transition: &Transition<'_>) -> Result<f64, Self::Error> {
-        (**self).learn(transition)
-    }
-
-    fn start_episode(&mut self) {
-        (**self).start_episode();
-    }
-}
+forward_learner!(&mut L, Box<L>);
 
 #[cfg(test)]
 #[allow(

@@ -108,6 +108,7 @@ mod learner;
 mod normal;
 mod params;
 mod policy;
+mod setters;
 #[cfg(test)]
 mod test_systems;
 mod traces;

@@ -4,6 +4,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::Error;
+use crate::setters::setters;
 
 /// Whether and how the learner keeps eligibility traces (see
 /// [`Traces`](crate::Traces) for the exact rules). Beyond the paper, which uses
@@ -132,53 +133,21 @@ impl FaclParams {
         Self::default()
     }
 
-    /// Sets `alpha_L`, the critic's learning rate.
-    #[must_use]
-    pub fn with_critic_rate(mut self, critic_rate: f64) -> Self {
-        self.critic_rate = critic_rate;
-        self
-    }
-
-    /// Sets `beta_L`, the actor's learning rate.
-    #[must_use]
-    pub fn with_actor_rate(mut self, actor_rate: f64) -> Self {
-        self.actor_rate = actor_rate;
-        self
-    }
-
-    /// Sets the discount factor `gamma`.
-    #[must_use]
-    pub fn with_gamma(mut self, gamma: f64) -> Self {
-        self.gamma = gamma;
-        self
-    }
-
-    /// Sets the exploration standard deviation `sigma`.
-    #[must_use]
-    pub fn with_sigma(mut self, sigma: f64) -> Self {
-        self.sigma = sigma;
-        self
-    }
-
-    /// Turns strict mode (`beta_L <= alpha_L`) on or off.
-    #[must_use]
-    pub fn with_strict(mut self, strict: bool) -> Self {
-        self.strict = strict;
-        self
-    }
-
-    /// Sets the trace decay `lambda` (read once traces are on).
-    #[must_use]
-    pub fn with_lambda(mut self, lambda: f64) -> Self {
-        self.lambda = lambda;
-        self
-    }
-
-    /// Sets the trace kind ([`TraceKind::None`] for the paper's one-step FACL).
-    #[must_use]
-    pub fn with_trace(mut self, trace: TraceKind) -> Self {
-        self.trace = trace;
-        self
+    setters! {
+        /// Sets `alpha_L`, the critic's learning rate.
+        with_critic_rate => critic_rate: f64;
+        /// Sets `beta_L`, the actor's learning rate.
+        with_actor_rate => actor_rate: f64;
+        /// Sets the discount factor `gamma`.
+        with_gamma => gamma: f64;
+        /// Sets the exploration standard deviation `sigma`.
+        with_sigma => sigma: f64;
+        /// Turns strict mode (`beta_L <= alpha_L`) on or off.
+        with_strict => strict: bool;
+        /// Sets the trace decay `lambda` (read once traces are on).
+        with_lambda => lambda: f64;
+        /// Sets the trace kind ([`TraceKind::None`] for the paper's one-step FACL).
+        with_trace => trace: TraceKind;
     }
 
     /// Validates the parameters.

@@ -3,6 +3,8 @@
 
 use skfacl_fuzzy::{Firing, FuzzyInference, RuleGrid};
 
+use crate::{Action, Error, FaclParams, FaclValidParams, Quantity};
+
 /// One input with peaks -1, 0, 1 (three rules): hand-computable firings.
 pub(crate) fn grid1() -> RuleGrid {
     RuleGrid::uniform(&[(-1.0, 1.0)], 3).unwrap()
@@ -32,5 +34,41 @@ impl FuzzyInference for Doubled {
             firing.push(l, phi / 2.0)?;
         }
         Ok(())
+    }
+}
+
+/// Asserts that `result` is the [`Error::Diverged`] of `quantity` at `index`, with
+/// an infinite value.
+#[track_caller]
+pub(crate) fn assert_diverged_to_infinity<T: std::fmt::Debug>(
+    result: Result<T, Error>,
+    quantity: Quantity,
+    index: Option<usize>,
+) {
+    match result {
+        Err(Error::Diverged {
+            quantity: q,
+            index: i,
+            value,
+        }) if q == quantity && i == index => assert_eq!(value, f64::INFINITY),
+        other => panic!("{other:?}"),
+    }
+}
+
+/// Both learning rates 1/2, the other parameters at their defaults.
+pub(crate) fn half_rates() -> FaclValidParams {
+    FaclParams::default()
+        .with_critic_rate(0.5)
+        .with_actor_rate(0.5)
+        .check()
+        .unwrap()
+}
+
+/// An exploration of `1e300` from a greedy action of zero: with a reward of
+/// `1e300`, `delta` is finite but `beta delta eps` overflows.
+pub(crate) fn huge_exploration() -> Action {
+    Action {
+        greedy: 0.0,
+        explored: 1e300,
     }
 }

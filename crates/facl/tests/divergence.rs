@@ -3,7 +3,7 @@
 use skfacl_facl::{Action, Error, Facl, FaclParams, Learner, Quantity, Transition};
 use skfacl_fuzzy::RuleGrid;
 
-use crate::strategies::bits;
+use crate::strategies::{assert_short_actor, bits};
 
 fn fast() -> skfacl_facl::FaclValidParams {
     FaclParams::default()
@@ -145,14 +145,7 @@ fn non_finite_rewards_and_actions_are_rejected_before_anything_changes() {
 #[test]
 fn consequents_are_checked_when_set() {
     let mut facl = Facl::paper();
-    match facl.set_actor(&[0.0; 26]) {
-        Err(Error::ConsequentLength {
-            what: "actor",
-            expected: 27,
-            got: 26,
-        }) => {}
-        other => panic!("{other:?}"),
-    }
+    assert_short_actor(facl.set_actor(&[0.0; 26]));
     let mut critic = vec![0.5; 27];
     critic[4] = f64::NAN;
     match facl.set_critic(&critic) {

@@ -160,41 +160,84 @@ fn one_step_facl_trajectories_are_pinned() {
     assert_eq!(got, want, "{got:#x?}");
 }
 
-#[test]
-fn accumulating_trace_trajectories_are_pinned() {
-    let acc = TraceKind::Accumulating;
-    let got = [
-        lambda_digest(3, one_step(0.93), 0.0, acc, 1),
-        lambda_digest(3, one_step(0.93), 0.5, acc, 5),
-        lambda_digest(3, one_step(0.93), 0.9, acc, 6),
-        lambda_digest(3, one_step(0.99), 1.0, acc, 7),
-        lambda_digest(7, one_step(0.93), 0.9, acc, 8),
-    ];
-    let want = [
+/// FACL(lambda) cases: `(sets, gamma, lambda, trace, seed, digest)`.
+const TRACE_PINS: [(usize, f64, f64, TraceKind, u64, u64); 9] = [
+    (
+        3,
+        0.93,
+        0.0,
+        TraceKind::Accumulating,
+        1,
         0x2c38_0858_6c29_d75c,
+    ),
+    (
+        3,
+        0.93,
+        0.5,
+        TraceKind::Accumulating,
+        5,
         0x78e1_5e3c_3d94_c187,
+    ),
+    (
+        3,
+        0.93,
+        0.9,
+        TraceKind::Accumulating,
+        6,
         0x2008_e32e_3a38_901a,
+    ),
+    (
+        3,
+        0.99,
+        1.0,
+        TraceKind::Accumulating,
+        7,
         0xe259_76f8_fa01_ace6,
+    ),
+    (
+        7,
+        0.93,
+        0.9,
+        TraceKind::Accumulating,
+        8,
         0x5d6b_4970_2568_03b2,
-    ];
-    assert_eq!(got, want, "{got:#x?}");
-}
+    ),
+    (3, 0.93, 0.5, TraceKind::Replacing, 9, 0xf22a_e6c5_139e_b4ef),
+    (
+        3,
+        0.93,
+        0.9,
+        TraceKind::Replacing,
+        10,
+        0x6135_c7a7_6476_2071,
+    ),
+    (
+        3,
+        0.99,
+        1.0,
+        TraceKind::Replacing,
+        11,
+        0xe9a8_0789_e38b_c9f0,
+    ),
+    (
+        7,
+        0.93,
+        0.95,
+        TraceKind::Replacing,
+        12,
+        0x73aa_38b5_7e36_6c28,
+    ),
+];
 
 #[test]
-fn replacing_trace_trajectories_are_pinned() {
-    let rep = TraceKind::Replacing;
-    let got = [
-        lambda_digest(3, one_step(0.93), 0.5, rep, 9),
-        lambda_digest(3, one_step(0.93), 0.9, rep, 10),
-        lambda_digest(3, one_step(0.99), 1.0, rep, 11),
-        lambda_digest(7, one_step(0.93), 0.95, rep, 12),
-    ];
-    let want = [
-        0xf22a_e6c5_139e_b4ef,
-        0x6135_c7a7_6476_2071,
-        0xe9a8_0789_e38b_c9f0,
-        0x73aa_38b5_7e36_6c28,
-    ];
+fn accumulating_and_replacing_trace_trajectories_are_pinned() {
+    let got: Vec<u64> = TRACE_PINS
+        .iter()
+        .map(|&(sets, gamma, lambda, trace, seed, _)| {
+            lambda_digest(sets, one_step(gamma), lambda, trace, seed)
+        })
+        .collect();
+    let want: Vec<u64> = TRACE_PINS.iter().map(|pin| pin.5).collect();
     assert_eq!(got, want, "{got:#x?}");
 }
 

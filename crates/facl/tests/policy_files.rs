@@ -7,7 +7,7 @@ use skfacl_facl::{
 };
 use skfacl_fuzzy::{Partition, RuleGrid};
 
-use crate::strategies::bits;
+use crate::strategies::{assert_short_actor, bits};
 
 /// A paper-grid learner with non-trivial consequents.
 fn trained() -> Facl {
@@ -167,14 +167,7 @@ fn broken_files_give_typed_errors() {
     edit(&path, |v| {
         v["actor"].as_array_mut().unwrap().pop();
     });
-    match Facl::load(&path, None) {
-        Err(Error::ConsequentLength {
-            what: "actor",
-            expected: 27,
-            got: 26,
-        }) => {}
-        other => panic!("{other:?}"),
-    }
+    assert_short_actor(Facl::load(&path, None));
 
     trained().save(&path).unwrap();
     edit(&path, |v| v["params"]["gamma"] = serde_json::json!(1.5));

@@ -1,7 +1,7 @@
 //! Shared proptest strategies and helpers.
 
 use proptest::prelude::*;
-use skfacl_facl::{FaclParams, FaclValidParams};
+use skfacl_facl::{Error, FaclParams, FaclValidParams};
 use skfacl_fuzzy::{Partition, RuleGrid};
 
 /// A partition with 2..=5 sets, uniform or with irregular peaks.
@@ -65,4 +65,18 @@ pub fn params() -> impl Strategy<Value = FaclValidParams> {
 /// Bit patterns of a slice, for exact comparisons.
 pub fn bits(values: &[f64]) -> Vec<u64> {
     values.iter().map(|v| v.to_bits()).collect()
+}
+
+/// Asserts that `result` is the error for an actor of 26 consequents where the
+/// paper's grid has 27 rules.
+#[track_caller]
+pub fn assert_short_actor<T: std::fmt::Debug>(result: Result<T, Error>) {
+    match result {
+        Err(Error::ConsequentLength {
+            what: "actor",
+            expected: 27,
+            got: 26,
+        }) => {}
+        other => panic!("{other:?}"),
+    }
 }

@@ -8,7 +8,7 @@
 )]
 
 use super::*;
-use crate::test_systems::grid1;
+use crate::test_systems::{grid1, half_rates, huge_exploration};
 use crate::{FaclParams, Learner};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -166,17 +166,10 @@ fn total_strength_adds_every_entry() {
 
 #[test]
 fn a_failed_update_can_be_retried_from_the_same_caches() {
-    let params = FaclParams::default()
-        .with_critic_rate(0.5)
-        .with_actor_rate(0.5)
-        .check()
-        .unwrap();
+    let params = half_rates();
     let mut core =
         FaclCore::with_consequents(grid1(), &[1.0, 2.0, 3.0], &[-1.0, 0.0, 1.0]).unwrap();
-    let huge = Action {
-        greedy: 0.0,
-        explored: 1e300,
-    };
+    let huge = huge_exploration();
     // delta = 1e300 is finite, but beta * delta * eps = 5e599 overflows.
     let t = Transition::new(&[0.3], huge, 1e300, &[0.6], false);
     assert!(matches!(

@@ -8,7 +8,7 @@
 )]
 
 use super::*;
-use crate::test_systems::{Doubled, grid1};
+use crate::test_systems::{Doubled, assert_diverged_to_infinity, grid1};
 use crate::{Action, Facl, FaclLambdaParams, FaclParams, FaclValidParams, Learner, Transition};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -79,46 +79,60 @@ fn step_two(learner: &mut Facl) -> f64 {
         .unwrap()
 }
 
-#[test]
-fn two_accumulating_steps_match_the_hand_computation() {
-    let mut learner = hand_learner(TraceKind::Accumulating);
+/// What [`two_steps`] checks after step 2.
+struct AfterTwo {
+    critic_traces: [f64; 3],
+    actor_traces: [f64; 3],
+    critic: [f64; 3],
+    actor: [f64; 3],
+}
+
+/// A fresh [`hand_learner`] through [`step_one`] and [`step_two`], checked against
+/// `expected`; returned for further steps.
+#[track_caller]
+fn two_steps(trace: TraceKind, expected: &AfterTwo) -> Facl {
+    let mut learner = hand_learner(trace);
     step_one(&mut learner);
     assert_eq!(step_two(&mut learner), -0.044921875);
-    // Rule 0, fresh: z_c = 0.9375, z_a = -0.25*0.9375 = -0.234375.
-    // Rule 1: z_c = 0.125 + 0.0625 = 0.1875, z_a = 0.0625 - 0.25*0.0625 = 0.046875.
-    // Rule 2, history only: z_c = 0.125, z_a = 0.0625.
-    assert_eq!(learner.critic_traces(), &[0.9375, 0.1875, 0.125]);
-    assert_eq!(learner.actor_traces(), &[-0.234375, 0.046875, 0.0625]);
-    // theta: 1 - 0.0224609375*0.9375, 1.71875 - 0.0224609375*0.1875,
-    // 3.71875 - 0.0224609375*0.125.
-    assert_eq!(
-        learner.critic(),
-        &[0.97894287109375, 1.71453857421875, 3.7159423828125]
-    );
-    // w: 0.5 + 0.01123046875*0.234375 = 65881/2^17, 0.4296875 - 0.01123046875*0.046875,
-    // 0.4296875 - 0.01123046875*0.0625.
-    assert_eq!(
-        learner.actor(),
-        &[65881.0 / 131072.0, 0.42916107177734375, 0.428985595703125]
+    assert_eq!(learner.critic_traces(), &expected.critic_traces);
+    assert_eq!(learner.actor_traces(), &expected.actor_traces);
+    assert_eq!(learner.critic(), &expected.critic);
+    assert_eq!(learner.actor(), &expected.actor);
+    learner
+}
+
+#[test]
+fn two_accumulating_steps_match_the_hand_computation() {
+    two_steps(
+        TraceKind::Accumulating,
+        &AfterTwo {
+            // Rule 0, fresh: z_c = 0.9375, z_a = -0.25*0.9375 = -0.234375.
+            // Rule 1: z_c = 0.125 + 0.0625 = 0.1875, z_a = 0.0625 - 0.25*0.0625 = 0.046875.
+            // Rule 2, history only: z_c = 0.125, z_a = 0.0625.
+            critic_traces: [0.9375, 0.1875, 0.125],
+            actor_traces: [-0.234375, 0.046875, 0.0625],
+            // theta: 1 - 0.0224609375*0.9375, 1.71875 - 0.0224609375*0.1875,
+            // 3.71875 - 0.0224609375*0.125.
+            critic: [0.97894287109375, 1.71453857421875, 3.7159423828125],
+            // w: 0.5 + 0.01123046875*0.234375 = 65881/2^17,
+            // 0.4296875 - 0.01123046875*0.046875, 0.4296875 - 0.01123046875*0.0625.
+            actor: [65881.0 / 131072.0, 0.42916107177734375, 0.428985595703125],
+        },
     );
 }
 
 #[test]
 fn two_replacing_steps_match_the_hand_computation() {
-    let mut learner = hand_learner(TraceKind::Replacing);
-    step_one(&mut learner);
-    assert_eq!(step_two(&mut learner), -0.044921875);
-    // Rule 0: no history, replaced. Rule 1: phi = 0.0625 < 0.125, the history wins
-    // and both traces just decay. Rule 2: decays.
-    assert_eq!(learner.critic_traces(), &[0.9375, 0.125, 0.125]);
-    assert_eq!(learner.actor_traces(), &[-0.234375, 0.0625, 0.0625]);
-    assert_eq!(
-        learner.critic(),
-        &[0.97894287109375, 1.7159423828125, 3.7159423828125]
-    );
-    assert_eq!(
-        learner.actor(),
-        &[65881.0 / 131072.0, 0.428985595703125, 0.428985595703125]
+    let mut learner = two_steps(
+        TraceKind::Replacing,
+        &AfterTwo {
+            // Rule 0: no history, replaced. Rule 1: phi = 0.0625 < 0.125, the history
+            // wins and both traces just decay. Rule 2: decays.
+            critic_traces: [0.9375, 0.125, 0.125],
+            actor_traces: [-0.234375, 0.0625, 0.0625],
+            critic: [0.97894287109375, 1.7159423828125, 3.7159423828125],
+            actor: [65881.0 / 131072.0, 0.428985595703125, 0.428985595703125],
+        },
     );
     // A third step at s = 0.5 fires rules 1, 2 at 0.5 > 0.25 * 0.125: both are
     // replaced by the fresh eligibility, rule 0 decays.
@@ -247,14 +261,7 @@ fn an_overflowing_trace_is_an_error_and_nothing_changes() {
         learner.actor_traces().to_vec(),
         learner.update().active.clone(),
     );
-    match learner.learn(&t) {
-        Err(Error::Diverged {
-            quantity: Quantity::ActorTrace,
-            index: Some(1),
-            value,
-        }) => assert_eq!(value, f64::INFINITY),
-        other => panic!("{other:?}"),
-    }
+    assert_diverged_to_infinity(learner.learn(&t), Quantity::ActorTrace, Some(1));
     assert_eq!(learner.actor_traces(), traces.as_slice());
     assert_eq!(learner.critic_traces(), &[0.0, 1.0, 0.0]);
     assert_eq!(learner.actor(), &[0.0; 3]);
