@@ -45,8 +45,12 @@ fn lambda_learner(sets: usize, trace: TraceKind) -> Facl {
     Facl::new(grid(sets), params)
 }
 
-/// Benchmarks `learner` on the scattered cycle.
-fn cycle<L: Learner>(
+/// Benchmarks `learner` stepping through its states: with `EPISODES`, repeated
+/// smooth episodes (each started, its last step terminal, rewarded `-|d'|` there
+/// only; the time is per step), otherwise the scattered cycle round and round
+/// (never terminal, rewarded `-0.01 |d'|`). `EPISODES` is a constant, so neither
+/// walk pays for the other's branches.
+fn walk<const EPISODES: bool, L: Learner>(
     group: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
     id: BenchmarkId,
     mut learner: L,
@@ -54,44 +58,26 @@ fn cycle<L: Learner>(
     L::Error: std::fmt::Debug,
 {
     let mut rng = ChaCha8Rng::seed_from_u64(1);
-    let xs = states::cycle();
+    let xs = if EPISODES {
+        states::episode()
+    } else {
+        states::cycle()
+    };
     group.bench_function(id, |b| {
         let mut i = 0;
         b.iter(|| {
-            let (s, next) = (&xs[i], &xs[(i + 1) % xs.len()]);
-            i = (i + 1) % xs.len();
-            let action = learner.act(black_box(s), &mut rng).expect("act");
-            let reward = -0.01 * next[0].abs();
-            black_box(
-                learner
-                    .learn(&Transition::new(s, action, reward, black_box(next), false))
-                    .expect("learn"),
-            )
-        });
-    });
-}
-
-/// Benchmarks `learner` on repeated smooth episodes; the time is per step.
-fn episodes<L: Learner>(
-    group: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
-    id: BenchmarkId,
-    mut learner: L,
-) where
-    L::Error: std::fmt::Debug,
-{
-    let mut rng = ChaCha8Rng::seed_from_u64(1);
-    let xs = states::episode();
-    group.bench_function(id, |b| {
-        let mut i = 0;
-        b.iter(|| {
-            if i == 0 {
+            if EPISODES && i == 0 {
                 learner.start_episode();
             }
-            let terminal = i + 1 == xs.len();
+            let terminal = EPISODES && i + 1 == xs.len();
             let (s, next) = (&xs[i], &xs[(i + 1) % xs.len()]);
             i = (i + 1) % xs.len();
             let action = learner.act(black_box(s), &mut rng).expect("act");
-            let reward = if terminal { -next[0].abs() } else { 0.0 };
+            let reward = match (EPISODES, terminal) {
+                (false, _) => -0.01 * next[0].abs(),
+                (true, true) => -next[0].abs(),
+                (true, false) => 0.0,
+            };
             black_box(
                 learner
                     .learn(&Transition::new(
@@ -112,9 +98,9 @@ fn bench_step(c: &mut Criterion) {
     for sets in [3usize, 7] {
         let label = format!("3x{sets}");
         let facl = Facl::new(grid(sets), FaclValidParams::default());
-        cycle(&mut group, BenchmarkId::from_parameter(&label), facl);
+        walk::<false, _>(&mut group, BenchmarkId::from_parameter(&label), facl);
         let one_step = Facl::with_update(grid(sets), FaclValidParams::default(), OneStep);
-        cycle(&mut group, BenchmarkId::new("one-step", &label), one_step);
+        walk::<false, _>(&mut group, BenchmarkId::new("one-step", &label), one_step);
     }
     group.finish();
 
@@ -125,7 +111,7 @@ fn bench_step(c: &mut Criterion) {
             ("replacing", TraceKind::Replacing),
         ] {
             let id = BenchmarkId::new(name, format!("3x{sets}"));
-            cycle(&mut group, id, lambda_learner(sets, trace));
+            walk::<false, _>(&mut group, id, lambda_learner(sets, trace));
         }
     }
     group.finish();
@@ -134,13 +120,13 @@ fn bench_step(c: &mut Criterion) {
     for sets in [3usize, 7] {
         let label = format!("3x{sets}");
         let facl = Facl::new(grid(sets), FaclValidParams::default());
-        episodes(&mut group, BenchmarkId::new("facl", &label), facl);
+        walk::<true, _>(&mut group, BenchmarkId::new("facl", &label), facl);
         for (name, trace) in [
             ("accumulating", TraceKind::Accumulating),
             ("replacing", TraceKind::Replacing),
         ] {
             let id = BenchmarkId::new(name, &label);
-            episodes(&mut group, id, lambda_learner(sets, trace));
+            walk::<true, _>(&mut group, id, lambda_learner(sets, trace));
         }
     }
     group.finish();
