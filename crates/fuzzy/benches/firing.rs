@@ -20,21 +20,32 @@ fn states(k: usize) -> Vec<Vec<f64>> {
         .collect()
 }
 
+/// Benchmarks firing `grid` on its 64 states and reading the TSK output of
+/// consequents `w`, under the id `param`.
+fn fire_and_output(
+    group: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
+    param: usize,
+    grid: &RuleGrid,
+    w: &[f64],
+) {
+    let mut firing = grid.new_firing();
+    let xs = states(grid.num_inputs());
+    group.bench_with_input(BenchmarkId::from_parameter(param), &param, |b, _| {
+        let mut i = 0;
+        b.iter(|| {
+            i = (i + 1) & 63; // 64 states: a mask, not a division
+            grid.fire(black_box(&xs[i]), &mut firing).expect("fire");
+            black_box(firing.output(w).expect("output"))
+        });
+    });
+}
+
 fn bench_sets(c: &mut Criterion) {
     let mut group = c.benchmark_group("fire_tsk_3_inputs");
     for n in [3usize, 5, 7, 11] {
         let grid = RuleGrid::uniform(&[(-1.0, 1.0); 3], n).expect("valid grid");
-        let mut firing = grid.new_firing();
         let w: Vec<f64> = (0..grid.num_rules()).map(|l| (l as f64).sin()).collect();
-        let xs = states(3);
-        group.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, _| {
-            let mut i = 0;
-            b.iter(|| {
-                i = (i + 1) & 63; // 64 states: a mask, not a division
-                grid.fire(black_box(&xs[i]), &mut firing).expect("fire");
-                black_box(firing.output(&w).expect("output"))
-            });
-        });
+        fire_and_output(&mut group, n, &grid, &w);
     }
     group.finish();
 }
@@ -43,17 +54,8 @@ fn bench_inputs(c: &mut Criterion) {
     let mut group = c.benchmark_group("fire_tsk_3_sets");
     for k in 1usize..=6 {
         let grid = RuleGrid::uniform(&vec![(-1.0, 1.0); k], 3).expect("valid grid");
-        let mut firing = grid.new_firing();
         let w: Vec<f64> = (0..grid.num_rules()).map(|l| (l as f64).cos()).collect();
-        let xs = states(k);
-        group.bench_with_input(BenchmarkId::from_parameter(k), &k, |b, _| {
-            let mut i = 0;
-            b.iter(|| {
-                i = (i + 1) & 63; // 64 states: a mask, not a division
-                grid.fire(black_box(&xs[i]), &mut firing).expect("fire");
-                black_box(firing.output(&w).expect("output"))
-            });
-        });
+        fire_and_output(&mut group, k, &grid, &w);
     }
     group.finish();
 }
