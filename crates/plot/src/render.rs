@@ -61,11 +61,7 @@ pub fn render_svg(figure: &Figure) -> Result<String, Error> {
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, plan.canvas).into_drawing_area();
-        draw::figure(&root, figure, &plan, draw::Target::Svg).map_err(|error| Error::Draw {
-            format: "SVG",
-            title: figure.title.clone(),
-            message: error.to_string(),
-        })?;
+        draw::figure(&root, figure, &plan, draw::Target::Svg).map_err(draw_error("SVG", figure))?;
     }
     Ok(svg)
 }
@@ -83,13 +79,22 @@ pub fn render_rgb(figure: &Figure) -> Result<(Vec<u8>, (u32, u32)), Error> {
     let mut rgb = vec![0; width as usize * height as usize * 3];
     {
         let root = BitMapBackend::with_buffer(&mut rgb, plan.canvas).into_drawing_area();
-        draw::figure(&root, figure, &plan, draw::Target::Bitmap).map_err(|error| Error::Draw {
-            format: "PNG",
-            title: figure.title.clone(),
-            message: error.to_string(),
-        })?;
+        draw::figure(&root, figure, &plan, draw::Target::Bitmap)
+            .map_err(draw_error("PNG", figure))?;
     }
     Ok((rgb, plan.canvas))
+}
+
+/// The [`Error::Draw`] for a plotters failure drawing `figure` as `format`.
+fn draw_error<E: std::fmt::Display>(
+    format: &'static str,
+    figure: &Figure,
+) -> impl FnOnce(E) -> Error + '_ {
+    move |error| Error::Draw {
+        format,
+        title: figure.title.clone(),
+        message: error.to_string(),
+    }
 }
 
 /// `stem` with `.suffix` appended to its file name.
