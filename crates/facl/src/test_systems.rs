@@ -38,7 +38,7 @@ impl FuzzyInference for Doubled {
 }
 
 /// Asserts that `result` is the [`Error::Diverged`] of `quantity` at `index`, with
-/// an infinite value.
+/// the value `+inf`.
 #[track_caller]
 pub(crate) fn assert_diverged_to_infinity<T: std::fmt::Debug>(
     result: Result<T, Error>,
@@ -50,7 +50,9 @@ pub(crate) fn assert_diverged_to_infinity<T: std::fmt::Debug>(
             quantity: q,
             index: i,
             value,
-        }) if q == quantity && i == index => assert_eq!(value, f64::INFINITY),
+        }) if q == quantity && i == index => {
+            assert!(value.is_infinite() && value > 0.0, "{value}");
+        }
         other => panic!("{other:?}"),
     }
 }

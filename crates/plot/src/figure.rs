@@ -197,7 +197,7 @@ pub struct Panel {
     pub log_y: bool,
     /// Exact x range `(lo, hi)` instead of the automatic one; data outside is
     /// clipped. Must be finite with `lo < hi`, `|lo|, |hi| <= 1e150` and
-    /// `hi - lo > 1e-9 max(|lo|, |hi|)` (else [`Error::AxisRange`]).
+    /// `hi - lo > 1e-9 max(|lo|, |hi|)` (else [`Error::AxisRange`](crate::Error::AxisRange)).
     pub x_range: Option<(f64, f64)>,
     /// Exact y range, as `x_range`; on a log axis `lo` must be positive.
     pub y_range: Option<(f64, f64)>,
@@ -233,7 +233,7 @@ pub struct Figure {
     /// number of panels).
     pub columns: usize,
     /// Size of each panel in pixels, `(width, height)`, each side in
-    /// [`MIN_PANEL_SIDE`]`..=`[`MAX_PANEL_SIDE`].
+    /// [`MIN_PANEL_SIDE`](crate::MIN_PANEL_SIDE)`..=`[`MAX_PANEL_SIDE`](crate::MAX_PANEL_SIDE).
     pub panel_size: (u32, u32),
 }
 

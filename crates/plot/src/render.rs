@@ -86,10 +86,10 @@ pub fn render_rgb(figure: &Figure) -> Result<(Vec<u8>, (u32, u32)), Error> {
 }
 
 /// The [`Error::Draw`] for a plotters failure drawing `figure` as `format`.
-fn draw_error<E: std::fmt::Display>(
+fn draw_error<'a, E: std::fmt::Display>(
     format: &'static str,
-    figure: &Figure,
-) -> impl FnOnce(E) -> Error + '_ {
+    figure: &'a Figure,
+) -> impl FnOnce(E) -> Error + 'a {
     move |error| Error::Draw {
         format,
         title: figure.title.clone(),

@@ -6,7 +6,7 @@ use crate::Error;
 /// What a learner needs from a fuzzy inference system: the number of rules, and the
 /// firing strengths of a state written into a caller-owned buffer.
 ///
-/// [`RuleGrid`] (triangular partitions, product t-norm) is the implementation the
+/// [`RuleGrid`](crate::RuleGrid) (triangular partitions, product t-norm) is the implementation the
 /// paper uses. Other membership shapes can implement the trait; they only have to
 /// fill a [`Firing`] with `(rule, strength)` pairs whose strengths are normalised
 /// (eq. 6).
