@@ -24,13 +24,13 @@
 
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
-use skfacl_facl::{
-    Facl, FaclParams, FaclValidParams, Learner, OneStep, RuleGrid, TraceKind, Transition,
-};
+use skfacl_facl::{Facl, FaclParams, FaclValidParams, Learner, OneStep, RuleGrid, TraceKind};
 use std::hint::black_box;
 
 #[path = "common/states.rs"]
 mod states;
+#[path = "common/walk.rs"]
+mod walk;
 use states::{cycle, episode};
 
 /// `steps` steps of `learner` over `states` (episodes with a terminal last step
@@ -43,20 +43,7 @@ where
     let mut rng = ChaCha8Rng::seed_from_u64(1);
     let mut i = 0;
     for _ in 0..steps {
-        if episodic && i == 0 {
-            learner.start_episode();
-        }
-        let terminal = episodic && i + 1 == states.len();
-        let (s, next) = (&states[i], &states[(i + 1) % states.len()]);
-        i = (i + 1) % states.len();
-        let action = learner.act(black_box(s), &mut rng).expect("act");
-        let reward = match (episodic, terminal) {
-            (true, true) => -next[0].abs(),
-            (true, false) => 0.0,
-            (false, _) => -0.01 * next[0].abs(),
-        };
-        let t = Transition::new(s, action, reward, black_box(next), terminal);
-        black_box(learner.learn(&t).expect("learn"));
+        black_box(walk::step(&mut learner, states, &mut i, episodic, &mut rng));
     }
 }
 

@@ -16,14 +16,14 @@
 
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
-use skfacl_facl::{
-    Facl, FaclParams, FaclValidParams, Learner, OneStep, RuleGrid, TraceKind, Transition,
-};
+use skfacl_facl::{Facl, FaclParams, FaclValidParams, Learner, OneStep, RuleGrid, TraceKind};
 use std::hint::black_box;
 use std::time::Instant;
 
 #[path = "common/states.rs"]
 mod states;
+#[path = "common/walk.rs"]
+mod walk;
 use states::{cycle, episode};
 
 const CHUNK: usize = 5_000;
@@ -52,21 +52,13 @@ where
     fn chunk(&mut self, states: &[[f64; 3]], episodic: bool) -> f64 {
         let start = Instant::now();
         for _ in 0..CHUNK {
-            let i = self.next;
-            if episodic && i == 0 {
-                self.learner.start_episode();
-            }
-            let terminal = episodic && i + 1 == states.len();
-            let (s, next) = (&states[i], &states[(i + 1) % states.len()]);
-            self.next = (i + 1) % states.len();
-            let action = self.learner.act(black_box(s), &mut self.rng).expect("act");
-            let reward = match (episodic, terminal) {
-                (true, true) => -next[0].abs(),
-                (true, false) => 0.0,
-                (false, _) => -0.01 * next[0].abs(),
-            };
-            let t = Transition::new(s, action, reward, black_box(next), terminal);
-            black_box(self.learner.learn(&t).expect("learn"));
+            black_box(walk::step(
+                &mut self.learner,
+                states,
+                &mut self.next,
+                episodic,
+                &mut self.rng,
+            ));
         }
         start.elapsed().as_nanos() as f64 / CHUNK as f64
     }

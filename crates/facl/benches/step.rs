@@ -25,13 +25,13 @@
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
-use skfacl_facl::{
-    Facl, FaclParams, FaclValidParams, Learner, OneStep, RuleGrid, TraceKind, Transition,
-};
+use skfacl_facl::{Facl, FaclParams, FaclValidParams, Learner, OneStep, RuleGrid, TraceKind};
 use std::hint::black_box;
 
 #[path = "common/states.rs"]
 mod states;
+#[path = "common/walk.rs"]
+mod walk;
 
 fn grid(sets: usize) -> RuleGrid {
     RuleGrid::uniform(&[(-10.0, 10.0), (-1.0, 1.0), (-1.0, 1.0)], sets).expect("valid grid")
@@ -65,31 +65,7 @@ fn walk<const EPISODES: bool, L: Learner>(
     };
     group.bench_function(id, |b| {
         let mut i = 0;
-        b.iter(|| {
-            if EPISODES && i == 0 {
-                learner.start_episode();
-            }
-            let terminal = EPISODES && i + 1 == xs.len();
-            let (s, next) = (&xs[i], &xs[(i + 1) % xs.len()]);
-            i = (i + 1) % xs.len();
-            let action = learner.act(black_box(s), &mut rng).expect("act");
-            let reward = match (EPISODES, terminal) {
-                (false, _) => -0.01 * next[0].abs(),
-                (true, true) => -next[0].abs(),
-                (true, false) => 0.0,
-            };
-            black_box(
-                learner
-                    .learn(&Transition::new(
-                        s,
-                        action,
-                        reward,
-                        black_box(next),
-                        terminal,
-                    ))
-                    .expect("learn"),
-            )
-        });
+        b.iter(|| black_box(walk::step(&mut learner, &xs, &mut i, EPISODES, &mut rng)));
     });
 }
 

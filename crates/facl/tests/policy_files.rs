@@ -32,6 +32,15 @@ fn trained() -> Facl {
     facl
 }
 
+/// A temporary folder holding [`trained`]'s policy file, and the file's path (the
+/// folder lives as long as the guard).
+fn saved_policy() -> (tempfile::TempDir, std::path::PathBuf) {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("p.json");
+    trained().save(&path).unwrap();
+    (dir, path)
+}
+
 fn edit(path: &std::path::Path, f: impl FnOnce(&mut serde_json::Value)) {
     let mut value: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
@@ -79,9 +88,7 @@ fn round_trip_is_bit_identical() {
 
 #[test]
 fn params_can_be_overridden_on_load() {
-    let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("p.json");
-    trained().save(&path).unwrap();
+    let (_dir, path) = saved_policy();
     let eval = FaclParams::default().with_sigma(0.0).check().unwrap();
     let loaded = Facl::load(&path, Some(eval)).unwrap();
     assert_eq!(loaded.params(), &eval);
@@ -89,9 +96,7 @@ fn params_can_be_overridden_on_load() {
 
 #[test]
 fn a_newer_version_is_refused_by_number() {
-    let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("p.json");
-    trained().save(&path).unwrap();
+    let (_dir, path) = saved_policy();
     edit(&path, |v| {
         v["version"] = serde_json::json!(POLICY_VERSION + 1);
         // A future version may change the shape: the version error must win.
@@ -107,9 +112,7 @@ fn a_newer_version_is_refused_by_number() {
 
 #[test]
 fn a_foreign_format_tag_is_refused() {
-    let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("p.json");
-    trained().save(&path).unwrap();
+    let (_dir, path) = saved_policy();
     edit(&path, |v| v["format"] = serde_json::json!("something-else"));
     match Facl::load(&path, None) {
         Err(Error::PolicyFormat { found, .. }) => assert_eq!(found, "something-else"),
@@ -119,9 +122,7 @@ fn a_foreign_format_tag_is_refused() {
 
 #[test]
 fn a_different_grid_is_refused_and_says_where() {
-    let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("p.json");
-    trained().save(&path).unwrap();
+    let (_dir, path) = saved_policy();
 
     let five_sets = RuleGrid::uniform(&[(-10.0, 10.0), (-1.0, 1.0), (-1.0, 1.0)], 5).unwrap();
     match Facl::load_expecting(&path, &five_sets, None) {
