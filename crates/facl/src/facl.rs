@@ -262,7 +262,7 @@ impl<F: FuzzyInference, U: Update> Learner for Facl<F, U> {
 mod tests {
     use super::*;
     use crate::test_systems::{
-        Doubled, assert_diverged_to_infinity, grid1, half_rates, huge_exploration,
+        Doubled, assert_diverged_to_infinity, exploring, grid1, half_rates, huge_exploration,
     };
     use crate::{FaclParams, OneStep, Quantity, TraceKind};
     use rand::SeedableRng;
@@ -468,12 +468,7 @@ mod tests {
 
     #[test]
     fn one_step_is_the_default_update_without_traces_bit_for_bit() {
-        let params = FaclParams::default()
-            .with_critic_rate(0.3)
-            .with_actor_rate(0.2)
-            .with_sigma(0.3)
-            .check()
-            .unwrap();
+        let params = exploring();
         let grid = Facl::paper_grid();
         let mut traces = Facl::new(grid.clone(), params);
         let mut one_step = Facl::with_update(grid, params, OneStep);

@@ -74,3 +74,14 @@ pub(crate) fn huge_exploration() -> Action {
         explored: 1e300,
     }
 }
+
+/// Critic rate 0.3, actor rate 0.2 and `sigma = 0.3`: learners that explore and
+/// move fast, for comparing two implementations over many steps.
+pub(crate) fn exploring() -> FaclValidParams {
+    FaclParams::default()
+        .with_critic_rate(0.3)
+        .with_actor_rate(0.2)
+        .with_sigma(0.3)
+        .check()
+        .unwrap()
+}

@@ -7,6 +7,7 @@
 use std::path::Path;
 
 use crate::json_edit::{REPLACEMENTS, apply_edit, edit};
+use crate::strategies::consequent_bits;
 use crate::text_mutation::{apply, entries, mutation};
 use proptest::prelude::*;
 use rand::SeedableRng;
@@ -116,9 +117,7 @@ fn check_usable(mut facl: Facl, dir: &Path) -> Result<(), TestCaseError> {
     let back = Facl::load(&again, None);
     prop_assert!(back.is_ok(), "{back:?}");
     let back = back.map_err(|e| TestCaseError::fail(e.to_string()))?;
-    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
-    prop_assert_eq!(bits(back.actor()), bits(facl.actor()));
-    prop_assert_eq!(bits(back.critic()), bits(facl.critic()));
+    prop_assert_eq!(consequent_bits(&back), consequent_bits(&facl));
     prop_assert_eq!(back.params(), facl.params());
     prop_assert_eq!(back.fis(), facl.fis());
     Ok(())

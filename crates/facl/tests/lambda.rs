@@ -12,7 +12,7 @@ use skfacl_facl::{
 };
 use skfacl_fuzzy::{FuzzyInference, RuleGrid};
 
-use crate::strategies::{bits, params, setup};
+use crate::strategies::{bits, consequent_bits, params, setup};
 
 fn trace_kind() -> impl Strategy<Value = TraceKind> {
     prop_oneof![Just(TraceKind::Accumulating), Just(TraceKind::Replacing)]
@@ -158,8 +158,7 @@ proptest! {
         let a = drive(&mut facl, k, seed, 40);
         let b = drive(&mut traced, k, seed, 40);
         prop_assert_eq!(a, b);
-        prop_assert_eq!(bits(facl.actor()), bits(traced.actor()));
-        prop_assert_eq!(bits(facl.critic()), bits(traced.critic()));
+        prop_assert_eq!(consequent_bits(&facl), consequent_bits(&traced));
     }
 
     /// Forty random steps (with episode ends) agree with the dense equations.

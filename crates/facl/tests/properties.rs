@@ -8,7 +8,7 @@ use rand::distr::Distribution;
 use rand_chacha::ChaCha8Rng;
 use skfacl_facl::{Action, Error, Facl, Learner, StandardNormal, Transition};
 
-use crate::strategies::{bits, params, setup};
+use crate::strategies::{bits, consequent_bits, params, setup};
 
 fn dot(phi: &[f64], w: &[f64]) -> f64 {
     phi.iter().zip(w).map(|(p, w)| p * w).sum()
@@ -76,8 +76,7 @@ proptest! {
         prop_assert_eq!(act_a, act_b);
         prop_assert_eq!(delta_a.to_bits(), delta_b.to_bits());
         prop_assert_eq!(next_a, next_b);
-        prop_assert_eq!(bits(a.actor()), bits(b.actor()));
-        prop_assert_eq!(bits(a.critic()), bits(b.critic()));
+        prop_assert_eq!(consequent_bits(&a), consequent_bits(&b));
     }
 
     #[test]
@@ -111,8 +110,7 @@ proptest! {
         let da = a.learn(&Transition::new(&s, action, reward, &s_next, true)).unwrap();
         let db = b.learn(&Transition::new(&s, action, reward, &garbage, true)).unwrap();
         prop_assert_eq!(da.to_bits(), db.to_bits());
-        prop_assert_eq!(bits(a.actor()), bits(b.actor()));
-        prop_assert_eq!(bits(a.critic()), bits(b.critic()));
+        prop_assert_eq!(consequent_bits(&a), consequent_bits(&b));
     }
 
     #[test]
@@ -136,8 +134,7 @@ proptest! {
             }
             other => prop_assert!(false, "unexpected {:?}", other),
         }
-        prop_assert_eq!(bits(facl.actor()), bits(&actor));
-        prop_assert_eq!(bits(facl.critic()), bits(&critic));
+        prop_assert_eq!(consequent_bits(&facl), (bits(&actor), bits(&critic)));
         if !in_next {
             let mut rng = ChaCha8Rng::seed_from_u64(0);
             let act_err = facl.act(&bad_s, &mut rng).unwrap_err();

@@ -1,7 +1,8 @@
 //! Shared proptest strategies and helpers.
 
 use proptest::prelude::*;
-use skfacl_facl::{Error, FaclParams, FaclValidParams};
+use skfacl_facl::{Error, Facl, FaclParams, FaclValidParams, Update};
+use skfacl_fuzzy::FuzzyInference;
 use skfacl_fuzzy::{Partition, RuleGrid};
 
 /// A partition with 2..=5 sets, uniform or with irregular peaks.
@@ -65,6 +66,12 @@ pub fn params() -> impl Strategy<Value = FaclValidParams> {
 /// Bit patterns of a slice, for exact comparisons.
 pub fn bits(values: &[f64]) -> Vec<u64> {
     values.iter().map(|v| v.to_bits()).collect()
+}
+
+/// The bits of a learner's actor and critic consequents, to compare learners
+/// exactly.
+pub fn consequent_bits<F: FuzzyInference, U: Update>(facl: &Facl<F, U>) -> (Vec<u64>, Vec<u64>) {
+    (bits(facl.actor()), bits(facl.critic()))
 }
 
 /// Asserts that `result` is the error for an actor of 26 consequents where the

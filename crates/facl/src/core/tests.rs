@@ -8,7 +8,7 @@
 )]
 
 use super::*;
-use crate::test_systems::{grid1, half_rates, huge_exploration};
+use crate::test_systems::{exploring, grid1, half_rates, huge_exploration};
 use crate::{FaclParams, Learner};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -200,12 +200,7 @@ fn a_failed_update_can_be_retried_from_the_same_caches() {
 #[test]
 fn the_core_computes_what_facl_computes() {
     // `Facl` is the core plus an update: without traces, the two agree.
-    let params = FaclParams::default()
-        .with_critic_rate(0.3)
-        .with_actor_rate(0.2)
-        .with_sigma(0.3)
-        .check()
-        .unwrap();
+    let params = exploring();
     let mut facl = crate::Facl::new(grid1(), params);
     let mut core = FaclCore::new(grid1());
     let (mut rng_a, mut rng_b) = (ChaCha8Rng::seed_from_u64(4), ChaCha8Rng::seed_from_u64(4));

@@ -8,7 +8,7 @@
 )]
 
 use super::*;
-use crate::test_systems::{Doubled, assert_diverged_to_infinity, grid1};
+use crate::test_systems::{Doubled, assert_diverged_to_infinity, exploring, grid1};
 use crate::{Action, Facl, FaclLambdaParams, FaclParams, FaclValidParams, Learner, Transition};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -429,12 +429,7 @@ fn buffers_are_not_reallocated_by_steps() {
 #[test]
 fn lambda_zero_is_facl_bit_for_bit_on_the_paper_grid() {
     for trace in [TraceKind::Accumulating, TraceKind::Replacing] {
-        let one_step = FaclParams::default()
-            .with_critic_rate(0.3)
-            .with_actor_rate(0.2)
-            .with_sigma(0.3)
-            .check()
-            .unwrap();
+        let one_step = exploring();
         let mut facl = Facl::new(Facl::paper_grid(), one_step);
         let zero_lambda = one_step.params().with_lambda(0.0).with_trace(trace);
         let mut lambda = Facl::new(Facl::paper_grid(), zero_lambda.check().unwrap());
