@@ -256,15 +256,14 @@ impl<F: FuzzyInference, U: Update> Learner for Facl<F, U> {
 #[cfg(test)]
 #[allow(
     clippy::float_cmp,
-    reason = "hand-computed values are exact dyadic rationals"
-)]
-#[allow(
     clippy::disallowed_methods,
-    reason = "tests make up states with std's math"
+    reason = "hand-computed values are exact dyadic rationals; tests make up states with std's math"
 )]
 mod tests {
     use super::*;
-    use crate::test_systems::{Doubled, grid1};
+    use crate::test_systems::{
+        Doubled, assert_diverged_to_infinity, exploring, grid1, half_rates, huge_exploration,
+    };
     use crate::{FaclParams, OneStep, Quantity, TraceKind};
     use rand::SeedableRng;
     use rand_chacha::ChaCha8Rng;
@@ -307,14 +306,7 @@ mod tests {
             explored: 1.6e308,
         };
         let t = Transition::new(&[0.0], action, 1.0, &[0.0], true);
-        match doubled.learn(&t) {
-            Err(Error::Diverged {
-                quantity: Quantity::ActorConsequent,
-                index: Some(1),
-                value,
-            }) => assert_eq!(value, f64::INFINITY),
-            other => panic!("{other:?}"),
-        }
+        assert_diverged_to_infinity(doubled.learn(&t), Quantity::ActorConsequent, Some(1));
         // The critic had moved too (0.25 per half-step) and is restored as well.
         assert_eq!(doubled.actor(), &big);
         assert_eq!(doubled.critic(), &[0.0; 3]);
@@ -343,14 +335,7 @@ mod tests {
             Facl::with_consequents(Amplified, FaclValidParams::default(), &[f64::MAX], &[0.0])
                 .unwrap();
         let mut rng = ChaCha8Rng::seed_from_u64(0);
-        match facl.act(&[0.0], &mut rng) {
-            Err(Error::Diverged {
-                quantity: Quantity::Action,
-                index: None,
-                value,
-            }) => assert_eq!(value, f64::INFINITY),
-            other => panic!("{other:?}"),
-        }
+        assert_diverged_to_infinity(facl.act(&[0.0], &mut rng), Quantity::Action, None);
     }
 
     /// Hand computation on peaks -1, 0, 1: s = 0.5 fires rules 1 and 2 with 0.5 each,
@@ -458,17 +443,10 @@ mod tests {
 
     #[test]
     fn divergence_restores_the_consequents() {
-        let params = FaclParams::default()
-            .with_critic_rate(0.5)
-            .with_actor_rate(0.5)
-            .check()
-            .unwrap();
+        let params = half_rates();
         let mut facl =
             Facl::with_consequents(grid1(), params, &[1.0, 2.0, 3.0], &[-1.0, 0.0, 1.0]).unwrap();
-        let action = Action {
-            greedy: 0.0,
-            explored: 1e300,
-        };
+        let action = huge_exploration();
         // delta = 1e300 is finite, but beta*delta*eps = 5e599 overflows.
         let err = facl
             .learn(&Transition::new(&[0.3], action, 1e300, &[0.3], true))
@@ -490,12 +468,7 @@ mod tests {
 
     #[test]
     fn one_step_is_the_default_update_without_traces_bit_for_bit() {
-        let params = FaclParams::default()
-            .with_critic_rate(0.3)
-            .with_actor_rate(0.2)
-            .with_sigma(0.3)
-            .check()
-            .unwrap();
+        let params = exploring();
         let grid = Facl::paper_grid();
         let mut traces = Facl::new(grid.clone(), params);
         let mut one_step = Facl::with_update(grid, params, OneStep);

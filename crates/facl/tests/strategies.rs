@@ -1,7 +1,8 @@
 //! Shared proptest strategies and helpers.
 
 use proptest::prelude::*;
-use skfacl_facl::{FaclParams, FaclValidParams};
+use skfacl_facl::{Error, Facl, FaclParams, FaclValidParams, Update};
+use skfacl_fuzzy::FuzzyInference;
 use skfacl_fuzzy::{Partition, RuleGrid};
 
 /// A partition with 2..=5 sets, uniform or with irregular peaks.
@@ -65,4 +66,24 @@ pub fn params() -> impl Strategy<Value = FaclValidParams> {
 /// Bit patterns of a slice, for exact comparisons.
 pub fn bits(values: &[f64]) -> Vec<u64> {
     values.iter().map(|v| v.to_bits()).collect()
+}
+
+/// The bits of a learner's actor and critic consequents, to compare learners
+/// exactly.
+pub fn consequent_bits<F: FuzzyInference, U: Update>(facl: &Facl<F, U>) -> (Vec<u64>, Vec<u64>) {
+    (bits(facl.actor()), bits(facl.critic()))
+}
+
+/// Asserts that `result` is the error for an actor of 26 consequents where the
+/// paper's grid has 27 rules.
+#[track_caller]
+pub fn assert_short_actor<T: std::fmt::Debug>(result: Result<T, Error>) {
+    match result {
+        Err(Error::ConsequentLength {
+            what: "actor",
+            expected: 27,
+            got: 26,
+        }) => {}
+        other => panic!("{other:?}"),
+    }
 }
