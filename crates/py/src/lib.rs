@@ -44,6 +44,8 @@
 
 mod env;
 mod error;
+mod modes;
+mod observation;
 mod options;
 mod policy;
 pub mod render;
@@ -53,11 +55,13 @@ mod vector;
 #[cfg(feature = "python")]
 mod python;
 
-pub use env::{
-    ActionMode, AgentEnv, EnvConfig, EvaderMode, OBS_DIM, OBSERVATION_FIELDS, StepEnd,
-    evader_obs_dim, evader_observation_bounds, evader_observation_fields, observation_bounds,
-};
+pub use env::{AgentEnv, EnvConfig, StepEnd};
 pub use error::Error;
+pub use modes::{ActionMode, EvaderMode};
+pub use observation::{
+    OBS_DIM, OBSERVATION_FIELDS, evader_obs_dim, evader_observation_bounds,
+    evader_observation_fields, observation_bounds,
+};
 pub use options::{
     EvaderOptions, MAX_EPISODE_STEPS, MethodOptions, NamedScenario, ScenarioOptions, evader_reward,
     guide, learning_config, reward,

@@ -1,8 +1,8 @@
 //! The options of the Python functions, as typed Rust values, checked here with
 //! errors that name the option as the caller spells it.
 
-use crate::env::{ActionMode, EvaderMode};
 use crate::error::Error;
+use crate::modes::{ActionMode, EvaderMode};
 use sk_facl::{
     EvaderRewardParams, FaclBase, Guide, LearningConfig, Method, RewardParams, apollonius,
 };

@@ -1,8 +1,9 @@
 //! [`PolicyActor`]: a saved team policy acting on observation vectors, as the
 //! agent it was trained as would act in the same states.
 
-use crate::env::{ActionMode, OBS_DIM};
 use crate::error::Error;
+use crate::modes::ActionMode;
+use crate::observation::OBS_DIM;
 use crate::options::NamedScenario;
 use serde_json::Value;
 use sk_facl::{Agent, Method, Mode, TeamPolicy, evaluate_with_trajectory};

@@ -256,7 +256,8 @@ impl TrainRun {
 #[allow(clippy::float_cmp)]
 mod tests {
     use super::*;
-    use crate::env::{ActionMode, AgentEnv, EnvConfig, EvaderMode};
+    use crate::env::{AgentEnv, EnvConfig};
+    use crate::modes::{ActionMode, EvaderMode};
     use sk_facl::apollonius;
 
     fn options(method: &str, episodes: u64) -> TrainOptions {

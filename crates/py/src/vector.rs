@@ -1,8 +1,10 @@
 //! [`VectorEnv`]: many [`AgentEnv`]s stepped in one call, for Gymnasium's vector
 //! API (one action row per environment, all pursuers' actions in a row).
 
-use crate::env::{AgentEnv, EnvConfig, EvaderMode, OBS_DIM};
+use crate::env::{AgentEnv, EnvConfig};
 use crate::error::Error;
+use crate::modes::EvaderMode;
+use crate::observation::OBS_DIM;
 use rayon::prelude::*;
 use sk_facl::episode_seed;
 
@@ -363,7 +365,7 @@ impl VectorEnv {
 #[allow(clippy::float_cmp)]
 mod tests {
     use super::*;
-    use crate::env::{ActionMode, EvaderMode};
+    use crate::modes::{ActionMode, EvaderMode};
     use crate::options::ScenarioOptions;
     use sk_facl::{LearningConfig, apollonius};
 
