@@ -117,6 +117,8 @@ impl ActionMode {
 }
 
 #[cfg(test)]
+// The clipped ends are compared exactly: a clipped action is exactly -1 or 1.
+#[allow(clippy::float_cmp)]
 mod tests {
     use super::*;
 
