@@ -7,41 +7,14 @@ import os
 import subprocess
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 REPO = Path(__file__).resolve().parents[2]
 
 # Case 2 with start noise and a capture distance, so that seeds matter and
-# episodes can end by a capture.
-NOISY_SCENARIO = """\
-dt = 1.0
-horizon = 200.0
-capture_distance = 60.0
-capture_check = "sampled"
-start_noise = { position = 300.0, heading = 0.3 }
-
-[delta_v]
-reading = "actuation"
-fraction = 0.3
-
-[evader]
-position = [-500.0, -500.0]
-heading = 0.25
-speed = 50.0
-
-[evader.behaviour]
-kind = "straight"
-
-[[pursuers]]
-position = [2500.0, -1500.0]
-heading = 0.0
-speed = 45.0
-
-[[pursuers]]
-position = [3200.0, 2500.0]
-heading = 3.0
-speed = 45.0
-"""
+# episodes can end by a capture (data/noisy.toml).
+NOISY_SCENARIO = (Path(__file__).resolve().parent / "data" / "noisy.toml").read_text()
 
 
 # The duel (the two-sided game: Case 2's start, a goal for the evader, capture
@@ -57,6 +30,24 @@ position = [7251.299373685158, 1479.2316740361834]
 radius = 100.0
 """
 )
+
+
+@pytest.fixture
+def replayed_actions():
+    """``make(seed, agents)``: a maker of policies that play the same uniform random
+    actions in [-1, 1] each time, one row of ``agents`` actions per step (200 at
+    most) drawn from ``seed``, given to the observed agents in order."""
+
+    def make(seed, agents):
+        actions = np.random.default_rng(seed).uniform(-1, 1, size=(200, agents))
+
+        def policy():
+            steps = iter(actions)
+            return lambda obs: dict(zip(obs, next(steps).reshape(agents, 1)))
+
+        return policy
+
+    return make
 
 
 @pytest.fixture

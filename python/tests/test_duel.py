@@ -58,14 +58,9 @@ def test_aec_api_with_the_evader():
     }
 
 
-def test_seeded_resets_replay_the_duel(noisy_duel):
+def test_seeded_resets_replay_the_duel(noisy_duel, replayed_actions):
     env = skfacl.parallel_env(scenario=str(noisy_duel))
-    rng = np.random.default_rng(3)
-    actions = rng.uniform(-1, 1, size=(200, 3))
-
-    def policy():
-        steps = iter(actions)
-        return lambda obs: dict(zip(AGENTS, next(steps).reshape(3, 1)))
+    policy = replayed_actions(3, len(AGENTS))
 
     first = run_episode(env, policy(), seed=5)
     other = run_episode(env, policy(), seed=6)

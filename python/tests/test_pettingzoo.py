@@ -99,14 +99,9 @@ def test_zero_corrections_are_knowledge_control(cli):
         assert len(trace) == 200 and all(trace[-1][3].values())
 
 
-def test_seeded_resets_replay_and_unseeded_ones_continue(noisy_scenario):
+def test_seeded_resets_replay_and_unseeded_ones_continue(noisy_scenario, replayed_actions):
     env = skfacl.parallel_env(scenario=str(noisy_scenario), reward="paper")
-    rng = np.random.default_rng(1)
-    actions = rng.uniform(-1, 1, size=(200, 2))
-
-    def policy():
-        steps = iter(actions)
-        return lambda obs: dict(zip(obs, next(steps).reshape(2, 1)))
+    policy = replayed_actions(1, 2)
 
     first = run_episode(env, policy(), seed=11)
     second = run_episode(env, policy())

@@ -6,6 +6,7 @@ greedy evaluation episodes."""
 from __future__ import annotations
 
 import dataclasses
+from pathlib import Path
 
 import numpy as np
 
@@ -20,34 +21,9 @@ TURNING_SEARCH_SEED = 3_000_000
 TRAIN_SEED_BASE = 10_000_000
 
 #: Case 2 with a random evader per reset: the training and test distribution of
-#: docs/learning.md section 4 (``turning::behaviours`` of the bench harness).
-TURNING_SCENARIO = """\
-dt = 1.0
-horizon = 200.0
-capture_check = "sampled"
-
-[delta_v]
-reading = "actuation"
-fraction = 0.3
-
-[evader]
-position = [-500.0, -500.0]
-heading = 0.25
-speed = 50.0
-
-[evader.behaviour]
-kind = "random"
-
-[[pursuers]]
-position = [2500.0, -1500.0]
-heading = 0.0
-speed = 45.0
-
-[[pursuers]]
-position = [3200.0, 2500.0]
-heading = 3.0
-speed = 45.0
-"""
+#: docs/learning.md section 4 (``turning::behaviours`` of the bench harness), as
+#: the file ``turning.toml`` beside this module.
+TURNING_SCENARIO = (Path(__file__).resolve().parent / "turning.toml").read_text()
 
 PURSUERS = ["pursuer_0", "pursuer_1"]
 EVADER = "evader_0"
