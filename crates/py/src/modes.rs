@@ -15,8 +15,8 @@ pub enum EvaderMode {
     /// (straight on without a goal).
     Scripted,
     /// As agent `evader_0`, after the pursuers: one more observation vector
-    /// ([`evader_observation_fields`](crate::evader_observation_fields)), action and reward. The scenario must give the
-    /// evader a goal.
+    /// ([`evader_observation_fields`](crate::evader_observation_fields)), action
+    /// and reward. The scenario must give the evader a goal.
     Agent {
         /// What its action means, on its goal-seeking guide.
         action: ActionMode,

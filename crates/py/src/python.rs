@@ -1,10 +1,12 @@
 //! The PyO3 module `skfacl._skfacl`: thin classes over the Rust layer. The
 //! Python package wraps them in PettingZoo and Gymnasium classes.
 //!
-//! Conventions: options arrive as keyword arguments and are checked by [`kwargs::Options`]
-//! (an unknown option or a value of the wrong type is a `TypeError`, a bad value a
-//! `ValueError`, each naming the option); engine failures are `RuntimeError`s. No
-//! Rust panic is expected here, and PyO3 turns one into a Python exception.
+//! Conventions: options arrive as keyword arguments and are checked by
+//! [`kwargs::Options`] (an unknown option or a value of the wrong type is a
+//! `TypeError`, a bad value a `ValueError`, each naming the option); engine failures
+//! are `RuntimeError`s. No Rust panic is expected here, and PyO3 turns one into a
+//! Python exception. One module per class: [`env`], [`vector`], [`policy`],
+//! [`train`]; [`arrays`] holds the NumPy conversions they share.
 
 mod arrays;
 mod env;
