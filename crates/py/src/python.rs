@@ -5,7 +5,7 @@
 //! [`kwargs::Options`] (an unknown option or a value of the wrong type is a
 //! `TypeError`, a bad value a `ValueError`, each naming the option); engine failures
 //! are `RuntimeError`s. No Rust panic is expected here, and PyO3 turns one into a
-//! Python exception. One module per class: [`env`], [`vector`], [`policy`],
+//! Python exception. One module per class: [`env`](mod@env), [`vector`], [`policy`],
 //! [`train`]; [`arrays`] holds the NumPy conversions they share.
 
 mod arrays;
