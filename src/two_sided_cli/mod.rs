@@ -1,0 +1,400 @@
+//! The two-sided game on the command line: `simulate --evader-policy`,
+//! `train --side evader | --opponent`, `selfplay`, `evaluate` and `two-sided`
+//! (docs/two-sided.md). This module holds the options and helpers the commands
+//! share; each command's run is in a submodule.
+
+mod play;
+mod population;
+mod selfplay;
+mod train;
+
+pub(super) use play::{EvaluateArgs, run_evaluate, run_simulate_two_sided};
+pub(super) use selfplay::{SelfplayArgs, run_selfplay};
+pub(super) use train::run_train_two_sided;
+
+use super::{
+    BaseArg, ConfigArg, Failure, GuideArg, MethodArg, MethodChoice, TrainArgs, Work,
+    check_output_folder, curve_bytes, evaluation_bytes, guide_used, out, product, progress_bar,
+    wrote,
+};
+use clap::{Args, ValueEnum};
+use serde_json::{Value, json};
+use sk_facl::{
+    Agent, EvaderAgent, EvaderLearningConfig, EvaderPolicy, FaclBase, Guide, LearningConfig,
+    Method, Mixture, Side, apollonius,
+};
+use skfacl_apollonius::ApolloniusEvasion;
+use skfacl_facl::FaclParams;
+use skfacl_pursuit_game::{BehaviourSpec, EpisodeMetrics, EvaderMetrics, Scenario, StartNoise};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// A side of the two-sided game, on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub(super) enum SideArg {
+    /// The pursuers.
+    Pursuers,
+    /// The evader.
+    Evader,
+}
+
+impl SideArg {
+    fn side(self) -> Side {
+        match self {
+            SideArg::Pursuers => Side::Pursuers,
+            SideArg::Evader => Side::Evader,
+        }
+    }
+}
+
+/// The evader's learning method.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub(super) enum EvaderMethodArg {
+    /// SK-FACL: the evasion guide plus a FACL correction.
+    SkFacl,
+    /// Pure FACL over the absolute base (its line-of-sight base, to the goal, is
+    /// the goal-seeking guide of sk-facl).
+    Facl,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub(super) enum EvaderGuideArg {
+    /// To the goal, out of the pursuers' Apollonius discs (margin 250).
+    Evasion,
+    /// Straight for the goal.
+    GoalSeeking,
+}
+
+#[derive(Debug, Args)]
+pub(super) struct TwoSidedArgs {
+    /// Output directory (two_sided.md, two_sided.json, figures/).
+    #[arg(long, default_value = "results/two-sided")]
+    out: PathBuf,
+    /// Fewer episodes and seeds (a first look; what the tests run).
+    #[arg(long)]
+    quick: bool,
+    /// Instead, the study of knowledge for both sides: the evader's evasion guide,
+    /// its learner's configuration, fictitious self-play and PSRO with their exploitability
+    /// (duel_knowledge.md, duel_knowledge.json, figures/).
+    #[arg(long)]
+    knowledge: bool,
+    /// Worker threads (default: all cores). Results do not depend on it.
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=256))]
+    threads: Option<u64>,
+    /// No progress bar.
+    #[arg(long)]
+    quiet: bool,
+}
+
+/// Whether `train` runs the two-sided game: the evader learns, or the pursuers
+/// learn against an evader policy.
+pub(super) fn is_two_sided(a: &TrainArgs) -> bool {
+    a.side == SideArg::Evader || a.opponent.as_deref().is_some_and(|o| o != "scripted")
+}
+
+/// A controlled evader needs a policy: without one the game would wait for an
+/// action nobody gives.
+pub(super) fn require_scripted_evader(scenario: &Scenario, option: &str) -> Result<(), Failure> {
+    if scenario.evader.behaviour == BehaviourSpec::Controlled {
+        return Err(format!(
+            "the scenario's evader is controlled (evader.behaviour = controlled): give it a \
+             policy with {option}"
+        )
+        .into());
+    }
+    Ok(())
+}
+
+/// The name of a scripted evader behaviour, as the JSON reports it.
+pub(super) fn behaviour_name(behaviour: &BehaviourSpec) -> &'static str {
+    match behaviour {
+        BehaviourSpec::Straight => "straight",
+        BehaviourSpec::Scripted { .. } => "scripted",
+        BehaviourSpec::Smart(_) => "smart",
+        BehaviourSpec::GoalSeeking => "goal-seeking",
+        BehaviourSpec::Controlled => "controlled",
+        BehaviourSpec::Random(_) => "random",
+    }
+}
+
+fn evader_json(ev: &EvaderMetrics, method: &str) -> Value {
+    json!({
+        "method": method,
+        "payoff": ev.payoff,
+        "reached_goal": ev.reached_goal(),
+        "reached_goal_at": ev.reached_goal_at,
+        "min_distance": ev.min_distance,
+        "min_distance_exact": ev.min_distance_exact,
+        "captured_at": ev.captured_at,
+    })
+}
+
+/// Adds `"evader"` to a JSON report when the game kept the evader's metrics (a goal,
+/// or a controlled evader); the paper's cases report as before.
+pub(super) fn add_evader_json(object: &mut Value, metrics: &EpisodeMetrics, method: &str) {
+    if let Some(ev) = &metrics.evader {
+        object["evader"] = evader_json(ev, method);
+    }
+}
+
+/// The evader's line of a text report (empty when the game keeps no evader metrics).
+pub(super) fn evader_text(metrics: &EpisodeMetrics) -> String {
+    let Some(ev) = &metrics.evader else {
+        return String::new();
+    };
+    let outcome = match (ev.reached_goal_at, ev.captured_at) {
+        (Some(t), _) => format!("reached its goal at t = {t:.1} s"),
+        (None, Some(t)) => format!("captured at t = {t:.1} s"),
+        (None, None) => "did not reach its goal".to_owned(),
+    };
+    let payoff = ev
+        .payoff
+        .map_or(String::new(), |p| format!("payoff {p:.1}, "));
+    format!(
+        "E0: {payoff}{outcome}; miss from the nearest pursuer {:.1} (exact {:.1})\n",
+        ev.min_distance, ev.min_distance_exact
+    )
+}
+
+/// The evader's method, guide and configuration from the flags. Its guide is goal
+/// seeking (pure pursuit of its goal); `--guide` chooses pursuit laws and is an
+/// error here.
+fn evader_method_of(
+    choice: &MethodChoice,
+) -> Result<(Method, Guide, EvaderLearningConfig), Failure> {
+    let guide = match choice.guide {
+        None | Some(GuideArg::Evasion) => Guide::Evasion(ApolloniusEvasion::default()),
+        Some(GuideArg::PurePursuit) => Guide::PurePursuit,
+        Some(other) => {
+            return Err(format!(
+                "--guide {}: the evader's guides are evasion (the default) and \
+                 pure-pursuit (goal seeking); the others are the pursuers' laws",
+                other
+                    .to_possible_value()
+                    .map_or_else(String::new, |v| v.get_name().to_owned())
+            )
+            .into());
+        }
+    };
+    if matches!(choice.method, MethodArg::Facl) && choice.guide.is_some() {
+        return Err(
+            "--guide: pure FACL (--method facl) uses no guide law; the evader's base is \
+             the absolute heading"
+                .into(),
+        );
+    }
+    let method = match choice.method {
+        MethodArg::Kc => Method::KnowledgeControl,
+        MethodArg::SkFacl => Method::SkFacl,
+        MethodArg::Facl => match choice.facl_base {
+            None | Some(BaseArg::Abs) => Method::Facl(FaclBase::Absolute),
+            Some(BaseArg::Los) => {
+                return Err(
+                    "--facl-base los: the evader's line of sight to its goal is the \
+                            goal-seeking guide (--guide pure-pursuit); pure FACL for the \
+                            evader uses the absolute base"
+                        .into(),
+                );
+            }
+        },
+    };
+    if choice.facl_base.is_some() && !matches!(method, Method::Facl(_)) {
+        return Err(format!(
+            "--facl-base: only pure FACL (--method facl) has a base; --method {} uses \
+             --guide",
+            method.name()
+        )
+        .into());
+    }
+    let config = match choice.config.unwrap_or(ConfigArg::Default) {
+        ConfigArg::Paper => EvaderLearningConfig {
+            facl: FaclParams::paper(),
+            ..EvaderLearningConfig::default()
+        },
+        ConfigArg::Default => EvaderLearningConfig::evader_default(),
+    };
+    Ok((method, guide, config))
+}
+
+/// The label of the evader's method: `sk-facl (evasion)`, `sk-facl (goal-seeking)`,
+/// `facl-abs`.
+fn evader_label(method: Method, guide: &Guide) -> String {
+    match evader_guide(method, guide) {
+        Some(g) => format!("{} ({g})", method.name()),
+        None => method.name().to_owned(),
+    }
+}
+
+/// The name of the evader's guide (`goal-seeking` for pure pursuit of its goal),
+/// `None` for pure FACL.
+fn evader_guide(method: Method, guide: &Guide) -> Option<&'static str> {
+    match (method, guide) {
+        (Method::Facl(_), _) => None,
+        (_, Guide::PurePursuit) => Some("goal-seeking"),
+        (_, guide) => Some(guide.name()),
+    }
+}
+
+/// The scenario's evader made an agent; the scenario must give it a goal.
+fn controlled(scenario: &Scenario, option: &str) -> Result<Scenario, Failure> {
+    if scenario.goal.is_none() {
+        return Err(format!(
+            "{option}: the scenario gives the evader no goal (use --preset duel, or set \
+             goal = {{ position = [x, y] }} in the scenario file)"
+        )
+        .into());
+    }
+    Ok(scenario
+        .clone()
+        .with_evader_behaviour(BehaviourSpec::Controlled))
+}
+
+/// An evader's policy or mixture file, as the team that plays it, its method and
+/// guide (of the first member).
+fn load_evader(
+    path: &Path,
+    evader: usize,
+    seed: u64,
+) -> Result<(Mixture<EvaderAgent>, Method, Guide), Failure> {
+    let loaded = sk_facl::load_evader(path, evader, seed)?;
+    Ok((loaded.mixture, loaded.method, loaded.guide))
+}
+
+/// A pursuers' policy or mixture file, as the team that plays it, its method and
+/// guide (of the first member).
+fn load_pursuers(
+    path: &Path,
+    pursuers: usize,
+    seed: u64,
+) -> Result<(Mixture<Agent>, Method, Guide), Failure> {
+    let loaded = sk_facl::load_pursuers(path, pursuers, seed)?;
+    Ok((loaded.mixture, loaded.method, loaded.guide))
+}
+
+/// Knowledge-control pursuers (the Apollonius law alone).
+fn knowledge_control(pursuers: usize) -> Result<Agent, Failure> {
+    Ok(LearningConfig::project_default().build(
+        Method::KnowledgeControl,
+        apollonius(),
+        pursuers,
+        0,
+    )?)
+}
+
+fn pursuers_label(method: Method, guide: &Guide) -> Value {
+    json!({"method": method.name(), "guide": guide_used(method, guide)})
+}
+
+/// Refuses, before any work, runs beyond the limits: `episodes` training episodes
+/// and `evals` evaluations of `steps` steps, with curves of `agents` agents.
+fn check_work(
+    steps: u128,
+    agents: usize,
+    episodes: u128,
+    evals: u128,
+    json: bool,
+    what: &str,
+) -> Result<(), Failure> {
+    let mut work = Work::default();
+    work.add(
+        product(&[episodes + evals, steps]),
+        product(&[episodes, curve_bytes(agents, true)])
+            .saturating_add(product(&[evals, evaluation_bytes(agents, json)])),
+    );
+    work.check(what)
+}
+
+/// Whether a policy file's JSON marks it as the evader's.
+pub(super) fn is_evader_policy(text: &str) -> bool {
+    serde_json::from_str::<Value>(text)
+        .ok()
+        .and_then(|v| v.get("side").and_then(Value::as_str).map(|s| s == "evader"))
+        .unwrap_or(false)
+}
+
+/// `skfacl rules` for an evader policy.
+pub(super) fn evader_rules(path: &Path) -> Result<(), Failure> {
+    let policy = EvaderPolicy::load(path)?;
+    let method = policy.method;
+    let agent = policy.into_agent(0, 0, path)?;
+    let mut text = match evader_guide(method, agent.guide()) {
+        Some(g) => format!(
+            "# evader, {} over the {g} guide; consequents are heading corrections in radians\n",
+            method.name()
+        ),
+        None => format!(
+            "# evader, {}; consequents are heading corrections to its base, in radians\n",
+            method.name()
+        ),
+    };
+    if let Some(facl) = agent.learner(0).and_then(sk_facl::AnyLearner::as_facl) {
+        let _ = write!(text, "\n## E0\n{}", facl.rule_table());
+    }
+    out(&text)
+}
+
+pub(super) fn run_two_sided(a: &TwoSidedArgs) -> Result<(), Failure> {
+    use skfacl_bench_harness::duel_knowledge::{KnowledgeOptions, knowledge, knowledge_episodes};
+    use skfacl_bench_harness::two_sided::{TwoSidedOptions, total_episodes, two_sided};
+    check_output_folder("--out", &a.out)?;
+    if a.knowledge {
+        let options = if a.quick {
+            KnowledgeOptions::quick(&a.out)
+        } else {
+            KnowledgeOptions::full(&a.out)
+        };
+        let total = knowledge_episodes(&options);
+        return run_study(a, total, "knowledge", "duel_knowledge.md", |progress| {
+            knowledge(&options, progress)
+        });
+    }
+    let options = if a.quick {
+        TwoSidedOptions::quick(&a.out)
+    } else {
+        TwoSidedOptions::full(&a.out)
+    };
+    run_study(
+        a,
+        total_episodes(&options),
+        "two-sided",
+        "two_sided.md",
+        |progress| two_sided(&options, progress),
+    )
+}
+
+/// Start noise of held-out starts when the scenario has none (as the cross table's).
+const HELD_OUT_NOISE: StartNoise = StartNoise {
+    position: 100.0,
+    heading: 0.05,
+};
+
+/// Runs a study of `total` training episodes on `a.threads` threads with a
+/// progress bar, then names the files it wrote and its report `report`.
+fn run_study(
+    a: &TwoSidedArgs,
+    total: u64,
+    what: &str,
+    report: &str,
+    study: impl FnOnce(&(dyn Fn(u64) + Sync)) -> Result<Vec<String>, skfacl_bench_harness::Error> + Send,
+) -> Result<(), Failure> {
+    let bar = progress_bar(total, a.quiet, what);
+    let start = Instant::now();
+    let run = || study(&|n| bar.inc(n));
+    let files = match a.threads {
+        Some(t) => rayon::ThreadPoolBuilder::new()
+            .num_threads(usize::try_from(t)?)
+            .build()?
+            .install(run)?,
+        None => run()?,
+    };
+    bar.finish_and_clear();
+    wrote(&a.out);
+    out(&format!(
+        "wrote {} files to {} in {:.1} s\n{}\n",
+        files.len(),
+        a.out.display(),
+        start.elapsed().as_secs_f64(),
+        a.out.join(report).display()
+    ))
+}
