@@ -13,10 +13,11 @@ use super::{
 use clap::{Args, Subcommand};
 use sk_facl::{FaclBase, Method};
 use skfacl_bench_harness::claims::ClaimsOptions;
+use skfacl_bench_harness::jobs::AnyJob;
 use skfacl_bench_harness::reproduce::ReproduceOptions;
 use skfacl_bench_harness::run::RunSpec;
 use skfacl_bench_harness::study::{StudyOptions, eq25_readings};
-use skfacl_bench_harness::sweep::{self, AnyJob, Sweep};
+use skfacl_bench_harness::sweep::{self, Sweep};
 use skfacl_bench_harness::tune::{self, AblationOptions, TuneOptions, TuneResult};
 use skfacl_pursuit_game::Scenario;
 use std::io::{BufRead, Read as _};

@@ -335,9 +335,7 @@ impl JobKey for ClaimsKey {
         })
     }
 
-    fn tagged(job: &Job<Self>) -> crate::sweep::AnyJob {
-        crate::sweep::AnyJob::Claims(job.clone())
-    }
+    const SWEEP: &'static str = "claims";
 }
 
 /// Case 2 at Delta v = 0 (the no-harm check).

@@ -58,6 +58,7 @@ pub mod case3;
 pub mod claims;
 pub mod duel_knowledge;
 mod error;
+pub mod jobs;
 pub mod reference;
 pub mod reproduce;
 pub mod run;

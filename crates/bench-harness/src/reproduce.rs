@@ -498,9 +498,7 @@ impl JobKey for ReproduceKey {
         })
     }
 
-    fn tagged(job: &Job<Self>) -> crate::sweep::AnyJob {
-        crate::sweep::AnyJob::Reproduce(job.clone())
-    }
+    const SWEEP: &'static str = "reproduce";
 }
 
 /// Deterministic perturbation of every start position (uniform in `+-position`) and

@@ -249,9 +249,7 @@ impl JobKey for StudyKey {
         })
     }
 
-    fn tagged(job: &Job<Self>) -> crate::sweep::AnyJob {
-        crate::sweep::AnyJob::Study(job.clone())
-    }
+    const SWEEP: &'static str = "study";
 }
 
 impl Sweep for StudyOptions {

@@ -365,9 +365,7 @@ impl JobKey for TuneKey {
         score_run(job.key.to_string(), &job.spec, progress)
     }
 
-    fn tagged(job: &Job<Self>) -> crate::sweep::AnyJob {
-        crate::sweep::AnyJob::Tune(job.clone())
-    }
+    const SWEEP: &'static str = "tune";
 }
 
 impl JobKey for AblationKey {
@@ -377,9 +375,7 @@ impl JobKey for AblationKey {
         score_run(job.key.to_string(), &job.spec, progress)
     }
 
-    fn tagged(job: &Job<Self>) -> crate::sweep::AnyJob {
-        crate::sweep::AnyJob::Ablation(job.clone())
-    }
+    const SWEEP: &'static str = "ablation";
 }
 
 impl Sweep for TuneOptions {
