@@ -10,13 +10,14 @@
 //! the others, `trajectories/case3-*.csv`).
 
 use crate::Error;
+use crate::common::figures::tracks;
+use crate::common::output::{FigureDir, write_file};
+use crate::common::scenarios::two_turns;
+use crate::common::stats::mean_range;
 use crate::plot::{Figure, StageOptions, trajectory_stages_with};
-use crate::reproduce::{
-    ConfigName, FigureDir, LENGTH_UNIT, ReproduceKey, RunResult, tracks, turn_events, write_file,
-};
+use crate::reproduce::{ConfigName, LENGTH_UNIT, ReproduceKey, RunResult, turn_events};
 use crate::run::RunSpec;
 use crate::sweep::Job;
-use crate::turning::two_turns;
 use serde::{Deserialize, Serialize};
 use sk_facl::{FaclBase, GuardParams, LearningConfig, Method};
 use skfacl_pursuit_game::Scenario;
@@ -316,12 +317,12 @@ fn case3_markdown(runs: &[&TurnRun], episodes: usize) -> String {
                     .collect()
             };
             let cell = |i: usize| {
-                let (m, _) = crate::reproduce::mean_range(&values(i, false));
-                let (x, _) = crate::reproduce::mean_range(&values(i, true));
+                let (m, _) = mean_range(&values(i, false));
+                let (x, _) = mean_range(&values(i, true));
                 format!("{m:.1} ({x:.1})")
             };
             let span = |i: usize| {
-                let (_, (lo, hi)) = crate::reproduce::mean_range(&values(i, false));
+                let (_, (lo, hi)) = mean_range(&values(i, false));
                 if chosen.len() > 1 {
                     format!("{lo:.1}–{hi:.1}")
                 } else {

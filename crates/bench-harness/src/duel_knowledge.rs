@@ -9,8 +9,10 @@
 //! deterministically.
 
 use crate::Error;
+use crate::common::markdown::{fmt_count_range, fmt_range, table_head};
+use crate::common::output::{FigureDir, write_file};
+use crate::common::stats::mean_range;
 use crate::plot::{Figure, Panel, Series};
-use crate::reproduce::{FigureDir, mean_range, write_file};
 use rayon::prelude::*;
 use serde::Serialize;
 use sk_facl::{
@@ -491,11 +493,6 @@ fn selfplay_figure(s: &Knowledge) -> Figure {
     )
 }
 
-fn fmt_range(values: &[f64]) -> String {
-    let (mean, (lo, hi)) = mean_range(values);
-    format!("{mean:.1} ({lo:.1}–{hi:.1})")
-}
-
 fn markdown(s: &Knowledge) -> String {
     let mut md = String::new();
     let _ = writeln!(
@@ -544,27 +541,19 @@ fn markdown(s: &Knowledge) -> String {
             if passes.is_empty() {
                 "never".to_owned()
             } else {
-                let (mean, (lo, hi)) = mean_range(&passes);
-                format!(
-                    "{mean:.0} ({lo:.0}–{hi:.0}; {}/{} seeds)",
-                    passes.len(),
-                    runs.len()
-                )
+                fmt_count_range(&passes, runs.len())
             },
             fmt_range(&runs.iter().map(|r| r.best).collect::<Vec<_>>()),
             fmt_range(&runs.iter().map(|r| r.held_out.payoff).collect::<Vec<_>>()),
         );
     }
     let _ = writeln!(md, "\nPer seed (payoff after training):\n");
-    let _ = write!(md, "| evader |");
-    for r in &s.results {
-        let _ = write!(md, " seed {} |", r.seed);
-    }
-    md.push_str("\n|---|");
-    for _ in &s.results {
-        md.push_str("---:|");
-    }
-    md.push('\n');
+    let seeds: Vec<String> = s
+        .results
+        .iter()
+        .map(|r| format!("seed {}", r.seed))
+        .collect();
+    table_head(&mut md, "evader", &seeds);
     for (k, name) in VARIANTS.iter().enumerate() {
         let _ = write!(md, "| {name} |");
         for r in &s.results {
@@ -610,15 +599,7 @@ fn markdown(s: &Knowledge) -> String {
         "## Cross table (held-out starts)\n\nMean payoff over the seeds and the share of games \
          in which the evader reached its goal uncaptured.\n"
     );
-    let _ = write!(md, "| pursuers \\ evader |");
-    for e in EVADER_COLUMNS {
-        let _ = write!(md, " {e} |");
-    }
-    md.push_str("\n|---|");
-    for _ in EVADER_COLUMNS {
-        md.push_str("---:|");
-    }
-    md.push('\n');
+    table_head(&mut md, "pursuers \\ evader", &EVADER_COLUMNS);
     for (i, p) in PURSUER_ROWS.iter().enumerate() {
         let _ = write!(md, "| {p} |");
         for j in 0..EVADER_COLUMNS.len() {

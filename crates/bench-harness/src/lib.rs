@@ -56,6 +56,7 @@
 pub mod atomic;
 pub mod case3;
 pub mod claims;
+mod common;
 pub mod duel_knowledge;
 mod error;
 pub mod jobs;

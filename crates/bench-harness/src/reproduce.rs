@@ -9,12 +9,11 @@
 //! with [`sweep::collect`](crate::sweep::collect) after the runs ran elsewhere.
 
 use crate::Error;
-use crate::atomic::write_atomic;
 pub use crate::case3::{TurnPolicy, TurnReading};
-use crate::plot::{
-    AgentTrack, Figure, LineStyle, Marker, Panel, Series, learning_curves, render,
-    trajectory_stages,
-};
+use crate::common::figures::tracks;
+use crate::common::output::{FigureDir, write_file};
+use crate::common::stats::mean_range;
+use crate::plot::{Figure, LineStyle, Marker, Panel, Series, learning_curves, trajectory_stages};
 use crate::reference::{Measured, PAPER_VALUES, PaperValue};
 use crate::run::RunSpec;
 use crate::sweep::{
@@ -24,7 +23,7 @@ use serde::{Deserialize, Serialize};
 use sk_facl::{FaclBase, LearningConfig, Method};
 use skfacl_pursuit_game::{DvReading, EpisodeMetrics, Scenario, Trajectory};
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// Which learning configuration a run uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -755,13 +754,6 @@ impl Sweep for ReproduceOptions {
     }
 }
 
-pub(crate) fn write_file(path: &Path, bytes: &[u8]) -> Result<(), Error> {
-    write_atomic(path, bytes).map_err(|source| Error::Io {
-        path: path.to_owned(),
-        source,
-    })
-}
-
 /// The run `key`, which the summary needs.
 fn need(runs: &[RunResult], key: ReproduceKey) -> Result<&RunResult, Error> {
     runs.iter()
@@ -799,13 +791,6 @@ fn seed_of(key: ReproduceKey) -> u64 {
         | ReproduceKey::Fig17SkFacl { seed, .. } => seed,
         ReproduceKey::Case1Kc { .. } | ReproduceKey::Case2Kc { .. } | ReproduceKey::Case3Kc => 0,
     }
-}
-
-pub(crate) fn mean_range(values: &[f64]) -> (f64, (f64, f64)) {
-    let mean = values.iter().sum::<f64>() / values.len().max(1) as f64;
-    let lo = values.iter().copied().fold(f64::INFINITY, f64::min);
-    let hi = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    (mean, (lo, hi))
 }
 
 /// Minimum distance of `pursuer` in `run`, sampled and exact; a run with fewer
@@ -992,28 +977,6 @@ pub(crate) fn turn_events(t: &Trajectory) -> Vec<(usize, String)> {
         .collect()
 }
 
-pub(crate) fn tracks(t: &Trajectory, evader_events: &[(usize, String)]) -> Vec<AgentTrack> {
-    let mut out = Vec::new();
-    let mut evader = AgentTrack::new(
-        "E0",
-        t.evader
-            .iter()
-            .map(|p| (p.position.x, p.position.y))
-            .collect(),
-        true,
-    );
-    evader.events = evader_events.to_vec();
-    out.push(evader);
-    for (i, poses) in t.pursuers.iter().enumerate() {
-        out.push(AgentTrack::new(
-            format!("P{i}"),
-            poses.iter().map(|p| (p.position.x, p.position.y)).collect(),
-            false,
-        ));
-    }
-    out
-}
-
 fn stage_ends(t: &Trajectory) -> Vec<usize> {
     let last = t.len().saturating_sub(1);
     (1..=4).map(|k| last * k / 4).collect()
@@ -1119,41 +1082,6 @@ fn trajectory_figures() -> [(&'static str, ReproduceKey, &'static str); 12] {
             "Fig. 16: SK-FACL (default config), smart evader",
         ),
     ]
-}
-
-/// `OUT/figures`, and the files written into it (as `figures/STEM.svg` and
-/// `.png`, relative to `OUT`), for the sweeps' lists of written files.
-pub(crate) struct FigureDir {
-    dir: PathBuf,
-    files: Vec<String>,
-}
-
-impl FigureDir {
-    /// Creates `out/figures` if it does not exist.
-    pub(crate) fn create(out: &Path) -> Result<Self, Error> {
-        let dir = out.join("figures");
-        std::fs::create_dir_all(&dir).map_err(|source| Error::Io {
-            path: dir.clone(),
-            source,
-        })?;
-        Ok(Self {
-            dir,
-            files: Vec::new(),
-        })
-    }
-
-    /// Renders `figure` as `STEM.svg` and `STEM.png`.
-    pub(crate) fn emit(&mut self, stem: &str, figure: &Figure) -> Result<(), Error> {
-        render(figure, &self.dir.join(stem))?;
-        self.files.push(format!("figures/{stem}.svg"));
-        self.files.push(format!("figures/{stem}.png"));
-        Ok(())
-    }
-
-    /// The files written, in order.
-    pub(crate) fn into_files(self) -> Vec<String> {
-        self.files
-    }
 }
 
 fn write_figures(repro: &Reproduction, out: &Path) -> Result<Vec<String>, Error> {

@@ -12,7 +12,8 @@
 
 use crate::Error;
 use crate::atomic::write_atomic;
-use crate::tune::reward_name;
+use crate::common::configs::{choose, random_config, reward_name};
+pub use crate::common::scenarios::two_turns;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
@@ -24,8 +25,8 @@ use sk_facl::{
 };
 use skfacl_facl::TraceKind;
 use skfacl_pursuit_game::{
-    AgentState, BehaviourSpec, HeadingChange, Observation, PursuerObservation, PursuitGame,
-    RandomEvaderParams, Scenario, Trajectory,
+    AgentState, BehaviourSpec, Observation, PursuerObservation, PursuitGame, RandomEvaderParams,
+    Scenario, Trajectory,
 };
 use std::fmt::Write as _;
 use std::path::Path;
@@ -34,23 +35,6 @@ use std::path::Path;
 pub const TEST_SEED: u64 = 1_000_000;
 /// Held-out behaviours that score the tuning search: resets `SEARCH_SEED + k`.
 pub const SEARCH_SEED: u64 = 3_000_000;
-
-/// Case 3 under the scripted reading: Case 2 with an evader that turns twice, to
-/// 0.9 rad at 35 s and to -0.2 rad at 60 s (from its course of 0.25 rad).
-pub fn two_turns() -> Scenario {
-    Scenario::case2().with_evader_behaviour(BehaviourSpec::Scripted {
-        changes: vec![
-            HeadingChange {
-                time: 35.0,
-                heading: 0.9,
-            },
-            HeadingChange {
-                time: 60.0,
-                heading: -0.2,
-            },
-        ],
-    })
-}
 
 /// The training and test distribution: Case 2's start with a random evader
 /// ([`RandomEvaderParams::default`]).
@@ -681,15 +665,11 @@ fn objective_variants() -> [LearningConfig; 2] {
     ]
 }
 
-fn choose<T: Copy>(rng: &mut ChaCha8Rng, options: &[T]) -> T {
-    options[rng.random_range(0..options.len())]
-}
-
-/// One random candidate: [`tune::random_config`](crate::tune::random_config)'s
+/// One random candidate: [`random_config`]'s
 /// space with the reward drawn from every objective, the miss-based ones
 /// included.
 pub fn search_config(rng: &mut ChaCha8Rng) -> LearningConfig {
-    let mut config = crate::tune::random_config(rng);
+    let mut config = random_config(rng);
     let scale = choose(rng, &[0.01, 0.05, 0.2]);
     let miss = choose(rng, &[MissMeasure::Sampled, MissMeasure::Exact]);
     config.reward = match rng.random_range(0..5) {

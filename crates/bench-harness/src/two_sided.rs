@@ -8,8 +8,11 @@
 //! options give the same bytes whatever the thread count.
 
 use crate::Error;
+use crate::common::figures::tracks;
+use crate::common::markdown::{fmt_count_range, fmt_range, table_head};
+use crate::common::output::{FigureDir, write_file};
+use crate::common::stats::mean_range;
 use crate::plot::{Annotation, Figure, GREY, Marker, Panel, Series, trajectory_stages};
-use crate::reproduce::{FigureDir, mean_range, tracks, write_file};
 use rayon::prelude::*;
 use serde::Serialize;
 use sk_facl::{
@@ -917,11 +920,6 @@ fn write_figures(study: &TwoSided, out: &Path) -> Result<Vec<String>, Error> {
     Ok(figures.into_files())
 }
 
-fn fmt_range(values: &[f64]) -> String {
-    let (mean, (lo, hi)) = mean_range(values);
-    format!("{mean:.1} ({lo:.1}–{hi:.1})")
-}
-
 fn markdown(s: &TwoSided) -> String {
     let mut md = String::new();
     let _ = writeln!(
@@ -965,12 +963,7 @@ fn markdown(s: &TwoSided) -> String {
         let first = if first.is_empty() {
             format!("never (0/{} seeds)", runs.len())
         } else {
-            let (mean, (lo, hi)) = mean_range(&first);
-            format!(
-                "{mean:.0} ({lo:.0}–{hi:.0}; {}/{} seeds)",
-                first.len(),
-                runs.len()
-            )
+            fmt_count_range(&first, runs.len())
         };
         let _ = writeln!(
             md,
@@ -1119,15 +1112,7 @@ fn markdown(s: &TwoSided) -> String {
          policies), and the share of games in which the evader reached its goal uncaptured.\n",
         s.held_out, s.seeds
     );
-    let _ = write!(md, "| pursuers \\ evader |");
-    for e in EVADER_POLICIES {
-        let _ = write!(md, " {e} |");
-    }
-    md.push_str("\n|---|");
-    for _ in EVADER_POLICIES {
-        md.push_str("---:|");
-    }
-    md.push('\n');
+    table_head(&mut md, "pursuers \\ evader", &EVADER_POLICIES);
     let games = (s.held_out * s.results.len()).max(1) as f64;
     for (i, p) in PURSUER_POLICIES.iter().enumerate() {
         let _ = write!(md, "| {p} |");

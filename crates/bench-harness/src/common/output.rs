@@ -1,0 +1,50 @@
+//! Where a sweep's outputs go: a file written atomically, and the folder of its
+//! figures.
+
+use crate::Error;
+use crate::atomic::write_atomic;
+use crate::plot::{Figure, render};
+use std::path::{Path, PathBuf};
+
+/// Writes `bytes` to `path` atomically.
+pub(crate) fn write_file(path: &Path, bytes: &[u8]) -> Result<(), Error> {
+    write_atomic(path, bytes).map_err(|source| Error::Io {
+        path: path.to_owned(),
+        source,
+    })
+}
+
+/// `OUT/figures`, and the files written into it (as `figures/STEM.svg` and
+/// `.png`, relative to `OUT`), for the sweeps' lists of written files.
+pub(crate) struct FigureDir {
+    dir: PathBuf,
+    files: Vec<String>,
+}
+
+impl FigureDir {
+    /// Creates `out/figures` if it does not exist.
+    pub(crate) fn create(out: &Path) -> Result<Self, Error> {
+        let dir = out.join("figures");
+        std::fs::create_dir_all(&dir).map_err(|source| Error::Io {
+            path: dir.clone(),
+            source,
+        })?;
+        Ok(Self {
+            dir,
+            files: Vec::new(),
+        })
+    }
+
+    /// Renders `figure` as `STEM.svg` and `STEM.png`.
+    pub(crate) fn emit(&mut self, stem: &str, figure: &Figure) -> Result<(), Error> {
+        render(figure, &self.dir.join(stem))?;
+        self.files.push(format!("figures/{stem}.svg"));
+        self.files.push(format!("figures/{stem}.png"));
+        Ok(())
+    }
+
+    /// The files written, in order.
+    pub(crate) fn into_files(self) -> Vec<String> {
+        self.files
+    }
+}
