@@ -54,7 +54,6 @@
 //! ```
 
 pub mod atomic;
-pub mod case3;
 pub mod claims;
 mod common;
 pub mod duel_knowledge;
@@ -74,5 +73,7 @@ pub use plot::{
     AgentTrack, Annotation, Figure, LineStyle, Marker, Panel, Series, StageOptions,
     learning_curves, render, sweep_plot, trajectory_stages, trajectory_stages_with,
 };
+/// Case 3 under both readings of a turning evader, under its former path.
+pub use reproduce::case3;
 /// The figure library (`skfacl-plot`), under its former path.
 pub use skfacl_plot as plot;

@@ -9,13 +9,14 @@
 //! `case3.json` and one figure per reading (their trajectories are written with
 //! the others, `trajectories/case3-*.csv`).
 
+use super::figures::{LENGTH_UNIT, turn_events};
+use super::{ConfigName, ReproduceKey, RunResult};
 use crate::Error;
 use crate::common::figures::tracks;
 use crate::common::output::{FigureDir, write_file};
 use crate::common::scenarios::two_turns;
 use crate::common::stats::mean_range;
 use crate::plot::{Figure, StageOptions, trajectory_stages_with};
-use crate::reproduce::{ConfigName, LENGTH_UNIT, ReproduceKey, RunResult, turn_events};
 use crate::run::RunSpec;
 use crate::sweep::Job;
 use serde::{Deserialize, Serialize};

@@ -1,0 +1,213 @@
+//! The numbers the paper reports beside ours.
+
+use super::ConfigName;
+use super::key::ReproduceKey;
+use super::result::RunResult;
+use super::summary::{need, select};
+use crate::Error;
+use crate::common::stats::mean_range;
+use crate::reference::{Measured, PAPER_VALUES, PaperValue};
+use serde::{Deserialize, Serialize};
+use sk_facl::{FaclBase, Method};
+use skfacl_pursuit_game::DvReading;
+
+/// One number the paper reports, and ours.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Comparison {
+    /// What is compared.
+    pub quantity: String,
+    /// Where the paper reports it.
+    pub source: String,
+    /// The paper's value.
+    pub paper: f64,
+    /// Ours, sampled at the step instants (mean over seeds where there are several).
+    pub ours: f64,
+    /// Ours, exact closest approach.
+    pub ours_exact: f64,
+    /// Range of ours over seeds, where there are several.
+    pub ours_range: Option<(f64, f64)>,
+    /// The readings behind ours.
+    pub reading: String,
+}
+
+/// The seed of a key (0 for the runs without one): with it, "every seed of this
+/// run" is an equality of keys.
+pub(super) fn seed_of(key: ReproduceKey) -> u64 {
+    match key {
+        ReproduceKey::Case2 { seed, .. }
+        | ReproduceKey::Case3 { seed, .. }
+        | ReproduceKey::Case3Turn { seed, .. }
+        | ReproduceKey::Fig17Kc { seed, .. }
+        | ReproduceKey::Fig17SkFacl { seed, .. } => seed,
+        ReproduceKey::Case1Kc { .. } | ReproduceKey::Case2Kc { .. } | ReproduceKey::Case3Kc => 0,
+    }
+}
+
+/// Minimum distance of `pursuer` in `run`, sampled and exact; a run with fewer
+/// pursuers than the paper's quantity has is an error.
+pub(super) fn distance(run: &RunResult, pursuer: usize) -> Result<(f64, f64), Error> {
+    run.pursuers
+        .get(pursuer)
+        .map(|p| (p.min_distance, p.min_distance_exact))
+        .ok_or_else(|| Error::MissingRun {
+            id: run.key.to_string(),
+            reason: "it has fewer pursuers than the paper's quantity",
+        })
+}
+
+/// The label of a method in the comparison's quantities.
+fn method_label(method: Method) -> &'static str {
+    match method {
+        Method::KnowledgeControl => "KC",
+        Method::SkFacl => "SK-FACL",
+        Method::Facl(FaclBase::LineOfSight) => "FACL (line-of-sight base)",
+        Method::Facl(FaclBase::Absolute) => "FACL (absolute base)",
+    }
+}
+
+/// `(mean; paper range 34.0-74.4)`, or nothing.
+fn paper_range(value: &PaperValue) -> String {
+    value.range.map_or(String::new(), |(lo, hi)| {
+        format!(" (mean; paper range {lo:.1}-{hi:.1})")
+    })
+}
+
+/// The paper's numbers ([`PAPER_VALUES`]) next to ours, in the table's order;
+/// Case 2 and Fig. 17's SK-FACL once per configuration.
+///
+/// # Errors
+/// [`Error::MissingRun`] for a paper value without runs to compare with.
+pub fn compare(runs: &[RunResult]) -> Result<Vec<Comparison>, Error> {
+    let mut out = Vec::new();
+    let mut push = |value: &PaperValue,
+                    quantity: String,
+                    chosen: &[&RunResult],
+                    pursuer: usize,
+                    reading: String|
+     -> Result<(), Error> {
+        let distances = chosen
+            .iter()
+            .map(|r| distance(r, pursuer))
+            .collect::<Result<Vec<_>, _>>()?;
+        let sampled: Vec<f64> = distances.iter().map(|d| d.0).collect();
+        let exact: Vec<f64> = distances.iter().map(|d| d.1).collect();
+        let (ours, range) = mean_range(&sampled);
+        out.push(Comparison {
+            quantity,
+            source: value.source.to_owned(),
+            paper: value.value,
+            ours,
+            ours_exact: mean_range(&exact).0,
+            ours_range: (chosen.len() > 1).then_some(range),
+            reading,
+        });
+        Ok(())
+    };
+    for value in &PAPER_VALUES {
+        if let Measured::Case1Kc {
+            speed_error,
+            pursuer,
+        } = value.measured
+        {
+            let run = need(runs, ReproduceKey::Case1Kc { speed_error })?;
+            let (setting, reading) = if speed_error {
+                ("dv = 30 %", "actuation")
+            } else {
+                ("no error", "dv = 0")
+            };
+            push(
+                value,
+                format!("Case 1, KC, {setting}: min distance P{pursuer}"),
+                &[run],
+                pursuer,
+                reading.to_owned(),
+            )?;
+        }
+    }
+    for config in ConfigName::ALL {
+        let c = config.name();
+        for value in &PAPER_VALUES {
+            let Measured::Case2Trained { method, pursuer } = value.measured else {
+                continue;
+            };
+            for &ours in method.ours() {
+                let what = format!("case2-actuation-{}-{c}-s*", ours.name());
+                let chosen = select(runs, &what, |k| {
+                    k == ReproduceKey::Case2 {
+                        reading: DvReading::Actuation,
+                        method: ours,
+                        config,
+                        seed: seed_of(k),
+                    }
+                })?;
+                push(
+                    value,
+                    format!(
+                        "Case 2, {} after training: min distance P{pursuer}",
+                        method_label(ours)
+                    ),
+                    &chosen,
+                    pursuer,
+                    format!("actuation, {c} config"),
+                )?;
+            }
+        }
+    }
+    for value in &PAPER_VALUES {
+        let Measured::Fig17Kc {
+            speed_error,
+            pursuer,
+        } = value.measured
+        else {
+            continue;
+        };
+        let dv = if speed_error { 30 } else { 0 };
+        let chosen = select(runs, &format!("fig17-kc-dv{dv:02}-s*"), |k| {
+            k == ReproduceKey::Fig17Kc {
+                dv_percent: dv,
+                seed: seed_of(k),
+            }
+        })?;
+        let (setting, reading) = if speed_error {
+            ("dv = 30 %", "actuation, perturbed starts")
+        } else {
+            ("dv = 0", "perturbed starts")
+        };
+        push(
+            value,
+            format!(
+                "Fig. 17, KC, {setting}: min distance P{pursuer}{}",
+                paper_range(value)
+            ),
+            &chosen,
+            pursuer,
+            reading.to_owned(),
+        )?;
+    }
+    for config in ConfigName::ALL {
+        let c = config.name();
+        for value in &PAPER_VALUES {
+            let Measured::Fig17SkFacl { pursuer } = value.measured else {
+                continue;
+            };
+            let what = format!("fig17-sk-facl-{c}-dv30-s*");
+            let chosen = select(runs, &what, |k| {
+                k == ReproduceKey::Fig17SkFacl {
+                    config,
+                    seed: seed_of(k),
+                }
+            })?;
+            push(
+                value,
+                format!(
+                    "Fig. 17, SK-FACL, dv = 30 %: min distance P{pursuer}{}, {c} config",
+                    paper_range(value)
+                ),
+                &chosen,
+                pursuer,
+                format!("actuation, perturbed starts, {c} config"),
+            )?;
+        }
+    }
+    Ok(out)
+}

@@ -1,0 +1,173 @@
+//! What one run of the reproduction leaves behind, and how a job runs into it.
+
+use super::ConfigName;
+use super::key::{Case, ReproduceKey};
+use crate::Error;
+use crate::sweep::{Job, JobKey, method_name};
+use serde::{Deserialize, Serialize};
+use sk_facl::Method;
+use skfacl_pursuit_game::{DvReading, EpisodeMetrics, Trajectory};
+
+/// Per-pursuer result of a greedy evaluation.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct PursuerResult {
+    /// Sampled minimum distance (at the step instants).
+    pub min_distance: f64,
+    /// Exact closest approach between the step instants.
+    pub min_distance_exact: f64,
+    /// Time of the sampled minimum (s).
+    pub time_of_min: f64,
+    /// Capture time, if a capture distance was set and reached.
+    pub captured_at: Option<f64>,
+}
+
+fn pursuer_results(m: &EpisodeMetrics) -> Vec<PursuerResult> {
+    m.pursuers
+        .iter()
+        .map(|p| PursuerResult {
+            min_distance: p.min_distance,
+            min_distance_exact: p.min_distance_exact,
+            time_of_min: p.time_of_min,
+            captured_at: p.captured_at,
+        })
+        .collect()
+}
+
+/// A greedy evaluation during training.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct EvaluationPoint {
+    /// Training episodes completed.
+    pub episode: usize,
+    /// Sampled minimum distance per pursuer.
+    pub min_distance: Vec<f64>,
+    /// Exact closest approach per pursuer.
+    pub min_distance_exact: Vec<f64>,
+}
+
+/// The result of one run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunResult {
+    /// The run.
+    #[serde(rename = "id")]
+    pub key: ReproduceKey,
+    /// The run's case.
+    pub case: Case,
+    /// The method (`kc`, `sk-facl`, `facl-los`, `facl-abs` in JSON).
+    #[serde(with = "method_name")]
+    pub method: Method,
+    /// Configuration name, for learning methods.
+    pub config: Option<ConfigName>,
+    /// Delta v reading.
+    pub reading: DvReading,
+    /// Delta v fraction.
+    pub dv: f64,
+    /// Learning seed.
+    pub seed: u64,
+    /// Training episodes.
+    pub episodes: usize,
+    /// Greedy evaluation after training.
+    pub pursuers: Vec<PursuerResult>,
+    /// Greedy evaluations during training.
+    pub evaluations: Vec<EvaluationPoint>,
+    /// Training-episode minimum distance per pursuer, averaged over blocks of
+    /// `curve_block` episodes.
+    pub curve: Vec<Vec<f64>>,
+    /// Episodes per block of `curve`.
+    pub curve_block: usize,
+    /// Trained with the guard: per pursuer, the training episode of the policy it
+    /// deployed (0: the guide).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub deployed_from: Option<Vec<usize>>,
+    /// The final greedy trajectory, when recorded (not in `summary.json`; in
+    /// `trajectories/<id>.csv` and in the run's result file).
+    #[serde(skip)]
+    pub trajectory: Option<Trajectory>,
+}
+
+/// What one run of the reproduction leaves in `runs/<id>.json`: its result and
+/// its trajectory.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunRecord {
+    /// The result (its `trajectory` left out).
+    pub result: RunResult,
+    /// The final greedy trajectory, when recorded.
+    pub trajectory: Option<Trajectory>,
+}
+
+/// Number of points kept of a training curve.
+const CURVE_POINTS: usize = 500;
+
+impl JobKey for ReproduceKey {
+    type Row = RunRecord;
+
+    fn run(job: &Job<Self>, progress: &(dyn Fn(u64) + Sync)) -> Result<RunRecord, Error> {
+        let output = job.spec.run(progress).map_err(|e| Error::Experiment {
+            id: job.key.to_string(),
+            source: Box::new(e.source),
+        })?;
+        let metrics = output.evaluations.first().ok_or(Error::MissingRun {
+            id: job.key.to_string(),
+            reason: "the plan has no evaluation after training",
+        })?;
+        let episodes = job.spec.plan.episodes();
+        let curve_block = (episodes / CURVE_POINTS).max(1);
+        // Case 3's turning runs keep no learning curve (no figure shows one).
+        let report = output
+            .report
+            .as_ref()
+            .filter(|_| !matches!(job.key, ReproduceKey::Case3Turn { .. }));
+        let (evaluations, curve) = match report {
+            Some(report) => (
+                report
+                    .evaluations
+                    .iter()
+                    .map(|e| EvaluationPoint {
+                        episode: e.episode,
+                        min_distance: e.metrics.pursuers.iter().map(|p| p.min_distance).collect(),
+                        min_distance_exact: e
+                            .metrics
+                            .pursuers
+                            .iter()
+                            .map(|p| p.min_distance_exact)
+                            .collect(),
+                    })
+                    .collect(),
+                report
+                    .curve
+                    .min_distance
+                    .iter()
+                    .map(|c| {
+                        c.chunks(curve_block)
+                            .map(|b| b.iter().sum::<f64>() / b.len() as f64)
+                            .collect()
+                    })
+                    .collect(),
+            ),
+            None => (
+                Vec::new(),
+                vec![Vec::new(); job.spec.scenario.pursuers.len()],
+            ),
+        };
+        Ok(RunRecord {
+            result: RunResult {
+                key: job.key,
+                case: job.key.case(),
+                method: job.spec.method,
+                config: job.key.config(),
+                reading: job.spec.scenario.delta_v.reading,
+                dv: job.spec.scenario.delta_v.fraction,
+                seed: job.spec.seed,
+                episodes,
+                pursuers: pursuer_results(metrics),
+                evaluations,
+                curve,
+                curve_block,
+                deployed_from: output.deployed_from,
+                trajectory: None,
+            },
+            trajectory: output.trajectory,
+        })
+    }
+
+    const SWEEP: &'static str = "reproduce";
+}
