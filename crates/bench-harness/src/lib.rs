@@ -56,7 +56,6 @@
 pub mod atomic;
 pub mod claims;
 mod common;
-pub mod duel_knowledge;
 mod error;
 pub mod jobs;
 pub mod reference;
@@ -77,3 +76,5 @@ pub use plot::{
 pub use reproduce::case3;
 /// The figure library (`skfacl-plot`), under its former path.
 pub use skfacl_plot as plot;
+/// The knowledge study of the two-sided game, under its former path.
+pub use two_sided::knowledge as duel_knowledge;

@@ -7,25 +7,28 @@
 //! `skfacl selfplay ...`, `skfacl evaluate ...`) with the same seeds, so each
 //! number here is also what that command prints. Seeds run in parallel and
 //! deterministically.
+//!
+//! The options, runs and results are here; `report` writes the figure and
+//! `duel_knowledge.md`.
 
+use super::duel::{experiment, knowledge_control, payoff, reached};
 use crate::Error;
-use crate::common::markdown::{fmt_count_range, fmt_range, table_head};
 use crate::common::output::{FigureDir, write_file};
-use crate::common::stats::mean_range;
-use crate::plot::{Figure, Panel, Series};
 use rayon::prelude::*;
+use report::{markdown, selfplay_figure};
 use serde::Serialize;
 use sk_facl::{
-    Agent, Entry, EvaderAgent, EvaderLearningConfig, FaclBase, FictitiousConfig, Guide,
-    LearningConfig, Method, Mixture, Mode, PairEvaluation, Team, TrainConfig, apollonius,
-    episode_seed, evaluate_pair, evaluate_teams, fictitious_selfplay, train_teams,
+    Entry, EvaderAgent, EvaderLearningConfig, FaclBase, FictitiousConfig, Guide, LearningConfig,
+    Method, Mixture, Mode, PairEvaluation, Team, TrainConfig, apollonius, episode_seed,
+    evaluate_pair, evaluate_teams, fictitious_selfplay, train_teams,
 };
 use skfacl_apollonius::ApolloniusEvasion;
-use skfacl_pursuit_game::{
-    BehaviourSpec, EpisodeMetrics, Observation, PursuitGame, Scenario, StartNoise,
-};
-use std::fmt::Write as _;
+use skfacl_pursuit_game::{BehaviourSpec, Observation, PursuitGame, Scenario, StartNoise};
 use std::path::PathBuf;
+
+mod report;
+#[cfg(test)]
+mod tests;
 
 /// Sizes of the study.
 #[derive(Debug, Clone, PartialEq)]
@@ -118,29 +121,10 @@ fn variant(k: usize, seed: u64) -> Result<EvaderAgent, sk_facl::Error> {
     Ok(config.build(method, guide, 1, seed)?.with_first_agent(2))
 }
 
-fn knowledge_control() -> Result<Agent, sk_facl::Error> {
-    LearningConfig::project_default().build(Method::KnowledgeControl, apollonius(), 2, 0)
-}
-
 fn guide_alone(guide: Guide) -> Result<EvaderAgent, sk_facl::Error> {
     Ok(EvaderLearningConfig::evader_default()
         .build(Method::KnowledgeControl, guide, 1, 0)?
         .with_first_agent(2))
-}
-
-fn experiment(id: &str, source: sk_facl::Error) -> Error {
-    Error::Experiment {
-        id: id.to_owned(),
-        source: Box::new(source),
-    }
-}
-
-fn payoff(m: &EpisodeMetrics) -> f64 {
-    m.evader.and_then(|e| e.payoff).unwrap_or(f64::NAN)
-}
-
-fn reached(m: &EpisodeMetrics) -> bool {
-    m.evader.is_some_and(|e| e.reached_goal())
 }
 
 /// A guide flown alone against knowledge control.
@@ -447,203 +431,4 @@ pub fn knowledge(
     files.push("duel_knowledge.md".into());
     files.push("duel_knowledge.json".into());
     Ok(files)
-}
-
-/// Payoff and exploitability per round: the mean over seeds with the seeds' range.
-fn selfplay_figure(s: &Knowledge) -> Figure {
-    let rounds = s.results.first().map_or(0, |r| r.rounds.len());
-    let series = |label: &str, get: fn(&RoundRow) -> f64, color: usize| {
-        let (points, ranges): (Vec<_>, Vec<_>) = (0..rounds)
-            .map(|k| {
-                let values: Vec<f64> = s
-                    .results
-                    .iter()
-                    .filter_map(|r| r.rounds.get(k).map(get))
-                    .collect();
-                let (mean, (lo, hi)) = mean_range(&values);
-                ((k as f64, mean), (k as f64, lo, hi))
-            })
-            .unzip();
-        Series::line(label, points, color).with_ranges(ranges)
-    };
-    let mut payoff = Panel::new(
-        "(a) payoff of the pair",
-        "round",
-        "payoff (held-out starts)",
-    );
-    payoff.series.push(series("payoff", |r| r.payoff, 0));
-    payoff
-        .series
-        .push(series("best-response evader", |r| r.best_evader, 1));
-    payoff.series.push(series(
-        "against best-response pursuers",
-        |r| r.best_pursuers,
-        2,
-    ));
-    let mut nash = Panel::new("(b) exploitability", "round", "NashConv");
-    nash.series.push(series("NashConv", |r| r.nash_conv, 3));
-    Figure::new(
-        format!(
-            "Fictitious self-play in the duel ({} seeds, mean and range)",
-            s.seeds
-        ),
-        vec![payoff, nash],
-        2,
-        (560, 420),
-    )
-}
-
-fn markdown(s: &Knowledge) -> String {
-    let mut md = String::new();
-    let _ = writeln!(
-        md,
-        "# Knowledge for both sides of the duel\n\nWritten by `skfacl two-sided --knowledge`. \
-         {} seeds; payoffs of greedy episodes. Held-out: {} starts (positions +-{}, headings \
-         +-{} rad, reset seeds from episode_seed({HELD_OUT_SEED}, j)).\n",
-        s.seeds, s.starts, NOISE.position, NOISE.heading
-    );
-    let _ = writeln!(
-        md,
-        "## The evader's guides alone against knowledge control\n\n| guide | payoff | × \
-         goal-seeking | held-out payoff | held-out goal reached |\n|---|---:|---:|---:|---:|"
-    );
-    for g in &s.guides {
-        let _ = writeln!(
-            md,
-            "| {} | {:.1} | {:.2} | {:.1} | {:.0} % |",
-            g.name,
-            g.payoff,
-            g.payoff / s.goal_seeking,
-            g.held_out.payoff,
-            100.0 * g.held_out.reached_goal
-        );
-    }
-    let _ = writeln!(
-        md,
-        "\n## Evaders trained {} episodes against knowledge control\n\nFirst pass: the first \
-         evaluation (every {} episodes) with a payoff of at least {:.1} (5 × goal-seeking).\n\n\
-         | evader | payoff | goal reached | first pass | best | held-out payoff |\n\
-         |---|---:|---:|---:|---:|---:|",
-        s.evader_episodes, s.eval_every, s.target
-    );
-    for (k, name) in VARIANTS.iter().enumerate() {
-        let runs: Vec<&EvaderRun> = s.results.iter().filter_map(|r| r.evaders.get(k)).collect();
-        let passes: Vec<f64> = runs
-            .iter()
-            .filter_map(|r| r.first_pass.map(|e| e as f64))
-            .collect();
-        let _ = writeln!(
-            md,
-            "| {name} | {} | {}/{} | {} | {} | {} |",
-            fmt_range(&runs.iter().map(|r| r.payoff).collect::<Vec<_>>()),
-            runs.iter().filter(|r| r.reached_goal).count(),
-            runs.len(),
-            if passes.is_empty() {
-                "never".to_owned()
-            } else {
-                fmt_count_range(&passes, runs.len())
-            },
-            fmt_range(&runs.iter().map(|r| r.best).collect::<Vec<_>>()),
-            fmt_range(&runs.iter().map(|r| r.held_out.payoff).collect::<Vec<_>>()),
-        );
-    }
-    let _ = writeln!(md, "\nPer seed (payoff after training):\n");
-    let seeds: Vec<String> = s
-        .results
-        .iter()
-        .map(|r| format!("seed {}", r.seed))
-        .collect();
-    table_head(&mut md, "evader", &seeds);
-    for (k, name) in VARIANTS.iter().enumerate() {
-        let _ = write!(md, "| {name} |");
-        for r in &s.results {
-            if let Some(run) = r.evaders.get(k) {
-                let _ = write!(md, " {:.1} |", run.payoff);
-            }
-        }
-        md.push('\n');
-    }
-    let (rounds, episodes, best) = s.fictitious;
-    let _ = writeln!(
-        md,
-        "\n## Fictitious self-play\n\n{rounds} rounds; each round both sides add a fresh SK-FACL \
-         member trained {episodes} episodes against the other side's uniform mixture. \
-         Exploitability (NashConv) of the pair after each round: a best-response evader's \
-         payoff against the pursuers minus the evader's payoff against best-response pursuers; \
-         a best response is the better of a fresh SK-FACL learner trained {best} episodes and \
-         every member of its side. On the held-out starts.\n\n\
-         | seed | round | payoff | best-response evader | against best-response pursuers | \
-         NashConv |\n|---|---:|---:|---:|---:|---:|"
-    );
-    for r in &s.results {
-        for g in &r.rounds {
-            let _ = writeln!(
-                md,
-                "| {} | {} | {:.1} | {:.1} | {:.1} | {:.1} |",
-                r.seed, g.round, g.payoff, g.best_evader, g.best_pursuers, g.nash_conv
-            );
-        }
-    }
-    let last: Vec<f64> = s
-        .results
-        .iter()
-        .filter_map(|r| r.rounds.last().map(|g| g.nash_conv))
-        .collect();
-    let _ = writeln!(
-        md,
-        "\nNashConv of the final pair: {} over the seeds.\n",
-        fmt_range(&last)
-    );
-    let _ = writeln!(
-        md,
-        "## Cross table (held-out starts)\n\nMean payoff over the seeds and the share of games \
-         in which the evader reached its goal uncaptured.\n"
-    );
-    table_head(&mut md, "pursuers \\ evader", &EVADER_COLUMNS);
-    for (i, p) in PURSUER_ROWS.iter().enumerate() {
-        let _ = write!(md, "| {p} |");
-        for j in 0..EVADER_COLUMNS.len() {
-            let cells: Vec<(f64, f64)> = s
-                .results
-                .iter()
-                .filter_map(|r| r.cross.get(i).and_then(|row| row.get(j)).copied())
-                .collect();
-            let n = cells.len().max(1) as f64;
-            let mean = cells.iter().map(|c| c.0).sum::<f64>() / n;
-            let goal = cells.iter().map(|c| c.1).sum::<f64>() / n;
-            let _ = write!(md, " {mean:.1} ({:.0} %) |", 100.0 * goal);
-        }
-        md.push('\n');
-    }
-    md
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn the_quick_study_writes_its_files_and_is_deterministic() {
-        let dir = tempfile::tempdir().expect("temp dir");
-        let options = KnowledgeOptions::quick(dir.path().join("a"));
-        let files = knowledge(&options, &|_| {}).expect("study");
-        assert!(files.iter().any(|f| f == "duel_knowledge.md"));
-        let a = std::fs::read(dir.path().join("a/duel_knowledge.json")).expect("json");
-        let options = KnowledgeOptions::quick(dir.path().join("b"));
-        knowledge(&options, &|_| {}).expect("study");
-        let b = std::fs::read(dir.path().join("b/duel_knowledge.json")).expect("json");
-        assert_eq!(a, b);
-        let study: serde_json::Value = serde_json::from_slice(&a).expect("json");
-        // The target is five times the goal-seeking evader's payoff.
-        let goal = study["goal_seeking"].as_f64().expect("goal");
-        assert!((study["target"].as_f64().expect("target") - 5.0 * goal).abs() < 1e-9);
-        let rounds = study["results"][0]["rounds"].as_array().expect("rounds");
-        assert_eq!(rounds.len(), options.fictitious.0 + 1);
-        for r in rounds {
-            let x = r["nash_conv"].as_f64().expect("nash_conv");
-            let e = r["best_evader"].as_f64().expect("best evader");
-            let p = r["best_pursuers"].as_f64().expect("best pursuers");
-            assert!((x - (e - p)).abs() < 1e-9);
-        }
-    }
 }
