@@ -26,3 +26,22 @@ pub(crate) fn tracks(t: &Trajectory, evader_events: &[(usize, String)]) -> Vec<A
     }
     out
 }
+
+/// The evader's turns as events of its track: `(step, "turn k")`.
+pub(crate) fn turn_events(t: &Trajectory) -> Vec<(usize, String)> {
+    t.evader_turn_times()
+        .iter()
+        .filter(|&&time| time > 0.0)
+        .enumerate()
+        .filter_map(|(k, &time)| {
+            t.times
+                .iter()
+                .position(|&s| s >= time)
+                .map(|step| (step, format!("turn {}", k + 1)))
+        })
+        .collect()
+}
+
+/// The length unit of positions and distances on the figures' axes: the paper
+/// gives none (speeds of "45/s"), so the axes say so.
+pub(crate) const LENGTH_UNIT: &str = "length units";

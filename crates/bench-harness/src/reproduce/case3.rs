@@ -9,126 +9,20 @@
 //! `case3.json` and one figure per reading (their trajectories are written with
 //! the others, `trajectories/case3-*.csv`).
 
-use super::figures::{LENGTH_UNIT, turn_events};
-use super::{ConfigName, ReproduceKey, RunResult};
+use super::key::{ConfigName, ReproduceKey};
+pub use super::key::{TurnPolicy, TurnReading};
+use super::result::RunResult;
 use crate::Error;
-use crate::common::figures::tracks;
+use crate::common::figures::{LENGTH_UNIT, tracks, turn_events};
 use crate::common::output::{FigureDir, write_file};
-use crate::common::scenarios::two_turns;
 use crate::common::stats::mean_range;
 use crate::plot::{Figure, StageOptions, trajectory_stages_with};
 use crate::run::RunSpec;
 use crate::sweep::Job;
-use serde::{Deserialize, Serialize};
-use sk_facl::{FaclBase, GuardParams, LearningConfig, Method};
-use skfacl_pursuit_game::Scenario;
+use serde::Serialize;
+use sk_facl::{GuardParams, LearningConfig};
 use std::fmt::Write as _;
 use std::path::Path;
-
-/// A reading of Case 3's turning evader.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum TurnReading {
-    /// The reactive evader of [`Scenario::case3`]: it swerves when a pursuer comes
-    /// close.
-    Smart,
-    /// [`two_turns`]: turns at 35 s and 60 s whatever the pursuers do.
-    Scripted,
-}
-
-impl TurnReading {
-    /// Both readings, in the order of the summaries.
-    pub const ALL: [TurnReading; 2] = [TurnReading::Smart, TurnReading::Scripted];
-
-    /// `smart` or `scripted` (in run ids).
-    pub fn name(self) -> &'static str {
-        match self {
-            TurnReading::Smart => "smart",
-            TurnReading::Scripted => "scripted",
-        }
-    }
-
-    /// What the reading is, for people.
-    pub fn label(self) -> &'static str {
-        match self {
-            TurnReading::Smart => "smart evader",
-            TurnReading::Scripted => "two scripted turns",
-        }
-    }
-
-    /// The scenario.
-    pub fn scenario(self) -> Scenario {
-        match self {
-            TurnReading::Smart => Scenario::case3(),
-            TurnReading::Scripted => two_turns(),
-        }
-    }
-}
-
-/// A policy of Case 3's turning readings.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum TurnPolicy {
-    /// Knowledge control.
-    Kc,
-    /// SK-FACL trained with the default guard ([`GuardParams::default`]).
-    SkFaclGuarded,
-    /// SK-FACL as trained.
-    SkFacl,
-    /// Pure FACL, line-of-sight base.
-    FaclLos,
-    /// Pure FACL, absolute base.
-    FaclAbs,
-}
-
-impl TurnPolicy {
-    /// Every policy, in the order of the summaries (a name that another starts
-    /// with comes after it, so ids read back).
-    pub const ALL: [TurnPolicy; 5] = [
-        TurnPolicy::Kc,
-        TurnPolicy::SkFaclGuarded,
-        TurnPolicy::SkFacl,
-        TurnPolicy::FaclLos,
-        TurnPolicy::FaclAbs,
-    ];
-
-    /// In run ids: `kc`, `sk-facl-guarded`, `sk-facl`, `facl-los`, `facl-abs`.
-    pub fn name(self) -> &'static str {
-        match self {
-            TurnPolicy::Kc => "kc",
-            TurnPolicy::SkFaclGuarded => "sk-facl-guarded",
-            TurnPolicy::SkFacl => "sk-facl",
-            TurnPolicy::FaclLos => "facl-los",
-            TurnPolicy::FaclAbs => "facl-abs",
-        }
-    }
-
-    /// What the policy is, for people.
-    pub fn label(self) -> &'static str {
-        match self {
-            TurnPolicy::Kc => "knowledge control",
-            TurnPolicy::SkFaclGuarded => "SK-FACL, guarded",
-            TurnPolicy::SkFacl => "SK-FACL, unguarded",
-            TurnPolicy::FaclLos => "FACL, line-of-sight base",
-            TurnPolicy::FaclAbs => "FACL, absolute base",
-        }
-    }
-
-    /// The method.
-    pub fn method(self) -> Method {
-        match self {
-            TurnPolicy::Kc => Method::KnowledgeControl,
-            TurnPolicy::SkFaclGuarded | TurnPolicy::SkFacl => Method::SkFacl,
-            TurnPolicy::FaclLos => Method::Facl(FaclBase::LineOfSight),
-            TurnPolicy::FaclAbs => Method::Facl(FaclBase::Absolute),
-        }
-    }
-
-    /// The learning configuration: the project default, for a learning policy.
-    pub fn config(self) -> Option<ConfigName> {
-        self.method().learns().then_some(ConfigName::Default)
-    }
-}
 
 /// Case 3's turning runs: per reading, knowledge control once and every learning
 /// policy for `seeds` seeds of `episodes` episodes; seed 0 records its

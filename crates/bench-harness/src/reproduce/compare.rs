@@ -1,59 +1,12 @@
 //! The numbers the paper reports beside ours.
 
-use super::ConfigName;
-use super::key::ReproduceKey;
-use super::result::RunResult;
-use super::summary::{need, select};
+use super::key::{ConfigName, ReproduceKey, seed_of};
+use super::result::{Comparison, RunResult, distance, need, select};
 use crate::Error;
 use crate::common::stats::mean_range;
 use crate::reference::{Measured, PAPER_VALUES, PaperValue};
-use serde::{Deserialize, Serialize};
 use sk_facl::{FaclBase, Method};
 use skfacl_pursuit_game::DvReading;
-
-/// One number the paper reports, and ours.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Comparison {
-    /// What is compared.
-    pub quantity: String,
-    /// Where the paper reports it.
-    pub source: String,
-    /// The paper's value.
-    pub paper: f64,
-    /// Ours, sampled at the step instants (mean over seeds where there are several).
-    pub ours: f64,
-    /// Ours, exact closest approach.
-    pub ours_exact: f64,
-    /// Range of ours over seeds, where there are several.
-    pub ours_range: Option<(f64, f64)>,
-    /// The readings behind ours.
-    pub reading: String,
-}
-
-/// The seed of a key (0 for the runs without one): with it, "every seed of this
-/// run" is an equality of keys.
-pub(super) fn seed_of(key: ReproduceKey) -> u64 {
-    match key {
-        ReproduceKey::Case2 { seed, .. }
-        | ReproduceKey::Case3 { seed, .. }
-        | ReproduceKey::Case3Turn { seed, .. }
-        | ReproduceKey::Fig17Kc { seed, .. }
-        | ReproduceKey::Fig17SkFacl { seed, .. } => seed,
-        ReproduceKey::Case1Kc { .. } | ReproduceKey::Case2Kc { .. } | ReproduceKey::Case3Kc => 0,
-    }
-}
-
-/// Minimum distance of `pursuer` in `run`, sampled and exact; a run with fewer
-/// pursuers than the paper's quantity has is an error.
-pub(super) fn distance(run: &RunResult, pursuer: usize) -> Result<(f64, f64), Error> {
-    run.pursuers
-        .get(pursuer)
-        .map(|p| (p.min_distance, p.min_distance_exact))
-        .ok_or_else(|| Error::MissingRun {
-            id: run.key.to_string(),
-            reason: "it has fewer pursuers than the paper's quantity",
-        })
-}
 
 /// The label of a method in the comparison's quantities.
 fn method_label(method: Method) -> &'static str {

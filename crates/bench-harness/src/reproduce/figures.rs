@@ -1,14 +1,11 @@
 //! The reproduction's figures: trajectories in stages (Figs. 9-14, 16), learning
 //! curves (Fig. 15) and the speed-error sweep (Fig. 17).
 
-use super::ConfigName;
-use super::compare::{distance, seed_of};
 use super::job_list::{SWEEP_DV, percent};
-use super::key::{LEARNING_METHODS, ReproduceKey};
-use super::result::RunResult;
-use super::summary::{Reproduction, need, select};
+use super::key::{ConfigName, LEARNING_METHODS, ReproduceKey, seed_of};
+use super::result::{Reproduction, RunResult, distance, need, select};
 use crate::Error;
-use crate::common::figures::tracks;
+use crate::common::figures::{LENGTH_UNIT, tracks, turn_events};
 use crate::common::output::FigureDir;
 use crate::common::stats::mean_range;
 use crate::plot::{Figure, LineStyle, Marker, Panel, Series, learning_curves, trajectory_stages};
@@ -16,29 +13,10 @@ use sk_facl::{FaclBase, Method};
 use skfacl_pursuit_game::{DvReading, Trajectory};
 use std::path::Path;
 
-/// The evader's turns as events of its track: `(step, "turn k")`.
-pub(crate) fn turn_events(t: &Trajectory) -> Vec<(usize, String)> {
-    t.evader_turn_times()
-        .iter()
-        .filter(|&&time| time > 0.0)
-        .enumerate()
-        .filter_map(|(k, &time)| {
-            t.times
-                .iter()
-                .position(|&s| s >= time)
-                .map(|step| (step, format!("turn {}", k + 1)))
-        })
-        .collect()
-}
-
 fn stage_ends(t: &Trajectory) -> Vec<usize> {
     let last = t.len().saturating_sub(1);
     (1..=4).map(|k| last * k / 4).collect()
 }
-
-/// The length unit of positions and distances on the figures' axes: the paper
-/// gives none (speeds of "45/s"), so the axes say so.
-pub(crate) const LENGTH_UNIT: &str = "length units";
 
 /// The colour of a method in every figure.
 pub(super) fn method_colour(method: Method) -> usize {

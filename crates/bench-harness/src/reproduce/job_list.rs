@@ -1,8 +1,8 @@
 //! The list of the reproduction's runs, in the order their results are
 //! assembled, and the perturbed starts of the Fig. 17 sweep.
 
-use super::key::{LEARNING_METHODS, READINGS, ReproduceKey};
-use super::{ConfigName, ReproduceOptions};
+use super::ReproduceOptions;
+use super::key::{ConfigName, LEARNING_METHODS, READINGS, ReproduceKey};
 use crate::Error;
 use crate::run::RunSpec;
 use crate::sweep::Job;
@@ -159,12 +159,4 @@ pub fn jobs(options: &ReproduceOptions) -> Result<Vec<Job<ReproduceKey>>, Error>
         }
     }
     Ok(jobs)
-}
-
-pub(super) fn reading_tag(reading: DvReading) -> &'static str {
-    match reading {
-        DvReading::Actuation => "actuation",
-        DvReading::EstimateOwn => "estimate-own",
-        DvReading::EstimateEvader => "estimate-evader",
-    }
 }

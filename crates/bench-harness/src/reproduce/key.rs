@@ -1,13 +1,11 @@
 //! The case a run of the reproduction belongs to, and the key of every run (its
 //! id, as `runs/<id>.json` names it).
 
-use super::ConfigName;
-use super::case3::{TurnPolicy, TurnReading};
-use super::job_list::reading_tag;
+use crate::common::scenarios::two_turns;
 use crate::sweep::{UnknownKey, canonical, key_as_id, strip_one};
 use serde::{Deserialize, Serialize};
-use sk_facl::{FaclBase, Method};
-use skfacl_pursuit_game::DvReading;
+use sk_facl::{FaclBase, LearningConfig, Method};
+use skfacl_pursuit_game::{DvReading, Scenario};
 
 /// The case a run belongs to.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -240,3 +238,160 @@ impl std::str::FromStr for ReproduceKey {
 }
 
 key_as_id!(ReproduceKey);
+
+/// Which learning configuration a run uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ConfigName {
+    /// The paper's hyperparameters and eq. (25) ([`LearningConfig::paper`]).
+    Paper,
+    /// The project's default ([`LearningConfig::project_default`]).
+    Default,
+}
+
+impl ConfigName {
+    /// Both, in the summaries' order.
+    pub const ALL: [ConfigName; 2] = [ConfigName::Paper, ConfigName::Default];
+
+    /// The configuration.
+    pub fn config(self) -> LearningConfig {
+        match self {
+            ConfigName::Paper => LearningConfig::paper(),
+            ConfigName::Default => LearningConfig::project_default(),
+        }
+    }
+
+    /// `paper` or `default`.
+    pub fn name(self) -> &'static str {
+        match self {
+            ConfigName::Paper => "paper",
+            ConfigName::Default => "default",
+        }
+    }
+}
+
+/// A reading of Case 3's turning evader.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum TurnReading {
+    /// The reactive evader of [`Scenario::case3`]: it swerves when a pursuer comes
+    /// close.
+    Smart,
+    /// [`two_turns`]: turns at 35 s and 60 s whatever the pursuers do.
+    Scripted,
+}
+
+impl TurnReading {
+    /// Both readings, in the order of the summaries.
+    pub const ALL: [TurnReading; 2] = [TurnReading::Smart, TurnReading::Scripted];
+
+    /// `smart` or `scripted` (in run ids).
+    pub fn name(self) -> &'static str {
+        match self {
+            TurnReading::Smart => "smart",
+            TurnReading::Scripted => "scripted",
+        }
+    }
+
+    /// What the reading is, for people.
+    pub fn label(self) -> &'static str {
+        match self {
+            TurnReading::Smart => "smart evader",
+            TurnReading::Scripted => "two scripted turns",
+        }
+    }
+
+    /// The scenario.
+    pub fn scenario(self) -> Scenario {
+        match self {
+            TurnReading::Smart => Scenario::case3(),
+            TurnReading::Scripted => two_turns(),
+        }
+    }
+}
+
+/// A policy of Case 3's turning readings.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum TurnPolicy {
+    /// Knowledge control.
+    Kc,
+    /// SK-FACL trained with the default guard ([`GuardParams::default`]).
+    SkFaclGuarded,
+    /// SK-FACL as trained.
+    SkFacl,
+    /// Pure FACL, line-of-sight base.
+    FaclLos,
+    /// Pure FACL, absolute base.
+    FaclAbs,
+}
+
+impl TurnPolicy {
+    /// Every policy, in the order of the summaries (a name that another starts
+    /// with comes after it, so ids read back).
+    pub const ALL: [TurnPolicy; 5] = [
+        TurnPolicy::Kc,
+        TurnPolicy::SkFaclGuarded,
+        TurnPolicy::SkFacl,
+        TurnPolicy::FaclLos,
+        TurnPolicy::FaclAbs,
+    ];
+
+    /// In run ids: `kc`, `sk-facl-guarded`, `sk-facl`, `facl-los`, `facl-abs`.
+    pub fn name(self) -> &'static str {
+        match self {
+            TurnPolicy::Kc => "kc",
+            TurnPolicy::SkFaclGuarded => "sk-facl-guarded",
+            TurnPolicy::SkFacl => "sk-facl",
+            TurnPolicy::FaclLos => "facl-los",
+            TurnPolicy::FaclAbs => "facl-abs",
+        }
+    }
+
+    /// What the policy is, for people.
+    pub fn label(self) -> &'static str {
+        match self {
+            TurnPolicy::Kc => "knowledge control",
+            TurnPolicy::SkFaclGuarded => "SK-FACL, guarded",
+            TurnPolicy::SkFacl => "SK-FACL, unguarded",
+            TurnPolicy::FaclLos => "FACL, line-of-sight base",
+            TurnPolicy::FaclAbs => "FACL, absolute base",
+        }
+    }
+
+    /// The method.
+    pub fn method(self) -> Method {
+        match self {
+            TurnPolicy::Kc => Method::KnowledgeControl,
+            TurnPolicy::SkFaclGuarded | TurnPolicy::SkFacl => Method::SkFacl,
+            TurnPolicy::FaclLos => Method::Facl(FaclBase::LineOfSight),
+            TurnPolicy::FaclAbs => Method::Facl(FaclBase::Absolute),
+        }
+    }
+
+    /// The learning configuration: the project default, for a learning policy.
+    pub fn config(self) -> Option<ConfigName> {
+        self.method().learns().then_some(ConfigName::Default)
+    }
+}
+
+pub(super) fn reading_tag(reading: DvReading) -> &'static str {
+    match reading {
+        DvReading::Actuation => "actuation",
+        DvReading::EstimateOwn => "estimate-own",
+        DvReading::EstimateEvader => "estimate-evader",
+    }
+}
+
+/// The seed of a key (0 for the runs without one): with it, "every seed of this
+/// run" is an equality of keys.
+pub(super) fn seed_of(key: ReproduceKey) -> u64 {
+    match key {
+        ReproduceKey::Case2 { seed, .. }
+        | ReproduceKey::Case3 { seed, .. }
+        | ReproduceKey::Case3Turn { seed, .. }
+        | ReproduceKey::Fig17Kc { seed, .. }
+        | ReproduceKey::Fig17SkFacl { seed, .. } => seed,
+        ReproduceKey::Case1Kc { .. } | ReproduceKey::Case2Kc { .. } | ReproduceKey::Case3Kc => 0,
+    }
+}

@@ -17,12 +17,8 @@
 
 use crate::Error;
 use crate::sweep::at_least_one;
-use serde::{Deserialize, Serialize};
-use sk_facl::LearningConfig;
 
 pub mod case3;
-
-pub use case3::{TurnPolicy, TurnReading};
 
 mod compare;
 mod figures;
@@ -33,42 +29,11 @@ mod summary;
 #[cfg(test)]
 mod tests;
 
-pub use compare::{Comparison, compare};
+pub use compare::compare;
 pub use job_list::{SWEEP_DV, SWEEP_HEADING_NOISE, SWEEP_POSITION_NOISE, jobs, perturbed};
-pub use key::{Case, ReproduceKey};
-pub use result::{EvaluationPoint, PursuerResult, RunRecord, RunResult};
-pub use summary::{Reproduction, trajectory_csv};
-
-/// Which learning configuration a run uses.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum ConfigName {
-    /// The paper's hyperparameters and eq. (25) ([`LearningConfig::paper`]).
-    Paper,
-    /// The project's default ([`LearningConfig::project_default`]).
-    Default,
-}
-
-impl ConfigName {
-    /// Both, in the summaries' order.
-    pub const ALL: [ConfigName; 2] = [ConfigName::Paper, ConfigName::Default];
-
-    /// The configuration.
-    pub fn config(self) -> LearningConfig {
-        match self {
-            ConfigName::Paper => LearningConfig::paper(),
-            ConfigName::Default => LearningConfig::project_default(),
-        }
-    }
-
-    /// `paper` or `default`.
-    pub fn name(self) -> &'static str {
-        match self {
-            ConfigName::Paper => "paper",
-            ConfigName::Default => "default",
-        }
-    }
-}
+pub use key::{Case, ConfigName, ReproduceKey, TurnPolicy, TurnReading};
+pub use result::{Comparison, EvaluationPoint, PursuerResult, Reproduction, RunRecord, RunResult};
+pub use summary::trajectory_csv;
 
 /// Sizes of a reproduction.
 #[derive(Debug, Clone, PartialEq, Eq)]

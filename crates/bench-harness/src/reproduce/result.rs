@@ -1,7 +1,6 @@
 //! What one run of the reproduction leaves behind, and how a job runs into it.
 
-use super::ConfigName;
-use super::key::{Case, ReproduceKey};
+use super::key::{Case, ConfigName, ReproduceKey};
 use crate::Error;
 use crate::sweep::{Job, JobKey, method_name};
 use serde::{Deserialize, Serialize};
@@ -170,4 +169,78 @@ impl JobKey for ReproduceKey {
     }
 
     const SWEEP: &'static str = "reproduce";
+}
+
+/// One number the paper reports, and ours.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Comparison {
+    /// What is compared.
+    pub quantity: String,
+    /// Where the paper reports it.
+    pub source: String,
+    /// The paper's value.
+    pub paper: f64,
+    /// Ours, sampled at the step instants (mean over seeds where there are several).
+    pub ours: f64,
+    /// Ours, exact closest approach.
+    pub ours_exact: f64,
+    /// Range of ours over seeds, where there are several.
+    pub ours_range: Option<(f64, f64)>,
+    /// The readings behind ours.
+    pub reading: String,
+}
+
+/// Minimum distance of `pursuer` in `run`, sampled and exact; a run with fewer
+/// pursuers than the paper's quantity has is an error.
+pub(super) fn distance(run: &RunResult, pursuer: usize) -> Result<(f64, f64), Error> {
+    run.pursuers
+        .get(pursuer)
+        .map(|p| (p.min_distance, p.min_distance_exact))
+        .ok_or_else(|| Error::MissingRun {
+            id: run.key.to_string(),
+            reason: "it has fewer pursuers than the paper's quantity",
+        })
+}
+
+/// Everything a reproduction wrote.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Reproduction {
+    /// Episodes per learning run.
+    pub episodes: usize,
+    /// Learning seeds in Case 2.
+    pub seeds: usize,
+    /// Seeds per Fig. 17 point.
+    pub sweep_seeds: usize,
+    /// Every run, in job order.
+    pub runs: Vec<RunResult>,
+    /// The paper's numbers next to ours.
+    pub comparison: Vec<Comparison>,
+    /// Files written (relative to the output directory).
+    pub files: Vec<String>,
+}
+
+/// The run `key`, which the summary needs.
+pub(super) fn need(runs: &[RunResult], key: ReproduceKey) -> Result<&RunResult, Error> {
+    runs.iter()
+        .find(|r| r.key == key)
+        .ok_or_else(|| Error::MissingRun {
+            id: key.to_string(),
+            reason: "the summary needs it, but the sweep has no such run",
+        })
+}
+
+/// The runs that `select` picks (at least one), `what` naming them for the error.
+pub(super) fn select<'a>(
+    runs: &'a [RunResult],
+    what: &str,
+    select: impl Fn(ReproduceKey) -> bool,
+) -> Result<Vec<&'a RunResult>, Error> {
+    let chosen: Vec<&RunResult> = runs.iter().filter(|r| select(r.key)).collect();
+    if chosen.is_empty() {
+        return Err(Error::MissingRun {
+            id: what.to_owned(),
+            reason: "the summary needs these runs, but the sweep has none",
+        });
+    }
+    Ok(chosen)
 }

@@ -2,35 +2,17 @@
 //! `summary.md`, the CSV tables and the figures.
 
 use super::ReproduceOptions;
-use super::compare::{Comparison, compare};
+use super::compare::compare;
 use super::figures::write_figures;
-use super::job_list::{jobs, reading_tag};
-use super::key::ReproduceKey;
-use super::result::{RunRecord, RunResult};
+use super::job_list::jobs;
+use super::key::{ReproduceKey, reading_tag};
+use super::result::{Reproduction, RunRecord, RunResult};
 use crate::Error;
 use crate::common::output::write_file;
 use crate::sweep::{Job, Sweep};
-use serde::{Deserialize, Serialize};
 use skfacl_pursuit_game::Trajectory;
 use std::fmt::Write as _;
 use std::path::Path;
-
-/// Everything a reproduction wrote.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Reproduction {
-    /// Episodes per learning run.
-    pub episodes: usize,
-    /// Learning seeds in Case 2.
-    pub seeds: usize,
-    /// Seeds per Fig. 17 point.
-    pub sweep_seeds: usize,
-    /// Every run, in job order.
-    pub runs: Vec<RunResult>,
-    /// The paper's numbers next to ours.
-    pub comparison: Vec<Comparison>,
-    /// Files written (relative to the output directory).
-    pub files: Vec<String>,
-}
 
 impl Sweep for ReproduceOptions {
     type Key = ReproduceKey;
@@ -88,32 +70,6 @@ impl Sweep for ReproduceOptions {
         write_file(&out.join("summary.md"), summary_markdown(&repro).as_bytes())?;
         Ok(repro)
     }
-}
-
-/// The run `key`, which the summary needs.
-pub(super) fn need(runs: &[RunResult], key: ReproduceKey) -> Result<&RunResult, Error> {
-    runs.iter()
-        .find(|r| r.key == key)
-        .ok_or_else(|| Error::MissingRun {
-            id: key.to_string(),
-            reason: "the summary needs it, but the sweep has no such run",
-        })
-}
-
-/// The runs that `select` picks (at least one), `what` naming them for the error.
-pub(super) fn select<'a>(
-    runs: &'a [RunResult],
-    what: &str,
-    select: impl Fn(ReproduceKey) -> bool,
-) -> Result<Vec<&'a RunResult>, Error> {
-    let chosen: Vec<&RunResult> = runs.iter().filter(|r| select(r.key)).collect();
-    if chosen.is_empty() {
-        return Err(Error::MissingRun {
-            id: what.to_owned(),
-            reason: "the summary needs these runs, but the sweep has none",
-        });
-    }
-    Ok(chosen)
 }
 
 fn write_tables(repro: &Reproduction, out: &Path) -> Result<Vec<String>, Error> {

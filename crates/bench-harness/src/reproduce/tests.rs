@@ -1,10 +1,9 @@
-use super::compare::{compare, seed_of};
+use super::ReproduceOptions;
+use super::compare::compare;
 use super::figures::{learning_curve_figure, method_colour, sweep_figure};
 use super::job_list::{SWEEP_DV, jobs};
-use super::key::ReproduceKey;
-use super::result::{EvaluationPoint, PursuerResult, RunResult};
-use super::summary::Reproduction;
-use super::{ConfigName, ReproduceOptions};
+use super::key::{ConfigName, ReproduceKey, seed_of};
+use super::result::{EvaluationPoint, PursuerResult, Reproduction, RunResult};
 use crate::Error;
 use crate::plot::{Figure, Series};
 use crate::reference::{Measured, PAPER_VALUES};

@@ -1,7 +1,6 @@
 //! The duel both two-sided studies play: its game, its agents, and one training
 //! run or greedy episode of a pair of teams.
 
-use super::result::Curve;
 use crate::Error;
 use sk_facl::{
     Agent, Entry, EvaderAgent, EvaderLearningConfig, Guide, LearningConfig, Method, Mode, Side,
@@ -138,3 +137,6 @@ pub(super) fn late_mean(values: &[f64]) -> f64 {
     let tail = &values[values.len() - values.len().div_ceil(10).min(values.len())..];
     tail.iter().sum::<f64>() / tail.len().max(1) as f64
 }
+
+/// A greedy evaluation curve: `(episodes trained, payoff)`.
+pub(super) type Curve = Vec<(usize, f64)>;

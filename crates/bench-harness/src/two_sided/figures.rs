@@ -1,7 +1,8 @@
 //! The two-sided study's figures and its CSV of learning curves.
 
 use super::TARGET_FRACTION;
-use super::result::{Curve, MATCHUPS, TwoSided};
+use super::duel::Curve;
+use super::result::{MATCHUPS, TwoSided};
 use crate::Error;
 use crate::common::figures::tracks;
 use crate::common::output::FigureDir;

@@ -1,11 +1,8 @@
 //! The results of the two-sided study, as `two_sided.json` holds them.
 
-use super::duel::payoff;
+use super::duel::{Curve, payoff};
 use serde::Serialize;
 use skfacl_pursuit_game::{EpisodeMetrics, Trajectory};
-
-/// A greedy evaluation curve: `(episodes trained, payoff)`.
-pub(super) type Curve = Vec<(usize, f64)>;
 
 /// An evader's learning run against knowledge-control pursuers.
 #[derive(Debug, Clone, PartialEq, Serialize)]
