@@ -4,10 +4,11 @@
 
 use crate::Error;
 use crate::claims::ClaimsKey;
+use crate::common::output::create_dir;
 use crate::reproduce::ReproduceKey;
 use crate::run::RunSpec;
 use crate::study::StudyKey;
-use crate::sweep::{Job, JobKey, RUNS_DIR, create_dir, load, result_path, store};
+use crate::sweep::{Job, JobKey, RUNS_DIR, load, result_path, store};
 use crate::tune::{AblationKey, TuneKey};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};

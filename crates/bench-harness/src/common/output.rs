@@ -6,6 +6,14 @@ use crate::atomic::write_atomic;
 use crate::plot::{Figure, render};
 use std::path::{Path, PathBuf};
 
+/// Creates the folder `dir` and its parents, if they do not exist.
+pub(crate) fn create_dir(dir: &Path) -> Result<(), Error> {
+    std::fs::create_dir_all(dir).map_err(|source| Error::Io {
+        path: dir.to_owned(),
+        source,
+    })
+}
+
 /// Writes `bytes` to `path` atomically.
 pub(crate) fn write_file(path: &Path, bytes: &[u8]) -> Result<(), Error> {
     write_atomic(path, bytes).map_err(|source| Error::Io {
@@ -25,10 +33,7 @@ impl FigureDir {
     /// Creates `out/figures` if it does not exist.
     pub(crate) fn create(out: &Path) -> Result<Self, Error> {
         let dir = out.join("figures");
-        std::fs::create_dir_all(&dir).map_err(|source| Error::Io {
-            path: dir.clone(),
-            source,
-        })?;
+        create_dir(&dir)?;
         Ok(Self {
             dir,
             files: Vec::new(),

@@ -83,6 +83,30 @@ pub struct RunResult {
     pub trajectory: Option<Trajectory>,
 }
 
+impl RunResult {
+    /// What `job` says of its result before it runs (its key, case, method,
+    /// configuration, reading, speed error and seed), with nothing measured: no
+    /// episodes, pursuers, evaluations, curve or trajectory.
+    pub(super) fn of_job(job: &Job<ReproduceKey>) -> Self {
+        RunResult {
+            key: job.key,
+            case: job.key.case(),
+            method: job.spec.method,
+            config: job.key.config(),
+            reading: job.spec.scenario.delta_v.reading,
+            dv: job.spec.scenario.delta_v.fraction,
+            seed: job.spec.seed,
+            episodes: 0,
+            pursuers: Vec::new(),
+            evaluations: Vec::new(),
+            curve: Vec::new(),
+            curve_block: 1,
+            deployed_from: None,
+            trajectory: None,
+        }
+    }
+}
+
 /// What one run of the reproduction leaves in `runs/<id>.json`: its result and
 /// its trajectory.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -149,20 +173,13 @@ impl JobKey for ReproduceKey {
         };
         Ok(RunRecord {
             result: RunResult {
-                key: job.key,
-                case: job.key.case(),
-                method: job.spec.method,
-                config: job.key.config(),
-                reading: job.spec.scenario.delta_v.reading,
-                dv: job.spec.scenario.delta_v.fraction,
-                seed: job.spec.seed,
                 episodes,
                 pursuers: pursuer_results(metrics),
                 evaluations,
                 curve,
                 curve_block,
                 deployed_from: output.deployed_from,
-                trajectory: None,
+                ..RunResult::of_job(job)
             },
             trajectory: output.trajectory,
         })

@@ -8,6 +8,7 @@ use super::job_list::jobs;
 use super::key::{ReproduceKey, reading_tag};
 use super::result::{Reproduction, RunRecord, RunResult};
 use crate::Error;
+use crate::common::output::create_dir;
 use crate::common::output::write_file;
 use crate::sweep::{Job, Sweep};
 use skfacl_pursuit_game::Trajectory;
@@ -30,10 +31,7 @@ impl Sweep for ReproduceOptions {
         rows: Vec<RunRecord>,
         out: &Path,
     ) -> Result<Reproduction, Error> {
-        std::fs::create_dir_all(out).map_err(|source| Error::Io {
-            path: out.to_owned(),
-            source,
-        })?;
+        create_dir(out)?;
         let runs = jobs
             .iter()
             .zip(rows)
@@ -113,10 +111,7 @@ fn write_tables(repro: &Reproduction, out: &Path) -> Result<Vec<String>, Error> 
     files.push("learning_curves.csv".into());
 
     let dir = out.join("trajectories");
-    std::fs::create_dir_all(&dir).map_err(|source| Error::Io {
-        path: dir.clone(),
-        source,
-    })?;
+    create_dir(&dir)?;
     for r in &repro.runs {
         if let Some(t) = &r.trajectory {
             write_file(

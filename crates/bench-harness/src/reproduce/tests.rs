@@ -101,13 +101,6 @@ fn fake_runs() -> Vec<RunResult> {
         .unwrap()
         .iter()
         .map(|job| RunResult {
-            key: job.key,
-            case: job.key.case(),
-            method: job.spec.method,
-            config: job.key.config(),
-            reading: job.spec.scenario.delta_v.reading,
-            dv: job.spec.scenario.delta_v.fraction,
-            seed: job.spec.seed,
             episodes: job.spec.plan.episodes(),
             pursuers: vec![
                 PursuerResult {
@@ -126,10 +119,7 @@ fn fake_runs() -> Vec<RunResult> {
                     min_distance_exact: vec![1.0, 2.0],
                 })
                 .collect(),
-            curve: Vec::new(),
-            curve_block: 1,
-            deployed_from: None,
-            trajectory: None,
+            ..RunResult::of_job(job)
         })
         .collect()
 }

@@ -46,6 +46,7 @@
 
 use crate::Error;
 use crate::atomic::write_atomic;
+use crate::common::output::create_dir;
 use crate::run::RunSpec;
 use rayon::prelude::*;
 use serde::de::DeserializeOwned;
@@ -246,11 +247,4 @@ pub(crate) fn at_least_one(sizes: &[(&'static str, usize)]) -> Result<(), Error>
         }),
         None => Ok(()),
     }
-}
-
-pub(crate) fn create_dir(dir: &Path) -> Result<(), Error> {
-    std::fs::create_dir_all(dir).map_err(|source| Error::Io {
-        path: dir.to_owned(),
-        source,
-    })
 }

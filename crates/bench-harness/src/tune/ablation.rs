@@ -2,11 +2,9 @@
 //! seed ([`AblationKey`]), assembled into the ablation's table.
 
 use super::TuneResult;
-use super::score::{SeedScore, group, score_run, tuning_job};
+use super::score::{SeedScore, group, scored_key, tuning_job};
 use crate::Error;
-use crate::sweep::{
-    Job, JobKey, Sweep, UnknownKey, at_least_one, canonical, key_as_id, write_files,
-};
+use crate::sweep::{Job, Sweep, UnknownKey, at_least_one, canonical, key_as_id, write_files};
 use sk_facl::{AngleFeature, LearningConfig, Method, MissMeasure, RewardParams, TraceParams};
 use skfacl_facl::TraceKind;
 use skfacl_pursuit_game::Scenario;
@@ -46,15 +44,7 @@ impl std::str::FromStr for AblationKey {
 
 key_as_id!(AblationKey);
 
-impl JobKey for AblationKey {
-    type Row = SeedScore;
-
-    fn run(job: &Job<Self>, progress: &(dyn Fn(u64) + Sync)) -> Result<SeedScore, Error> {
-        score_run(job.key.to_string(), &job.spec, progress)
-    }
-
-    const SWEEP: &'static str = "ablation";
-}
+scored_key!(AblationKey, "ablation");
 
 /// Single-factor ablations around the project's default: each row changes one thing.
 pub fn ablations() -> Vec<(&'static str, LearningConfig)> {

@@ -164,3 +164,23 @@ pub(super) fn group<K: Copy>(
     }
     results
 }
+
+/// Implements [`JobKey`](crate::sweep::JobKey) for the key of a tuning sweep
+/// named `$sweep`: every run is scored by [`score_run`], into a [`SeedScore`].
+macro_rules! scored_key {
+    ($key:ty, $sweep:literal) => {
+        impl $crate::sweep::JobKey for $key {
+            type Row = $crate::tune::score::SeedScore;
+
+            fn run(
+                job: &$crate::sweep::Job<Self>,
+                progress: &(dyn Fn(u64) + Sync),
+            ) -> Result<Self::Row, $crate::Error> {
+                $crate::tune::score::score_run(job.key.to_string(), &job.spec, progress)
+            }
+
+            const SWEEP: &'static str = $sweep;
+        }
+    };
+}
+pub(super) use scored_key;

@@ -1,13 +1,12 @@
 //! The random search: one run per method, candidate and seed ([`TuneKey`]),
 //! assembled into `tune.json` and `tune.md`.
 
-use super::score::{SeedScore, group, score_run, tuning_job};
+use super::score::{SeedScore, group, scored_key, tuning_job};
 use super::{TuneOptions, TuneResult, candidates};
 use crate::Error;
 use crate::common::configs::reward_name;
 use crate::sweep::{
-    Job, JobKey, Sweep, UnknownKey, at_least_one, canonical, key_as_id, method_name, strip_one,
-    write_files,
+    Job, Sweep, UnknownKey, at_least_one, canonical, key_as_id, method_name, strip_one, write_files,
 };
 use sk_facl::{AngleFeature, Method};
 use skfacl_facl::TraceKind;
@@ -58,15 +57,7 @@ impl std::str::FromStr for TuneKey {
 
 key_as_id!(TuneKey);
 
-impl JobKey for TuneKey {
-    type Row = SeedScore;
-
-    fn run(job: &Job<Self>, progress: &(dyn Fn(u64) + Sync)) -> Result<SeedScore, Error> {
-        score_run(job.key.to_string(), &job.spec, progress)
-    }
-
-    const SWEEP: &'static str = "tune";
-}
+scored_key!(TuneKey, "tune");
 
 impl Sweep for TuneOptions {
     type Key = TuneKey;

@@ -16,6 +16,7 @@
 
 use crate::Error;
 use crate::atomic::write_atomic;
+use crate::common::output::create_dir;
 pub use crate::common::scenarios::two_turns;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -133,10 +134,7 @@ fn with_learners(agent: &Agent, learners: &[sk_facl::AnyLearner]) -> Agent {
 }
 
 fn write_outputs(out: &Path, stem: &str, md: &str, json: &[u8]) -> Result<(), Error> {
-    std::fs::create_dir_all(out).map_err(|source| Error::Io {
-        path: out.to_owned(),
-        source,
-    })?;
+    create_dir(out)?;
     for (name, bytes) in [
         (format!("{stem}.md"), md.as_bytes()),
         (format!("{stem}.json"), json),

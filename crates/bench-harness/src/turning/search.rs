@@ -5,6 +5,7 @@ use super::{SEARCH_SEED, behaviours, kc_agent, mean, misses_on, new_game, worst,
 use crate::Error;
 use crate::atomic::write_atomic;
 use crate::common::configs::{choose, random_config, reward_name};
+use crate::common::output::create_dir;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
@@ -279,10 +280,7 @@ pub fn search(
             .then(a.candidate.cmp(&b.candidate))
     });
     let (md, csv) = search_tables(&results, &kc, configs.len(), options);
-    std::fs::create_dir_all(out).map_err(|source| Error::Io {
-        path: out.to_owned(),
-        source,
-    })?;
+    create_dir(out)?;
     for (name, bytes) in [
         ("turning_tune.md", md.into_bytes()),
         ("turning_tune.csv", csv.into_bytes()),

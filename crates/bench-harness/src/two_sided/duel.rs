@@ -79,16 +79,12 @@ pub(super) fn duel_train(
             Mode::Greedy
         }
     };
-    let mut teams = [
-        Entry {
-            team: pursuer_team,
-            mode: mode(Side::Pursuers),
-        },
-        Entry {
-            team: evader_team,
-            mode: mode(Side::Evader),
-        },
-    ];
+    let mut teams = entries(
+        pursuer_team,
+        mode(Side::Pursuers),
+        evader_team,
+        mode(Side::Evader),
+    );
     let config = TrainConfig {
         episodes,
         env_seed: seed,
@@ -96,6 +92,25 @@ pub(super) fn duel_train(
         eval_seed: 0,
     };
     train_teams(&mut g, &mut teams, &config, |_| progress(1))
+}
+
+/// The pursuers and the evader as the two teams of an episode, each in its mode.
+pub(super) fn entries<'a>(
+    pursuers: &'a mut dyn Team<Observation>,
+    pursuer_mode: Mode,
+    evader: &'a mut dyn Team<Observation>,
+    evader_mode: Mode,
+) -> [Entry<'a, Observation>; 2] {
+    [
+        Entry {
+            team: pursuers,
+            mode: pursuer_mode,
+        },
+        Entry {
+            team: evader,
+            mode: evader_mode,
+        },
+    ]
 }
 
 /// One greedy episode of the duel on `scenario` (the evader controlled by
@@ -109,16 +124,7 @@ pub(super) fn play(
     let (mut g, mut entries) = match evader_team {
         Some(e) => (
             game(controlled(scenario))?,
-            vec![
-                Entry {
-                    team: pursuer_team as &mut dyn Team<Observation>,
-                    mode: Mode::Greedy,
-                },
-                Entry {
-                    team: e as &mut dyn Team<Observation>,
-                    mode: Mode::Greedy,
-                },
-            ],
+            entries(pursuer_team, Mode::Greedy, e, Mode::Greedy).into(),
         ),
         None => (
             game(scenario.clone())?,

@@ -14,6 +14,7 @@ use super::result::{
 };
 use super::{HELD_OUT_NOISE, HELD_OUT_SEED, TARGET_FRACTION, TwoSidedOptions};
 use crate::Error;
+use crate::common::output::create_dir;
 use crate::common::output::write_file;
 use rayon::prelude::*;
 use sk_facl::{
@@ -304,10 +305,7 @@ pub fn two_sided(
     options: &TwoSidedOptions,
     progress: &(dyn Fn(u64) + Sync),
 ) -> Result<Vec<String>, Error> {
-    std::fs::create_dir_all(&options.out).map_err(|source| Error::Io {
-        path: options.out.clone(),
-        source,
-    })?;
+    create_dir(&options.out)?;
     let results = (0..options.seeds as u64)
         .into_par_iter()
         .map(|seed| run_seed(options, seed, progress))

@@ -11,16 +11,17 @@
 //! The options, runs and results are here; `report` writes the figure and
 //! `duel_knowledge.md`.
 
-use super::duel::{experiment, knowledge_control, payoff, reached};
+use super::duel::{entries, experiment, knowledge_control, payoff, reached};
 use crate::Error;
+use crate::common::output::create_dir;
 use crate::common::output::{FigureDir, write_file};
 use rayon::prelude::*;
 use report::{markdown, selfplay_figure};
 use serde::Serialize;
 use sk_facl::{
-    Entry, EvaderAgent, EvaderLearningConfig, FaclBase, FictitiousConfig, Guide, LearningConfig,
-    Method, Mixture, Mode, PairEvaluation, Team, TrainConfig, apollonius, episode_seed,
-    evaluate_pair, evaluate_teams, fictitious_selfplay, train_teams,
+    EvaderAgent, EvaderLearningConfig, FaclBase, FictitiousConfig, Guide, LearningConfig, Method,
+    Mixture, Mode, PairEvaluation, Team, TrainConfig, apollonius, episode_seed, evaluate_pair,
+    evaluate_teams, fictitious_selfplay, train_teams,
 };
 use skfacl_apollonius::ApolloniusEvasion;
 use skfacl_pursuit_game::{BehaviourSpec, Observation, PursuitGame, Scenario, StartNoise};
@@ -237,16 +238,7 @@ fn run_seed(
             eval_every: Some(o.eval_every),
             eval_seed: seed,
         };
-        let mut teams = [
-            Entry {
-                team: &mut kc as &mut dyn Team<Observation>,
-                mode: Mode::Greedy,
-            },
-            Entry {
-                team: &mut evader,
-                mode: Mode::Train,
-            },
-        ];
+        let mut teams = entries(&mut kc, Mode::Greedy, &mut evader, Mode::Train);
         let mut last = 0;
         let report = train_teams(&mut game, &mut teams, &config, |p| {
             if p.done % 1000 == 0 || p.done == p.total {
@@ -360,26 +352,14 @@ pub fn knowledge(
     options: &KnowledgeOptions,
     progress: &(dyn Fn(u64) + Sync),
 ) -> Result<Vec<String>, Error> {
-    std::fs::create_dir_all(&options.out).map_err(|source| Error::Io {
-        path: options.out.clone(),
-        source,
-    })?;
+    create_dir(&options.out)?;
     let duel = Scenario::duel().with_evader_behaviour(BehaviourSpec::Controlled);
     let alone = |guide: Guide, name: &'static str| -> Result<GuideRow, sk_facl::Error> {
         let mut game = PursuitGame::new(duel.clone())?;
         let mut eval = PursuitGame::new(duel.clone().with_start_noise(Some(NOISE)))?;
         let mut kc = knowledge_control()?;
         let mut evader = guide_alone(guide)?;
-        let mut teams = [
-            Entry {
-                team: &mut kc as &mut dyn Team<Observation>,
-                mode: Mode::Greedy,
-            },
-            Entry {
-                team: &mut evader,
-                mode: Mode::Greedy,
-            },
-        ];
+        let mut teams = entries(&mut kc, Mode::Greedy, &mut evader, Mode::Greedy);
         let metrics = evaluate_teams(&mut game, &mut teams, 0)?;
         let held_out = evaluate_pair(
             &mut eval,
