@@ -3,20 +3,30 @@
 //! The reproduction harness of the SK-FACL workspace: it sits on top of every
 //! other crate and turns their results into the files a reader looks at.
 //!
-//! - [`reproduce`]: every experiment of the paper's section 5, run in parallel
-//!   and deterministically, written as summaries, CSV files and figures, beside
-//!   the paper's numbers ([`reference`](mod@reference)); [`study`], [`tune`]
-//!   and [`claims`] hold the measurements behind `skfacl study`, `skfacl tune`
-//!   and `skfacl claims`; [`two_sided`] those of the two-sided game
-//!   (`skfacl two-sided`); [`case3`] runs Case 3 under both readings of a
-//!   turning evader for `reproduce`, and [`turning`] holds `skfacl turning`
-//!   (learning against turning evaders: diagnosis, a tuning search over evader
-//!   behaviours, held-out comparison).
+//! The crate is layered as `skfacl` lays out its commands: one list at the top,
+//! the experiments below it, the engine and the shared helpers at the bottom.
+//!
+//! - [`jobs`]: the list at the top, [`AnyJob`](jobs::AnyJob), a job of any
+//!   sweep as `skfacl jobs` prints it and `skfacl run-job` reads it; the one
+//!   module that names every experiment.
+//! - The experiments, a module (folder) each, each holding its options, keys,
+//!   jobs, result types, report and figures: [`reproduce`], every experiment of
+//!   the paper's section 5, run in parallel and deterministically, written as
+//!   summaries, CSV files and figures, beside the paper's numbers
+//!   ([`reference`](mod@reference)), with [`case3`] (Case 3 under both readings
+//!   of a turning evader) inside it; [`study`], [`tune`] (with its ablation) and
+//!   [`claims`] hold the measurements behind `skfacl study`, `skfacl tune` and
+//!   `skfacl claims`; [`two_sided`] those of the two-sided game (`skfacl
+//!   two-sided`, with [`duel_knowledge`] inside it); [`turning`] holds `skfacl
+//!   turning` (learning against turning evaders: diagnosis, a tuning search over
+//!   evader behaviours, held-out comparison). No experiment imports another:
+//!   what two of them share lives in a private leaf module below them.
 //! - [`run`]: the one run every sweep is made of ("build the game and the agent,
 //!   train, evaluate"), for any method, guide law and number of pursuers.
-//! - [`sweep`]: sweeps as lists of typed, independent jobs whose results are kept
-//!   in the output folder as they complete: resumable (`--resume`), and runnable
-//!   one by one by an external scheduler (`skfacl jobs`, `run-job`, `collect`).
+//! - [`sweep`]: the engine, which names no experiment: sweeps as lists of typed,
+//!   independent jobs whose results are kept in the output folder as they
+//!   complete: resumable (`--resume`), and runnable one by one by an external
+//!   scheduler (`skfacl jobs`, `run-job`, `collect`).
 //! - [`plot`]: the figure library, re-exported from `skfacl-plot` (which depends
 //!   on no learning crate, only on the file writer `skfacl-io`, for a user who
 //!   wants the figures alone).

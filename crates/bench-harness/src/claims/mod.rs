@@ -3,7 +3,7 @@
 //! acceleration against pure FACL, no harm at Delta v = 0, generalisation to
 //! held-out starts.
 //!
-//! [`ClaimsOptions`] is a [`Sweep`] of knowledge-control references, learning runs
+//! [`ClaimsOptions`] is a [`Sweep`](crate::sweep::Sweep) of knowledge-control references, learning runs
 //! and generalisation runs ([`ClaimsKey`]); it writes `claims.md` and
 //! `claims.json`.
 //!

@@ -316,7 +316,7 @@ impl TurnReading {
 pub enum TurnPolicy {
     /// Knowledge control.
     Kc,
-    /// SK-FACL trained with the default guard ([`GuardParams::default`]).
+    /// SK-FACL trained with the default guard ([`GuardParams::default`](sk_facl::GuardParams::default)).
     SkFaclGuarded,
     /// SK-FACL as trained.
     SkFacl,

@@ -1,7 +1,7 @@
 //! The reproduction of the paper's section 5: every case, figure and number, run in
 //! parallel and deterministically, written to an output directory.
 //!
-//! [`ReproduceOptions`] is a [`Sweep`]: it lists the independent runs
+//! [`ReproduceOptions`] is a [`Sweep`](crate::sweep::Sweep): it lists the independent runs
 //! ([`jobs`], each keyed by a [`ReproduceKey`]), and assembles their results
 //! ([`RunResult`]s, in job order, so the output is the same whatever the thread
 //! count) into `summary.json`, `summary.md`, CSV files and the figures. Run it with

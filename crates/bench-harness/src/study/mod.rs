@@ -3,7 +3,7 @@
 //! knowledge control, SK-FACL and pure FACL (both bases), at several checkpoints and
 //! seeds.
 //!
-//! [`StudyOptions`] is a [`Sweep`] of one knowledge-control run and one run per
+//! [`StudyOptions`] is a [`Sweep`](crate::sweep::Sweep) of one knowledge-control run and one run per
 //! reading, method and seed ([`StudyKey`]); it writes `eq25_study.csv` and
 //! `eq25_study.md`.
 //!

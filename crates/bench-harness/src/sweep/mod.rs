@@ -2,7 +2,7 @@
 //! the output folder as they complete, then assembled into summaries and figures.
 //!
 //! The engine names no experiment: the experiments name it. It is split by
-//! responsibility: the traits and the scheduling here, [`store`](self::store)
+//! responsibility: the traits and the scheduling here, [`store`](mod@self::store)
 //! (the per-run result files) and [`keys`] (helpers of the keys' text forms).
 //!
 //! Every sweep of the harness ([`reproduce`](crate::reproduce),

@@ -4,7 +4,7 @@
 //! method, so that comparisons between methods are fair.
 //!
 //! [`TuneOptions`] (the search) and [`AblationOptions`] (single-factor ablations
-//! around the default) are [`Sweep`]s of one run per candidate and seed
+//! around the default) are [`Sweep`](crate::sweep::Sweep)s of one run per candidate and seed
 //! ([`TuneKey`], [`AblationKey`]).
 //!
 //! `search` holds the search's key and sweep, `ablation` the ablation's, and

@@ -36,7 +36,7 @@ pub struct PursuerRun {
     /// How that greedy game ended: `goal`, `captured` or `timed out`.
     pub outcome: &'static str,
     /// First evaluated episode count at which the greedy payoff was at most
-    /// [`TARGET_FRACTION`] of knowledge control's, if it got there.
+    /// [`TARGET_FRACTION`](super::TARGET_FRACTION) of knowledge control's, if it got there.
     pub episodes_to_target: Option<usize>,
 }
 
@@ -148,7 +148,7 @@ pub struct Detour {
     pub payoff: f64,
 }
 
-/// What [`two_sided`] measured.
+/// What [`two_sided`](super::two_sided()) measured.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct TwoSided {
     /// Seeds.
