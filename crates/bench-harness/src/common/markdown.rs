@@ -33,3 +33,20 @@ pub(crate) fn table_head<C: Display>(md: &mut String, corner: &str, columns: &[C
     }
     md.push('\n');
 }
+
+/// Writes the rows of a table under [`table_head`]: `| row | cell | ... |` for
+/// each of `rows`, its `columns` cells from `cell(row, column)`.
+pub(crate) fn table_rows(
+    md: &mut String,
+    rows: &[&str],
+    columns: usize,
+    cell: impl Fn(usize, usize) -> String,
+) {
+    for (i, row) in rows.iter().enumerate() {
+        let _ = write!(md, "| {row} |");
+        for j in 0..columns {
+            let _ = write!(md, " {} |", cell(i, j));
+        }
+        md.push('\n');
+    }
+}

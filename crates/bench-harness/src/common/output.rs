@@ -14,6 +14,30 @@ pub(crate) fn create_dir(dir: &Path) -> Result<(), Error> {
     })
 }
 
+/// Writes `files` (name, bytes) atomically into the folder `out`, creating it:
+/// the summaries of a sweep or a study.
+pub(crate) fn write_files(out: &Path, files: &[(&str, &[u8])]) -> Result<(), Error> {
+    create_dir(out)?;
+    for (name, bytes) in files {
+        let path = out.join(name);
+        write_atomic(&path, bytes).map_err(|source| Error::Io { path, source })?;
+    }
+    Ok(())
+}
+
+/// Writes `STEM.md` (`md`) and then `STEM.json` (`value`, pretty-printed) into
+/// the folder `out`: a study's report and its numbers.
+pub(crate) fn write_md_json(
+    out: &Path,
+    stem: &str,
+    md: &str,
+    value: &impl serde::Serialize,
+) -> Result<(), Error> {
+    write_file(&out.join(format!("{stem}.md")), md.as_bytes())?;
+    let json = serde_json::to_vec_pretty(value).map_err(Error::Json)?;
+    write_file(&out.join(format!("{stem}.json")), &json)
+}
+
 /// Writes `bytes` to `path` atomically.
 pub(crate) fn write_file(path: &Path, bytes: &[u8]) -> Result<(), Error> {
     write_atomic(path, bytes).map_err(|source| Error::Io {

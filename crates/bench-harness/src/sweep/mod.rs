@@ -45,7 +45,6 @@
 //! ```
 
 use crate::Error;
-use crate::atomic::write_atomic;
 use crate::common::output::create_dir;
 use crate::run::RunSpec;
 use rayon::prelude::*;
@@ -224,17 +223,6 @@ pub fn job_lines<S: Sweep>(sweep: &S) -> Result<Vec<String>, Error> {
 /// Training episodes of a list of jobs (for a progress bar).
 pub fn total_episodes<K>(jobs: &[Job<K>]) -> u64 {
     jobs.iter().map(|j| j.spec.plan.episodes() as u64).sum()
-}
-
-/// Writes `files` (name, bytes) atomically into the folder `out`, creating it:
-/// the summaries of a sweep.
-pub(crate) fn write_files(out: &Path, files: &[(&str, &[u8])]) -> Result<(), Error> {
-    create_dir(out)?;
-    for (name, bytes) in files {
-        let path = out.join(name);
-        write_atomic(&path, bytes).map_err(|source| Error::Io { path, source })?;
-    }
-    Ok(())
 }
 
 /// Refuses a size of 0 among `sizes` (option name, value).

@@ -4,7 +4,8 @@
 use super::TuneResult;
 use super::score::{SeedScore, group, scored_key, tuning_job};
 use crate::Error;
-use crate::sweep::{Job, Sweep, UnknownKey, at_least_one, canonical, key_as_id, write_files};
+use crate::common::output::write_files;
+use crate::sweep::{Job, Sweep, UnknownKey, at_least_one, canonical, key_as_id};
 use sk_facl::{AngleFeature, LearningConfig, Method, MissMeasure, RewardParams, TraceParams};
 use skfacl_facl::TraceKind;
 use skfacl_pursuit_game::Scenario;

@@ -5,8 +5,9 @@ use super::score::{SeedScore, group, scored_key, tuning_job};
 use super::{TuneOptions, TuneResult, candidates};
 use crate::Error;
 use crate::common::configs::reward_name;
+use crate::common::output::write_files;
 use crate::sweep::{
-    Job, Sweep, UnknownKey, at_least_one, canonical, key_as_id, method_name, strip_one, write_files,
+    Job, Sweep, UnknownKey, at_least_one, canonical, key_as_id, method_name, strip_one,
 };
 use sk_facl::{AngleFeature, Method};
 use skfacl_facl::TraceKind;

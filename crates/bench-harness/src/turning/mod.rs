@@ -15,8 +15,7 @@
 //! behaviours, seeds and helpers they share are here.
 
 use crate::Error;
-use crate::atomic::write_atomic;
-use crate::common::output::create_dir;
+use crate::common::output::write_files;
 pub use crate::common::scenarios::two_turns;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -134,15 +133,13 @@ fn with_learners(agent: &Agent, learners: &[sk_facl::AnyLearner]) -> Agent {
 }
 
 fn write_outputs(out: &Path, stem: &str, md: &str, json: &[u8]) -> Result<(), Error> {
-    create_dir(out)?;
-    for (name, bytes) in [
-        (format!("{stem}.md"), md.as_bytes()),
-        (format!("{stem}.json"), json),
-    ] {
-        let path = out.join(name);
-        write_atomic(&path, bytes).map_err(|source| Error::Io { path, source })?;
-    }
-    Ok(())
+    write_files(
+        out,
+        &[
+            (&format!("{stem}.md"), md.as_bytes()),
+            (&format!("{stem}.json"), json),
+        ],
+    )
 }
 
 // ---------------------------------------------------------------------------------

@@ -3,9 +3,8 @@
 
 use super::{SEARCH_SEED, behaviours, kc_agent, mean, misses_on, new_game, worst, wrap};
 use crate::Error;
-use crate::atomic::write_atomic;
 use crate::common::configs::{choose, random_config, reward_name};
-use crate::common::output::create_dir;
+use crate::common::output::write_files;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
@@ -280,18 +279,15 @@ pub fn search(
             .then(a.candidate.cmp(&b.candidate))
     });
     let (md, csv) = search_tables(&results, &kc, configs.len(), options);
-    create_dir(out)?;
-    for (name, bytes) in [
-        ("turning_tune.md", md.into_bytes()),
-        ("turning_tune.csv", csv.into_bytes()),
-        (
-            "turning_tune.json",
-            serde_json::to_vec_pretty(&results).map_err(Error::Json)?,
-        ),
-    ] {
-        let path = out.join(name);
-        write_atomic(&path, &bytes).map_err(|source| Error::Io { path, source })?;
-    }
+    let json = serde_json::to_vec_pretty(&results).map_err(Error::Json)?;
+    write_files(
+        out,
+        &[
+            ("turning_tune.md", md.as_bytes()),
+            ("turning_tune.csv", csv.as_bytes()),
+            ("turning_tune.json", &json),
+        ],
+    )?;
     Ok(results)
 }
 

@@ -16,6 +16,7 @@ use super::{HELD_OUT_NOISE, HELD_OUT_SEED, TARGET_FRACTION, TwoSidedOptions};
 use crate::Error;
 use crate::common::output::create_dir;
 use crate::common::output::write_file;
+use crate::common::output::write_md_json;
 use rayon::prelude::*;
 use sk_facl::{
     Agent, FaclBase, Method, Mode, SelfPlayConfig, Side, TeamsReport, TrainConfig, selfplay, train,
@@ -337,11 +338,6 @@ pub fn two_sided(
     files.push("two_sided.md".into());
     files.push("two_sided.json".into());
     study.files.clone_from(&files);
-    write_file(
-        &options.out.join("two_sided.md"),
-        markdown(&study).as_bytes(),
-    )?;
-    let json = serde_json::to_vec_pretty(&study).map_err(Error::Json)?;
-    write_file(&options.out.join("two_sided.json"), &json)?;
+    write_md_json(&options.out, "two_sided", &markdown(&study), &study)?;
     Ok(files)
 }

@@ -2,7 +2,7 @@
 
 use super::result::{EVADER_POLICIES, EvaderRun, PURSUER_POLICIES, PursuerRun, Round, TwoSided};
 use super::{HELD_OUT_NOISE, TARGET_FRACTION};
-use crate::common::markdown::{fmt_count_range, fmt_range, table_head};
+use crate::common::markdown::{fmt_count_range, fmt_range, table_head, table_rows};
 use crate::common::stats::mean_range;
 use std::fmt::Write as _;
 
@@ -200,19 +200,15 @@ pub(super) fn markdown(s: &TwoSided) -> String {
     );
     table_head(&mut md, "pursuers \\ evader", &EVADER_POLICIES);
     let games = (s.held_out * s.results.len()).max(1) as f64;
-    for (i, p) in PURSUER_POLICIES.iter().enumerate() {
-        let _ = write!(md, "| {p} |");
-        for j in 0..EVADER_POLICIES.len() {
-            let cells: Vec<(f64, usize)> = s
-                .results
-                .iter()
-                .filter_map(|r| r.cross.get(i).and_then(|row| row.get(j)).copied())
-                .collect();
-            let mean = cells.iter().map(|c| c.0).sum::<f64>() / cells.len().max(1) as f64;
-            let reached = cells.iter().map(|c| c.1).sum::<usize>() as f64 / games;
-            let _ = write!(md, " {mean:.1} ({:.0} %) |", 100.0 * reached);
-        }
-        md.push('\n');
-    }
+    table_rows(&mut md, &PURSUER_POLICIES, EVADER_POLICIES.len(), |i, j| {
+        let cells: Vec<(f64, usize)> = s
+            .results
+            .iter()
+            .filter_map(|r| r.cross.get(i).and_then(|row| row.get(j)).copied())
+            .collect();
+        let mean = cells.iter().map(|c| c.0).sum::<f64>() / cells.len().max(1) as f64;
+        let reached = cells.iter().map(|c| c.1).sum::<usize>() as f64 / games;
+        format!("{mean:.1} ({:.0} %)", 100.0 * reached)
+    });
     md
 }

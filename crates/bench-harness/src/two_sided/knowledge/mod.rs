@@ -14,7 +14,7 @@
 use super::duel::{entries, experiment, knowledge_control, payoff, reached};
 use crate::Error;
 use crate::common::output::create_dir;
-use crate::common::output::{FigureDir, write_file};
+use crate::common::output::{FigureDir, write_md_json};
 use rayon::prelude::*;
 use report::{markdown, selfplay_figure};
 use serde::Serialize;
@@ -402,12 +402,7 @@ pub fn knowledge(
     let mut figures = FigureDir::create(&options.out)?;
     figures.emit("duel_knowledge_selfplay", &selfplay_figure(&study))?;
     let mut files = figures.into_files();
-    write_file(
-        &options.out.join("duel_knowledge.md"),
-        markdown(&study).as_bytes(),
-    )?;
-    let json = serde_json::to_vec_pretty(&study).map_err(Error::Json)?;
-    write_file(&options.out.join("duel_knowledge.json"), &json)?;
+    write_md_json(&options.out, "duel_knowledge", &markdown(&study), &study)?;
     files.push("duel_knowledge.md".into());
     files.push("duel_knowledge.json".into());
     Ok(files)

@@ -3,7 +3,7 @@
 use super::{
     EVADER_COLUMNS, EvaderRun, HELD_OUT_SEED, Knowledge, NOISE, PURSUER_ROWS, RoundRow, VARIANTS,
 };
-use crate::common::markdown::{fmt_count_range, fmt_range, table_head};
+use crate::common::markdown::{fmt_count_range, fmt_range, table_head, table_rows};
 use crate::common::stats::mean_range;
 use crate::plot::{Figure, Panel, Series};
 use std::fmt::Write as _;
@@ -159,20 +159,16 @@ pub(super) fn markdown(s: &Knowledge) -> String {
          in which the evader reached its goal uncaptured.\n"
     );
     table_head(&mut md, "pursuers \\ evader", &EVADER_COLUMNS);
-    for (i, p) in PURSUER_ROWS.iter().enumerate() {
-        let _ = write!(md, "| {p} |");
-        for j in 0..EVADER_COLUMNS.len() {
-            let cells: Vec<(f64, f64)> = s
-                .results
-                .iter()
-                .filter_map(|r| r.cross.get(i).and_then(|row| row.get(j)).copied())
-                .collect();
-            let n = cells.len().max(1) as f64;
-            let mean = cells.iter().map(|c| c.0).sum::<f64>() / n;
-            let goal = cells.iter().map(|c| c.1).sum::<f64>() / n;
-            let _ = write!(md, " {mean:.1} ({:.0} %) |", 100.0 * goal);
-        }
-        md.push('\n');
-    }
+    table_rows(&mut md, &PURSUER_ROWS, EVADER_COLUMNS.len(), |i, j| {
+        let cells: Vec<(f64, f64)> = s
+            .results
+            .iter()
+            .filter_map(|r| r.cross.get(i).and_then(|row| row.get(j)).copied())
+            .collect();
+        let n = cells.len().max(1) as f64;
+        let mean = cells.iter().map(|c| c.0).sum::<f64>() / n;
+        let goal = cells.iter().map(|c| c.1).sum::<f64>() / n;
+        format!("{mean:.1} ({:.0} %)", 100.0 * goal)
+    });
     md
 }
