@@ -80,3 +80,13 @@ pub fn reward_name(reward: &RewardParams) -> String {
         ),
     }
 }
+
+/// `config` undiscounted (gamma = 1) with accumulating eligibility traces of
+/// `lambda`.
+pub(crate) fn undiscounted_accumulating(config: &mut LearningConfig, lambda: f64) {
+    config.facl = config.facl.with_gamma(1.0);
+    config.traces = Some(TraceParams {
+        lambda,
+        kind: TraceKind::Accumulating,
+    });
+}

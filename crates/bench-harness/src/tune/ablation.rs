@@ -4,6 +4,7 @@
 use super::TuneResult;
 use super::score::{SeedScore, group, scored_key, tuning_job};
 use crate::Error;
+use crate::common::configs::undiscounted_accumulating;
 use crate::common::output::write_files;
 use crate::sweep::{Job, Sweep, UnknownKey, at_least_one, canonical, key_as_id};
 use sk_facl::{AngleFeature, LearningConfig, Method, MissMeasure, RewardParams, TraceParams};
@@ -84,11 +85,7 @@ pub fn ablations() -> Vec<(&'static str, LearningConfig)> {
                 scale: 0.01,
                 miss: MissMeasure::Sampled,
             };
-            c.facl = c.facl.with_gamma(1.0);
-            c.traces = Some(TraceParams {
-                lambda: 0.99,
-                kind: TraceKind::Accumulating,
-            });
+            undiscounted_accumulating(c, 0.99);
         },
     );
     with("terminal miss x0.01, one-step, gamma = 1", &|c| {
@@ -119,18 +116,13 @@ impl Sweep for AblationOptions {
 
     fn jobs(&self) -> Result<Vec<Job<AblationKey>>, Error> {
         at_least_one(&[("episodes", self.episodes), ("seeds", self.seeds)])?;
+        let (scenario, episodes) = (&self.scenario, self.episodes);
         let mut jobs = Vec::new();
         for (ablation, (_, config)) in ablations().into_iter().enumerate() {
             for seed in 0..self.seeds as u64 {
                 let key = AblationKey { ablation, seed };
-                jobs.push(tuning_job(
-                    key,
-                    &self.scenario,
-                    Method::SkFacl,
-                    config,
-                    seed,
-                    self.episodes,
-                ));
+                let method = Method::SkFacl;
+                jobs.push(tuning_job(key, scenario, method, config, seed, episodes));
             }
         }
         Ok(jobs)

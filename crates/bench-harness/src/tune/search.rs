@@ -68,6 +68,7 @@ impl Sweep for TuneOptions {
     fn jobs(&self) -> Result<Vec<Job<TuneKey>>, Error> {
         at_least_one(&[("episodes", self.episodes), ("seeds", self.seeds)])?;
         let configs = candidates(self.trials, self.seed);
+        let (scenario, episodes) = (&self.scenario, self.episodes);
         let mut jobs = Vec::new();
         for &method in &self.methods {
             for (candidate, &config) in configs.iter().enumerate() {
@@ -77,14 +78,7 @@ impl Sweep for TuneOptions {
                         candidate,
                         seed,
                     };
-                    jobs.push(tuning_job(
-                        key,
-                        &self.scenario,
-                        method,
-                        config,
-                        seed,
-                        self.episodes,
-                    ));
+                    jobs.push(tuning_job(key, scenario, method, config, seed, episodes));
                 }
             }
         }
@@ -147,33 +141,29 @@ impl Sweep for TuneOptions {
                 AngleFeature::Heading => "heading",
                 AngleFeature::LineOfSight => "line-of-sight",
             };
+            // The learning parameters as written: critic and actor rate, gamma, sigma.
+            let rates = [f.critic_rate, f.actor_rate, f.gamma, f.sigma].map(|x| x.to_string());
             let _ = writeln!(
                 csv,
-                "{},{rank},{},{},{},{},{},{},{},{},{},{lambda},{trace},{reward},{angle}",
+                "{},{rank},{},{},{},{},{},{},{lambda},{trace},{reward},{angle}",
                 r.method.name(),
                 r.candidate,
                 r.score,
                 r.mean_final,
                 r.mean_final_exact,
                 r.worst_final,
-                f.critic_rate,
-                f.actor_rate,
-                f.gamma,
-                f.sigma
+                rates.join(",")
             );
             if rank <= 15 {
                 let _ = writeln!(
                     md,
-                    "| {rank} | {} | {:.1} | {:.1} | {:.1} | {:.1} | {} | {} | {} | {} | {lambda} {trace} | {reward} | {angle} |",
+                    "| {rank} | {} | {:.1} | {:.1} | {:.1} | {:.1} | {} | {lambda} {trace} | {reward} | {angle} |",
                     r.candidate,
                     r.score,
                     r.mean_final,
                     r.mean_final_exact,
                     r.worst_final,
-                    f.critic_rate,
-                    f.actor_rate,
-                    f.gamma,
-                    f.sigma
+                    rates.join(" | ")
                 );
             }
         }

@@ -4,15 +4,14 @@
 
 use super::{kc_agent, mean, new_game, range, with_learners, wrap, write_outputs};
 use crate::Error;
+use crate::common::configs::undiscounted_accumulating;
 use crate::common::scenarios::two_turns;
 use rayon::prelude::*;
 use serde::Serialize;
 use sk_facl::{
-    GuardParams, LearningConfig, Method, MissMeasure, Mode, Reward, RewardParams, TraceParams,
-    TrainConfig, ZemShaping, apollonius, evaluate, evaluate_with_trajectory, train_guarded,
-    zero_effort_miss,
+    GuardParams, LearningConfig, Method, MissMeasure, Mode, Reward, RewardParams, TrainConfig,
+    ZemShaping, apollonius, evaluate, evaluate_with_trajectory, train_guarded, zero_effort_miss,
 };
-use skfacl_facl::TraceKind;
 use skfacl_pursuit_game::{AgentState, Observation, PursuerObservation, Scenario, Trajectory};
 use std::fmt::Write as _;
 use std::path::Path;
@@ -45,11 +44,7 @@ pub fn diagnosis_configs() -> Vec<(&'static str, LearningConfig)> {
         scale: 0.05,
         miss: MissMeasure::Exact,
     });
-    traced.facl = traced.facl.with_gamma(1.0);
-    traced.traces = Some(TraceParams {
-        lambda: 0.9,
-        kind: TraceKind::Accumulating,
-    });
+    undiscounted_accumulating(&mut traced, 0.9);
     vec![
         (
             "ZEM shaping",
