@@ -3,13 +3,15 @@
 //! acceleration against pure FACL, no harm at Delta v = 0, generalisation to
 //! held-out starts.
 //!
-//! [`ClaimsOptions`] is a [`Sweep`](crate::sweep::Sweep) of knowledge-control references, learning runs
+//! [`ClaimsOptions`] is a [`Sweep`] of knowledge-control references, learning runs
 //! and generalisation runs ([`ClaimsKey`]); it writes `claims.md` and
 //! `claims.json`.
 //!
 //! The options are here; `key` holds the runs' keys, `result` the records and
 //! what `claims.json` holds, `runs` how a job runs and the sweep (the job list and
 //! its assembly), `report` `claims.md`.
+//!
+//! [`Sweep`]: crate::sweep::Sweep
 
 use crate::Error;
 use crate::run::config_for;

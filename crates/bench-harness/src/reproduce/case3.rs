@@ -1,6 +1,6 @@
 //! Case 3 of the reproduction (section 5.3) under both readings of "the evader
-//! suddenly turns": the reactive smart evader ([`Scenario::case3`](skfacl_pursuit_game::Scenario::case3)) and an evader
-//! that turns twice at fixed times ([`two_turns`](crate::turning::two_turns)). Knowledge control, SK-FACL
+//! suddenly turns": the reactive smart evader ([`Scenario::case3`]) and an evader
+//! that turns twice at fixed times ([`two_turns`]). Knowledge control, SK-FACL
 //! (with and without the guard) and pure FACL with both bases, each trained on the
 //! scenario itself as in the paper, with the project default.
 //!
@@ -8,6 +8,9 @@
 //! [`jobs()`] lists them, and [`write()`] turns their rows into `case3.md`,
 //! `case3.json` and one figure per reading (their trajectories are written with
 //! the others, `trajectories/case3-*.csv`).
+//!
+//! [`Scenario::case3`]: skfacl_pursuit_game::Scenario::case3
+//! [`two_turns`]: crate::turning::two_turns
 
 use super::key::{ConfigName, ReproduceKey};
 pub use super::key::{TurnPolicy, TurnReading};

@@ -1,7 +1,7 @@
 //! The reproduction of the paper's section 5: every case, figure and number, run in
 //! parallel and deterministically, written to an output directory.
 //!
-//! [`ReproduceOptions`] is a [`Sweep`](crate::sweep::Sweep): it lists the independent runs
+//! [`ReproduceOptions`] is a [`Sweep`]: it lists the independent runs
 //! ([`jobs`], each keyed by a [`ReproduceKey`]), and assembles their results
 //! ([`RunResult`]s, in job order, so the output is the same whatever the thread
 //! count) into `summary.json`, `summary.md`, CSV files and the figures. Run it with
@@ -14,6 +14,8 @@
 //! numbers beside ours), `figures`, `summary`
 //! (the sweep's assembly into `summary.json`, `summary.md` and CSV files), and
 //! [`case3`] (Case 3 under both readings of a turning evader).
+//!
+//! [`Sweep`]: crate::sweep::Sweep
 
 use crate::Error;
 use crate::sweep::at_least_one;

@@ -3,13 +3,15 @@
 //! knowledge control, SK-FACL and pure FACL (both bases), at several checkpoints and
 //! seeds.
 //!
-//! [`StudyOptions`] is a [`Sweep`](crate::sweep::Sweep) of one knowledge-control run and one run per
+//! [`StudyOptions`] is a [`Sweep`] of one knowledge-control run and one run per
 //! reading, method and seed ([`StudyKey`]); it writes `eq25_study.csv` and
 //! `eq25_study.md`.
 //!
 //! The options and the result row are here; `reading` holds the readings of
 //! eq. (25), `key` the runs' keys, `runs` how a job runs and the sweep, `report`
 //! `eq25_study.md`.
+//!
+//! [`Sweep`]: crate::sweep::Sweep
 
 use crate::sweep::method_name;
 use serde::{Deserialize, Serialize};

@@ -4,12 +4,14 @@
 //! method, so that comparisons between methods are fair.
 //!
 //! [`TuneOptions`] (the search) and [`AblationOptions`] (single-factor ablations
-//! around the default) are [`Sweep`](crate::sweep::Sweep)s of one run per candidate and seed
+//! around the default) are [`Sweep`]s of one run per candidate and seed
 //! ([`TuneKey`], [`AblationKey`]).
 //!
 //! `search` holds the search's key and sweep, `ablation` the ablation's, and
 //! `score` what both score a run by; the options, the result row and the
 //! candidates are here.
+//!
+//! [`Sweep`]: crate::sweep::Sweep
 
 pub use crate::common::configs::{random_config, reward_name};
 use crate::sweep::{method_name, null_as_infinity};

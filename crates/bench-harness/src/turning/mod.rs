@@ -8,11 +8,13 @@
 //! 1-3 scripted turns or a smart evader from its seed. Held-out behaviours are
 //! resets from seeds the training never uses: [`TEST_SEED`]` + k` for the
 //! comparison, [`SEARCH_SEED`]` + k` for the search's score, and the guard
-//! validates on its own seeds ([`GuardParams::default`](sk_facl::GuardParams::default)).
+//! validates on its own seeds ([`GuardParams::default`]).
 //!
 //! Three studies, a module each: `diagnose` (`skfacl turning --diagnose`),
 //! `search` (`skfacl turning --tune`) and `comparison` (`skfacl turning`); the
 //! behaviours, seeds and helpers they share are here.
+//!
+//! [`GuardParams::default`]: sk_facl::GuardParams::default
 
 use crate::Error;
 use crate::common::output::write_files;

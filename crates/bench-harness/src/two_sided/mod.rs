@@ -3,7 +3,7 @@
 //! evader (SK-FACL against pure FACL), alternating self-play with best responses,
 //! and a cross table of pursuer and evader policies on held-out starts.
 //!
-//! Every experiment runs in the duel ([`Scenario::duel`](skfacl_pursuit_game::Scenario::duel)) and is repeated for
+//! Every experiment runs in the duel ([`Scenario::duel`]) and is repeated for
 //! [`TwoSidedOptions::seeds`] seeds, in parallel and deterministically: the same
 //! options give the same bytes whatever the thread count.
 //!
@@ -12,9 +12,12 @@
 //! with [`knowledge`]), `measure` (one seed's experiments and the whole study),
 //! `figures` and `report` (`two_sided.md`); [`knowledge`] is the companion study
 //! of what each side knows (`skfacl two-sided --knowledge`).
+//!
+//! [`Scenario::duel`]: skfacl_pursuit_game::Scenario::duel
 
 use skfacl_pursuit_game::StartNoise;
 use std::path::PathBuf;
+
 pub mod knowledge;
 
 mod duel;
