@@ -9,13 +9,13 @@ mod selfplay;
 mod train;
 
 pub(super) use play::{EvaluateArgs, run_evaluate, run_simulate_two_sided};
-pub(super) use selfplay::{SelfplayArgs, run_selfplay};
+pub(super) use selfplay::run_selfplay;
 pub(super) use train::run_train_two_sided;
 
 use super::{
-    BaseArg, ConfigArg, Failure, GuideArg, MethodArg, MethodChoice, TrainArgs, Work,
-    check_output_folder, curve_bytes, evaluation_bytes, guide_used, out, product, progress_bar,
-    wrote,
+    BaseArg, ConfigArg, Failure, GuideArg, MethodArg, MethodChoice, ScenarioChoice, TrainArgs,
+    Work, check_output_folder, curve_bytes, evaluation_bytes, guide_used, out, product,
+    progress_bar, wrote,
 };
 use clap::{Args, ValueEnum};
 use serde_json::{Value, json};
@@ -56,6 +56,99 @@ pub(super) enum EvaderMethodArg {
     /// Pure FACL over the absolute base (its line-of-sight base, to the goal, is
     /// the goal-seeking guide of sk-facl).
     Facl,
+}
+
+/// How self-play trains.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub(super) enum SelfplayMethodArg {
+    /// Fictitious self-play: in every round each side trains a fresh best response
+    /// to the uniform mixture of the other side's members so far, and adds it to its
+    /// own; the final strategies are the uniform mixtures.
+    Fictitious,
+    /// PSRO (the default): as fictitious self-play, but every pair of members plays
+    /// on starts of its own (seeds from 2,000,000) and each side mixes its members by the equilibrium of that matrix
+    /// game (regret matching); new members best-respond to the equilibrium.
+    Psro,
+    /// The sides take turns, each learning on against the other's latest policy.
+    Alternating,
+}
+
+#[derive(Debug, Args)]
+pub(super) struct SelfplayArgs {
+    #[command(flatten)]
+    pub(crate) scenario: ScenarioChoice,
+    /// How self-play trains.
+    #[arg(long, value_enum, default_value = "psro")]
+    pub(crate) method: SelfplayMethodArg,
+    /// The pursuers' method.
+    #[arg(long, value_enum, default_value = "sk-facl")]
+    pub(crate) pursuers_method: MethodArg,
+    /// The pursuers' guide law [default: apollonius].
+    #[arg(long, value_enum)]
+    pub(crate) guide: Option<GuideArg>,
+    /// Learning configuration of both sides [default: default].
+    #[arg(long, value_enum)]
+    pub(crate) config: Option<ConfigArg>,
+    /// The evader's method.
+    #[arg(long, value_enum, default_value = "sk-facl")]
+    pub(crate) evader_method: EvaderMethodArg,
+    /// The evader's guide [default: evasion].
+    #[arg(long, value_enum)]
+    pub(crate) evader_guide: Option<EvaderGuideArg>,
+    /// Rounds of self-play [default: 2 psro and fictitious, 10 alternating].
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+    pub(crate) rounds: Option<u64>,
+    /// Training episodes per round and side [default: 50000 psro and fictitious, 5000
+    /// alternating] (every round together within the limit of 10^10 simulated steps
+    /// per command).
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+    pub(crate) episodes: Option<u64>,
+    /// Fictitious and PSRO: training episodes of the fresh best responses that measure each
+    /// round's exploitability; 0 measures none.
+    #[arg(long, default_value_t = 50_000)]
+    pub(crate) best_response_episodes: u64,
+    /// Fictitious and PSRO: held-out starts of every payoff (seeds from 1,000,000;
+    /// PSRO's meta-game plays as many from 2,000,000; start
+    /// noise +-100 per axis and +-0.05 rad unless the scenario has its own).
+    #[arg(long, default_value_t = 100, value_parser = clap::value_parser!(u64).range(1..=1_000_000))]
+    pub(crate) starts: u64,
+    /// Seed of both sides' exploration (and of random starts).
+    #[arg(long, default_value_t = 0)]
+    pub(crate) seed: u64,
+    /// Alternating: the side that learns in the first round; the sides then take
+    /// turns.
+    #[arg(long, value_enum, default_value = "evader")]
+    pub(crate) first: SideArg,
+    /// Alternating: both sides learn in every round, instead of taking turns.
+    #[arg(long, conflicts_with = "first")]
+    pub(crate) simultaneous: bool,
+    /// Write the final strategies to DIR/pursuers.json and DIR/evader.json
+    /// (fictitious and PSRO: mixture files of the members DIR/pursuers-K.json and
+    /// DIR/evader-K.json).
+    #[arg(long)]
+    pub(crate) save_dir: Option<PathBuf>,
+    /// Save the pursuers' final policy (JSON).
+    #[arg(long)]
+    pub(crate) save_pursuers: Option<PathBuf>,
+    /// Save the evader's final policy (JSON).
+    #[arg(long)]
+    pub(crate) save_evader: Option<PathBuf>,
+    /// Print one JSON object instead of text.
+    #[arg(long)]
+    pub(crate) json: bool,
+    /// No progress bar.
+    #[arg(long)]
+    pub(crate) quiet: bool,
+}
+
+impl SelfplayArgs {
+    fn method_name(&self) -> &'static str {
+        match self.method {
+            SelfplayMethodArg::Fictitious => "fictitious",
+            SelfplayMethodArg::Psro => "psro",
+            SelfplayMethodArg::Alternating => "alternating",
+        }
+    }
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]

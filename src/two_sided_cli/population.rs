@@ -1,7 +1,7 @@
 //! `selfplay --method psro | fictitious`: population self-play, its rounds and the
 //! mixture files it saves.
 
-use super::{HELD_OUT_NOISE, evader_guide, evader_label, pursuers_label, selfplay::SelfplayArgs};
+use super::{HELD_OUT_NOISE, SelfplayArgs, evader_guide, evader_label, pursuers_label};
 use crate::{Failure, method_label, out, progress_bar, write_error, wrote};
 
 use serde_json::{Value, json};
