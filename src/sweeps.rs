@@ -6,10 +6,9 @@
 //! three always mean the same runs. The work a sweep asks for is checked against
 //! the limits before any job is listed.
 
-use super::{
-    Failure, Work, check_output_folder, curve_bytes, episode_steps, evaluation_bytes, evaluations,
-    out, product, progress_bar, trajectory_bytes, wrote,
-};
+use crate::limits::{Work, curve_bytes, evaluation_bytes, evaluations, product, trajectory_bytes};
+use crate::output::{Failure, check_output_folder, out, progress_bar, wrote};
+use crate::scenarios::episode_steps;
 use clap::{Args, Subcommand};
 use sk_facl::{FaclBase, Method};
 use skfacl_bench_harness::claims::ClaimsOptions;

@@ -2,7 +2,8 @@
 //! tuning search over random evader behaviours, and the held-out comparison of
 //! knowledge control, SK-FACL and pure FACL).
 
-use super::{Failure, Work, check_output_folder, curve_bytes, out, product, progress_bar, wrote};
+use crate::limits::{Work, curve_bytes, product};
+use crate::output::{Failure, check_output_folder, out, progress_bar, wrote};
 use clap::Args;
 use serde_json::Value;
 use sk_facl::{FaclBase, GuardParams, LearningConfig, Method};

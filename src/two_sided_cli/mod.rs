@@ -12,16 +12,16 @@ pub(super) use play::{EvaluateArgs, run_evaluate, run_simulate_two_sided};
 pub(super) use selfplay::run_selfplay;
 pub(super) use train::run_train_two_sided;
 
-use super::{
-    BaseArg, ConfigArg, Failure, GuideArg, MethodArg, MethodChoice, ScenarioChoice, TrainArgs,
-    Work, check_output_folder, curve_bytes, evaluation_bytes, guide_used, out, product,
-    progress_bar, wrote,
-};
+use super::guide_used;
+use crate::limits::{Work, curve_bytes, evaluation_bytes, product};
+use crate::options::{BaseArg, ConfigArg, GuideArg, MethodArg, MethodChoice, ScenarioChoice};
+use crate::options::{SideArg, TrainArgs};
+use crate::output::{Failure, check_output_folder, out, progress_bar, wrote};
 use clap::{Args, ValueEnum};
 use serde_json::{Value, json};
 use sk_facl::{
     Agent, EvaderAgent, EvaderLearningConfig, EvaderPolicy, FaclBase, Guide, LearningConfig,
-    Method, Mixture, Side, apollonius,
+    Method, Mixture, apollonius,
 };
 use skfacl_apollonius::ApolloniusEvasion;
 use skfacl_facl::FaclParams;
@@ -29,24 +29,6 @@ use skfacl_pursuit_game::{BehaviourSpec, EpisodeMetrics, EvaderMetrics, Scenario
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
-
-/// A side of the two-sided game, on the command line.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub(super) enum SideArg {
-    /// The pursuers.
-    Pursuers,
-    /// The evader.
-    Evader,
-}
-
-impl SideArg {
-    fn side(self) -> Side {
-        match self {
-            SideArg::Pursuers => Side::Pursuers,
-            SideArg::Evader => Side::Evader,
-        }
-    }
-}
 
 /// The evader's learning method.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]

@@ -6,15 +6,17 @@ use super::{
     evader_guide, evader_label, evader_text, knowledge_control, load_evader, load_pursuers,
     pursuers_label, require_scripted_evader,
 };
-use crate::{
-    Failure, Loaded, ScenarioChoice, SimulateArgs, guide_used, load_scenario, method_label,
-    method_of, metrics_text, out, pursuers_json, warn, write_trajectory,
-};
+use crate::options::SimulateArgs;
+use crate::options::{ScenarioChoice, method_label, method_of};
+use crate::output::metrics_text;
+use crate::output::{Failure, out, warn, write_trajectory};
+use crate::scenarios::{Loaded, load_scenario};
 use clap::Args;
 use serde_json::json;
 use sk_facl::{
     Entry, EvaderLearningConfig, Guide, Method, Mixture, Mode, Team, apollonius, evaluate_teams,
 };
+use skfacl::report::{guide_used, pursuers_json};
 use skfacl_apollonius::ApolloniusEvasion;
 use skfacl_pursuit_game::{Observation, PursuitGame, Scenario};
 use std::path::{Path, PathBuf};

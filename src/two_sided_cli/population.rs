@@ -2,7 +2,8 @@
 //! mixture files it saves.
 
 use super::{HELD_OUT_NOISE, SelfplayArgs, evader_guide, evader_label, pursuers_label};
-use crate::{Failure, method_label, out, progress_bar, write_error, wrote};
+use crate::options::method_label;
+use crate::output::{Failure, out, progress_bar, write_error, wrote};
 
 use serde_json::{Value, json};
 use sk_facl::{

@@ -1,14 +1,17 @@
 //! `selfplay`: its options, and alternating self-play.
 
 use super::{
-    EvaderGuideArg, EvaderMethodArg, SelfplayArgs, SelfplayMethodArg, SideArg, check_work,
-    controlled, evader_guide, evader_label, evader_method_of, population::FictitiousSetup,
+    EvaderGuideArg, EvaderMethodArg, SelfplayArgs, SelfplayMethodArg, check_work, controlled,
+    evader_guide, evader_label, evader_method_of, population::FictitiousSetup,
     population::run_population, pursuers_label,
 };
-use crate::{
-    Failure, GuideArg, Loaded, MethodArg, MethodChoice, check_output_file, check_output_folder,
-    load_scenario, method_label, method_of, out, product, progress_bar, write_error, wrote,
+use crate::limits::product;
+use crate::options::SideArg;
+use crate::options::{GuideArg, MethodArg, MethodChoice, method_label, method_of};
+use crate::output::{
+    Failure, check_output_file, check_output_folder, out, progress_bar, write_error, wrote,
 };
+use crate::scenarios::{Loaded, load_scenario};
 use serde_json::{Value, json};
 use sk_facl::{EvaderPolicy, SelfPlayConfig, Side, Team, TeamPolicy, selfplay};
 use skfacl_pursuit_game::{EpisodeMetrics, EvaderMetrics, Observation, PursuitGame};

@@ -4,11 +4,15 @@ use super::{
     add_evader_json, check_work, controlled, evader_guide, evader_label, evader_method_of,
     evader_text, knowledge_control, load_evader, load_pursuers,
 };
-use crate::{
-    Failure, Loaded, TrainArgs, check_output_file, evaluations, guide_used, load_scenario,
-    method_label, method_of, metrics_text, out, progress_bar, pursuers_json, warn, write_error,
-    write_text, wrote,
+use crate::limits::evaluations;
+use crate::options::TrainArgs;
+use crate::options::{method_label, method_of};
+use crate::output::metrics_text;
+use crate::output::{
+    Failure, check_output_file, out, progress_bar, warn, write_error, write_text, wrote,
 };
+use crate::scenarios::{Loaded, load_scenario};
+use skfacl::report::{guide_used, pursuers_json};
 
 use serde_json::{Value, json};
 use sk_facl::{

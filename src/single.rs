@@ -1,0 +1,291 @@
+//! The commands of one run and one policy: `simulate`, `train` and `rules`.
+
+use crate::limits::{Work, curve_bytes, evaluation_bytes, evaluations, product, trajectory_bytes};
+use crate::options::{SimulateArgs, TrainArgs};
+use crate::options::{method_label, method_of};
+use crate::output::metrics_text;
+use crate::output::{
+    Failure, check_output_file, out, progress_bar, warn, write_error, write_text, write_trajectory,
+    wrote,
+};
+use crate::scenarios::{Loaded, load_scenario};
+use crate::two_sided_cli;
+use clap::Args;
+use serde_json::{Value, json};
+use sk_facl::{
+    Agent, FaclBase, GuardParams, Guide, Method, Mode, Progress, TeamPolicy, TrainConfig,
+    TrainReport, evaluate_with_trajectory, train, train_guarded,
+};
+use skfacl::report::team_rules;
+use skfacl::report::{TrainSummary, pursuers_json, simulate_json, train_json};
+use skfacl_facl::Facl;
+use skfacl_pursuit_game::PursuitGame;
+use std::fmt::Write as _;
+use std::path::PathBuf;
+
+pub(crate) fn run_simulate(a: &SimulateArgs) -> Result<(), Failure> {
+    if let Some(path) = &a.trajectory {
+        check_output_file("--trajectory", path)?;
+    }
+    let Loaded {
+        name,
+        scenario,
+        steps,
+        source,
+    } = load_scenario(&a.scenario)?;
+    let pursuers = scenario.pursuers.len();
+    // The greedy episode is always recorded; its CSV only with --trajectory.
+    Work {
+        steps,
+        bytes: trajectory_bytes(steps + 1, pursuers, a.trajectory.is_some()),
+    }
+    .check(&match &a.trajectory {
+        Some(path) => format!("--trajectory {} ({source})", path.display()),
+        None => source,
+    })?;
+    if a.evader_policy.is_some() {
+        return two_sided_cli::run_simulate_two_sided(a, &name, &scenario);
+    }
+    two_sided_cli::require_scripted_evader(&scenario, "--evader-policy")?;
+    let mut game = PursuitGame::new(scenario)?;
+    let (mut agent, method, guide): (Agent, Method, Guide) = match &a.policy {
+        Some(path) => {
+            // A policy or a mixture file: the member the episode's seed draws.
+            let loaded = sk_facl::load_pursuers(path, pursuers, a.seed)?;
+            let member = loaded.mixture.draw(a.seed);
+            let agent = loaded.mixture.members()[member].clone();
+            (agent, loaded.method, loaded.guide)
+        }
+        None => {
+            let (method, guide, config) = method_of(&a.method)?;
+            let base = match method {
+                Method::KnowledgeControl => None,
+                Method::SkFacl => Some("knowledge control (--method kc)"),
+                Method::Facl(FaclBase::LineOfSight) => Some("its base law (line of sight)"),
+                Method::Facl(FaclBase::Absolute) => Some("its base law (zero heading)"),
+            };
+            if let Some(base) = base {
+                warn(&format!(
+                    "no --policy: the {} learner is untrained, so the result equals {base}; \
+                     train one with `skfacl train --save`",
+                    method.name()
+                ));
+            }
+            (
+                config.build(method, guide, pursuers, a.seed)?,
+                method,
+                guide,
+            )
+        }
+    };
+    let (metrics, trajectory) =
+        evaluate_with_trajectory(&mut agent, &mut game, a.seed, Mode::Greedy)?;
+    let evader = two_sided_cli::behaviour_name(&game.scenario().evader.behaviour);
+    write_trajectory(a.trajectory.as_deref(), &trajectory)?;
+    if a.json {
+        let mut object = simulate_json(&name, method, &guide, &metrics);
+        two_sided_cli::add_evader_json(&mut object, &metrics, evader);
+        out(&format!("{object}\n"))
+    } else {
+        out(&format!(
+            "{name}, {}\n{}{}",
+            method_label(method, &guide),
+            metrics_text(&metrics),
+            two_sided_cli::evader_text(&metrics)
+        ))
+    }
+}
+
+pub(crate) fn curve_csv(report: &TrainReport) -> String {
+    let mut s = String::from("episode");
+    let n = report.curve.min_distance.len();
+    for i in 0..n {
+        let _ = write!(s, ",p{i}_min_distance,p{i}_min_distance_exact");
+    }
+    s.push('\n');
+    let episodes = report.curve.min_distance.first().map_or(0, Vec::len);
+    for k in 0..episodes {
+        let _ = write!(s, "{}", k + 1);
+        for i in 0..n {
+            let _ = write!(
+                s,
+                ",{},{}",
+                report.curve.min_distance[i][k], report.curve.min_distance_exact[i][k]
+            );
+        }
+        s.push('\n');
+    }
+    s
+}
+
+pub(crate) fn run_train(a: &TrainArgs) -> Result<(), Failure> {
+    if two_sided_cli::is_two_sided(a) {
+        return two_sided_cli::run_train_two_sided(a);
+    }
+    let Loaded {
+        name,
+        scenario,
+        steps,
+        source,
+    } = load_scenario(&a.scenario)?;
+    let (method, guide, config) = method_of(&a.method)?;
+    if !method.learns() && a.save.is_some() {
+        return Err("--save: knowledge control (--method kc) learns nothing to save".into());
+    }
+    // Before the training, which may run for minutes: a run is not lost to a
+    // folder that does not exist.
+    if let Some(path) = &a.save {
+        check_output_file("--save", path)?;
+    }
+    if let Some(path) = &a.curve {
+        check_output_file("--curve", path)?;
+    }
+    if a.eval_every.is_some() && !a.json {
+        warn("--eval-every: the periodic evaluations are reported only with --json");
+    }
+    let pursuers = scenario.pursuers.len();
+    // The final greedy evaluation records its trajectory.
+    Work {
+        steps: 0,
+        bytes: trajectory_bytes(steps + 1, pursuers, false),
+    }
+    .check(&source)?;
+    let episodes = u128::from(a.episodes);
+    let evals = evaluations(episodes, a.eval_every.map(u128::from));
+    let guard = (!a.no_guard && method.learns()).then(|| GuardParams {
+        every: usize::try_from(a.guard_every).unwrap_or(usize::MAX),
+        episodes: usize::try_from(a.guard_episodes).unwrap_or(usize::MAX),
+        ..GuardParams::default()
+    });
+    let validations = guard.map_or(0, |g| {
+        g.max_validation_episodes(usize::try_from(a.episodes).unwrap_or(usize::MAX), pursuers)
+    });
+    let mut work = Work::default();
+    work.add(
+        product(&[episodes + evals + validations + 1, steps]),
+        product(&[episodes, curve_bytes(pursuers, a.curve.is_some())])
+            .saturating_add(product(&[evals, evaluation_bytes(pursuers, a.json)])),
+    );
+    work.check(&match a.eval_every {
+        Some(k) => format!("--episodes {} with --eval-every {k} ({source})", a.episodes),
+        None => format!("--episodes {} ({source})", a.episodes),
+    })?;
+    two_sided_cli::require_scripted_evader(&scenario, "--side evader or --opponent")?;
+    let mut game = PursuitGame::new(scenario)?;
+    let mut agent = config.build(method, guide, pursuers, a.seed)?;
+    let episodes = usize::try_from(a.episodes)?;
+    let train_config = TrainConfig {
+        episodes,
+        env_seed: a.seed,
+        eval_every: a.eval_every.map(usize::try_from).transpose()?,
+        eval_seed: a.seed,
+    };
+    let bar = progress_bar(a.episodes, a.quiet, "train");
+    let mut show = |p: Progress| {
+        if p.done.is_multiple_of(100) || p.done == p.total {
+            bar.set_position(p.done as u64);
+        }
+    };
+    let (report, decision) = match &guard {
+        Some(g) => {
+            let (report, decision) =
+                train_guarded(&mut agent, &mut game, &train_config, g, &mut show)?;
+            (report, Some(decision))
+        }
+        None => (
+            train(&mut agent, &mut game, &train_config, &mut show)?,
+            None,
+        ),
+    };
+    bar.finish_and_clear();
+    let (metrics, _) = evaluate_with_trajectory(&mut agent, &mut game, a.seed, Mode::Greedy)?;
+    let evader = two_sided_cli::behaviour_name(&game.scenario().evader.behaviour);
+    if let Some(path) = &a.curve {
+        write_text("--curve", path, &curve_csv(&report))?;
+    }
+    if let Some(path) = &a.save {
+        TeamPolicy::of(&agent, method, config)?
+            .save(path)
+            .map_err(|e| write_error("--save", path, &e))?;
+        wrote(path);
+    }
+    if a.json {
+        let mut object = train_json(&TrainSummary {
+            scenario: &name,
+            method,
+            guide: &guide,
+            episodes,
+            seed: a.seed,
+            report: &report,
+            metrics: &metrics,
+            evaluations: a.eval_every.is_some(),
+            guard: decision.as_ref(),
+        });
+        two_sided_cli::add_evader_json(&mut object, &metrics, evader);
+        if a.eval_every.is_some() {
+            object["evaluations"] = Value::Array(
+                report
+                    .evaluations
+                    .iter()
+                    .map(|e| {
+                        let mut entry =
+                            json!({"episode": e.episode, "pursuers": pursuers_json(&e.metrics)});
+                        two_sided_cli::add_evader_json(&mut entry, &e.metrics, evader);
+                        entry
+                    })
+                    .collect(),
+            );
+        }
+        out(&format!("{object}\n"))
+    } else {
+        let guard = decision.as_ref().map_or(String::new(), |d| {
+            let from: Vec<String> = d
+                .deployed_from
+                .iter()
+                .enumerate()
+                .map(|(i, &e)| match e {
+                    0 => format!("P{i} untrained (the trained policy was worse)"),
+                    e => format!("P{i} from episode {e}"),
+                })
+                .collect();
+            format!(
+                "guard ({} validation episodes): {}\n",
+                d.validation_episodes,
+                from.join(", ")
+            )
+        });
+        out(&format!(
+            "{name}, {}, {episodes} episodes, seed {}: greedy evaluation\n{}{}{guard}",
+            method_label(method, &guide),
+            a.seed,
+            metrics_text(&metrics),
+            two_sided_cli::evader_text(&metrics)
+        ))
+    }
+}
+
+#[derive(Debug, Args)]
+pub(crate) struct RulesArgs {
+    /// A policy file (`skfacl train --save`).
+    #[arg(long)]
+    pub(crate) policy: PathBuf,
+}
+
+pub(crate) fn run_rules(a: &RulesArgs) -> Result<(), Failure> {
+    let text = std::fs::read_to_string(&a.policy)
+        .map_err(|e| format!("cannot read `{}`: {e}", a.policy.display()))?;
+    let format = serde_json::from_str::<Value>(&text)
+        .map_err(|e| format!("`{}` is not JSON: {e}", a.policy.display()))?
+        .get("format")
+        .and_then(Value::as_str)
+        .map(str::to_owned);
+    if format.as_deref() == Some(skfacl_facl::POLICY_FORMAT) {
+        let facl = Facl::load(&a.policy, None)?;
+        return out(&facl.rule_table());
+    }
+    if two_sided_cli::is_evader_policy(&text) {
+        return two_sided_cli::evader_rules(&a.policy);
+    }
+    let policy = TeamPolicy::load(&a.policy)?;
+    out(&team_rules(policy, &a.policy)?)
+}
