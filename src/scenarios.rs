@@ -29,6 +29,13 @@ pub(crate) struct Loaded {
     pub(crate) source: String,
 }
 
+impl Loaded {
+    /// The name, the scenario, the steps of an episode and their source.
+    pub(crate) fn into_parts(self) -> (String, ValidScenario, u128, String) {
+        (self.name, self.scenario, self.steps, self.source)
+    }
+}
+
 /// The scenario the options ask for: the file or preset, then `--dv`,
 /// `--dv-reading` and `--dt`, checked once. An error names the option its value
 /// came from.

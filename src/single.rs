@@ -8,7 +8,7 @@ use crate::output::{
     Failure, check_output_file, out, progress_bar, warn, write_error, write_text, write_trajectory,
     wrote,
 };
-use crate::scenarios::{Loaded, load_scenario};
+use crate::scenarios::load_scenario;
 use crate::two_sided_cli;
 use clap::Args;
 use serde_json::{Value, json};
@@ -27,12 +27,7 @@ pub(crate) fn run_simulate(a: &SimulateArgs) -> Result<(), Failure> {
     if let Some(path) = &a.trajectory {
         check_output_file("--trajectory", path)?;
     }
-    let Loaded {
-        name,
-        scenario,
-        steps,
-        source,
-    } = load_scenario(&a.scenario)?;
+    let (name, scenario, steps, source) = load_scenario(&a.scenario)?.into_parts();
     let pursuers = scenario.pursuers.len();
     // The greedy episode is always recorded; its CSV only with --trajectory.
     Work {
@@ -122,12 +117,7 @@ pub(crate) fn run_train(a: &TrainArgs) -> Result<(), Failure> {
     if two_sided_cli::is_two_sided(a) {
         return two_sided_cli::run_train_two_sided(a);
     }
-    let Loaded {
-        name,
-        scenario,
-        steps,
-        source,
-    } = load_scenario(&a.scenario)?;
+    let (name, scenario, steps, source) = load_scenario(&a.scenario)?.into_parts();
     let (method, guide, config) = method_of(&a.method)?;
     if !method.learns() && a.save.is_some() {
         return Err("--save: knowledge control (--method kc) learns nothing to save".into());

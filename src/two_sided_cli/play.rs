@@ -10,7 +10,7 @@ use crate::options::SimulateArgs;
 use crate::options::{ScenarioChoice, method_label, method_of};
 use crate::output::metrics_text;
 use crate::output::{Failure, out, warn, write_trajectory};
-use crate::scenarios::{Loaded, load_scenario};
+use crate::scenarios::load_scenario;
 use clap::Args;
 use serde_json::json;
 use sk_facl::{
@@ -118,12 +118,7 @@ pub(crate) fn run_simulate_two_sided(
 }
 
 pub(crate) fn run_evaluate(a: &EvaluateArgs) -> Result<(), Failure> {
-    let Loaded {
-        name,
-        scenario,
-        steps,
-        source,
-    } = load_scenario(&a.scenario)?;
+    let (name, scenario, steps, source) = load_scenario(&a.scenario)?.into_parts();
     let mut scenario = scenario.into_inner();
     if scenario.start_noise.is_none() {
         scenario = scenario.with_start_noise(Some(HELD_OUT_NOISE));

@@ -11,7 +11,7 @@ use crate::options::{GuideArg, MethodArg, MethodChoice, method_label, method_of}
 use crate::output::{
     Failure, check_output_file, check_output_folder, out, progress_bar, write_error, wrote,
 };
-use crate::scenarios::{Loaded, load_scenario};
+use crate::scenarios::load_scenario;
 use serde_json::{Value, json};
 use sk_facl::{EvaderPolicy, SelfPlayConfig, Side, Team, TeamPolicy, selfplay};
 use skfacl_pursuit_game::{EpisodeMetrics, EvaderMetrics, Observation, PursuitGame};
@@ -25,12 +25,7 @@ pub(crate) fn run_selfplay(a: &SelfplayArgs) -> Result<(), Failure> {
         SelfplayMethodArg::Alternating => None,
     };
     let population = solver.is_some();
-    let Loaded {
-        name,
-        scenario,
-        steps,
-        source,
-    } = load_scenario(&a.scenario)?;
+    let (name, scenario, steps, source) = load_scenario(&a.scenario)?.into_parts();
     let pursuers = scenario.pursuers.len();
     let scenario = controlled(&scenario, "selfplay")?;
     if population {

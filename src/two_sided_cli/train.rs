@@ -11,7 +11,7 @@ use crate::output::metrics_text;
 use crate::output::{
     Failure, check_output_file, out, progress_bar, warn, write_error, write_text, wrote,
 };
-use crate::scenarios::{Loaded, load_scenario};
+use crate::scenarios::load_scenario;
 use skfacl::report::{guide_used, pursuers_json};
 
 use serde_json::{Value, json};
@@ -54,12 +54,7 @@ pub(crate) fn teams_curve_csv(report: &TeamsReport, team: usize, side: Side) -> 
 }
 
 pub(crate) fn run_train_two_sided(a: &TrainArgs) -> Result<(), Failure> {
-    let Loaded {
-        name,
-        scenario,
-        steps,
-        source,
-    } = load_scenario(&a.scenario)?;
+    let (name, scenario, steps, source) = load_scenario(&a.scenario)?.into_parts();
     let pursuers = scenario.pursuers.len();
     let side = a.side.side();
     let option = match side {
