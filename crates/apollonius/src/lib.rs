@@ -106,7 +106,7 @@ pub use nalgebra::{Point2, Vector2};
 pub use angle::{angle_difference, wrap_angle};
 pub use apollonius::{Apollonius, ApolloniusSolution, Branch};
 pub use engagement::{Engagement, heading_vector};
-pub use error::Error;
+pub use error::{CustomError, Error};
 pub use evasion::ApolloniusEvasion;
 pub use geometry::{ApolloniusCircle, CaptureCone, HeadingInterval, Intercept, Locus};
 pub use guard::GoalGuard;

@@ -104,7 +104,7 @@ pub enum Error {
         value: f64,
     },
     /// A state could not be fuzzified (wrong length, NaN component, ...).
-    #[error("{which} could not be fuzzified: {source}")]
+    #[error("{which} could not be fuzzified")]
     State {
         /// `"state"` or `"next_state"`.
         which: &'static str,
@@ -136,7 +136,7 @@ pub enum Error {
     #[error(transparent)]
     Fuzzy(#[from] skfacl_fuzzy::Error),
     /// Reading or writing a policy file failed.
-    #[error("policy file {}: {source}", path.display())]
+    #[error("policy file {}", path.display())]
     Io {
         /// The file.
         path: PathBuf,
@@ -146,7 +146,7 @@ pub enum Error {
     },
     /// A policy file is not valid JSON of the expected shape (this includes a rule
     /// grid or parameters that fail validation).
-    #[error("policy file {}: {source}", path.display())]
+    #[error("policy file {}", path.display())]
     Json {
         /// The file.
         path: PathBuf,

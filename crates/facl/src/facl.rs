@@ -3,7 +3,9 @@
 
 use skfacl_fuzzy::{Firing, FuzzyInference, RuleGrid};
 
-use crate::{Action, Error, FaclCore, FaclValidParams, Learner, Traces, Transition, Update};
+use crate::{
+    Action, Error, FaclCore, FaclValidParams, Learner, LearnerState, Traces, Transition, Update,
+};
 
 /// Fuzzy actor–critic learner: an actor (eq. 5) and a critic (eq. 10) that share one
 /// fuzzy inference system and its firing strengths, trained from the TD error of
@@ -250,6 +252,34 @@ impl<F: FuzzyInference, U: Update> Learner for Facl<F, U> {
     /// Starts the update's episode (clears the traces).
     fn start_episode(&mut self) {
         self.update.start_episode();
+    }
+
+    /// The fuzzy system's input count.
+    fn num_inputs(&self) -> Option<usize> {
+        Some(self.core.fis().num_inputs())
+    }
+
+    /// The actor's and the critic's consequents (traces are per episode and cleared
+    /// by [`Learner::start_episode`], so they are not saved).
+    fn state(&self) -> Option<LearnerState> {
+        Some(LearnerState::new(vec![
+            self.actor().to_vec(),
+            self.critic().to_vec(),
+        ]))
+    }
+
+    /// Takes a state of two parts of [`Facl::num_rules`] finite consequents each.
+    fn set_state(&mut self, state: &LearnerState) -> bool {
+        match state.parts() {
+            [actor, critic]
+                if actor.len() == self.num_rules()
+                    && critic.len() == self.num_rules()
+                    && actor.iter().chain(critic).all(|v| v.is_finite()) =>
+            {
+                self.set_actor(actor).is_ok() && self.set_critic(critic).is_ok()
+            }
+            _ => false,
+        }
     }
 }
 

@@ -119,7 +119,110 @@ pub trait Learner {
     /// Called at the start of every episode (default: nothing; a traces learner clears
     /// its traces).
     fn start_episode(&mut self) {}
+
+    /// Length of the state vector the learner reads, if it knows it (default:
+    /// `None`). A composition checks it against its feature map's dimension when it
+    /// is built, so that a mismatch is refused there, naming both dimensions, rather
+    /// than at the first action.
+    fn num_inputs(&self) -> Option<usize> {
+        None
+    }
+
+    /// What the learner has learned, to put back later with [`Learner::set_state`]
+    /// (default: `None`, the learner cannot save its state). Object safe, so a
+    /// `Box<dyn Learner>` can be snapshotted ([`Snapshot`]) where it cannot be
+    /// cloned.
+    fn state(&self) -> Option<LearnerState> {
+        None
+    }
+
+    /// Puts back a state saved by [`Learner::state`]; returns false (and changes
+    /// nothing) if `state` is not one this learner can take (default: false).
+    fn set_state(&mut self, state: &LearnerState) -> bool {
+        let _ = state;
+        false
+    }
 }
+
+/// The learned values of a learner, as [`Learner::state`] saves them: a list of
+/// vectors whose meaning is the learner's (for [`Facl`](crate::Facl): the actor's
+/// and the critic's consequents).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct LearnerState {
+    parts: Vec<Vec<f64>>,
+}
+
+impl LearnerState {
+    /// A state made of `parts`.
+    #[must_use]
+    pub fn new(parts: Vec<Vec<f64>>) -> Self {
+        Self { parts }
+    }
+
+    /// The parts, in the order they were given.
+    #[must_use]
+    pub fn parts(&self) -> &[Vec<f64>] {
+        &self.parts
+    }
+}
+
+/// A learner whose state a guarded trainer can keep and put back (what
+/// `sk_facl::train_guarded` asks of a learner instead of `Clone`).
+///
+/// Every `Clone` learner is one (the snapshot is a clone, put back with
+/// `clone_from`, bit for bit); so is a boxed learner `Box<dyn Learner<Error = E>>`,
+/// through [`Learner::state`] and [`Learner::set_state`].
+pub trait Snapshot {
+    /// What a snapshot holds.
+    type State;
+
+    /// The current state, or `None` if this learner cannot save it.
+    fn snapshot(&self) -> Option<Self::State>;
+
+    /// Puts back a state from [`Snapshot::snapshot`]; false if it could not.
+    fn restore(&mut self, state: &Self::State) -> bool;
+}
+
+impl<L: Learner + Clone> Snapshot for L {
+    type State = L;
+
+    fn snapshot(&self) -> Option<L> {
+        Some(self.clone())
+    }
+
+    fn restore(&mut self, state: &L) -> bool {
+        self.clone_from(state);
+        true
+    }
+}
+
+/// Implements [`Snapshot`] for boxed learners through their saved state.
+macro_rules! snapshot_boxed {
+    ($($dyn_learner:ty),*) => {
+        $(
+            impl<'a, E> Snapshot for Box<$dyn_learner>
+            where
+                E: std::error::Error + Send + Sync + 'static,
+            {
+                type State = LearnerState;
+
+                fn snapshot(&self) -> Option<LearnerState> {
+                    self.state()
+                }
+
+                fn restore(&mut self, state: &LearnerState) -> bool {
+                    self.set_state(state)
+                }
+            }
+        )*
+    };
+}
+
+snapshot_boxed!(
+    dyn Learner<Error = E> + 'a,
+    dyn Learner<Error = E> + Send + 'a,
+    dyn Learner<Error = E> + Send + Sync + 'a
+);
 
 /// Implements [`Learner`] for pointers to a learner, forwarding every method.
 macro_rules! forward_learner {
@@ -138,6 +241,18 @@ macro_rules! forward_learner {
 
                 fn start_episode(&mut self) {
                     (**self).start_episode();
+                }
+
+                fn num_inputs(&self) -> Option<usize> {
+                    (**self).num_inputs()
+                }
+
+                fn state(&self) -> Option<LearnerState> {
+                    (**self).state()
+                }
+
+                fn set_state(&mut self, state: &LearnerState) -> bool {
+                    (**self).set_state(state)
                 }
             }
         )*

@@ -119,7 +119,7 @@ pub use crate::core::{FaclCore, Step};
 pub use error::{Error, Quantity};
 pub use facl::{Facl, FaclLambda};
 pub use lambda_params::FaclLambdaParams;
-pub use learner::{Action, Learner, Transition};
+pub use learner::{Action, Learner, LearnerState, Snapshot, Transition};
 pub use normal::StandardNormal;
 pub use params::{FaclParams, FaclValidParams, TraceKind};
 pub use policy::{POLICY_FORMAT, POLICY_VERSION, PolicyFile};

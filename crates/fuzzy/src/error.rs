@@ -99,4 +99,49 @@ pub enum Error {
     /// A firing buffer filled by one rule grid was used with another one.
     #[error("the firing buffer holds no firing (call `fire` first)")]
     EmptyFiring,
+    /// The own error of a fuzzy inference system defined outside this crate, typed: made with
+    /// [`Error::custom`], read back with [`Error::custom_ref`] (no downcast on the
+    /// caller's side).
+    #[error(transparent)]
+    Custom(CustomError),
+}
+
+/// A user's own error inside [`Error::Custom`]. Shared, so that [`Error`] stays
+/// `Clone`; two are equal when they are the same error (one allocation).
+#[derive(Debug, Clone)]
+pub struct CustomError(std::sync::Arc<dyn std::error::Error + Send + Sync>);
+
+impl PartialEq for CustomError {
+    fn eq(&self, other: &Self) -> bool {
+        std::sync::Arc::ptr_eq(&self.0, &other.0)
+    }
+}
+
+impl std::fmt::Display for CustomError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        self.0.fmt(f)
+    }
+}
+
+impl std::error::Error for CustomError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        self.0.source()
+    }
+}
+
+impl Error {
+    /// Wraps the own error of a fuzzy inference system defined outside this crate as
+    /// [`Error::Custom`].
+    pub fn custom<E: std::error::Error + Send + Sync + 'static>(error: E) -> Self {
+        Error::Custom(CustomError(std::sync::Arc::new(error)))
+    }
+
+    /// The user's error inside [`Error::Custom`], if it is an `E`.
+    #[must_use]
+    pub fn custom_ref<E: std::error::Error + 'static>(&self) -> Option<&E> {
+        match self {
+            Error::Custom(CustomError(error)) => error.downcast_ref::<E>(),
+            _ => None,
+        }
+    }
 }

@@ -42,7 +42,7 @@ mod grid;
 mod membership;
 mod partition;
 
-pub use error::Error;
+pub use error::{CustomError, Error};
 pub use grid::{Firing, FuzzyInference, RuleGrid, RuleGridSpec};
 pub use membership::Triangle;
 pub use partition::{Partition, PartitionSpec, default_labels};

@@ -51,6 +51,30 @@ pub trait Environment {
     }
 }
 
+/// An environment that records the positions of its episodes (for plots and
+/// trajectory files): what `sk_facl::evaluate_with_trajectory` asks of an
+/// environment beside [`Environment`].
+///
+/// Recording is switched by [`Environment::set_recording`]; an episode run with it
+/// on is then taken out with [`Recording::take_trajectory`].
+pub trait Recording: Environment {
+    /// What a recorded episode holds ([`Trajectory`](crate::Trajectory) for the
+    /// pursuit game).
+    type Trajectory: Default;
+
+    /// Takes the recorded trajectory out (`None` if recording is off).
+    fn take_trajectory(&mut self) -> Option<Self::Trajectory>;
+}
+
+impl Recording for crate::PursuitGame {
+    type Trajectory = crate::Trajectory;
+
+    /// [`PursuitGame::take_trajectory`](crate::PursuitGame::take_trajectory).
+    fn take_trajectory(&mut self) -> Option<crate::Trajectory> {
+        crate::PursuitGame::take_trajectory(self)
+    }
+}
+
 /// The result of one [`Environment::step`].
 #[derive(Debug)]
 pub struct Step<'a, O> {

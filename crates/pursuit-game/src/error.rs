@@ -122,13 +122,13 @@ pub enum Error {
     },
     /// A scenario file is not valid TOML or does not match the scenario schema
     /// (unknown keys included; the message names the key).
-    #[error("scenario TOML: {0}")]
+    #[error("scenario TOML")]
     TomlParse(#[from] toml::de::Error),
     /// A scenario could not be written as TOML.
-    #[error("scenario TOML: {0}")]
+    #[error("scenario TOML")]
     TomlWrite(#[from] toml::ser::Error),
     /// Reading or writing a scenario file failed.
-    #[error("{path}: {source}")]
+    #[error("{path}")]
     Io {
         /// The file (or, for the temporary file of an atomic write, its directory).
         path: PathBuf,

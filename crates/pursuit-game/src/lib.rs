@@ -77,7 +77,7 @@ mod valid;
 mod validate;
 
 pub use check::{BoxError, CheckConfig, ConformanceError, ConformanceReport, Flatten, check_env};
-pub use env::{Environment, Misses, Payoff, Step};
+pub use env::{Environment, Misses, Payoff, Recording, Step};
 pub use error::Error;
 pub use evader::{
     BehaviourSpec, EvaderBehaviour, GoalSeeking, HeadingChange, MAX_RANDOM_TURNS, RandomEvader,

@@ -118,6 +118,9 @@ where
 {
     /// One learner per pursuer (in scenario order), the guide law, a feature map and a
     /// reward (each cloned per pursuer), and the seed of the exploration noise.
+    ///
+    /// Unchecked: [`SkFacl::try_new`] also refuses learners whose input count
+    /// differs from the feature map's dimension.
     pub fn new(guide: G, learners: Vec<L>, features: F, reward: R, seed: u64) -> Self
     where
         F: Clone,
@@ -154,6 +157,42 @@ where
             steps: 0,
             seed,
         }
+    }
+
+    /// As [`SkFacl::new`], checking first that every learner reads as many inputs
+    /// as the feature map writes (where the learner knows its input count,
+    /// [`Learner::num_inputs`]), so that a mismatch is refused here rather than at
+    /// the first action. `O` is the observation the feature map reads; it is
+    /// inferred when the feature map reads one kind only.
+    ///
+    /// # Errors
+    /// [`Error::DimensionMismatch`] naming the first mismatched learner (its index)
+    /// and both dimensions.
+    pub fn try_new<O: ?Sized>(
+        guide: G,
+        learners: Vec<L>,
+        features: F,
+        reward: R,
+        seed: u64,
+    ) -> Result<Self, Error>
+    where
+        F: FeatureMap<O> + Clone,
+        R: Clone,
+    {
+        let dim = features.dim();
+        for (agent, learner) in learners.iter().enumerate() {
+            match learner.num_inputs() {
+                Some(inputs) if inputs != dim => {
+                    return Err(Error::DimensionMismatch {
+                        agent,
+                        features: dim,
+                        learner: inputs,
+                    });
+                }
+                _ => {}
+            }
+        }
+        Ok(Self::new(guide, learners, features, reward, seed))
     }
 
     /// Sets how often the guide is recomputed.
@@ -436,6 +475,17 @@ where
                 .learner
                 .act(&a.state, rng)
                 .map_err(|e| Error::learner(first + i, e))?;
+            // A user's learner may return NaN: name the agent here, before the
+            // environment refuses an anonymous heading.
+            for (field, value) in [("greedy", a.action.greedy), ("explored", a.action.explored)] {
+                if !value.is_finite() {
+                    return Err(Error::NonFiniteAction {
+                        agent: first + i,
+                        field,
+                        value,
+                    });
+                }
+            }
             let correction = match mode {
                 Mode::Greedy => a.action.greedy,
                 Mode::Train | Mode::Explore => a.action.explored,

@@ -1,11 +1,26 @@
-//! The crate's error type.
+//! The crate's error type, and the wrappers of the learners' and environments'
+//! errors ([`LearnerError`], [`EnvironmentError`]).
+//!
+//! Convention (workspace-wide): a variant that wraps a cause returns it from
+//! `source()` and does not repeat it in its own message; a pure wrapper is
+//! `#[error(transparent)]`. A reporter walks the `source()` chain (the command line
+//! joins the messages with `": "`), so each cause is printed once.
+
+type BoxError = Box<dyn std::error::Error + Send + Sync>;
+
+/// `error` as an `E`, if it is one (the typed accessors' one downcast).
+fn typed<'a, E: std::error::Error + 'static>(
+    error: &'a (dyn std::error::Error + 'static),
+) -> Option<&'a E> {
+    error.downcast_ref::<E>()
+}
 
 /// Everything that can go wrong when composing, training or evaluating.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum Error {
     /// The guide law rejected an engagement.
-    #[error("guide law, agent {agent}: {source}")]
+    #[error("guide law, agent {agent}")]
     Guide {
         /// Agent whose engagement failed (in the pursuit game, agent `i` is pursuer
         /// `i`).
@@ -15,10 +30,10 @@ pub enum Error {
         source: skfacl_apollonius::Error,
     },
     /// The environment rejected a reset or a step.
-    #[error("environment: {0}")]
+    #[error("environment")]
     Environment(#[source] EnvironmentError),
     /// A learner failed (for example, it diverged).
-    #[error("learner of agent {agent}: {source}")]
+    #[error("learner of agent {agent}")]
     Learner {
         /// Agent whose learner failed.
         agent: usize,
@@ -41,7 +56,7 @@ pub enum Error {
     },
     /// FACL hyperparameters or traces of a configuration are invalid (the source
     /// names the field).
-    #[error("invalid learner parameters: {0}")]
+    #[error("invalid learner parameters")]
     InvalidFacl(#[source] skfacl_facl::Error),
     /// A configuration value is out of range.
     #[error("invalid {field} = {value}: {reason}")]
@@ -61,6 +76,41 @@ pub enum Error {
         /// Agents the agent controls.
         agents: usize,
     },
+    /// A learner returned a NaN or infinite action (checked before it reaches the
+    /// environment).
+    #[error("learner of agent {agent} returned action.{field} = {value}: an action must be finite")]
+    NonFiniteAction {
+        /// Agent whose learner returned it.
+        agent: usize,
+        /// `"greedy"` or `"explored"`.
+        field: &'static str,
+        /// The value.
+        value: f64,
+    },
+    /// A learner reads another number of inputs than its feature map writes
+    /// (refused when the agent is composed).
+    #[error(
+        "agent {agent}: the feature map gives {features} features, the learner reads \
+         {learner} inputs"
+    )]
+    DimensionMismatch {
+        /// Agent of the learner.
+        agent: usize,
+        /// `FeatureMap::dim()`.
+        features: usize,
+        /// `Learner::num_inputs()`.
+        learner: usize,
+    },
+    /// A learner cannot save its state (`Learner::state`), which a guarded trainer
+    /// needs.
+    #[error("the learner of agent {agent} cannot save its state for the guard")]
+    NoSnapshot {
+        /// Agent of the learner.
+        agent: usize,
+    },
+    /// A training hook's own error (see [`Error::hook`] and [`Error::hook_error`]).
+    #[error("training hook")]
+    Hook(#[source] BoxError),
 }
 
 /// A learner's error, typed for the built-in learners.
@@ -90,9 +140,9 @@ pub enum LearnerError {
     /// A FACL learner's error.
     #[error(transparent)]
     Facl(skfacl_facl::Error),
-    /// Any other learner's error.
+    /// Any other learner's error (typed access: [`LearnerError::get`]).
     #[error(transparent)]
-    Other(Box<dyn std::error::Error + Send + Sync>),
+    Other(BoxError),
 }
 
 /// An environment's error, typed for the pursuit game.
@@ -105,31 +155,59 @@ pub enum EnvironmentError {
     /// The pursuit game's error.
     #[error(transparent)]
     Game(skfacl_pursuit_game::Error),
-    /// Any other environment's error.
+    /// Any other environment's error (typed access: [`EnvironmentError::get`]).
     #[error(transparent)]
-    Other(Box<dyn std::error::Error + Send + Sync>),
+    Other(BoxError),
 }
 
 impl LearnerError {
     /// Wraps a learner's error: a [`skfacl_facl::Error`] becomes
-    /// [`LearnerError::Facl`], anything else [`LearnerError::Other`].
+    /// [`LearnerError::Facl`], a `LearnerError` (a boxed team's learners may already
+    /// fail with one) stays as it is, anything else becomes [`LearnerError::Other`].
     pub fn new<E: std::error::Error + Send + Sync + 'static>(e: E) -> Self {
-        let boxed: Box<dyn std::error::Error + Send + Sync> = Box::new(e);
+        let boxed: BoxError = Box::new(e);
+        let boxed = match boxed.downcast::<LearnerError>() {
+            Ok(already) => return *already,
+            Err(other) => other,
+        };
         match boxed.downcast::<skfacl_facl::Error>() {
             Ok(facl) => LearnerError::Facl(*facl),
             Err(other) => LearnerError::Other(other),
+        }
+    }
+
+    /// The learner's own error, typed: `Some` if it is an `E` (a user's learner's
+    /// error type, or [`skfacl_facl::Error`]).
+    pub fn get<E: std::error::Error + 'static>(&self) -> Option<&E> {
+        match self {
+            LearnerError::Facl(e) => typed(e),
+            LearnerError::Other(e) => typed(e.as_ref()),
         }
     }
 }
 
 impl EnvironmentError {
     /// Wraps an environment's error: a [`skfacl_pursuit_game::Error`] becomes
-    /// [`EnvironmentError::Game`], anything else [`EnvironmentError::Other`].
+    /// [`EnvironmentError::Game`], an `EnvironmentError` stays as it is, anything
+    /// else becomes [`EnvironmentError::Other`].
     pub fn new<E: std::error::Error + Send + Sync + 'static>(e: E) -> Self {
-        let boxed: Box<dyn std::error::Error + Send + Sync> = Box::new(e);
+        let boxed: BoxError = Box::new(e);
+        let boxed = match boxed.downcast::<EnvironmentError>() {
+            Ok(already) => return *already,
+            Err(other) => other,
+        };
         match boxed.downcast::<skfacl_pursuit_game::Error>() {
             Ok(game) => EnvironmentError::Game(*game),
             Err(other) => EnvironmentError::Other(other),
+        }
+    }
+
+    /// The environment's own error, typed: `Some` if it is an `E` (a user's
+    /// environment's error type, or [`skfacl_pursuit_game::Error`]).
+    pub fn get<E: std::error::Error + 'static>(&self) -> Option<&E> {
+        match self {
+            EnvironmentError::Game(e) => typed(e),
+            EnvironmentError::Other(e) => typed(e.as_ref()),
         }
     }
 }
@@ -141,6 +219,70 @@ impl From<skfacl_pursuit_game::Error> for Error {
 }
 
 impl Error {
+    /// Wraps the error of a training hook (the `after_episode` of
+    /// [`train_with_hook`](crate::train_with_hook)) as [`Error::Hook`]; an `Error`
+    /// stays as it is.
+    pub fn hook<E: std::error::Error + Send + Sync + 'static>(e: E) -> Self {
+        let boxed: BoxError = Box::new(e);
+        match boxed.downcast::<Error>() {
+            Ok(already) => *already,
+            Err(other) => Error::Hook(other),
+        }
+    }
+
+    /// A learner's own error, typed, with its agent: `Some((agent, e))` for an
+    /// [`Error::Learner`] whose learner failed with an `E`.
+    ///
+    /// ```
+    /// use sk_facl::{Error, LearnerError};
+    ///
+    /// #[derive(Debug, thiserror::Error)]
+    /// enum Tired {
+    ///     #[error("too tired after {0} steps")]
+    ///     Steps(usize),
+    /// }
+    ///
+    /// let e = Error::Learner { agent: 1, source: LearnerError::new(Tired::Steps(3)) };
+    /// match e.learner_error::<Tired>() {
+    ///     Some((agent, Tired::Steps(n))) => assert_eq!((agent, *n), (1, 3)),
+    ///     None => unreachable!(),
+    /// }
+    /// ```
+    pub fn learner_error<E: std::error::Error + 'static>(&self) -> Option<(usize, &E)> {
+        match self {
+            Error::Learner { agent, source } => source.get().map(|e| (*agent, e)),
+            _ => None,
+        }
+    }
+
+    /// An environment's own error, typed: `Some(e)` for an [`Error::Environment`]
+    /// whose environment failed with an `E`.
+    pub fn environment_error<E: std::error::Error + 'static>(&self) -> Option<&E> {
+        match self {
+            Error::Environment(source) => source.get(),
+            _ => None,
+        }
+    }
+
+    /// A user's guide law's own error, typed, with its agent: `Some((agent, e))` for
+    /// an [`Error::Guide`] carrying an `E` made with
+    /// [`skfacl_apollonius::Error::custom`].
+    pub fn guide_error<E: std::error::Error + 'static>(&self) -> Option<(usize, &E)> {
+        match self {
+            Error::Guide { agent, source } => source.custom_ref().map(|e| (*agent, e)),
+            _ => None,
+        }
+    }
+
+    /// A training hook's own error, typed: `Some(e)` for an [`Error::Hook`] holding
+    /// an `E`.
+    pub fn hook_error<E: std::error::Error + 'static>(&self) -> Option<&E> {
+        match self {
+            Error::Hook(source) => typed(source.as_ref()),
+            _ => None,
+        }
+    }
+
     pub(crate) fn env<E: std::error::Error + Send + Sync + 'static>(e: E) -> Self {
         Error::Environment(EnvironmentError::new(e))
     }

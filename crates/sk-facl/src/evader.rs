@@ -154,7 +154,7 @@ impl EvaderFeatures {
     }
 }
 
-impl FeatureMap for EvaderFeatures {
+impl FeatureMap<Observation> for EvaderFeatures {
     fn dim(&self) -> usize {
         3
     }
@@ -295,7 +295,7 @@ impl Default for EvaderReward {
     }
 }
 
-impl Reward for EvaderReward {
+impl Reward<Observation> for EvaderReward {
     fn start_episode(&mut self, obs: &Observation, _agent: usize) {
         self.evader = obs.evader.position;
         self.pursuers.clear();

@@ -13,7 +13,7 @@ use std::f64::consts::PI;
 /// `O` is the environment's observation type; the built-in [`Features`] read the
 /// pursuit game's [`Observation`], and a user's feature map can read any other.
 /// The `pursuer` argument is the index of the agent in the observation.
-pub trait FeatureMap<O: ?Sized = Observation> {
+pub trait FeatureMap<O: ?Sized> {
     /// Length of the state vector.
     fn dim(&self) -> usize;
     /// Starts an episode at `obs` for pursuer `pursuer`.
@@ -205,7 +205,7 @@ impl Features {
     }
 }
 
-impl FeatureMap for Features {
+impl FeatureMap<Observation> for Features {
     fn dim(&self) -> usize {
         3
     }

@@ -2,7 +2,7 @@
 //! runtime choice between them.
 
 use rand::RngCore;
-use skfacl_facl::{Action, Facl, FaclLambda, Learner, Transition};
+use skfacl_facl::{Action, Facl, FaclLambda, Learner, LearnerState, Transition};
 
 /// The learner that adds nothing and learns nothing: `SkFacl<G, NoLearning>` is
 /// knowledge control, the guide law alone.
@@ -20,6 +20,16 @@ impl Learner for NoLearning {
     #[inline]
     fn learn(&mut self, _transition: &Transition<'_>) -> Result<f64, Self::Error> {
         Ok(0.0)
+    }
+
+    /// Nothing learned: the empty state.
+    fn state(&self) -> Option<LearnerState> {
+        Some(LearnerState::default())
+    }
+
+    /// Takes the empty state only.
+    fn set_state(&mut self, state: &LearnerState) -> bool {
+        state.parts().is_empty()
     }
 }
 
@@ -75,6 +85,30 @@ impl Learner for AnyLearner {
             AnyLearner::None(_) => {}
             AnyLearner::Facl(l) => l.start_episode(),
             AnyLearner::FaclLambda(l) => l.start_episode(),
+        }
+    }
+
+    fn num_inputs(&self) -> Option<usize> {
+        match self {
+            AnyLearner::None(l) => l.num_inputs(),
+            AnyLearner::Facl(l) => l.num_inputs(),
+            AnyLearner::FaclLambda(l) => l.num_inputs(),
+        }
+    }
+
+    fn state(&self) -> Option<LearnerState> {
+        match self {
+            AnyLearner::None(l) => l.state(),
+            AnyLearner::Facl(l) => l.state(),
+            AnyLearner::FaclLambda(l) => l.state(),
+        }
+    }
+
+    fn set_state(&mut self, state: &LearnerState) -> bool {
+        match self {
+            AnyLearner::None(l) => l.set_state(state),
+            AnyLearner::Facl(l) => l.set_state(state),
+            AnyLearner::FaclLambda(l) => l.set_state(state),
         }
     }
 }

@@ -13,7 +13,7 @@ use skfacl_pursuit_game::{Observation, Point2, Vector2, closest_approach};
 /// The trainer calls [`Reward::start_episode`] after every reset and
 /// [`Reward::reward`] after every step, with `done` set on the last step of the
 /// episode. Evaluation never calls it, so evaluation does not disturb the memory.
-pub trait Reward<O: ?Sized = Observation> {
+pub trait Reward<O: ?Sized> {
     /// Starts an episode at its first observation.
     fn start_episode(&mut self, obs: &O, pursuer: usize);
     /// Reward `r_t` for the step that led to `obs`; `done` marks the episode's last
@@ -261,7 +261,7 @@ impl PaperReward {
     }
 }
 
-impl Reward for PaperReward {
+impl Reward<Observation> for PaperReward {
     fn start_episode(&mut self, obs: &Observation, pursuer: usize) {
         let d0 = obs.pursuers[pursuer].distance;
         self.current.clear();
@@ -380,7 +380,7 @@ impl TerminalMiss {
     }
 }
 
-impl Reward for TerminalMiss {
+impl Reward<Observation> for TerminalMiss {
     fn start_episode(&mut self, obs: &Observation, pursuer: usize) {
         self.tracker = Some(MissTracker::start(obs, pursuer));
     }
@@ -447,7 +447,7 @@ pub fn zero_effort_miss(relative_position: Vector2<f64>, relative_velocity: Vect
     (relative_position + relative_velocity * t).norm()
 }
 
-impl Reward for ZemShaping {
+impl Reward<Observation> for ZemShaping {
     fn start_episode(&mut self, obs: &Observation, pursuer: usize) {
         self.tracker = Some(MissTracker::start(obs, pursuer));
         self.previous_zem = None;
@@ -513,7 +513,7 @@ impl MissPotential {
     }
 }
 
-impl Reward for MissPotential {
+impl Reward<Observation> for MissPotential {
     fn start_episode(&mut self, obs: &Observation, pursuer: usize) {
         self.tracker = Some(MissTracker::start(obs, pursuer));
         self.previous = None;
@@ -555,7 +555,7 @@ pub enum AnyReward {
     MissPotential(MissPotential),
 }
 
-impl Reward for AnyReward {
+impl Reward<Observation> for AnyReward {
     fn start_episode(&mut self, obs: &Observation, pursuer: usize) {
         match self {
             AnyReward::Paper(r) => r.start_episode(obs, pursuer),

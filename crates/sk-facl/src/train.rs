@@ -7,7 +7,7 @@ use crate::guide::Engagements;
 use crate::reward::Reward;
 use skfacl_apollonius::GuideLaw;
 use skfacl_facl::Learner;
-use skfacl_pursuit_game::{Environment, EpisodeMetrics, Misses, PursuitGame, Trajectory};
+use skfacl_pursuit_game::{Environment, EpisodeMetrics, Misses, Recording};
 
 /// How to train.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -227,26 +227,31 @@ where
     Ok(env.metrics().clone())
 }
 
-/// As [`evaluate`], also returning the recorded trajectory.
+/// As [`evaluate`], also returning the recorded trajectory: for any environment
+/// that records one ([`Recording`]; the pursuit game's is a
+/// [`Trajectory`](skfacl_pursuit_game::Trajectory)).
 ///
 /// # Errors
 /// As [`SkFacl::run_episode`].
-pub fn evaluate_with_trajectory<G, L, F, R>(
+pub fn evaluate_with_trajectory<E, G, L, F, R>(
     agent: &mut SkFacl<G, L, F, R>,
-    game: &mut PursuitGame,
+    env: &mut E,
     env_seed: u64,
     mode: Mode,
-) -> Result<(EpisodeMetrics, Trajectory), Error>
+) -> Result<(E::Metrics, E::Trajectory), Error>
 where
+    E: Recording,
+    E::Observation: Engagements,
+    E::Metrics: Clone,
     G: GuideLaw,
     L: Learner,
-    F: FeatureMap,
-    R: Reward,
+    F: FeatureMap<E::Observation>,
+    R: Reward<E::Observation>,
 {
-    let recording = game.set_recording(true);
-    let result = evaluate(agent, game, env_seed, mode);
-    let trajectory = game.take_trajectory().unwrap_or_default();
-    game.set_recording(recording);
+    let recording = env.set_recording(true);
+    let result = evaluate(agent, env, env_seed, mode);
+    let trajectory = env.take_trajectory().unwrap_or_default();
+    env.set_recording(recording);
     Ok((result?, trajectory))
 }
 
@@ -254,7 +259,7 @@ where
 mod tests {
     use super::*;
     use crate::{LearningConfig, Method, apollonius};
-    use skfacl_pursuit_game::Scenario;
+    use skfacl_pursuit_game::{PursuitGame, Scenario};
 
     #[test]
     fn a_failed_training_restores_trajectory_recording() {
