@@ -23,8 +23,8 @@ fn per_step<G, L, F, R>(b: &mut Bencher<'_>, agent: &mut SkFacl<G, L, F, R>, gam
 where
     G: GuideLaw,
     L: Learner,
-    F: FeatureMap + Clone,
-    R: Reward + Clone,
+    F: FeatureMap<skfacl_pursuit_game::Observation> + Clone,
+    R: Reward<skfacl_pursuit_game::Observation> + Clone,
 {
     b.iter_custom(|iters| {
         let mut steps = 0u64;

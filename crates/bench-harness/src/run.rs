@@ -34,7 +34,7 @@ use sk_facl::{
 };
 use skfacl_apollonius::GuideLaw;
 use skfacl_facl::Learner;
-use skfacl_pursuit_game::{EpisodeMetrics, PursuitGame, Scenario, Trajectory};
+use skfacl_pursuit_game::{EpisodeMetrics, Observation, PursuitGame, Scenario, Trajectory};
 
 /// What a run does with its agent: train, then evaluate greedily.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -261,8 +261,8 @@ pub fn run_agent<G, L, F, R>(
 where
     G: GuideLaw,
     L: Learner + Clone,
-    F: FeatureMap + Clone,
-    R: Reward + Clone,
+    F: FeatureMap<Observation> + Clone,
+    R: Reward<Observation> + Clone,
 {
     let fail = |stage| move |source| RunError { stage, source };
     let mut game = PursuitGame::new(scenario.clone())

@@ -212,6 +212,35 @@ impl EnvironmentError {
     }
 }
 
+/// An error and its sources, joined by `": "`: the whole story on one line, each
+/// cause once (how the command line prints an error).
+///
+/// ```
+/// use sk_facl::{Error, Report};
+///
+/// let game = skfacl_pursuit_game::Error::NoPursuers;
+/// let e = Error::from(game);
+/// assert_eq!(e.to_string(), "environment");
+/// assert_eq!(
+///     Report(&e).to_string(),
+///     "environment: pursuers = []: a scenario needs at least one pursuer"
+/// );
+/// ```
+#[derive(Debug, Clone, Copy)]
+pub struct Report<'a>(pub &'a (dyn std::error::Error + 'static));
+
+impl std::fmt::Display for Report<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}", self.0)?;
+        let mut source = self.0.source();
+        while let Some(cause) = source {
+            write!(f, ": {cause}")?;
+            source = cause.source();
+        }
+        Ok(())
+    }
+}
+
 impl From<skfacl_pursuit_game::Error> for Error {
     fn from(e: skfacl_pursuit_game::Error) -> Self {
         Error::env(e)

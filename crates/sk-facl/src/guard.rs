@@ -9,8 +9,39 @@ use crate::guide::Engagements;
 use crate::reward::Reward;
 use crate::train::{Progress, TrainConfig, TrainReport, evaluate, train_with_hook};
 use skfacl_apollonius::GuideLaw;
-use skfacl_facl::Learner;
+use skfacl_facl::{Learner, Snapshot};
 use skfacl_pursuit_game::{Environment, Misses};
+
+/// What the guard compares per agent: a `(first, second)` pair of which lower is
+/// better, averaged over the validation episodes; an agent's policy is accepted
+/// when both means are at most the reference's plus the tolerance.
+///
+/// The default is [`MissScore`], the sampled and exact miss. A closure
+/// `Fn(&M, usize) -> (f64, f64)` (metrics, agent) is a score.
+pub trait GuardScore<M> {
+    /// The score of agent `agent` in an episode that ended with `metrics`.
+    fn score(&self, metrics: &M, agent: usize) -> (f64, f64);
+}
+
+/// The guard's default score: the agent's sampled and exact miss
+/// ([`Misses::miss`], [`Misses::miss_exact`]; NaN where the metrics have none).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct MissScore;
+
+impl<M: Misses> GuardScore<M> for MissScore {
+    fn score(&self, metrics: &M, agent: usize) -> (f64, f64) {
+        (
+            metrics.miss(agent).unwrap_or(f64::NAN),
+            metrics.miss_exact(agent).unwrap_or(f64::NAN),
+        )
+    }
+}
+
+impl<M, S: Fn(&M, usize) -> (f64, f64)> GuardScore<M> for S {
+    fn score(&self, metrics: &M, agent: usize) -> (f64, f64) {
+        self(metrics, agent)
+    }
+}
 
 /// How the guard validates (see [`train_guarded`]).
 ///
@@ -117,9 +148,10 @@ pub struct GuardCheck {
     pub accepted: Vec<bool>,
 }
 
-/// What the guard decided.
+/// What the guard decided; `S` is what a snapshot of a learner holds
+/// ([`Snapshot::State`]: the learner itself for a `Clone` learner).
 #[derive(Debug, Clone)]
-pub struct GuardReport<L> {
+pub struct GuardReport<S> {
     /// Mean greedy `(sampled, exact)` miss per agent of the policy training started
     /// from.
     pub reference: Vec<(f64, f64)>,
@@ -134,36 +166,44 @@ pub struct GuardReport<L> {
     /// Validation episodes run: the cost of the guard, beside the training's
     /// episodes.
     pub validation_episodes: usize,
-    /// The learners as training left them, before the guard deployed its choice.
-    pub trained: Vec<L>,
+    /// Snapshots of the learners as training left them, before the guard deployed
+    /// its choice (for a `Clone` learner, the learners themselves).
+    pub trained: Vec<S>,
 }
 
-/// Mean greedy `(sampled, exact)` miss per agent over the validation episodes.
-fn validate<E, G, L, F, R>(
+/// The guard's validation: the mean score per agent (for [`MissScore`], the mean
+/// greedy `(sampled, exact)` miss) over [`GuardParams::episodes`] greedy episodes
+/// from resets `guard.seed + j`. Nothing is learned, and no training stream is drawn
+/// from.
+///
+/// # Errors
+/// As [`evaluate`].
+pub fn validate_greedy<E, G, L, F, R, S>(
     agent: &mut SkFacl<G, L, F, R>,
     env: &mut E,
     guard: &GuardParams,
-    count: &mut usize,
+    score: &S,
 ) -> Result<Vec<(f64, f64)>, Error>
 where
     E: Environment,
     E::Observation: Engagements,
-    E::Metrics: Misses + Clone,
+    E::Metrics: Clone,
     G: GuideLaw,
     L: Learner,
     F: FeatureMap<E::Observation>,
     R: Reward<E::Observation>,
+    S: GuardScore<E::Metrics> + ?Sized,
 {
     let (n, first) = (agent.num_pursuers(), agent.first_agent());
     let mut sums = vec![(0.0, 0.0); n];
     for j in 0..guard.episodes {
         let metrics = evaluate(agent, env, guard.seed.wrapping_add(j as u64), Mode::Greedy)?;
         for (i, sum) in sums.iter_mut().enumerate() {
-            sum.0 += metrics.miss(first + i).unwrap_or(f64::NAN);
-            sum.1 += metrics.miss_exact(first + i).unwrap_or(f64::NAN);
+            let (a, b) = score.score(&metrics, first + i);
+            sum.0 += a;
+            sum.1 += b;
         }
     }
-    *count += guard.episodes;
     let k = guard.episodes as f64;
     Ok(sums.into_iter().map(|(s, x)| (s / k, x / k)).collect())
 }
@@ -176,14 +216,37 @@ fn no_worse(miss: (f64, f64), reference: (f64, f64), tolerance: f64) -> bool {
     miss.0 <= reference.0 + tolerance && miss.1 <= reference.1 + tolerance
 }
 
-fn set_learner<G, L, F, R>(agent: &mut SkFacl<G, L, F, R>, i: usize, learner: &L)
+/// Puts a snapshot back into learner `i`.
+fn set_learner<G, L, F, R>(
+    agent: &mut SkFacl<G, L, F, R>,
+    i: usize,
+    state: &L::State,
+) -> Result<(), Error>
 where
     G: GuideLaw,
-    L: Learner + Clone,
+    L: Learner + Snapshot,
 {
-    if let Some(slot) = agent.learner_mut(i) {
-        slot.clone_from(learner);
+    let first = agent.first_agent();
+    match agent.learner_mut(i).map(|slot| slot.restore(state)) {
+        Some(false) => Err(Error::NoSnapshot { agent: first + i }),
+        _ => Ok(()),
     }
+}
+
+/// Snapshots of every learner, in order.
+fn snapshots<G, L, F, R>(agent: &SkFacl<G, L, F, R>) -> Result<Vec<L::State>, Error>
+where
+    G: GuideLaw,
+    L: Learner + Snapshot,
+{
+    (0..agent.num_pursuers())
+        .filter_map(|i| agent.learner(i).map(|l| (i, l)))
+        .map(|(i, l)| {
+            l.snapshot().ok_or(Error::NoSnapshot {
+                agent: agent.first_agent() + i,
+            })
+        })
+        .collect()
 }
 
 /// [`train`](crate::train) with a conservative improvement rule: every agent ends
@@ -221,32 +284,63 @@ pub fn train_guarded<E, G, L, F, R>(
     config: &TrainConfig,
     guard: &GuardParams,
     progress: impl FnMut(Progress),
-) -> Result<(TrainReport<E::Metrics>, GuardReport<L>), Error>
+) -> Result<(TrainReport<E::Metrics>, GuardReport<L::State>), Error>
 where
     E: Environment,
     E::Observation: Engagements,
     E::Metrics: Misses + Clone,
     G: GuideLaw,
-    L: Learner + Clone,
+    L: Learner + Snapshot,
     F: FeatureMap<E::Observation>,
     R: Reward<E::Observation>,
 {
+    train_guarded_by(agent, env, config, guard, &MissScore, progress)
+}
+
+/// [`train_guarded`] with another [`GuardScore`] than the misses: the same rule,
+/// each agent judged by the mean of `score` over the validation episodes.
+/// [`MissScore`] gives [`train_guarded`], bit for bit.
+///
+/// # Errors
+/// As [`train_guarded`].
+pub fn train_guarded_by<E, G, L, F, R, S>(
+    agent: &mut SkFacl<G, L, F, R>,
+    env: &mut E,
+    config: &TrainConfig,
+    guard: &GuardParams,
+    score: &S,
+    progress: impl FnMut(Progress),
+) -> Result<(TrainReport<E::Metrics>, GuardReport<L::State>), Error>
+where
+    E: Environment,
+    E::Observation: Engagements,
+    E::Metrics: Misses + Clone,
+    G: GuideLaw,
+    L: Learner + Snapshot,
+    F: FeatureMap<E::Observation>,
+    R: Reward<E::Observation>,
+    S: GuardScore<E::Metrics> + ?Sized,
+{
     guard.check()?;
     let n = agent.num_pursuers();
-    let start: Vec<L> = (0..n).filter_map(|i| agent.learner(i).cloned()).collect();
+    let start = snapshots(agent)?;
     let mut count = 0;
+    let mut validate = |agent: &mut SkFacl<G, L, F, R>, env: &mut E| {
+        count += guard.episodes;
+        validate_greedy(agent, env, guard, score)
+    };
     let recording = env.set_recording(false);
-    let reference = validate(agent, env, guard, &mut count);
+    let reference = validate(agent, env);
     env.set_recording(recording);
     let reference = reference?;
-    let mut accepted = start.clone();
+    let mut accepted: Vec<Option<L::State>> = (0..n).map(|_| None).collect();
     let mut deployed_from = vec![0; n];
     let mut checks: Vec<GuardCheck> = Vec::new();
     let report = train_with_hook(agent, env, config, progress, |done, agent, env| {
         if !(done.is_multiple_of(guard.every) || done == config.episodes) {
             return Ok(());
         }
-        let misses = validate(agent, env, guard, &mut count)?;
+        let misses = validate(agent, env)?;
         let verdicts: Vec<bool> = misses
             .iter()
             .zip(&reference)
@@ -254,7 +348,9 @@ where
             .collect();
         for (i, &ok) in verdicts.iter().enumerate() {
             if let (true, Some(learner)) = (ok, agent.learner(i)) {
-                accepted[i].clone_from(learner);
+                accepted[i] = Some(learner.snapshot().ok_or(Error::NoSnapshot {
+                    agent: agent.first_agent() + i,
+                })?);
                 deployed_from[i] = done;
             }
         }
@@ -265,7 +361,7 @@ where
         });
         Ok(())
     })?;
-    let trained: Vec<L> = (0..n).filter_map(|i| agent.learner(i).cloned()).collect();
+    let trained = snapshots(agent)?;
     // The misses of a combination: known when every agent's policy comes from one
     // validation (the start counts as one), measured otherwise.
     let validated = |from: &[usize]| -> Option<Vec<(f64, f64)>> {
@@ -288,18 +384,16 @@ where
     let recording = env.set_recording(false);
     let deployed = (|| -> Result<Vec<(f64, f64)>, Error> {
         let snapshot_from = deployed_from.clone();
-        let install = |agent: &mut SkFacl<G, L, F, R>, keep: &[bool]| -> Vec<usize> {
+        let install = |agent: &mut SkFacl<G, L, F, R>, keep: &[bool]| {
             (0..n)
                 .map(|i| {
-                    let (learner, from) = if keep[i] {
-                        (&accepted[i], snapshot_from[i])
-                    } else {
-                        (&start[i], 0)
+                    let (state, from) = match (keep[i], &accepted[i]) {
+                        (true, Some(state)) => (state, snapshot_from[i]),
+                        _ => (&start[i], 0),
                     };
-                    set_learner(agent, i, learner);
-                    from
+                    set_learner(agent, i, state).map(|()| from)
                 })
-                .collect()
+                .collect::<Result<Vec<usize>, Error>>()
         };
         if learned.len() <= EXHAUSTIVE_AGENTS {
             // Every subset of the accepted agents, the full one first: the passing
@@ -312,27 +406,27 @@ where
                 for (bit, &i) in learned.iter().enumerate() {
                     keep[i] = mask & (1 << bit) != 0;
                 }
-                let from = install(agent, &keep);
+                let from = install(agent, &keep)?;
                 let misses = match validated(&from) {
                     Some(m) => m,
-                    None => validate(agent, env, guard, &mut count)?,
+                    None => validate(agent, env)?,
                 };
                 let total: f64 = misses.iter().map(|m| m.0 + m.1).sum();
                 if passes(&misses) && total < best_total {
                     (best_total, best_keep, best_misses) = (total, keep, misses);
                 }
             }
-            deployed_from = install(agent, &best_keep);
+            deployed_from = install(agent, &best_keep)?;
             return Ok(best_misses);
         }
         // Many agents: revert the worse ones until none is; if they already fly
         // their starting policy, the others' changes made them worse: revert those.
         let mut keep: Vec<bool> = (0..n).map(|i| deployed_from[i] != 0).collect();
         loop {
-            let from = install(agent, &keep);
+            let from = install(agent, &keep)?;
             let misses = match validated(&from) {
                 Some(m) => m,
-                None => validate(agent, env, guard, &mut count)?,
+                None => validate(agent, env)?,
             };
             let worse: Vec<usize> = (0..n)
                 .filter(|&i| !no_worse(misses[i], reference[i], guard.tolerance))

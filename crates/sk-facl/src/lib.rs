@@ -68,12 +68,15 @@ pub use config::{
     Agent, EvaderAgent, EvaderLearningConfig, FaclBase, FeatureSpec, LearningConfig, Method,
     RewardSpec, TraceParams, ValidLearningConfig, apollonius,
 };
-pub use error::{EnvironmentError, Error, LearnerError};
+pub use error::{EnvironmentError, Error, LearnerError, Report};
 pub use evader::{EvaderFeatureParams, EvaderFeatures, EvaderReward, EvaderRewardParams};
 pub use features::{
     ANGLE_UNIVERSE, AngleFeature, DISTANCE_UNIVERSE, FeatureMap, FeatureParams, Features,
 };
-pub use guard::{GuardCheck, GuardParams, GuardReport, train_guarded};
+pub use guard::{
+    GuardCheck, GuardParams, GuardReport, GuardScore, MissScore, train_guarded, train_guarded_by,
+    validate_greedy,
+};
 pub use guide::{Engagements, Guide, engagement, evader_engagement, evader_threats};
 pub use learners::{AnyLearner, NoLearning};
 pub use meta::{META_ITERATIONS, META_PRUNE, MetaGame, MetaSolution};
@@ -93,7 +96,9 @@ pub use reward::{
     PaperRewardParams, Reward, RewardParams, TerminalMiss, ZemShaping, zero_effort_miss,
 };
 pub use rules::{InputMeaning, describe_inputs, input_meanings, rule_table};
-pub use teams::{Entry, Team, TeamsReport, evaluate_teams, run_teams, train_teams};
+pub use teams::{
+    Entry, Team, TeamsReport, evaluate_teams, run_teams, train_teams, train_teams_with_payoff,
+};
 pub use train::{
     Evaluation, LearningCurve, Progress, TrainConfig, TrainReport, episode_seed, evaluate,
     evaluate_with_trajectory, train, train_with_hook,

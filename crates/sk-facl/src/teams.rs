@@ -249,11 +249,31 @@ pub fn train_teams<E>(
     env: &mut E,
     teams: &mut [Entry<'_, E::Observation>],
     config: &TrainConfig,
-    mut progress: impl FnMut(Progress),
+    progress: impl FnMut(Progress),
 ) -> Result<TeamsReport<E::Metrics>, Error>
 where
     E: Environment,
     E::Metrics: Misses + Payoff + Clone,
+{
+    train_teams_with_payoff(env, teams, config, Payoff::payoff, progress)
+}
+
+/// [`train_teams`] for any metrics, with the payoff read by `payoff` (NaN where it
+/// returns `None`): a one-sided game whose metrics have no [`Payoff`] passes
+/// `|_| None`. With [`Payoff::payoff`] this is [`train_teams`].
+///
+/// # Errors
+/// As [`train_teams`].
+pub fn train_teams_with_payoff<E>(
+    env: &mut E,
+    teams: &mut [Entry<'_, E::Observation>],
+    config: &TrainConfig,
+    mut payoff: impl FnMut(&E::Metrics) -> Option<f64>,
+    mut progress: impl FnMut(Progress),
+) -> Result<TeamsReport<E::Metrics>, Error>
+where
+    E: Environment,
+    E::Metrics: Misses + Clone,
 {
     let mut report = TeamsReport {
         curves: teams
@@ -296,7 +316,7 @@ where
                         .push(metrics.miss_exact(first + i).unwrap_or(f64::NAN));
                 }
             }
-            report.payoff.push(metrics.payoff().unwrap_or(f64::NAN));
+            report.payoff.push(payoff(metrics).unwrap_or(f64::NAN));
             progress(Progress {
                 done: k + 1,
                 total: config.episodes,

@@ -43,7 +43,7 @@ fn at_distances(ds: &[f64]) -> Vec<Observation> {
 }
 
 /// Runs one episode of `reward` over the distances; returns the rewards.
-fn episode(reward: &mut impl Reward, ds: &[f64]) -> Vec<f64> {
+fn episode(reward: &mut impl Reward<Observation>, ds: &[f64]) -> Vec<f64> {
     let o = at_distances(ds);
     reward.start_episode(&o[0], 0);
     (1..o.len())
@@ -196,7 +196,7 @@ fn miss_potential_ends_at_the_miss_where_zem_shaping_ends_at_the_horizon() {
         .iter()
         .map(|&x| obs((x, 30.0), 0.0, (0.0, 0.0), 0.0))
         .collect();
-    let run = |reward: &mut dyn Reward| -> Vec<f64> {
+    let run = |reward: &mut dyn Reward<Observation>| -> Vec<f64> {
         reward.start_episode(&path[0], 0);
         (1..path.len())
             .map(|t| reward.reward(&path[t], 0, t + 1 == path.len()))
