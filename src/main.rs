@@ -492,7 +492,7 @@ fn load_scenario(choice: &ScenarioChoice) -> Result<Loaded, Failure> {
         (Some(path), _) => {
             let origin = format!("--scenario {}", path.display());
             let scenario = Scenario::load(path).map_err(|e| {
-                let text = e.to_string();
+                let text = sk_facl::Report(&e).to_string();
                 // An I/O error names the file already.
                 if text.starts_with(&path.display().to_string()) {
                     format!("--scenario {text}")

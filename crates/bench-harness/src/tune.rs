@@ -259,7 +259,7 @@ fn score_run(
         // A diverged candidate is a bad candidate, not a failed search.
         Err(e) if e.stage == Stage::Train => {
             return Ok(SeedScore::Diverged {
-                reason: e.source.to_string(),
+                reason: sk_facl::Report(&e.source).to_string(),
             });
         }
         Err(e) => {

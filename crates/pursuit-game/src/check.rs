@@ -126,7 +126,7 @@ pub type BoxError = Box<dyn std::error::Error + Send + Sync + 'static>;
 #[non_exhaustive]
 pub enum ConformanceError {
     /// `reset` returned an error.
-    #[error("reset(seed = {seed}) failed: {source}")]
+    #[error("reset(seed = {seed}) failed")]
     ResetFailed {
         /// The seed.
         seed: u64,
@@ -134,7 +134,7 @@ pub enum ConformanceError {
         source: BoxError,
     },
     /// `step` with valid actions returned an error before the episode ended.
-    #[error("seed {seed}: step {step} with valid actions failed: {source}")]
+    #[error("seed {seed}: step {step} with valid actions failed")]
     StepFailed {
         /// The reset seed.
         seed: u64,

@@ -4,7 +4,7 @@
 use crate::error::Error;
 use crate::modes::{ActionMode, EvaderMode};
 use sk_facl::{
-    EvaderRewardParams, FaclBase, Guide, LearningConfig, Method, RewardParams, apollonius,
+    EvaderRewardParams, FaclBase, Guide, LearningConfig, Method, Report, RewardParams, apollonius,
 };
 use skfacl_apollonius::ProportionalNavigation;
 /// At most this many steps per episode (`horizon / dt`), as on the command line.
@@ -52,8 +52,8 @@ impl ScenarioOptions {
                 ));
             }
             (Some(path), None) => {
-                let scenario =
-                    Scenario::load(path).map_err(|e| Error::option("scenario", e.to_string()))?;
+                let scenario = Scenario::load(path)
+                    .map_err(|e| Error::option("scenario", Report(&e).to_string()))?;
                 (path.display().to_string(), scenario, "scenario")
             }
             (None, preset) => {
@@ -289,7 +289,7 @@ pub fn learning_config(option: &str, text: Option<&str>) -> Result<LearningConfi
     )?;
     config
         .check()
-        .map_err(|e| Error::option(option, e.to_string()))?;
+        .map_err(|e| Error::option(option, Report(&e).to_string()))?;
     Ok(config)
 }
 

@@ -42,7 +42,8 @@ impl PolicyActor {
     /// # Errors
     /// [`Error::Option`] naming `path` for a file that is not a valid team policy.
     pub fn load(path: &Path) -> Result<Self, Error> {
-        let policy = TeamPolicy::load(path).map_err(|e| Error::option("path", e.to_string()))?;
+        let policy = TeamPolicy::load(path)
+            .map_err(|e| Error::option("path", sk_facl::Report(&e).to_string()))?;
         Self::new(policy, path)
     }
 
@@ -55,7 +56,7 @@ impl PolicyActor {
         let agent = policy
             .clone()
             .into_agent(n, 0, path)
-            .map_err(|e| Error::option("path", e.to_string()))?;
+            .map_err(|e| Error::option("path", sk_facl::Report(&e).to_string()))?;
         let zero = Point2::origin();
         let pursuer = PursuerObservation {
             position: zero,

@@ -25,8 +25,12 @@ use skfacl_pursuit_game::PRESETS;
 /// A Rust error as the Python exception of the conventions above.
 fn py_err(e: Error) -> PyErr {
     match e {
-        Error::Option { .. } => PyValueError::new_err(e.to_string()),
-        Error::State(_) | Error::Engine(_) => PyRuntimeError::new_err(e.to_string()),
+        // The whole source chain, each cause once (the errors' messages do not
+        // repeat their sources).
+        Error::Option { .. } => PyValueError::new_err(sk_facl::Report(&e).to_string()),
+        Error::State(_) | Error::Engine(_) => {
+            PyRuntimeError::new_err(sk_facl::Report(&e).to_string())
+        }
     }
 }
 

@@ -384,9 +384,15 @@ mod tests {
         config.facl = config.facl.with_critic_rate(1.5);
         let err = config.check().unwrap_err();
         assert!(matches!(err, Error::InvalidFacl(_)), "{err:?}");
-        assert!(err.to_string().contains("critic_rate"), "{err}");
+        assert!(
+            crate::Report(&err).to_string().contains("critic_rate"),
+            "{err}"
+        );
         // Not blamed on a pursuer: the parameters are shared.
-        assert!(!err.to_string().contains("pursuer"), "{err}");
+        assert!(
+            !crate::Report(&err).to_string().contains("pursuer"),
+            "{err}"
+        );
 
         let mut config = LearningConfig::project_default();
         config.traces = Some(TraceParams {
@@ -394,7 +400,7 @@ mod tests {
             kind: TraceKind::Accumulating,
         });
         let err = config.check().unwrap_err();
-        assert!(err.to_string().contains("lambda"), "{err}");
+        assert!(crate::Report(&err).to_string().contains("lambda"), "{err}");
 
         let mut config = LearningConfig::project_default();
         config.features.distance_scale = 0.0;

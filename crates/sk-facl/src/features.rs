@@ -13,6 +13,23 @@ use std::f64::consts::PI;
 /// `O` is the environment's observation type; the built-in [`Features`] read the
 /// pursuit game's [`Observation`], and a user's feature map can read any other.
 /// The `pursuer` argument is the index of the agent in the observation.
+///
+/// `O` has no default, so a map that forgets it is refused where it is written
+/// (E0107, "missing generics for trait `FeatureMap`"), not later at the trainer:
+///
+/// ```compile_fail,E0107
+/// struct Constant;
+///
+/// impl sk_facl::FeatureMap for Constant {
+///     fn dim(&self) -> usize {
+///         1
+///     }
+///     fn reset(&mut self, _: &skfacl_pursuit_game::Observation, _: usize) {}
+///     fn features(&mut self, _: &skfacl_pursuit_game::Observation, _: usize, out: &mut [f64]) {
+///         out[0] = 1.0;
+///     }
+/// }
+/// ```
 pub trait FeatureMap<O: ?Sized> {
     /// Length of the state vector.
     fn dim(&self) -> usize;

@@ -328,7 +328,7 @@ fn load_members<A>(
         let wrap = |source: PolicyError| PolicyError::Mixture {
             path: path.to_owned(),
             member: Some(i),
-            reason: format!("(`{}`): {source}", m.policy.display()),
+            reason: format!("(`{}`): {}", m.policy.display(), crate::Report(&source)),
         };
         let text = std::fs::read_to_string(&member_path).map_err(|source| {
             wrap(PolicyError::Io {

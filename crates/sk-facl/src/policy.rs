@@ -83,7 +83,7 @@ impl std::fmt::Display for Side {
 #[non_exhaustive]
 pub enum PolicyError {
     /// Reading or writing the file failed.
-    #[error("policy file `{}`: {source}", path.display())]
+    #[error("policy file `{}`", path.display())]
     Io {
         /// The file.
         path: std::path::PathBuf,
@@ -92,7 +92,7 @@ pub enum PolicyError {
         source: std::io::Error,
     },
     /// The file is not valid JSON of the right shape.
-    #[error("policy file `{}` is not a valid team policy: {source}", path.display())]
+    #[error("policy file `{}` is not a valid team policy", path.display())]
     Json {
         /// The file.
         path: std::path::PathBuf,
@@ -111,7 +111,7 @@ pub enum PolicyError {
         version: u32,
     },
     /// A pursuer's policy does not fit the paper's grid or is invalid.
-    #[error("policy file `{}`, pursuer {pursuer}: {source}", path.display())]
+    #[error("policy file `{}`, pursuer {pursuer}", path.display())]
     Pursuer {
         /// The file.
         path: std::path::PathBuf,

@@ -8,7 +8,8 @@ use skfacl_pursuit_game::{Observation, Point2, Vector2, closest_approach};
 /// (eq. 25 compares with the previous episode).
 ///
 /// `O` is the environment's observation type (the pursuit game's [`Observation`]
-/// for the built-in rewards); `pursuer` is the agent's index in it.
+/// for the built-in rewards; no default, so that a reward that forgets it is
+/// refused where it is written); `pursuer` is the agent's index in it.
 ///
 /// The trainer calls [`Reward::start_episode`] after every reset and
 /// [`Reward::reward`] after every step, with `done` set on the last step of the

@@ -1,0 +1,391 @@
+//! The trait boundaries a user plugs into: their errors come back typed and once,
+//! bad actions and mismatched dimensions name the agent, and boxed learners can be
+//! guarded.
+
+use rand::RngCore;
+use sk_facl::{
+    EnvironmentError, Error, GuardParams, LearnerError, LearningConfig, MissScore, Mode, Report,
+    SkFacl, TrainConfig, apollonius, evaluate, train_guarded, train_guarded_by, train_with_hook,
+};
+use skfacl_apollonius::Engagement;
+use skfacl_facl::{Action, Facl, Learner, Transition};
+use skfacl_pursuit_game::{
+    BehaviourSpec, EpisodeMetrics, Misses, Observation, PursuitGame, RandomEvaderParams, Scenario,
+};
+
+/// A user learner's own error type.
+#[derive(Debug, PartialEq, thiserror::Error)]
+enum Tired {
+    #[error("tired after {0} actions")]
+    After(usize),
+}
+
+/// A user learner: flies the guide (or NaN), and tires after `stamina` actions.
+#[derive(Debug, Clone)]
+struct Scripted {
+    acted: usize,
+    stamina: usize,
+    output: f64,
+}
+
+impl Scripted {
+    fn new(stamina: usize, output: f64) -> Self {
+        Self {
+            acted: 0,
+            stamina,
+            output,
+        }
+    }
+}
+
+impl Learner for Scripted {
+    type Error = Tired;
+
+    fn act(&mut self, _state: &[f64], _rng: &mut dyn RngCore) -> Result<Action, Tired> {
+        self.acted += 1;
+        if self.acted > self.stamina {
+            return Err(Tired::After(self.stamina));
+        }
+        Ok(Action::greedy(self.output))
+    }
+
+    fn learn(&mut self, _transition: &Transition<'_>) -> Result<f64, Tired> {
+        Ok(0.0)
+    }
+}
+
+/// A learner of a boxed team whose errors are already erased to `LearnerError`;
+/// it fails as a diverged FACL learner would.
+#[derive(Debug)]
+struct Diverging;
+
+impl Learner for Diverging {
+    type Error = LearnerError;
+
+    fn act(&mut self, _state: &[f64], _rng: &mut dyn RngCore) -> Result<Action, LearnerError> {
+        Err(LearnerError::new(skfacl_facl::Error::Diverged {
+            quantity: skfacl_facl::Quantity::Action,
+            index: None,
+            value: f64::NAN,
+        }))
+    }
+
+    fn learn(&mut self, _transition: &Transition<'_>) -> Result<f64, LearnerError> {
+        Ok(0.0)
+    }
+}
+
+fn game() -> PursuitGame {
+    PursuitGame::new(Scenario::case2()).expect("valid")
+}
+
+fn agent<L: Learner>(learners: Vec<L>) -> SkFacl<sk_facl::Guide, L> {
+    let config = LearningConfig::project_default();
+    let features = config.features.check().expect("valid");
+    let reward = config.reward.check().expect("valid");
+    SkFacl::new(apollonius(), learners, features, reward, 0)
+}
+
+#[test]
+fn a_user_learners_error_is_matched_without_a_downcast() {
+    let mut agent = agent(vec![Scripted::new(1000, 0.0), Scripted::new(3, 0.0)]);
+    let err = evaluate(&mut agent, &mut game(), 0, Mode::Greedy).unwrap_err();
+    match err.learner_error::<Tired>() {
+        Some((agent, Tired::After(n))) => assert_eq!((agent, *n), (1, 3)),
+        None => panic!("{err:?}"),
+    }
+    assert!(err.learner_error::<skfacl_facl::Error>().is_none());
+}
+
+#[test]
+fn a_facl_divergence_in_a_boxed_team_arrives_as_facl() {
+    let learners: Vec<Box<dyn Learner<Error = LearnerError>>> = vec![
+        Box::new(Scripted::new(1000, 0.0).erased()),
+        Box::new(Diverging),
+    ];
+    let mut agent = agent(learners);
+    let err = evaluate(&mut agent, &mut game(), 0, Mode::Greedy).unwrap_err();
+    assert!(
+        matches!(
+            err,
+            Error::Learner {
+                agent: 1,
+                source: LearnerError::Facl(skfacl_facl::Error::Diverged { .. }),
+            }
+        ),
+        "{err:?}"
+    );
+    // The same for environments: a wrapped error is not wrapped again.
+    let game_error = EnvironmentError::new(skfacl_pursuit_game::Error::NoPursuers);
+    assert!(matches!(
+        EnvironmentError::new(game_error),
+        EnvironmentError::Game(skfacl_pursuit_game::Error::NoPursuers)
+    ));
+}
+
+/// Erases a learner's error to `LearnerError`, as a boxed mixed team does.
+#[derive(Debug)]
+struct Erased<L>(L);
+
+trait Erase: Sized {
+    fn erased(self) -> Erased<Self> {
+        Erased(self)
+    }
+}
+
+impl<L: Learner> Erase for L {}
+
+impl<L: Learner> Learner for Erased<L> {
+    type Error = LearnerError;
+
+    fn act(&mut self, state: &[f64], rng: &mut dyn RngCore) -> Result<Action, LearnerError> {
+        self.0.act(state, rng).map_err(LearnerError::new)
+    }
+
+    fn learn(&mut self, transition: &Transition<'_>) -> Result<f64, LearnerError> {
+        self.0.learn(transition).map_err(LearnerError::new)
+    }
+}
+
+#[test]
+fn a_user_guide_laws_and_hooks_errors_come_back_typed() {
+    #[derive(Debug, thiserror::Error)]
+    #[error("no terrain at ({0}, {1})")]
+    struct NoTerrain(f64, f64);
+
+    let law = |e: &Engagement| -> Result<f64, skfacl_apollonius::Error> {
+        Err(skfacl_apollonius::Error::custom(NoTerrain(
+            e.pursuer.x,
+            e.pursuer.y,
+        )))
+    };
+    let config = LearningConfig::project_default();
+    let mut agent = SkFacl::new(
+        law,
+        vec![Scripted::new(1000, 0.0); 2],
+        config.features.check().expect("valid"),
+        config.reward.check().expect("valid"),
+        0,
+    );
+    let err = evaluate(&mut agent, &mut game(), 0, Mode::Greedy).unwrap_err();
+    let (who, terrain) = err.guide_error::<NoTerrain>().expect("typed");
+    assert_eq!(who, 0);
+    assert!(terrain.0.is_finite());
+
+    // A training hook's own error has its variant, not the environment's.
+    let mut agent = agent_of_scripted();
+    let config = TrainConfig {
+        episodes: 3,
+        ..TrainConfig::default()
+    };
+    let err = train_with_hook(
+        &mut agent,
+        &mut game(),
+        &config,
+        |_| {},
+        |done, _, _| {
+            if done == 2 {
+                return Err(Error::hook(Tired::After(done)));
+            }
+            Ok(())
+        },
+    )
+    .unwrap_err();
+    assert_eq!(err.hook_error::<Tired>(), Some(&Tired::After(2)));
+    assert_eq!(
+        Report(&err).to_string(),
+        "training hook: tired after 2 actions"
+    );
+}
+
+fn agent_of_scripted() -> SkFacl<sk_facl::Guide, Scripted> {
+    agent(vec![Scripted::new(usize::MAX, 0.0); 2])
+}
+
+#[test]
+fn every_cause_is_printed_once_along_the_source_chain() {
+    let mut agent = agent(vec![Scripted::new(1000, 0.0), Scripted::new(3, 0.0)]);
+    let err = evaluate(&mut agent, &mut game(), 0, Mode::Greedy).unwrap_err();
+    let mut messages = vec![err.to_string()];
+    let mut source = std::error::Error::source(&err);
+    while let Some(cause) = source {
+        messages.push(cause.to_string());
+        source = cause.source();
+    }
+    assert_eq!(messages, ["learner of agent 1", "tired after 3 actions"]);
+    assert_eq!(
+        Report(&err).to_string(),
+        "learner of agent 1: tired after 3 actions"
+    );
+
+    // The lower crates follow the same rule.
+    let fuzzy = skfacl_facl::Error::State {
+        which: "state",
+        source: skfacl_fuzzy::Error::NanInput { index: 0 },
+    };
+    assert_eq!(fuzzy.to_string(), "state could not be fuzzified");
+    assert_eq!(
+        Report(&fuzzy).to_string(),
+        "state could not be fuzzified: input 0 is NaN"
+    );
+}
+
+#[test]
+fn a_nan_action_names_the_agent() {
+    let mut agent = agent(vec![
+        Scripted::new(1000, 0.0),
+        Scripted::new(1000, f64::NAN),
+    ]);
+    let err = evaluate(&mut agent, &mut game(), 0, Mode::Greedy).unwrap_err();
+    assert!(
+        matches!(
+            err,
+            Error::NonFiniteAction {
+                agent: 1,
+                field: "greedy",
+                ..
+            }
+        ),
+        "{err:?}"
+    );
+}
+
+/// A feature map of two features (the paper's grid reads three).
+#[derive(Debug, Clone)]
+struct Two;
+
+impl sk_facl::FeatureMap<Observation> for Two {
+    fn dim(&self) -> usize {
+        2
+    }
+
+    fn reset(&mut self, _obs: &Observation, _pursuer: usize) {}
+
+    fn features(&mut self, _obs: &Observation, _pursuer: usize, out: &mut [f64]) {
+        out.fill(0.0);
+    }
+}
+
+#[test]
+fn a_dimension_mismatch_is_refused_at_composition() {
+    let params = LearningConfig::project_default()
+        .facl
+        .check()
+        .expect("valid");
+    let learners = vec![Facl::new(Facl::paper_grid(), params); 2];
+    let reward = LearningConfig::project_default()
+        .reward
+        .check()
+        .expect("valid");
+    let err = SkFacl::try_new(apollonius(), learners.clone(), Two, reward.clone(), 0).unwrap_err();
+    assert!(
+        matches!(
+            err,
+            Error::DimensionMismatch {
+                agent: 0,
+                features: 2,
+                learner: 3
+            }
+        ),
+        "{err:?}"
+    );
+    assert_eq!(
+        err.to_string(),
+        "agent 0: the feature map gives 2 features, the learner reads 3 inputs"
+    );
+    let features = LearningConfig::project_default()
+        .features
+        .check()
+        .expect("valid");
+    assert!(SkFacl::try_new(apollonius(), learners, features, reward, 0).is_ok());
+}
+
+#[test]
+fn a_boxed_team_is_guarded_as_the_unboxed_one() {
+    let scenario = Scenario::case2()
+        .with_evader_behaviour(BehaviourSpec::Random(RandomEvaderParams::default()));
+    let config = TrainConfig {
+        episodes: 60,
+        env_seed: 4,
+        ..TrainConfig::default()
+    };
+    let guard = GuardParams {
+        every: 20,
+        episodes: 2,
+        ..GuardParams::default()
+    };
+    let params = LearningConfig::project_default()
+        .facl
+        .check()
+        .expect("valid");
+    let facl = || Facl::new(Facl::paper_grid(), params);
+    let mut game = PursuitGame::new(scenario).expect("valid");
+
+    let mut plain = agent(vec![facl(), facl()]);
+    let (plain_report, plain_guard) =
+        train_guarded(&mut plain, &mut game, &config, &guard, |_| {}).expect("training");
+
+    let boxed: Vec<Box<dyn Learner<Error = skfacl_facl::Error>>> =
+        vec![Box::new(facl()), Box::new(facl())];
+    let mut boxed = agent(boxed);
+    let (report, decision) =
+        train_guarded(&mut boxed, &mut game, &config, &guard, |_| {}).expect("training");
+    assert_eq!(report, plain_report);
+    assert_eq!(decision.checks, plain_guard.checks);
+    assert_eq!(decision.deployed_from, plain_guard.deployed_from);
+    assert_eq!(decision.deployed, plain_guard.deployed);
+    for i in 0..2 {
+        let want = plain.learner(i).expect("learner").actor().to_vec();
+        let got = boxed.learner(i).expect("learner").state().expect("state");
+        assert_eq!(got.parts()[0], want);
+        assert_eq!(
+            decision.trained[i].parts()[0],
+            plain_guard.trained[i].actor()
+        );
+    }
+
+    // The score is a parameter: the misses written as a closure decide the same.
+    let mut again = agent(vec![facl(), facl()]);
+    let misses = |m: &EpisodeMetrics, i: usize| {
+        (
+            m.miss(i).unwrap_or(f64::NAN),
+            m.miss_exact(i).unwrap_or(f64::NAN),
+        )
+    };
+    let (_, by_closure) = train_guarded_by(&mut again, &mut game, &config, &guard, &misses, |_| {})
+        .expect("training");
+    assert_eq!(by_closure.checks, plain_guard.checks);
+    let mut once_more = agent(vec![facl(), facl()]);
+    let (_, by_default) = train_guarded_by(
+        &mut once_more,
+        &mut game,
+        &config,
+        &guard,
+        &MissScore,
+        |_| {},
+    )
+    .expect("training");
+    assert_eq!(by_default.deployed, plain_guard.deployed);
+}
+
+#[test]
+fn a_learner_without_a_state_cannot_be_guarded() {
+    let boxed: Vec<Box<dyn Learner<Error = Tired>>> = vec![
+        Box::new(Scripted::new(usize::MAX, 0.0)),
+        Box::new(Scripted::new(usize::MAX, 0.0)),
+    ];
+    let mut boxed = agent(boxed);
+    let config = TrainConfig {
+        episodes: 2,
+        ..TrainConfig::default()
+    };
+    let err = train_guarded(
+        &mut boxed,
+        &mut game(),
+        &config,
+        &GuardParams::default(),
+        |_| {},
+    )
+    .unwrap_err();
+    assert!(matches!(err, Error::NoSnapshot { agent: 0 }), "{err:?}");
+}
