@@ -11,6 +11,10 @@ use crate::{Engagement, Error};
 /// NaN or infinite field, or a negative speed or `dt`, is an error whatever the law
 /// would have read.
 ///
+/// A law defined outside this crate reports its own error type through
+/// [`Error::custom`] (read back typed with [`Error::custom_ref`]), or a message
+/// through [`Error::law`].
+///
 /// Closures `Fn(&Engagement) -> Result<f64, Error>` are guide laws, so a new law is
 /// one line; their output is wrapped to `(-pi, pi]`, and a non-finite output becomes
 /// [`Error::NonFinite`] (`"closure heading"`), so the contract holds for them too.
@@ -145,71 +149,48 @@ impl<F: Fn(&Engagement) -> Result<f64, Error>> GuideLaw for F {
     }
 }
 
-impl GuideLaw for Box<dyn GuideLaw + '_> {
-    fn heading(&self, engagement: &Engagement) -> Result<f64, Error> {
-        (**self).heading(engagement)
-    }
+/// Implements [`GuideLaw`] for boxed laws, forwarding every method (so that a boxed
+/// law shares work between engagements as the law inside does).
+macro_rules! forward_boxed_law {
+    ($($dyn_law:ty),*) => {
+        $(
+            impl GuideLaw for Box<$dyn_law> {
+                fn heading(&self, engagement: &Engagement) -> Result<f64, Error> {
+                    (**self).heading(engagement)
+                }
 
-    fn reads_context(&self) -> bool {
-        (**self).reads_context()
-    }
+                fn reads_context(&self) -> bool {
+                    (**self).reads_context()
+                }
 
-    fn heading_in_context(
-        &self,
-        engagement: &Engagement,
-        context: &Context<'_>,
-    ) -> Result<(f64, Option<f64>), Error> {
-        (**self).heading_in_context(engagement, context)
-    }
+                fn heading_in_context(
+                    &self,
+                    engagement: &Engagement,
+                    context: &Context<'_>,
+                ) -> Result<(f64, Option<f64>), Error> {
+                    (**self).heading_in_context(engagement, context)
+                }
 
-    fn heading_and_line_of_sight(
-        &self,
-        engagement: &Engagement,
-    ) -> Result<(f64, Option<f64>), Error> {
-        (**self).heading_and_line_of_sight(engagement)
-    }
+                fn heading_and_line_of_sight(
+                    &self,
+                    engagement: &Engagement,
+                ) -> Result<(f64, Option<f64>), Error> {
+                    (**self).heading_and_line_of_sight(engagement)
+                }
 
-    fn headings_and_lines_of_sight(
-        &self,
-        engagements: &[Engagement],
-        out: &mut [(f64, Option<f64>)],
-    ) -> Result<(), (usize, Error)> {
-        (**self).headings_and_lines_of_sight(engagements, out)
-    }
+                fn headings_and_lines_of_sight(
+                    &self,
+                    engagements: &[Engagement],
+                    out: &mut [(f64, Option<f64>)],
+                ) -> Result<(), (usize, Error)> {
+                    (**self).headings_and_lines_of_sight(engagements, out)
+                }
+            }
+        )*
+    };
 }
 
-impl GuideLaw for Box<dyn GuideLaw + Send + Sync + '_> {
-    fn heading(&self, engagement: &Engagement) -> Result<f64, Error> {
-        (**self).heading(engagement)
-    }
-
-    fn reads_context(&self) -> bool {
-        (**self).reads_context()
-    }
-
-    fn heading_in_context(
-        &self,
-        engagement: &Engagement,
-        context: &Context<'_>,
-    ) -> Result<(f64, Option<f64>), Error> {
-        (**self).heading_in_context(engagement, context)
-    }
-
-    fn heading_and_line_of_sight(
-        &self,
-        engagement: &Engagement,
-    ) -> Result<(f64, Option<f64>), Error> {
-        (**self).heading_and_line_of_sight(engagement)
-    }
-
-    fn headings_and_lines_of_sight(
-        &self,
-        engagements: &[Engagement],
-        out: &mut [(f64, Option<f64>)],
-    ) -> Result<(), (usize, Error)> {
-        (**self).headings_and_lines_of_sight(engagements, out)
-    }
-}
+forward_boxed_law!(dyn GuideLaw + '_, dyn GuideLaw + Send + Sync + '_);
 
 /// Pure pursuit: head at the evader's current position, `theta = beta`.
 ///

@@ -442,7 +442,10 @@ mod tests {
         spec.config.facl = spec.config.facl.with_critic_rate(-1.0);
         let error = spec.run(&|_| {}).unwrap_err();
         assert_eq!(error.stage, Stage::Build);
-        assert!(error.to_string().contains("critic_rate"), "{error}");
+        assert!(
+            sk_facl::Report(&error).to_string().contains("critic_rate"),
+            "{error}"
+        );
         spec.config = LearningConfig::project_default();
         spec.scenario.dt = 0.0;
         assert_eq!(spec.run(&|_| {}).unwrap_err().stage, Stage::Build);

@@ -174,7 +174,9 @@ fn broken_files_give_typed_errors() {
     edit(&path, |v| v["params"]["gamma"] = serde_json::json!(1.5));
     let err = Facl::load(&path, None).unwrap_err();
     assert!(matches!(err, Error::Json { .. }));
-    assert!(err.to_string().contains("gamma"), "{err}");
+    // The message names the file; its source, the field.
+    let cause = std::error::Error::source(&err).map(ToString::to_string);
+    assert!(cause.is_some_and(|c| c.contains("gamma")), "{err}");
 
     trained().save(&path).unwrap();
     edit(&path, |v| {

@@ -108,24 +108,13 @@ pub enum Error {
 
 /// A user's own error inside [`Error::Custom`]. Shared, so that [`Error`] stays
 /// `Clone`; two are equal when they are the same error (one allocation).
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, thiserror::Error)]
+#[error(transparent)]
 pub struct CustomError(std::sync::Arc<dyn std::error::Error + Send + Sync>);
 
 impl PartialEq for CustomError {
     fn eq(&self, other: &Self) -> bool {
         std::sync::Arc::ptr_eq(&self.0, &other.0)
-    }
-}
-
-impl std::fmt::Display for CustomError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        self.0.fmt(f)
-    }
-}
-
-impl std::error::Error for CustomError {
-    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
-        self.0.source()
     }
 }
 

@@ -319,7 +319,7 @@ fn the_duel_round_trips_through_toml() {
     );
     let err = Scenario::from_toml_str(&text.replace("radius = 100.0", "radius = 100.0\nsize = 2"))
         .unwrap_err();
-    assert!(err.to_string().contains("size"), "{err}");
+    assert!(crate::chain(&err).contains("size"), "{err}");
     // The paper's cases write no goal.
     assert!(!Scenario::case2().to_toml().unwrap().contains("goal"));
 }

@@ -260,7 +260,7 @@ proptest! {
         // With one edit the only bad value is the touched one: a validation error
         // must name it (or a speed derived from it), an unknown key is named.
         if let (1, Some(key), Err(e)) = (edits.len(), &touched, &loaded) {
-            let msg = e.to_string();
+            let msg = crate::chain(e);
             if key == "unknown_field" {
                 prop_assert!(msg.contains(key), "{msg}");
             } else if let Some(f) = field(e) {

@@ -12,6 +12,19 @@
 #[path = "../../../tests/support/tree_edit.rs"]
 mod tree_edit;
 
+/// An error and its sources joined by `": "`, as a reporter prints it (a wrapping
+/// error's own message does not repeat its source).
+fn chain(e: &dyn std::error::Error) -> String {
+    let mut text = e.to_string();
+    let mut source = e.source();
+    while let Some(cause) = source {
+        text.push_str(": ");
+        text.push_str(&cause.to_string());
+        source = cause.source();
+    }
+    text
+}
+
 mod cases;
 mod conformance;
 mod duel;

@@ -127,7 +127,7 @@ fn unknown_keys_are_rejected() {
     ] {
         let e = Scenario::from_toml_str(&text).unwrap_err();
         assert!(matches!(e, Error::TomlParse(_)), "{e}");
-        let msg = e.to_string();
+        let msg = crate::chain(&e);
         assert!(
             [
                 "colour", "wings", "sign", "wobble", "teleport", "extra", "angle", "seed"
@@ -504,7 +504,7 @@ fn positions_of_the_wrong_length_say_so() {
             );
             let e = Scenario::from_toml_str(&text).unwrap_err();
             assert!(matches!(e, Error::TomlParse(_)), "{e}");
-            let msg = e.to_string();
+            let msg = crate::chain(&e);
             assert!(msg.contains(expected), "{value} in {table}: {msg}");
             // The snippet names the line and keeps it on its own line.
             assert!(msg.contains(&format!("position = {value}")), "{msg}");
@@ -541,7 +541,7 @@ fn readings_take_either_spelling_and_are_written_with_underscores() {
     }
     let e = Scenario::from_toml_str(&case1_plus("", "delta_v = { reading = \"estimate own\" }"))
         .unwrap_err();
-    assert!(e.to_string().contains("estimate own"), "{e}");
+    assert!(crate::chain(&e).contains("estimate own"), "{e}");
 }
 
 #[test]

@@ -160,20 +160,28 @@ pub enum EnvironmentError {
     Other(BoxError),
 }
 
+/// `boxed` as it is if it is a `W` already, else as `typed` of a `T`, else as
+/// `other`: the one rule of [`LearnerError::new`] and [`EnvironmentError::new`].
+fn rewrap<W, T>(boxed: BoxError, typed: impl FnOnce(T) -> W, other: impl FnOnce(BoxError) -> W) -> W
+where
+    W: std::error::Error + 'static,
+    T: std::error::Error + 'static,
+{
+    match boxed.downcast::<W>() {
+        Ok(already) => *already,
+        Err(boxed) => match boxed.downcast::<T>() {
+            Ok(known) => typed(*known),
+            Err(boxed) => other(boxed),
+        },
+    }
+}
+
 impl LearnerError {
     /// Wraps a learner's error: a [`skfacl_facl::Error`] becomes
     /// [`LearnerError::Facl`], a `LearnerError` (a boxed team's learners may already
     /// fail with one) stays as it is, anything else becomes [`LearnerError::Other`].
     pub fn new<E: std::error::Error + Send + Sync + 'static>(e: E) -> Self {
-        let boxed: BoxError = Box::new(e);
-        let boxed = match boxed.downcast::<LearnerError>() {
-            Ok(already) => return *already,
-            Err(other) => other,
-        };
-        match boxed.downcast::<skfacl_facl::Error>() {
-            Ok(facl) => LearnerError::Facl(*facl),
-            Err(other) => LearnerError::Other(other),
-        }
+        rewrap(Box::new(e), LearnerError::Facl, LearnerError::Other)
     }
 
     /// The learner's own error, typed: `Some` if it is an `E` (a user's learner's
@@ -191,15 +199,7 @@ impl EnvironmentError {
     /// [`EnvironmentError::Game`], an `EnvironmentError` stays as it is, anything
     /// else becomes [`EnvironmentError::Other`].
     pub fn new<E: std::error::Error + Send + Sync + 'static>(e: E) -> Self {
-        let boxed: BoxError = Box::new(e);
-        let boxed = match boxed.downcast::<EnvironmentError>() {
-            Ok(already) => return *already,
-            Err(other) => other,
-        };
-        match boxed.downcast::<skfacl_pursuit_game::Error>() {
-            Ok(game) => EnvironmentError::Game(*game),
-            Err(other) => EnvironmentError::Other(other),
-        }
+        rewrap(Box::new(e), EnvironmentError::Game, EnvironmentError::Other)
     }
 
     /// The environment's own error, typed: `Some` if it is an `E` (a user's

@@ -278,27 +278,16 @@ where
     let mut report = TeamsReport {
         curves: teams
             .iter()
-            .map(|e| {
-                let n = e.team.num_agents();
-                LearningCurve {
-                    min_distance: vec![Vec::with_capacity(config.episodes); n],
-                    min_distance_exact: vec![Vec::with_capacity(config.episodes); n],
-                }
-            })
+            .map(|e| LearningCurve::with_capacity(e.team.num_agents(), config.episodes))
             .collect(),
         payoff: Vec::with_capacity(config.episodes),
         evaluations: Vec::new(),
         steps: 0,
     };
-    let evaluate_now = |k: usize| {
-        config
-            .eval_every
-            .is_some_and(|every| every > 0 && k.is_multiple_of(every))
-    };
     let recording = env.set_recording(false);
     let result = (|| -> Result<(), Error> {
         for k in 0..config.episodes {
-            if evaluate_now(k) {
+            if config.evaluates_at(k) {
                 let metrics = evaluate_teams(env, teams, config.eval_seed)?;
                 report.evaluations.push(Evaluation {
                     episode: k,
@@ -309,12 +298,7 @@ where
             report.steps += outcome.steps;
             let metrics = env.metrics();
             for (entry, curve) in teams.iter().zip(&mut report.curves) {
-                let first = entry.team.first_agent();
-                for i in 0..entry.team.num_agents() {
-                    curve.min_distance[i].push(metrics.miss(first + i).unwrap_or(f64::NAN));
-                    curve.min_distance_exact[i]
-                        .push(metrics.miss_exact(first + i).unwrap_or(f64::NAN));
-                }
+                curve.record(metrics, entry.team.first_agent());
             }
             report.payoff.push(payoff(metrics).unwrap_or(f64::NAN));
             progress(Progress {
@@ -322,7 +306,7 @@ where
                 total: config.episodes,
             });
         }
-        if evaluate_now(config.episodes) {
+        if config.evaluates_at(config.episodes) {
             let metrics = evaluate_teams(env, teams, config.eval_seed)?;
             report.evaluations.push(Evaluation {
                 episode: config.episodes,

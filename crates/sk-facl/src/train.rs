@@ -47,6 +47,37 @@ pub struct LearningCurve {
     pub min_distance_exact: Vec<Vec<f64>>,
 }
 
+impl TrainConfig {
+    /// Whether a greedy evaluation is due after `done` training episodes.
+    pub(crate) fn evaluates_at(&self, done: usize) -> bool {
+        self.eval_every
+            .is_some_and(|every| every > 0 && done.is_multiple_of(every))
+    }
+}
+
+impl LearningCurve {
+    /// An empty curve of `agents` agents, with room for `episodes` episodes.
+    pub(crate) fn with_capacity(agents: usize, episodes: usize) -> Self {
+        Self {
+            min_distance: vec![Vec::with_capacity(episodes); agents],
+            min_distance_exact: vec![Vec::with_capacity(episodes); agents],
+        }
+    }
+
+    /// Appends one episode: the misses of agents `first, first + 1, ...` (NaN where
+    /// the metrics have none).
+    pub(crate) fn record(&mut self, metrics: &impl Misses, first: usize) {
+        let curves = self
+            .min_distance
+            .iter_mut()
+            .zip(&mut self.min_distance_exact);
+        for (i, (sampled, exact)) in curves.enumerate() {
+            sampled.push(metrics.miss(first + i).unwrap_or(f64::NAN));
+            exact.push(metrics.miss_exact(first + i).unwrap_or(f64::NAN));
+        }
+    }
+}
+
 /// A greedy evaluation made during training.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Evaluation<M = EpisodeMetrics> {
@@ -145,17 +176,9 @@ where
 {
     let n = agent.num_pursuers();
     let mut report = TrainReport {
-        curve: LearningCurve {
-            min_distance: vec![Vec::with_capacity(config.episodes); n],
-            min_distance_exact: vec![Vec::with_capacity(config.episodes); n],
-        },
+        curve: LearningCurve::with_capacity(n, config.episodes),
         evaluations: Vec::new(),
         steps: 0,
-    };
-    let evaluate_now = |k: usize| {
-        config
-            .eval_every
-            .is_some_and(|every| every > 0 && k.is_multiple_of(every))
     };
     // Trajectories are not recorded while training (they would grow without end);
     // the caller's setting is restored on every return, errors included.
@@ -163,7 +186,7 @@ where
     let first = agent.first_agent();
     let result = (|| -> Result<(), Error> {
         for k in 0..config.episodes {
-            if evaluate_now(k) {
+            if config.evaluates_at(k) {
                 let metrics = evaluate(agent, env, config.eval_seed, Mode::Greedy)?;
                 report.evaluations.push(Evaluation {
                     episode: k,
@@ -172,20 +195,14 @@ where
             }
             let outcome = agent.run_episode(env, episode_seed(config.env_seed, k), Mode::Train)?;
             report.steps += outcome.steps;
-            let metrics = env.metrics();
-            for i in 0..n {
-                let miss = metrics.miss(first + i).unwrap_or(f64::NAN);
-                let exact = metrics.miss_exact(first + i).unwrap_or(f64::NAN);
-                report.curve.min_distance[i].push(miss);
-                report.curve.min_distance_exact[i].push(exact);
-            }
+            report.curve.record(env.metrics(), first);
             progress(Progress {
                 done: k + 1,
                 total: config.episodes,
             });
             after_episode(k + 1, agent, env)?;
         }
-        if evaluate_now(config.episodes) {
+        if config.evaluates_at(config.episodes) {
             let metrics = evaluate(agent, env, config.eval_seed, Mode::Greedy)?;
             report.evaluations.push(Evaluation {
                 episode: config.episodes,

@@ -27,7 +27,9 @@ pub trait FuzzyInference {
     /// capacity [`FuzzyInference::max_fired`].
     ///
     /// # Errors
-    /// A wrong input count or a NaN input.
+    /// A wrong input count or a NaN input. A system defined outside this crate
+    /// reports its own error type through [`Error::custom`] (a caller reads it back
+    /// typed with [`Error::custom_ref`]).
     fn fire(&self, inputs: &[f64], firing: &mut Firing) -> Result<(), Error>;
 
     /// A buffer large enough for this system.
