@@ -137,6 +137,10 @@ impl GuardParams {
     }
 }
 
+/// What a guarded training run returns: the training's report (metrics `M`) and
+/// the guard's (snapshots `S`).
+pub type Guarded<M, S> = (TrainReport<M>, GuardReport<S>);
+
 /// One validation during a guarded training run.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct GuardCheck {
@@ -284,7 +288,7 @@ pub fn train_guarded<E, G, L, F, R>(
     config: &TrainConfig,
     guard: &GuardParams,
     progress: impl FnMut(Progress),
-) -> Result<(TrainReport<E::Metrics>, GuardReport<L::State>), Error>
+) -> Result<Guarded<E::Metrics, L::State>, Error>
 where
     E: Environment,
     E::Observation: Engagements,
@@ -310,7 +314,7 @@ pub fn train_guarded_by<E, G, L, F, R, S>(
     guard: &GuardParams,
     score: &S,
     progress: impl FnMut(Progress),
-) -> Result<(TrainReport<E::Metrics>, GuardReport<L::State>), Error>
+) -> Result<Guarded<E::Metrics, L::State>, Error>
 where
     E: Environment,
     E::Observation: Engagements,

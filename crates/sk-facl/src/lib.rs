@@ -74,8 +74,8 @@ pub use features::{
     ANGLE_UNIVERSE, AngleFeature, DISTANCE_UNIVERSE, FeatureMap, FeatureParams, Features,
 };
 pub use guard::{
-    GuardCheck, GuardParams, GuardReport, GuardScore, MissScore, train_guarded, train_guarded_by,
-    validate_greedy,
+    GuardCheck, GuardParams, GuardReport, GuardScore, Guarded, MissScore, train_guarded,
+    train_guarded_by, validate_greedy,
 };
 pub use guide::{Engagements, Guide, engagement, evader_engagement, evader_threats};
 pub use learners::{AnyLearner, NoLearning};
