@@ -191,3 +191,16 @@ pub enum Error {
         found: String,
     },
 }
+
+impl Error {
+    /// The fuzzy inference system's error inside, if any ([`Error::State`] or
+    /// [`Error::Fuzzy`]): where a user's system's own error
+    /// ([`skfacl_fuzzy::Error::custom`]) is found.
+    #[must_use]
+    pub fn fuzzy(&self) -> Option<&skfacl_fuzzy::Error> {
+        match self {
+            Error::State { source, .. } | Error::Fuzzy(source) => Some(source),
+            _ => None,
+        }
+    }
+}

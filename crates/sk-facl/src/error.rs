@@ -185,10 +185,11 @@ impl LearnerError {
     }
 
     /// The learner's own error, typed: `Some` if it is an `E` (a user's learner's
-    /// error type, or [`skfacl_facl::Error`]).
+    /// error type, or [`skfacl_facl::Error`]), or, for a FACL learner, the own error
+    /// of a user's fuzzy system ([`skfacl_fuzzy::Error::custom`]).
     pub fn get<E: std::error::Error + 'static>(&self) -> Option<&E> {
         match self {
-            LearnerError::Facl(e) => typed(e),
+            LearnerError::Facl(e) => typed(e).or_else(|| e.fuzzy()?.custom_ref()),
             LearnerError::Other(e) => typed(e.as_ref()),
         }
     }

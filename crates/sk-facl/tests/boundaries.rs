@@ -5,12 +5,14 @@
 use rand::RngCore;
 use sk_facl::{
     EnvironmentError, Error, GuardParams, LearnerError, LearningConfig, MissScore, Mode, Report,
-    SkFacl, TrainConfig, apollonius, evaluate, train_guarded, train_guarded_by, train_with_hook,
+    SkFacl, TrainConfig, apollonius, evaluate, evaluate_with_trajectory, train_guarded,
+    train_guarded_by, train_with_hook,
 };
 use skfacl_apollonius::Engagement;
 use skfacl_facl::{Action, Facl, Learner, Transition};
 use skfacl_pursuit_game::{
-    BehaviourSpec, EpisodeMetrics, Misses, Observation, PursuitGame, RandomEvaderParams, Scenario,
+    BehaviourSpec, Environment, EpisodeMetrics, Misses, Observation, PursuitGame,
+    RandomEvaderParams, Recording, Scenario, Step,
 };
 
 /// A user learner's own error type.
@@ -388,4 +390,149 @@ fn a_learner_without_a_state_cannot_be_guarded() {
     )
     .unwrap_err();
     assert!(matches!(err, Error::NoSnapshot { agent: 0 }), "{err:?}");
+}
+
+#[test]
+fn a_user_fuzzy_systems_error_comes_back_typed() {
+    /// A user's fuzzy system's own error.
+    #[derive(Debug, thiserror::Error)]
+    #[error("the sensor of input {0} is down")]
+    struct SensorDown(usize);
+
+    /// A fuzzy system whose first input's sensor is down.
+    #[derive(Debug, Clone)]
+    struct Blind;
+
+    impl skfacl_fuzzy::FuzzyInference for Blind {
+        fn num_inputs(&self) -> usize {
+            3
+        }
+
+        fn num_rules(&self) -> usize {
+            1
+        }
+
+        fn fire(
+            &self,
+            _inputs: &[f64],
+            _firing: &mut skfacl_fuzzy::Firing,
+        ) -> Result<(), skfacl_fuzzy::Error> {
+            Err(skfacl_fuzzy::Error::custom(SensorDown(0)))
+        }
+    }
+
+    let params = LearningConfig::project_default()
+        .facl
+        .check()
+        .expect("valid");
+    let mut agent = agent(vec![Facl::new(Blind, params), Facl::new(Blind, params)]);
+    let err = evaluate(&mut agent, &mut game(), 0, Mode::Greedy).unwrap_err();
+    let (who, down) = err.learner_error::<SensorDown>().expect("typed");
+    assert_eq!((who, down.0), (0, 0));
+}
+
+/// Metrics without a payoff: a one-sided game's.
+#[derive(Debug, Clone, PartialEq)]
+struct MissesOnly(EpisodeMetrics);
+
+impl Misses for MissesOnly {
+    fn num_agents(&self) -> usize {
+        self.0.num_agents()
+    }
+
+    fn miss(&self, agent: usize) -> Option<f64> {
+        self.0.miss(agent)
+    }
+
+    fn miss_exact(&self, agent: usize) -> Option<f64> {
+        self.0.miss_exact(agent)
+    }
+}
+
+/// A user's environment: the pursuit game behind its own metrics type, recording
+/// trajectories of its own.
+#[derive(Debug)]
+struct Wrapped {
+    game: PursuitGame,
+    metrics: MissesOnly,
+}
+
+impl Wrapped {
+    fn new() -> Self {
+        let game = game();
+        let metrics = MissesOnly(game.metrics().clone());
+        Self { game, metrics }
+    }
+}
+
+impl Environment for Wrapped {
+    type Observation = Observation;
+    type Metrics = MissesOnly;
+    type Error = skfacl_pursuit_game::Error;
+
+    fn num_actions(&self) -> usize {
+        self.game.num_actions()
+    }
+
+    fn reset(&mut self, seed: u64) -> Result<&Observation, Self::Error> {
+        self.game.reset(seed)?;
+        self.metrics = MissesOnly(self.game.metrics().clone());
+        Ok(self.game.observation())
+    }
+
+    fn step(&mut self, actions: &[f64]) -> Result<Step<'_, Observation>, Self::Error> {
+        let (terminated, truncated) = {
+            let step = self.game.step(actions)?;
+            (step.terminated, step.truncated)
+        };
+        self.metrics = MissesOnly(self.game.metrics().clone());
+        Ok(Step {
+            observation: self.game.observation(),
+            terminated,
+            truncated,
+        })
+    }
+
+    fn metrics(&self) -> &MissesOnly {
+        &self.metrics
+    }
+
+    fn set_recording(&mut self, on: bool) -> bool {
+        self.game.set_recording(on)
+    }
+}
+
+impl Recording for Wrapped {
+    type Trajectory = skfacl_pursuit_game::Trajectory;
+
+    fn take_trajectory(&mut self) -> Option<Self::Trajectory> {
+        self.game.take_trajectory()
+    }
+}
+
+#[test]
+fn any_recording_environment_gives_its_trajectory_and_trains_without_a_payoff() {
+    let mut kc = agent(vec![sk_facl::NoLearning; 2]);
+    let (metrics, trajectory) =
+        evaluate_with_trajectory(&mut kc, &mut game(), 0, Mode::Greedy).expect("episode");
+    let mut wrapped = Wrapped::new();
+    let (own, own_trajectory) =
+        evaluate_with_trajectory(&mut kc, &mut wrapped, 0, Mode::Greedy).expect("episode");
+    assert_eq!(own, MissesOnly(metrics));
+    assert_eq!(own_trajectory, trajectory);
+
+    // `train_teams` without a payoff: the metrics have none.
+    let mut teams = [sk_facl::Entry {
+        team: &mut kc,
+        mode: Mode::Greedy,
+    }];
+    let config = TrainConfig {
+        episodes: 2,
+        ..TrainConfig::default()
+    };
+    let report =
+        sk_facl::train_teams_with_payoff(&mut wrapped, &mut teams, &config, |_| None, |_| {})
+            .expect("training");
+    assert!(report.payoff.iter().all(|p| p.is_nan()));
+    assert_eq!(report.curves[0].min_distance[0].len(), 2);
 }
