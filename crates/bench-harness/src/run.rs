@@ -34,7 +34,7 @@ use sk_facl::{
 };
 use skfacl_apollonius::GuideLaw;
 use skfacl_facl::Learner;
-use skfacl_pursuit_game::{EpisodeMetrics, PursuitGame, Scenario, Trajectory};
+use skfacl_pursuit_game::{EpisodeMetrics, Observation, PursuitGame, Scenario, Trajectory};
 
 /// What a run does with its agent: train, then evaluate greedily.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -261,8 +261,8 @@ pub fn run_agent<G, L, F, R>(
 where
     G: GuideLaw,
     L: Learner + Clone,
-    F: FeatureMap + Clone,
-    R: Reward + Clone,
+    F: FeatureMap<Observation> + Clone,
+    R: Reward<Observation> + Clone,
 {
     let fail = |stage| move |source| RunError { stage, source };
     let mut game = PursuitGame::new(scenario.clone())
@@ -442,7 +442,10 @@ mod tests {
         spec.config.facl = spec.config.facl.with_critic_rate(-1.0);
         let error = spec.run(&|_| {}).unwrap_err();
         assert_eq!(error.stage, Stage::Build);
-        assert!(error.to_string().contains("critic_rate"), "{error}");
+        assert!(
+            sk_facl::Report(&error).to_string().contains("critic_rate"),
+            "{error}"
+        );
         spec.config = LearningConfig::project_default();
         spec.scenario.dt = 0.0;
         assert_eq!(spec.run(&|_| {}).unwrap_err().stage, Stage::Build);

@@ -7,7 +7,7 @@ use crate::guide::Engagements;
 use crate::reward::Reward;
 use skfacl_apollonius::GuideLaw;
 use skfacl_facl::Learner;
-use skfacl_pursuit_game::{Environment, EpisodeMetrics, Misses, PursuitGame, Trajectory};
+use skfacl_pursuit_game::{Environment, EpisodeMetrics, Misses, Recording};
 
 /// How to train.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -45,6 +45,37 @@ pub struct LearningCurve {
     pub min_distance: Vec<Vec<f64>>,
     /// `min_distance_exact[i][k]`: exact closest approach ([`Misses::miss_exact`]).
     pub min_distance_exact: Vec<Vec<f64>>,
+}
+
+impl TrainConfig {
+    /// Whether a greedy evaluation is due after `done` training episodes.
+    pub(crate) fn evaluates_at(&self, done: usize) -> bool {
+        self.eval_every
+            .is_some_and(|every| every > 0 && done.is_multiple_of(every))
+    }
+}
+
+impl LearningCurve {
+    /// An empty curve of `agents` agents, with room for `episodes` episodes.
+    pub(crate) fn with_capacity(agents: usize, episodes: usize) -> Self {
+        Self {
+            min_distance: vec![Vec::with_capacity(episodes); agents],
+            min_distance_exact: vec![Vec::with_capacity(episodes); agents],
+        }
+    }
+
+    /// Appends one episode: the misses of agents `first, first + 1, ...` (NaN where
+    /// the metrics have none).
+    pub(crate) fn record(&mut self, metrics: &impl Misses, first: usize) {
+        let curves = self
+            .min_distance
+            .iter_mut()
+            .zip(&mut self.min_distance_exact);
+        for (i, (sampled, exact)) in curves.enumerate() {
+            sampled.push(metrics.miss(first + i).unwrap_or(f64::NAN));
+            exact.push(metrics.miss_exact(first + i).unwrap_or(f64::NAN));
+        }
+    }
 }
 
 /// A greedy evaluation made during training.
@@ -145,17 +176,9 @@ where
 {
     let n = agent.num_pursuers();
     let mut report = TrainReport {
-        curve: LearningCurve {
-            min_distance: vec![Vec::with_capacity(config.episodes); n],
-            min_distance_exact: vec![Vec::with_capacity(config.episodes); n],
-        },
+        curve: LearningCurve::with_capacity(n, config.episodes),
         evaluations: Vec::new(),
         steps: 0,
-    };
-    let evaluate_now = |k: usize| {
-        config
-            .eval_every
-            .is_some_and(|every| every > 0 && k.is_multiple_of(every))
     };
     // Trajectories are not recorded while training (they would grow without end);
     // the caller's setting is restored on every return, errors included.
@@ -163,7 +186,7 @@ where
     let first = agent.first_agent();
     let result = (|| -> Result<(), Error> {
         for k in 0..config.episodes {
-            if evaluate_now(k) {
+            if config.evaluates_at(k) {
                 let metrics = evaluate(agent, env, config.eval_seed, Mode::Greedy)?;
                 report.evaluations.push(Evaluation {
                     episode: k,
@@ -172,20 +195,14 @@ where
             }
             let outcome = agent.run_episode(env, episode_seed(config.env_seed, k), Mode::Train)?;
             report.steps += outcome.steps;
-            let metrics = env.metrics();
-            for i in 0..n {
-                let miss = metrics.miss(first + i).unwrap_or(f64::NAN);
-                let exact = metrics.miss_exact(first + i).unwrap_or(f64::NAN);
-                report.curve.min_distance[i].push(miss);
-                report.curve.min_distance_exact[i].push(exact);
-            }
+            report.curve.record(env.metrics(), first);
             progress(Progress {
                 done: k + 1,
                 total: config.episodes,
             });
             after_episode(k + 1, agent, env)?;
         }
-        if evaluate_now(config.episodes) {
+        if config.evaluates_at(config.episodes) {
             let metrics = evaluate(agent, env, config.eval_seed, Mode::Greedy)?;
             report.evaluations.push(Evaluation {
                 episode: config.episodes,
@@ -227,26 +244,31 @@ where
     Ok(env.metrics().clone())
 }
 
-/// As [`evaluate`], also returning the recorded trajectory.
+/// As [`evaluate`], also returning the recorded trajectory: for any environment
+/// that records one ([`Recording`]; the pursuit game's is a
+/// [`Trajectory`](skfacl_pursuit_game::Trajectory)).
 ///
 /// # Errors
 /// As [`SkFacl::run_episode`].
-pub fn evaluate_with_trajectory<G, L, F, R>(
+pub fn evaluate_with_trajectory<E, G, L, F, R>(
     agent: &mut SkFacl<G, L, F, R>,
-    game: &mut PursuitGame,
+    env: &mut E,
     env_seed: u64,
     mode: Mode,
-) -> Result<(EpisodeMetrics, Trajectory), Error>
+) -> Result<(E::Metrics, E::Trajectory), Error>
 where
+    E: Recording,
+    E::Observation: Engagements,
+    E::Metrics: Clone,
     G: GuideLaw,
     L: Learner,
-    F: FeatureMap,
-    R: Reward,
+    F: FeatureMap<E::Observation>,
+    R: Reward<E::Observation>,
 {
-    let recording = game.set_recording(true);
-    let result = evaluate(agent, game, env_seed, mode);
-    let trajectory = game.take_trajectory().unwrap_or_default();
-    game.set_recording(recording);
+    let recording = env.set_recording(true);
+    let result = evaluate(agent, env, env_seed, mode);
+    let trajectory = env.take_trajectory().unwrap_or_default();
+    env.set_recording(recording);
     Ok((result?, trajectory))
 }
 
@@ -254,7 +276,7 @@ where
 mod tests {
     use super::*;
     use crate::{LearningConfig, Method, apollonius};
-    use skfacl_pursuit_game::Scenario;
+    use skfacl_pursuit_game::{PursuitGame, Scenario};
 
     #[test]
     fn a_failed_training_restores_trajectory_recording() {
