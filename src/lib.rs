@@ -13,7 +13,16 @@
 //! | [`game`] | `skfacl-pursuit-game` | the pursuit-evasion environment |
 //! | [`facl`] | `skfacl-facl` | the fuzzy actor–critic learner |
 //! | [`sk`] | `sk-facl` | guide + learner composition, rewards, training |
-//! | [`harness`] | `skfacl-bench-harness` | reproduction, figures, result files |
+//! | [`harness`] | `skfacl-bench-harness` | reproduction, figures, result files (feature `harness`, part of the default `cli`) |
+//!
+//! Each module re-exports its crate whole, under a short name that rustc's messages
+//! use too (`skfacl::facl::Error`). [`prelude`] holds the traits a user's own parts
+//! implement, and [`rand`], [`rand_chacha`] and [`nalgebra`] are re-exported for
+//! the types those traits name (`Learner::act` takes a `&mut dyn rand::RngCore`, an
+//! `Engagement` holds nalgebra points), so a crate on the facade needs no other
+//! dependency to implement them. Without default features
+//! (`skfacl = { version = "0.1", default-features = false }`) the facade builds the
+//! library crates only: no harness, plotting or command-line crates.
 //!
 //! [`report`] builds what the command line reports (`simulate --json`, `train
 //! --json`, `rules`), for any front end that should report the same.
@@ -31,9 +40,55 @@
 
 pub mod report;
 
-pub use sk_facl as sk;
-pub use skfacl_apollonius as apollonius;
-pub use skfacl_bench_harness as harness;
-pub use skfacl_facl as facl;
-pub use skfacl_fuzzy as fuzzy;
-pub use skfacl_pursuit_game as game;
+pub mod fuzzy {
+    //! Fuzzy inference (crate `skfacl-fuzzy`): triangular partitions, sparse
+    //! product rule grids, zero-order TSK output, and the [`FuzzyInference`] trait.
+    pub use skfacl_fuzzy::*;
+}
+
+pub mod apollonius {
+    //! Guide laws (crate `skfacl-apollonius`): Apollonius-circle geometry, the
+    //! [`Engagement`] a law sees, and the [`GuideLaw`] trait with its laws.
+    pub use skfacl_apollonius::*;
+}
+
+pub mod game {
+    //! The pursuit-evasion game (crate `skfacl-pursuit-game`): scenarios, the
+    //! [`PursuitGame`] and the [`Environment`] trait with [`Misses`] and [`Payoff`].
+    pub use skfacl_pursuit_game::*;
+}
+
+pub mod facl {
+    //! Fuzzy actor–critic learning (crate `skfacl-facl`): the [`Facl`] learner
+    //! over any [`FuzzyInference`], and the [`Learner`] and [`Update`] traits.
+    pub use skfacl_facl::*;
+}
+
+pub mod sk {
+    //! SK-FACL (crate `sk-facl`): a guide law plus learners ([`SkFacl`]), state
+    //! features ([`FeatureMap`]), rewards ([`Reward`]), and the training and
+    //! evaluation functions ([`train`], [`evaluate`], [`train_teams`]).
+    pub use sk_facl::*;
+}
+
+#[cfg(feature = "harness")]
+pub mod harness {
+    //! The reproduction harness (crate `skfacl-bench-harness`, feature
+    //! `harness`): the paper's experiments, result files and figures.
+    pub use skfacl_bench_harness::*;
+}
+
+pub mod prelude {
+    //! The traits a user's own parts implement, and the generator trait
+    //! [`Learner::act`] takes: `use skfacl::prelude::*;`.
+    pub use crate::rand::RngCore;
+    pub use sk_facl::{Engagements, FeatureMap, Reward};
+    pub use skfacl_apollonius::GuideLaw;
+    pub use skfacl_facl::Learner;
+    pub use skfacl_fuzzy::FuzzyInference;
+    pub use skfacl_pursuit_game::{Environment, Misses};
+}
+
+pub use nalgebra;
+pub use rand;
+pub use rand_chacha;
