@@ -1,0 +1,71 @@
+//! The mixed team: one seat flown by the facade's `Facl` over [`RampFis`], one by
+//! the [`LinearLearner`], both boxed behind one error type.
+
+use crate::linear::{LinearError, LinearLearner};
+use crate::ramp::RampFis;
+use skfacl::facl::{Action, Error as FaclError, Facl, FaclParams, Learner, Transition};
+use skfacl::rand::RngCore;
+
+/// A crew member's error: the learner of each seat, typed.
+#[derive(Debug, thiserror::Error)]
+pub enum CrewError {
+    /// The fuzzy seat's learner (the facade's `Facl`) failed.
+    #[error(transparent)]
+    Fuzzy(#[from] FaclError),
+    /// The linear seat's learner failed.
+    #[error(transparent)]
+    Linear(#[from] LinearError),
+}
+
+/// A learner whose errors become [`CrewError`]s, so that learners of different
+/// types share a team.
+#[derive(Debug, Clone)]
+pub struct Seat<L>(pub L);
+
+impl<L> Learner for Seat<L>
+where
+    L: Learner,
+    CrewError: From<L::Error>,
+{
+    type Error = CrewError;
+
+    fn act(&mut self, state: &[f64], rng: &mut dyn RngCore) -> Result<Action, CrewError> {
+        Ok(self.0.act(state, rng)?)
+    }
+
+    fn learn(&mut self, transition: &Transition<'_>) -> Result<f64, CrewError> {
+        Ok(self.0.learn(transition)?)
+    }
+
+    fn start_episode(&mut self) {
+        self.0.start_episode();
+    }
+}
+
+/// A team of learners chosen at run time.
+pub type Crew = Vec<Box<dyn Learner<Error = CrewError>>>;
+
+/// The fuzzy learner of the first seat: `Facl` over a [`RampFis`] of `inputs`
+/// inputs.
+///
+/// # Errors
+/// The facade's parameter check.
+pub fn fuzzy_seat(inputs: usize) -> Result<Facl<RampFis>, FaclError> {
+    let params = FaclParams::default()
+        .with_critic_rate(0.05)
+        .with_actor_rate(0.01)
+        .with_sigma(0.2)
+        .check()?;
+    Ok(Facl::new(RampFis::new(inputs), params))
+}
+
+/// Tug 0 flown by [`fuzzy_seat`], tug 1 by `linear`.
+///
+/// # Errors
+/// As [`fuzzy_seat`].
+pub fn crew(inputs: usize, linear: LinearLearner) -> Result<Crew, FaclError> {
+    Ok(vec![
+        Box::new(Seat(fuzzy_seat(inputs)?)),
+        Box::new(Seat(linear)),
+    ])
+}
