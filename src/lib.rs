@@ -89,6 +89,12 @@ pub mod prelude {
     pub use skfacl_pursuit_game::{Environment, Misses};
 }
 
+// The README's Rust examples, compiled and run as doctests of the facade (only
+// under `cargo test --doc`: nothing is added to the library).
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;
+
 pub use nalgebra;
 pub use rand;
 pub use rand_chacha;
