@@ -1,8 +1,8 @@
 //! The mixed team: one seat flown by the facade's `Facl` over [`RampFis`], one by
-//! the [`LinearLearner`], both boxed behind one error type.
+//! the [`TableLearner`], both boxed behind one error type.
 
-use crate::linear::{LinearError, LinearLearner};
 use crate::ramp::RampFis;
+use crate::table::{TableError, TableLearner};
 use skfacl::facl::{Action, Error as FaclError, Facl, FaclParams, Learner, Transition};
 use skfacl::rand::RngCore;
 
@@ -12,9 +12,9 @@ pub enum CrewError {
     /// The fuzzy seat's learner (the facade's `Facl`) failed.
     #[error(transparent)]
     Fuzzy(#[from] FaclError),
-    /// The linear seat's learner failed.
+    /// The table seat's learner failed.
     #[error(transparent)]
-    Linear(#[from] LinearError),
+    Table(#[from] TableError),
 }
 
 /// A learner whose errors become [`CrewError`]s, so that learners of different
@@ -59,13 +59,13 @@ pub fn fuzzy_seat(inputs: usize) -> Result<Facl<RampFis>, FaclError> {
     Ok(Facl::new(RampFis::new(inputs), params))
 }
 
-/// Tug 0 flown by [`fuzzy_seat`], tug 1 by `linear`.
+/// Tug 0 flown by [`fuzzy_seat`], tug 1 by `table`.
 ///
 /// # Errors
 /// As [`fuzzy_seat`].
-pub fn crew(inputs: usize, linear: LinearLearner) -> Result<Crew, FaclError> {
+pub fn crew(inputs: usize, table: TableLearner) -> Result<Crew, FaclError> {
     Ok(vec![
         Box::new(Seat(fuzzy_seat(inputs)?)),
-        Box::new(Seat(linear)),
+        Box::new(Seat(table)),
     ])
 }

@@ -157,6 +157,33 @@ impl Harbour {
     }
 }
 
+impl Harbour {
+    /// Moves the buoy one step on its circle and updates the distances.
+    fn drift(&mut self) {
+        let sight = &mut self.sight;
+        sight.buoy +=
+            Vector2::new(sight.buoy_heading.cos(), sight.buoy_heading.sin()) * BUOY_SPEED * DT;
+        sight.buoy_heading += BUOY_TURN * DT;
+        sight.step += 1;
+        sight.measure();
+        for (closest, &now) in self.closest.distances.iter_mut().zip(&sight.distances) {
+            *closest = closest.min(now);
+        }
+    }
+
+    /// The step's outcome: a catch ends the episode, else the horizon cuts it.
+    fn finish(&mut self) -> Step<'_, Sight> {
+        let caught = self.sight.distances.iter().any(|&d| d < CAPTURE);
+        let out_of_time = !caught && self.sight.step >= HORIZON;
+        self.ended = caught || out_of_time;
+        Step {
+            observation: &self.sight,
+            terminated: caught,
+            truncated: out_of_time,
+        }
+    }
+}
+
 impl Environment for Harbour {
     type Observation = Sight;
     type Metrics = Closest;
@@ -197,28 +224,18 @@ impl Environment for Harbour {
                 step: self.sight.step,
             });
         }
-        let sight = &mut self.sight;
-        for ((tug, heading), &action) in sight.tugs.iter_mut().zip(&mut sight.headings).zip(actions)
+        for ((tug, heading), &action) in self
+            .sight
+            .tugs
+            .iter_mut()
+            .zip(&mut self.sight.headings)
+            .zip(actions)
         {
             *tug += Vector2::new(action.cos(), action.sin()) * TUG_SPEED * DT;
             *heading = action;
         }
-        sight.buoy +=
-            Vector2::new(sight.buoy_heading.cos(), sight.buoy_heading.sin()) * BUOY_SPEED * DT;
-        sight.buoy_heading += BUOY_TURN * DT;
-        sight.step += 1;
-        sight.measure();
-        for (closest, &now) in self.closest.distances.iter_mut().zip(&sight.distances) {
-            *closest = closest.min(now);
-        }
-        let terminated = sight.distances.iter().any(|&d| d < CAPTURE);
-        let truncated = !terminated && sight.step >= HORIZON;
-        self.ended = terminated || truncated;
-        Ok(Step {
-            observation: &self.sight,
-            terminated,
-            truncated,
-        })
+        self.drift();
+        Ok(self.finish())
     }
 
     fn metrics(&self) -> &Closest {

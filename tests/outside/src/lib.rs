@@ -11,10 +11,10 @@
 //! - [`ramp`]: a [`FuzzyInference`](skfacl::fuzzy::FuzzyInference) (`RampFis`, two
 //!   ramps per input) for the facade's `Facl` learner, and its
 //!   [`FisError`](ramp::FisError);
-//! - [`linear`]: a [`Learner`](skfacl::facl::Learner) of its own
-//!   (`LinearLearner`) and its [`LinearError`](linear::LinearError);
+//! - [`table`]: a [`Learner`](skfacl::facl::Learner) of its own
+//!   (`TableLearner`) and its [`TableError`](table::TableError);
 //! - [`crew`]: the mixed team, `Box<dyn Learner<Error = CrewError>>`, one fuzzy seat
-//!   and one linear seat;
+//!   and one table seat;
 //! - [`senses`]: a [`FeatureMap`](skfacl::sk::FeatureMap) (`RangeBearing`) and a
 //!   [`Reward`](skfacl::sk::Reward) (`Closing`).
 //!
@@ -24,6 +24,6 @@
 pub mod aim;
 pub mod crew;
 pub mod harbour;
-pub mod linear;
 pub mod ramp;
 pub mod senses;
+pub mod table;

@@ -13,9 +13,9 @@ use skfacl::sk::{
 use skfacl_outside::aim::{AimAhead, AimError};
 use skfacl_outside::crew::{Crew, CrewError, crew, fuzzy_seat};
 use skfacl_outside::harbour::{Harbour, HarbourError, TUGS};
-use skfacl_outside::linear::{LinearError, LinearLearner};
 use skfacl_outside::ramp::RampFis;
 use skfacl_outside::senses::{Closing, RangeBearing};
+use skfacl_outside::table::{TableError, TableLearner};
 
 type Result<T = ()> = std::result::Result<T, Box<dyn std::error::Error>>;
 
@@ -39,8 +39,8 @@ fn config() -> TrainConfig {
 /// The trainer's agent over the mixed crew.
 type CrewAgent = SkFacl<AimAhead, Box<dyn Learner<Error = CrewError>>, RangeBearing, Closing>;
 
-fn mixed(linear: LinearLearner) -> Result<CrewAgent> {
-    let team: Crew = crew(3, linear)?;
+fn mixed(table: TableLearner) -> Result<CrewAgent> {
+    let team: Crew = crew(3, table)?;
     Ok(SkFacl::new(
         aim(),
         team,
@@ -66,7 +66,7 @@ fn crew_error(e: &Error) -> Option<(usize, &CrewError)> {
 #[test]
 fn the_mixed_crew_trains_through_the_facade() -> Result {
     let mut harbour = Harbour::new();
-    let mut agent = mixed(LinearLearner::new(3))?;
+    let mut agent = mixed(TableLearner::new(3))?;
     let before = evaluate(&mut agent, &mut harbour, 0, Mode::Greedy)?;
     let report = train(&mut agent, &mut harbour, &config(), |_| {})?;
     assert_eq!(report.curve.min_distance.len(), TUGS);
@@ -93,7 +93,7 @@ fn the_mixed_crew_trains_through_the_facade() -> Result {
 #[test]
 fn the_same_seed_trains_the_same_crew() -> Result {
     let run = || -> Result<Vec<Vec<f64>>> {
-        let mut agent = mixed(LinearLearner::new(3))?;
+        let mut agent = mixed(TableLearner::new(3))?;
         Ok(train(&mut agent, &mut Harbour::new(), &config(), |_| {})?
             .curve
             .min_distance)
@@ -103,20 +103,20 @@ fn the_same_seed_trains_the_same_crew() -> Result {
 }
 
 #[test]
-fn the_linear_learners_own_error_comes_back() -> Result {
-    let mut agent = mixed(LinearLearner::new(3).with_budget(25))?;
+fn the_table_learners_own_error_comes_back() -> Result {
+    let mut agent = mixed(TableLearner::new(3).with_budget(25))?;
     let e = train(&mut agent, &mut Harbour::new(), &config(), |_| {})
         .err()
         .ok_or("the budget of 25 updates stops training")?;
     match crew_error(&e) {
-        Some((1, CrewError::Linear(LinearError::Budget { updates: 25 }))) => {}
-        _ => panic!("not the linear seat's budget: {e:?}"),
+        Some((1, CrewError::Table(TableError::Budget { updates: 25 }))) => {}
+        _ => panic!("not the table seat's budget: {e:?}"),
     }
     // Called directly, the learner's own error needs no unboxing.
     let mut rng = ChaCha8Rng::seed_from_u64(1);
     assert_eq!(
-        LinearLearner::new(3).act(&[1.0], &mut rng),
-        Err(LinearError::Dimension {
+        TableLearner::new(3).act(&[1.0], &mut rng),
+        Err(TableError::Dimension {
             expected: 3,
             got: 1
         })
@@ -125,8 +125,8 @@ fn the_linear_learners_own_error_comes_back() -> Result {
 }
 
 #[test]
-fn a_team_of_linear_learners_learns() -> Result {
-    let learners = vec![LinearLearner::new(3); TUGS];
+fn a_team_of_table_learners_learns() -> Result {
+    let learners = vec![TableLearner::new(3); TUGS];
     let mut agent = SkFacl::new(aim(), learners, RangeBearing, Closing::default(), 3);
     let report = train(&mut agent, &mut Harbour::new(), &config(), |_| {})?;
     for tug in 0..TUGS {
@@ -173,7 +173,7 @@ fn the_fuzzy_system_partitions_unity_inside_facl() -> Result {
 #[test]
 fn the_environments_own_error_comes_back() -> Result {
     let mut harbour = Harbour::new().with_storm_at(5);
-    let mut agent = mixed(LinearLearner::new(3))?;
+    let mut agent = mixed(TableLearner::new(3))?;
     let e = train(&mut agent, &mut harbour, &config(), |_| {})
         .err()
         .ok_or("the storm stops training")?;
@@ -207,7 +207,7 @@ fn the_guide_laws_own_error_comes_back() -> Result {
     };
     let mut agent = SkFacl::new(
         small,
-        crew(3, LinearLearner::new(3))?,
+        crew(3, TableLearner::new(3))?,
         RangeBearing,
         Closing::default(),
         7,
