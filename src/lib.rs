@@ -37,6 +37,12 @@
 //! assert_eq!(metrics.pursuers.len(), 2);
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
+// The harness row's link, to the module where it is built and to the crate otherwise.
+#![cfg_attr(feature = "harness", doc = "[`harness`]: crate::harness")]
+#![cfg_attr(
+    not(feature = "harness"),
+    doc = "[`harness`]: https://docs.rs/skfacl-bench-harness"
+)]
 
 pub mod report;
 
