@@ -191,8 +191,12 @@ pub(crate) fn dashes(
     to_pixel: impl Fn((f64, f64)) -> (f64, f64),
     (on, off): (f64, f64),
 ) -> Vec<Vec<(f64, f64)>> {
+    /// Longer segments (in pixels) are drawn solid: a clipped line is never this
+    /// long on any canvas, and so many dashes would not fit in memory (or, once
+    /// `done + left == done` in floating point, would never end).
+    const MAX_DASHED_LENGTH: f64 = 1e6;
     let mut pieces = Vec::new();
-    if on.is_nan() || on <= 0.0 || off.is_nan() || off < 0.0 {
+    if on.is_nan() || on <= 0.0 || off.is_nan() || off <= 0.0 {
         return vec![line.to_vec()];
     }
     let mut piece: Vec<(f64, f64)> = Vec::new();
@@ -208,6 +212,17 @@ pub(crate) fn dashes(
         }
         if drawing && piece.is_empty() {
             piece.push(a);
+        }
+        if length > MAX_DASHED_LENGTH {
+            // One solid piece to `b`, and the pattern starts afresh there.
+            if !drawing {
+                piece.push(a);
+            }
+            piece.push(b);
+            pieces.push(std::mem::take(&mut piece));
+            drawing = true;
+            left = on;
+            continue;
         }
         let mut done = 0.0;
         while length - done > left {

@@ -44,6 +44,14 @@ fn dashes_run_on_across_vertices_in_pixels() {
         0
     );
     assert_eq!(dashes(&line, pixel, (0.0, 5.0)), vec![line.to_vec()]);
+    // No gaps is a solid line (a zero gap would never advance along it).
+    assert_eq!(dashes(&line, pixel, (9.0, 0.0)), vec![line.to_vec()]);
+    // A segment far longer than any canvas is drawn solid, in bounded time and
+    // memory, whatever the precision left in its length.
+    let far = [(0.0, 0.0), (1e12, 0.0), (1e12 + 30.0, 0.0)];
+    let pieces = dashes(&far, |p| p, (9.0, 5.0));
+    assert_eq!(pieces[0], vec![(0.0, 0.0), (1e12, 0.0)]);
+    assert!(pieces.len() <= 4, "{pieces:?}");
 }
 
 fn interval(lo: f64, hi: f64) -> Interval {
