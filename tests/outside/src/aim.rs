@@ -20,12 +20,11 @@ pub enum AimError {
     OnAimPoint,
 }
 
+/// The law's error as the guide crate's, typed: a caller reads it back with
+/// `Error::custom_ref::<AimError>()` (through the trainer, `guide_error`).
 impl From<AimError> for GuideError {
-    // DOWNCAST: GuideLaw::heading returns skfacl::apollonius::Error; a law's own
-    // error type survives only as the text of Error::Law (matched by the law's name
-    // and message, and no variant of `AimError` comes back).
     fn from(e: AimError) -> Self {
-        GuideError::law(AimAhead::NAME, e.to_string())
+        GuideError::custom(e)
     }
 }
 
@@ -40,9 +39,6 @@ pub struct AimAhead {
 }
 
 impl AimAhead {
-    /// The law's name in its errors.
-    pub const NAME: &'static str = "aim ahead";
-
     /// The heading, failing with the law's own error.
     ///
     /// # Errors

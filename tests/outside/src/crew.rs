@@ -3,7 +3,9 @@
 
 use crate::ramp::RampFis;
 use crate::table::{TableError, TableLearner};
-use skfacl::facl::{Action, Error as FaclError, Facl, FaclParams, Learner, Transition};
+use skfacl::facl::{
+    Action, Error as FaclError, Facl, FaclParams, Learner, LearnerState, Transition,
+};
 use skfacl::rand::RngCore;
 
 /// A crew member's error: the learner of each seat, typed.
@@ -18,7 +20,8 @@ pub enum CrewError {
 }
 
 /// A learner whose errors become [`CrewError`]s, so that learners of different
-/// types share a team.
+/// types share a team; its input count and saved state are the learner's (so a
+/// crew is checked by `SkFacl::try_new` and guarded by `train_guarded`).
 #[derive(Debug, Clone)]
 pub struct Seat<L>(pub L);
 
@@ -40,9 +43,22 @@ where
     fn start_episode(&mut self) {
         self.0.start_episode();
     }
+
+    fn num_inputs(&self) -> Option<usize> {
+        self.0.num_inputs()
+    }
+
+    fn state(&self) -> Option<LearnerState> {
+        self.0.state()
+    }
+
+    fn set_state(&mut self, state: &LearnerState) -> bool {
+        self.0.set_state(state)
+    }
 }
 
-/// A team of learners chosen at run time.
+/// A team of learners chosen at run time (a boxed learner is snapshotted through
+/// its saved state, so the crew can be guarded).
 pub type Crew = Vec<Box<dyn Learner<Error = CrewError>>>;
 
 /// The fuzzy learner of the first seat: `Facl` over a [`RampFis`] of `inputs`

@@ -18,8 +18,12 @@
 //! - [`senses`]: a [`FeatureMap`](skfacl::sk::FeatureMap) (`RangeBearing`) and a
 //!   [`Reward`](skfacl::sk::Reward) (`Closing`).
 //!
-//! Where today's API hands a user's error back only as a boxed or stringly error,
-//! the code says so with a comment starting `DOWNCAST:`.
+//! Every part's own error comes back typed, without a downcast or text matching
+//! on this side: the guide law's through `skfacl::apollonius::Error::custom` (read
+//! back with `Error::guide_error`), the fuzzy system's through
+//! `skfacl::fuzzy::Error::custom` (read back with `Error::learner_error`), and the
+//! learners' and the environment's through the trainer's `Error::learner_error` and
+//! `Error::environment_error`.
 
 pub mod aim;
 pub mod crew;

@@ -22,15 +22,13 @@ pub enum FisError {
     },
 }
 
+/// The system's error as the fuzzy crate's, typed: a caller reads it back with
+/// `Error::custom_ref::<FisError>()`, and inside the facade's `Facl` it arrives in
+/// the learner's `skfacl::facl::Error::State` (through the trainer,
+/// `learner_error::<FisError>()`).
 impl From<FisError> for FuzzyError {
-    // DOWNCAST: FuzzyInference::fire returns skfacl::fuzzy::Error, which has no
-    // variant for an implementer's own error: `FisError` is mapped onto the nearest
-    // variant, and the learner's error (skfacl::facl::Error::State) carries that.
     fn from(e: FisError) -> Self {
-        match e {
-            FisError::Arity { expected, got } => FuzzyError::InputCount { expected, got },
-            FisError::NotANumber { index } => FuzzyError::NanInput { index },
-        }
+        FuzzyError::custom(e)
     }
 }
 

@@ -2,7 +2,7 @@
 //! (one cell per orthant, `2^dim` cells), TD(0), with Gaussian exploration drawn
 //! from the generator the trainer passes in.
 
-use skfacl::facl::{Action, Learner, StandardNormal, Transition};
+use skfacl::facl::{Action, Learner, LearnerState, StandardNormal, Transition};
 use skfacl::rand::RngCore;
 use skfacl::rand::distr::Distribution;
 
@@ -155,5 +155,33 @@ impl Learner for TableLearner {
         self.actor[here] = corrected.clamp(-max_correction, max_correction);
         self.updates += 1;
         Ok(delta)
+    }
+
+    /// The state's length, so that a composition refuses another feature map.
+    fn num_inputs(&self) -> Option<usize> {
+        Some(self.dim)
+    }
+
+    /// The actor's and the critic's tables (the update count and the budget are
+    /// not learned, so they are not saved).
+    fn state(&self) -> Option<LearnerState> {
+        Some(LearnerState::new(vec![
+            self.actor.clone(),
+            self.critic.clone(),
+        ]))
+    }
+
+    /// Takes a state of two tables of one value per cell.
+    fn set_state(&mut self, state: &LearnerState) -> bool {
+        match state.parts() {
+            [actor, critic]
+                if actor.len() == self.actor.len() && critic.len() == self.critic.len() =>
+            {
+                self.actor.clone_from(actor);
+                self.critic.clone_from(critic);
+                true
+            }
+            _ => false,
+        }
     }
 }

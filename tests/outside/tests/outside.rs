@@ -1,19 +1,17 @@
 //! Every part of this crate trained and evaluated through the facade, and every
 //! part's own error brought back and matched.
 
-use skfacl::apollonius::Error as GuideError;
-use skfacl::facl::Error as FaclError;
 use skfacl::fuzzy::Error as FuzzyError;
 use skfacl::prelude::*;
 use skfacl::rand::SeedableRng;
 use skfacl::rand_chacha::ChaCha8Rng;
 use skfacl::sk::{
-    EnvironmentError, Error, LearnerError, Mode, SkFacl, TrainConfig, evaluate, train,
+    Error, GuardParams, Mode, Report, SkFacl, TrainConfig, evaluate, train, train_guarded,
 };
 use skfacl_outside::aim::{AimAhead, AimError};
 use skfacl_outside::crew::{Crew, CrewError, crew, fuzzy_seat};
 use skfacl_outside::harbour::{Harbour, HarbourError, TUGS};
-use skfacl_outside::ramp::RampFis;
+use skfacl_outside::ramp::{FisError, RampFis};
 use skfacl_outside::senses::{Closing, RangeBearing};
 use skfacl_outside::table::{TableError, TableLearner};
 
@@ -39,28 +37,14 @@ fn config() -> TrainConfig {
 /// The trainer's agent over the mixed crew.
 type CrewAgent = SkFacl<AimAhead, Box<dyn Learner<Error = CrewError>>, RangeBearing, Closing>;
 
-fn mixed(table: TableLearner) -> Result<CrewAgent> {
-    let team: Crew = crew(3, table)?;
-    Ok(SkFacl::new(
-        aim(),
-        team,
-        RangeBearing,
-        Closing::default(),
-        7,
-    ))
+/// The crew of `crew(inputs, table)`, checked against the feature map.
+fn crew_agent(inputs: usize, table: TableLearner) -> std::result::Result<CrewAgent, Error> {
+    let team: Crew = crew(inputs, table).map_err(Error::InvalidFacl)?;
+    SkFacl::try_new(aim(), team, RangeBearing, Closing::default(), 7)
 }
 
-/// The learner error of a failed run, unboxed to the crew's own type.
-fn crew_error(e: &Error) -> Option<(usize, &CrewError)> {
-    match e {
-        Error::Learner {
-            agent,
-            // DOWNCAST: sk::Error::Learner carries a user learner's error as
-            // LearnerError::Other(Box<dyn Error>), so the crew's type is downcast.
-            source: LearnerError::Other(boxed),
-        } => boxed.downcast_ref::<CrewError>().map(|c| (*agent, c)),
-        _ => None,
-    }
+fn mixed(table: TableLearner) -> Result<CrewAgent> {
+    Ok(crew_agent(3, table)?)
 }
 
 #[test]
@@ -108,10 +92,14 @@ fn the_table_learners_own_error_comes_back() -> Result {
     let e = train(&mut agent, &mut Harbour::new(), &config(), |_| {})
         .err()
         .ok_or("the budget of 25 updates stops training")?;
-    match crew_error(&e) {
+    match e.learner_error::<CrewError>() {
         Some((1, CrewError::Table(TableError::Budget { updates: 25 }))) => {}
         _ => panic!("not the table seat's budget: {e:?}"),
     }
+    assert_eq!(
+        Report(&e).to_string(),
+        "learner of agent 1: update budget of 25 spent"
+    );
     // Called directly, the learner's own error needs no unboxing.
     let mut rng = ChaCha8Rng::seed_from_u64(1);
     assert_eq!(
@@ -127,7 +115,7 @@ fn the_table_learners_own_error_comes_back() -> Result {
 #[test]
 fn a_team_of_table_learners_learns() -> Result {
     let learners = vec![TableLearner::new(3); TUGS];
-    let mut agent = SkFacl::new(aim(), learners, RangeBearing, Closing::default(), 3);
+    let mut agent = SkFacl::try_new(aim(), learners, RangeBearing, Closing::default(), 3)?;
     let report = train(&mut agent, &mut Harbour::new(), &config(), |_| {})?;
     for tug in 0..TUGS {
         let learner = agent.learner(tug).ok_or("one learner per tug")?;
@@ -151,22 +139,102 @@ fn the_fuzzy_system_partitions_unity_inside_facl() -> Result {
         let total: f64 = firing.rules().iter().map(|(_, strength)| strength).sum();
         assert!((total - 1.0).abs() < 1e-12, "{state:?}: {total}");
     }
-    assert_eq!(
-        fis.highs(&[0.0, f64::NAN, 0.0]),
-        Err(skfacl_outside::ramp::FisError::NotANumber { index: 1 })
-    );
-    // Inside the facade's learner the system's error arrives as the nearest
-    // fuzzy variant (see the DOWNCAST note in `ramp`).
+    let nan = [0.0, f64::NAN, 0.0];
+    let not_a_number = FisError::NotANumber { index: 1 };
+    assert_eq!(fis.highs(&nan), Err(not_a_number.clone()));
+    // Fired through the trait, the system's own error comes back typed.
+    let e = fis.fire(&nan, &mut firing).err().ok_or("NaN is refused")?;
+    assert_eq!(e.custom_ref::<FisError>(), Some(&not_a_number));
+    // Inside the facade's learner too, in the learner's error.
     let mut facl = fuzzy_seat(3)?;
     let mut rng = ChaCha8Rng::seed_from_u64(2);
-    match facl.act(&[0.0, f64::NAN, 0.0], &mut rng) {
-        Err(FaclError::State {
-            source: FuzzyError::NanInput { index: 1 },
-            ..
-        }) => {}
-        other => panic!("not the NaN input: {other:?}"),
-    }
+    let e = facl.act(&nan, &mut rng).err().ok_or("NaN is refused")?;
+    assert_eq!(
+        e.fuzzy().and_then(FuzzyError::custom_ref::<FisError>),
+        Some(&not_a_number)
+    );
     assert!(facl.act(&[0.2, 0.1, -0.3], &mut rng)?.explored.is_finite());
+    Ok(())
+}
+
+#[test]
+fn the_fuzzy_systems_own_error_comes_back_from_the_trainer() -> Result {
+    // Two inputs for three features: unchecked, the system refuses the first state.
+    let seats = vec![fuzzy_seat(2)?; TUGS];
+    let mut agent = SkFacl::new(aim(), seats.clone(), RangeBearing, Closing::default(), 7);
+    let e = evaluate(&mut agent, &mut Harbour::new(), 0, Mode::Greedy)
+        .err()
+        .ok_or("two inputs cannot read three features")?;
+    assert_eq!(
+        e.learner_error::<FisError>(),
+        Some((
+            0,
+            &FisError::Arity {
+                expected: 2,
+                got: 3
+            }
+        ))
+    );
+    assert_eq!(
+        Report(&e).to_string(),
+        "learner of agent 0: state could not be fuzzified: expected 2 inputs, got 3"
+    );
+    // Checked, the composition refuses it before any episode.
+    let e = SkFacl::try_new(aim(), seats, RangeBearing, Closing::default(), 7)
+        .err()
+        .ok_or("two inputs cannot read three features")?;
+    assert!(
+        matches!(
+            e,
+            Error::DimensionMismatch {
+                agent: 0,
+                features: 3,
+                learner: 2
+            }
+        ),
+        "{e:?}"
+    );
+    Ok(())
+}
+
+#[test]
+fn a_crew_that_cannot_read_the_features_is_refused() {
+    // Each seat tells its input count through the box: the fuzzy seat's, then the
+    // table seat's, is refused.
+    for (inputs, table, agent, learner) in [(2, 3, 0, 2), (3, 4, 1, 4)] {
+        match crew_agent(inputs, TableLearner::new(table)) {
+            Err(Error::DimensionMismatch {
+                agent: who,
+                features: 3,
+                learner: reads,
+            }) => assert_eq!((who, reads), (agent, learner)),
+            Err(e) => panic!("not a dimension mismatch: {e:?}"),
+            Ok(_) => panic!("a crew of {inputs} and {table} inputs was accepted"),
+        }
+    }
+}
+
+#[test]
+fn the_mixed_crew_is_guarded_through_its_saved_state() -> Result {
+    let guard = GuardParams {
+        every: 10,
+        episodes: 2,
+        ..GuardParams::default()
+    };
+    let mut plain = mixed(TableLearner::new(3))?;
+    let unguarded = train(&mut plain, &mut Harbour::new(), &config(), |_| {})?;
+    let mut agent = mixed(TableLearner::new(3))?;
+    let (report, decision) =
+        train_guarded(&mut agent, &mut Harbour::new(), &config(), &guard, |_| {})?;
+    // The guard validates on its own streams: training is the unguarded one.
+    assert_eq!(report, unguarded);
+    for tug in 0..TUGS {
+        let trained = plain.learner(tug).and_then(|l| l.state());
+        assert_eq!(decision.trained.get(tug), trained.as_ref());
+        let (deployed, reference) = (decision.deployed[tug], decision.reference[tug]);
+        assert!(deployed.0 <= reference.0 && deployed.1 <= reference.1);
+    }
+    assert_eq!(decision.checks.len(), EPISODES / 10);
     Ok(())
 }
 
@@ -177,15 +245,14 @@ fn the_environments_own_error_comes_back() -> Result {
     let e = train(&mut agent, &mut harbour, &config(), |_| {})
         .err()
         .ok_or("the storm stops training")?;
-    match &e {
-        // DOWNCAST: sk::Error::Environment carries a user environment's error as
-        // EnvironmentError::Other(Box<dyn Error>).
-        Error::Environment(EnvironmentError::Other(boxed)) => assert_eq!(
-            boxed.downcast_ref::<HarbourError>(),
-            Some(&HarbourError::Storm { step: 5 })
-        ),
-        _ => panic!("not the storm: {e:?}"),
-    }
+    assert_eq!(
+        e.environment_error::<HarbourError>(),
+        Some(&HarbourError::Storm { step: 5 })
+    );
+    assert_eq!(
+        Report(&e).to_string(),
+        "environment: a storm closed the harbour at step 5"
+    );
     // Stepped directly, the environment's own error needs no unboxing.
     harbour.reset(0)?;
     assert_eq!(
@@ -220,18 +287,11 @@ fn the_guide_laws_own_error_comes_back() -> Result {
         y: -10.0,
         radius: 5.0,
     };
-    match &e {
-        // DOWNCAST: GuideLaw::heading returns skfacl::apollonius::Error; the law's
-        // own `AimError` comes back only as Error::Law's name and message.
-        Error::Guide {
-            agent: 0,
-            source: GuideError::Law { law, message },
-        } => {
-            assert_eq!(*law, AimAhead::NAME);
-            assert_eq!(*message, outside.to_string());
-        }
-        _ => panic!("not the law's refusal: {e:?}"),
-    }
+    assert_eq!(e.guide_error::<AimError>(), Some((0, &outside)));
+    assert_eq!(
+        Report(&e).to_string(),
+        "guide law, agent 0: tug at (0, -10) is outside the harbour (radius 5 m)"
+    );
     // Asked directly, the law's own error needs no unboxing.
     let mut harbour = Harbour::new();
     let sight = harbour.reset(0)?;
