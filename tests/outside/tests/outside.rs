@@ -179,6 +179,22 @@ fn the_fuzzy_systems_own_error_comes_back_from_the_trainer() -> Result {
         Report(&e).to_string(),
         "learner of agent 0: state could not be fuzzified: expected 2 inputs, got 3"
     );
+    // In the crew, the fuzzy seat's error is the crew's, and the system's inside it.
+    let team: Crew = crew(2, TableLearner::new(3))?;
+    let mut agent = SkFacl::new(aim(), team, RangeBearing, Closing::default(), 7);
+    let e = evaluate(&mut agent, &mut Harbour::new(), 0, Mode::Greedy)
+        .err()
+        .ok_or("two inputs cannot read three features")?;
+    match e.learner_error::<CrewError>() {
+        Some((0, CrewError::Fuzzy(seat))) => assert_eq!(
+            seat.fuzzy().and_then(FuzzyError::custom_ref::<FisError>),
+            Some(&FisError::Arity {
+                expected: 2,
+                got: 3
+            })
+        ),
+        _ => panic!("not the fuzzy seat's system: {e:?}"),
+    }
     // Checked, the composition refuses it before any episode.
     let e = SkFacl::try_new(aim(), seats, RangeBearing, Closing::default(), 7)
         .err()
