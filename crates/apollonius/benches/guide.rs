@@ -4,22 +4,13 @@ use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use skfacl_apollonius::{
-    Apollonius, Engagement, Error, Fixed, GuideLaw, ParallelNavigation, Point2,
-    ProportionalNavigation, PurePursuit,
+    Apollonius, Engagement, Error, Fixed, GuideLaw, ParallelNavigation, ProportionalNavigation,
+    PurePursuit,
 };
 
-/// Section 5.1's P0 / E0 geometry, evader heading inside the capture cone.
-fn intercept_scene() -> Engagement {
-    Engagement {
-        pursuer: Point2::new(2500.0, -1500.0),
-        pursuer_heading: 0.0,
-        evader: Point2::new(-500.0, -500.0),
-        evader_heading: 0.25,
-        pursuer_speed: 45.0,
-        evader_speed: 50.0,
-        dt: 0.1,
-    }
-}
+#[path = "../tests/scenes.rs"]
+mod scenes;
+use scenes::section_5_1 as intercept_scene;
 
 /// The same scene with the evader running directly away (escape branch).
 fn escape_scene() -> Engagement {

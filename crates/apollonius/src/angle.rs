@@ -79,7 +79,6 @@ pub fn angle_difference(a: f64, b: f64) -> f64 {
 }
 
 #[cfg(test)]
-#[allow(clippy::float_cmp)] // exact values by construction are compared exactly
 mod tests {
     use super::*;
 

@@ -252,11 +252,6 @@ impl GuideLaw for Apollonius {
 }
 
 #[cfg(test)]
-#[allow(
-    clippy::disallowed_methods,
-    reason = "tests compute expected values with std's math"
-)]
-#[allow(clippy::float_cmp)] // exact values by construction are compared exactly
 mod tests {
     use super::*;
     use nalgebra::Point2;

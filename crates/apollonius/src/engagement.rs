@@ -6,6 +6,7 @@ use nalgebra::{Point2, Vector2};
 
 use crate::Error;
 use crate::angle::wrap_angle;
+use crate::error::{check_overflow, check_overflow_xy};
 use crate::geometry::{ApolloniusCircle, CaptureCone, Intercept};
 
 /// What a guide law sees: the engagement as the pursuer believes it.
@@ -247,22 +248,8 @@ impl Engagement {
         let reach = tau * sight.distance;
         let time = reach / v;
         let point = self.evader + w * reach;
-        if !time.is_finite() {
-            return Err(Error::Overflow {
-                quantity: "intercept time",
-                value: time,
-            });
-        }
-        if !(point.x.is_finite() && point.y.is_finite()) {
-            return Err(Error::Overflow {
-                quantity: "intercept point",
-                value: if point.x.is_finite() {
-                    point.y
-                } else {
-                    point.x
-                },
-            });
-        }
+        check_overflow("intercept time", time)?;
+        check_overflow_xy("intercept point", point.x, point.y)?;
         Ok(Some(Intercept { point, time }))
     }
 
@@ -299,18 +286,8 @@ impl Engagement {
     #[inline]
     fn distinct_relative_position(&self) -> Result<Option<Vector2<f64>>, Error> {
         let r = self.relative_position();
-        if !r.x.is_finite() {
-            return Err(Error::Overflow {
-                quantity: "evader.x - pursuer.x",
-                value: r.x,
-            });
-        }
-        if !r.y.is_finite() {
-            return Err(Error::Overflow {
-                quantity: "evader.y - pursuer.y",
-                value: r.y,
-            });
-        }
+        check_overflow("evader.x - pursuer.x", r.x)?;
+        check_overflow("evader.y - pursuer.y", r.y)?;
         Ok((r.x != 0.0 || r.y != 0.0).then_some(r))
     }
 
@@ -329,12 +306,7 @@ impl Engagement {
         } else {
             libm::hypot(r.x, r.y)
         };
-        if !distance.is_finite() {
-            return Err(Error::Overflow {
-                quantity: "|evader - pursuer|",
-                value: distance,
-            });
-        }
+        check_overflow("|evader - pursuer|", distance)?;
         Ok(Some(Separation {
             unit: r / distance,
             distance,
@@ -351,12 +323,7 @@ impl Engagement {
         // Below `f64::MAX / 2` per component the norm is at most `0.71 f64::MAX`.
         if r.x.abs().max(r.y.abs()) > f64::MAX / 2.0 {
             let distance = libm::hypot(r.x, r.y);
-            if !distance.is_finite() {
-                return Err(Error::Overflow {
-                    quantity: "|evader - pursuer|",
-                    value: distance,
-                });
-            }
+            check_overflow("|evader - pursuer|", distance)?;
         }
         let raw_beta = libm::atan2(r.y, r.x);
         Ok(Some(Bearing {
@@ -407,11 +374,6 @@ pub fn heading_vector(theta: f64) -> Vector2<f64> {
 }
 
 #[cfg(test)]
-#[allow(
-    clippy::disallowed_methods,
-    reason = "tests compute expected values with std's math"
-)]
-#[allow(clippy::float_cmp)] // exact values by construction are compared exactly
 mod tests {
     use super::*;
 

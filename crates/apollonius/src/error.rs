@@ -105,6 +105,31 @@ impl Error {
     }
 }
 
+/// `Ok(())` when `value` is finite, else [`Error::Overflow`] naming `quantity`:
+/// finite inputs gave a derived quantity that does not fit in an `f64`.
+#[inline]
+pub(crate) fn check_overflow(quantity: &'static str, value: f64) -> Result<(), Error> {
+    if value.is_finite() {
+        Ok(())
+    } else {
+        Err(Error::Overflow { quantity, value })
+    }
+}
+
+/// [`check_overflow`] for a point or vector `(x, y)`: the error carries the first
+/// coordinate that is not finite.
+#[inline]
+pub(crate) fn check_overflow_xy(quantity: &'static str, x: f64, y: f64) -> Result<(), Error> {
+    if x.is_finite() && y.is_finite() {
+        Ok(())
+    } else {
+        Err(Error::Overflow {
+            quantity,
+            value: if x.is_finite() { y } else { x },
+        })
+    }
+}
+
 /// A user's own error inside [`Error::Custom`]. Shared, so that [`Error`] stays
 /// `Clone`; two are equal when they are the same error (one allocation).
 #[derive(Debug, Clone, thiserror::Error)]

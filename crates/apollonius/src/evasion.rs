@@ -386,7 +386,6 @@ impl View {
 }
 
 #[cfg(test)]
-#[allow(clippy::float_cmp)] // bit-for-bit equalities are the contract
 mod tests {
     use super::*;
     use crate::PurePursuit;

@@ -6,6 +6,7 @@ use nalgebra::{Point2, Vector2};
 
 use crate::Error;
 use crate::angle::wrap_angle;
+use crate::error::{check_overflow, check_overflow_xy};
 
 /// The locus `{U : |PU| / |EU| = zeta}` as a plane curve.
 ///
@@ -104,12 +105,7 @@ impl ApolloniusCircle {
         }
         let away = pursuer - evader; // E -> P
         let distance = libm::hypot(away.x, away.y);
-        if !distance.is_finite() {
-            return Err(Error::Overflow {
-                quantity: "|pursuer - evader|",
-                value: distance,
-            });
-        }
+        check_overflow("|pursuer - evader|", distance)?;
         let locus = if is_exactly_one(zeta) {
             if distance == 0.0 {
                 return Err(Error::CoincidentPositions {
@@ -132,22 +128,8 @@ impl ApolloniusCircle {
                 (-zeta / den, distance / den)
             };
             let center = pursuer + away * offset;
-            if !(center.x.is_finite() && center.y.is_finite()) {
-                return Err(Error::Overflow {
-                    quantity: "circle centre",
-                    value: if center.x.is_finite() {
-                        center.y
-                    } else {
-                        center.x
-                    },
-                });
-            }
-            if !radius.is_finite() {
-                return Err(Error::Overflow {
-                    quantity: "circle radius",
-                    value: radius,
-                });
-            }
+            check_overflow_xy("circle centre", center.x, center.y)?;
+            check_overflow("circle radius", radius)?;
             Locus::Circle { center, radius }
         };
         Ok(Self {
@@ -458,11 +440,6 @@ impl Intercept {
 }
 
 #[cfg(test)]
-#[allow(
-    clippy::disallowed_methods,
-    reason = "tests compute expected values with std's math"
-)]
-#[allow(clippy::float_cmp)] // exact values by construction are compared exactly
 mod tests {
     use super::*;
 

@@ -110,7 +110,6 @@ impl GuideLaw for GoalGuard {
 }
 
 #[cfg(test)]
-#[allow(clippy::float_cmp)] // bit-for-bit equalities are the contract
 mod tests {
     use super::*;
     use nalgebra::Point2;

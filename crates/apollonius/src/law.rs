@@ -282,7 +282,6 @@ impl GuideLaw for Fixed {
 }
 
 #[cfg(test)]
-#[allow(clippy::float_cmp)] // exact values by construction are compared exactly
 mod tests {
     use super::*;
     use nalgebra::Point2;

@@ -89,6 +89,11 @@
 //! Feature `serde` makes engagements, geometry and laws (de)serialisable; laws and
 //! cones are validated on load.
 
+// One allowance for every unit-test module of the crate (the library itself is
+// still linted without it): tests compute expected values with std's math and
+// compare values that are exact by construction exactly.
+#![cfg_attr(test, allow(clippy::disallowed_methods, clippy::float_cmp))]
+
 mod angle;
 mod apollonius;
 mod engagement;

@@ -4,6 +4,7 @@ use nalgebra::Vector2;
 
 use crate::angle::wrap_angle;
 use crate::engagement::heading_vector;
+use crate::error::check_overflow;
 use crate::{Engagement, Error, GuideLaw};
 
 /// Parallel navigation: the constant-bearing collision course.
@@ -126,29 +127,14 @@ impl GuideLaw for ProportionalNavigation {
         // into the check below rather than into NaN.
         let normal_speed = l.x * v_rel.y - l.y * v_rel.x;
         let turn = self.gain * (normal_speed / sight.distance) * e.dt;
-        if !turn.is_finite() {
-            return Err(Error::Overflow {
-                quantity: "N * lambda_dot * dt",
-                value: turn,
-            });
-        }
+        check_overflow("N * lambda_dot * dt", turn)?;
         let heading = e.pursuer_heading + turn;
-        if !heading.is_finite() {
-            return Err(Error::Overflow {
-                quantity: "pursuer_heading + N * lambda_dot * dt",
-                value: heading,
-            });
-        }
+        check_overflow("pursuer_heading + N * lambda_dot * dt", heading)?;
         Ok(wrap_angle(heading))
     }
 }
 
 #[cfg(test)]
-#[allow(
-    clippy::disallowed_methods,
-    reason = "tests compute expected values with std's math"
-)]
-#[allow(clippy::float_cmp)] // exact values by construction are compared exactly
 mod tests {
     use super::*;
     use nalgebra::Point2;

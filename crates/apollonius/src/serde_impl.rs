@@ -124,7 +124,6 @@ impl From<ApolloniusCircle> for CircleSpec {
 }
 
 #[cfg(test)]
-#[allow(clippy::float_cmp)] // exact values by construction are compared exactly
 mod tests {
     use super::*;
     use serde::de::value::{Error as ValueError, MapDeserializer};

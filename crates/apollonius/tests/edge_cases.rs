@@ -8,19 +8,8 @@ use skfacl_apollonius::{
     ProportionalNavigation, PurePursuit, Vector2, wrap_angle,
 };
 
+use crate::scenes::section_5_1 as base;
 use crate::strategies::{all_laws, angle_close, engagement};
-
-fn base() -> Engagement {
-    Engagement {
-        pursuer: Point2::new(2500.0, -1500.0),
-        pursuer_heading: 0.0,
-        evader: Point2::new(-500.0, -500.0),
-        evader_heading: 0.25,
-        pursuer_speed: 45.0,
-        evader_speed: 50.0,
-        dt: 0.1,
-    }
-}
 
 /// Any finite f64, with the awkward ones (zero, subnormal, huge) over-represented.
 fn any_finite() -> impl Strategy<Value = f64> {

@@ -9,4 +9,5 @@ mod edge_cases;
 mod geometry;
 mod intercept;
 mod invariance;
+mod scenes;
 mod strategies;
