@@ -83,6 +83,13 @@ pub struct Entry<'a, O: ?Sized> {
     pub mode: Mode,
 }
 
+impl<'a, O: ?Sized> Entry<'a, O> {
+    /// `team`, running in `mode`.
+    pub fn new(team: &'a mut dyn Team<O>, mode: Mode) -> Self {
+        Self { team, mode }
+    }
+}
+
 impl<O: ?Sized> std::fmt::Debug for Entry<'_, O> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("Entry")
@@ -287,13 +294,9 @@ where
     let recording = env.set_recording(false);
     let result = (|| -> Result<(), Error> {
         for k in 0..config.episodes {
-            if config.evaluates_at(k) {
-                let metrics = evaluate_teams(env, teams, config.eval_seed)?;
-                report.evaluations.push(Evaluation {
-                    episode: k,
-                    metrics,
-                });
-            }
+            config.record_evaluation(k, &mut report.evaluations, |seed| {
+                evaluate_teams(env, teams, seed)
+            })?;
             let outcome = run_teams(env, teams, episode_seed(config.env_seed, k))?;
             report.steps += outcome.steps;
             let metrics = env.metrics();
@@ -306,13 +309,9 @@ where
                 total: config.episodes,
             });
         }
-        if config.evaluates_at(config.episodes) {
-            let metrics = evaluate_teams(env, teams, config.eval_seed)?;
-            report.evaluations.push(Evaluation {
-                episode: config.episodes,
-                metrics,
-            });
-        }
+        config.record_evaluation(config.episodes, &mut report.evaluations, |seed| {
+            evaluate_teams(env, teams, seed)
+        })?;
         Ok(())
     })();
     env.set_recording(recording);

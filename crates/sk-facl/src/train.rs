@@ -53,6 +53,25 @@ impl TrainConfig {
         self.eval_every
             .is_some_and(|every| every > 0 && done.is_multiple_of(every))
     }
+
+    /// Runs the greedy evaluation scheduled after `done` training episodes, if any,
+    /// and appends it to `evaluations`; `evaluate` runs one episode from the given
+    /// environment seed (always [`eval_seed`](Self::eval_seed)).
+    pub(crate) fn record_evaluation<M>(
+        &self,
+        done: usize,
+        evaluations: &mut Vec<Evaluation<M>>,
+        evaluate: impl FnOnce(u64) -> Result<M, Error>,
+    ) -> Result<(), Error> {
+        if self.evaluates_at(done) {
+            let metrics = evaluate(self.eval_seed)?;
+            evaluations.push(Evaluation {
+                episode: done,
+                metrics,
+            });
+        }
+        Ok(())
+    }
 }
 
 impl LearningCurve {
@@ -186,13 +205,9 @@ where
     let first = agent.first_agent();
     let result = (|| -> Result<(), Error> {
         for k in 0..config.episodes {
-            if config.evaluates_at(k) {
-                let metrics = evaluate(agent, env, config.eval_seed, Mode::Greedy)?;
-                report.evaluations.push(Evaluation {
-                    episode: k,
-                    metrics,
-                });
-            }
+            config.record_evaluation(k, &mut report.evaluations, |seed| {
+                evaluate(agent, env, seed, Mode::Greedy)
+            })?;
             let outcome = agent.run_episode(env, episode_seed(config.env_seed, k), Mode::Train)?;
             report.steps += outcome.steps;
             report.curve.record(env.metrics(), first);
@@ -202,13 +217,9 @@ where
             });
             after_episode(k + 1, agent, env)?;
         }
-        if config.evaluates_at(config.episodes) {
-            let metrics = evaluate(agent, env, config.eval_seed, Mode::Greedy)?;
-            report.evaluations.push(Evaluation {
-                episode: config.episodes,
-                metrics,
-            });
-        }
+        config.record_evaluation(config.episodes, &mut report.evaluations, |seed| {
+            evaluate(agent, env, seed, Mode::Greedy)
+        })?;
         Ok(())
     })();
     env.set_recording(recording);

@@ -113,14 +113,8 @@ where
     let total = config.rounds.saturating_mul(config.episodes);
     let mode = |learns: bool| if learns { Mode::Train } else { Mode::Greedy };
     let mut teams = [
-        Entry {
-            team: pursuers,
-            mode: Mode::Greedy,
-        },
-        Entry {
-            team: evader,
-            mode: Mode::Greedy,
-        },
+        Entry::new(pursuers, Mode::Greedy),
+        Entry::new(evader, Mode::Greedy),
     ];
     let initial = evaluate_teams(env, &mut teams, config.eval_seed)?;
     let mut rounds = Vec::with_capacity(config.rounds);
@@ -202,14 +196,8 @@ where
     E: Environment<Metrics = EpisodeMetrics>,
 {
     let mut teams = [
-        Entry {
-            team: pursuers,
-            mode: Mode::Greedy,
-        },
-        Entry {
-            team: evader,
-            mode: Mode::Greedy,
-        },
+        Entry::new(pursuers, Mode::Greedy),
+        Entry::new(evader, Mode::Greedy),
     ];
     evaluate_starts(env, &mut teams, starts, seed)
 }

@@ -522,10 +522,7 @@ fn any_recording_environment_gives_its_trajectory_and_trains_without_a_payoff() 
     assert_eq!(own_trajectory, trajectory);
 
     // `train_teams` without a payoff: the metrics have none.
-    let mut teams = [sk_facl::Entry {
-        team: &mut kc,
-        mode: Mode::Greedy,
-    }];
+    let mut teams = [sk_facl::Entry::new(&mut kc, Mode::Greedy)];
     let config = TrainConfig {
         episodes: 2,
         ..TrainConfig::default()

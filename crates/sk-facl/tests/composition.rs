@@ -266,14 +266,8 @@ fn two_teams_train_as_one_agent() {
         run_teams(
             &mut game,
             &mut [
-                Entry {
-                    team: &mut second,
-                    mode: Mode::Train,
-                },
-                Entry {
-                    team: &mut first,
-                    mode: Mode::Train,
-                },
+                Entry::new(&mut second, Mode::Train),
+                Entry::new(&mut first, Mode::Train),
             ],
             episode_seed(0, k),
         )
@@ -301,14 +295,8 @@ fn two_teams_train_as_one_agent() {
     let outcome = run_teams(
         &mut game,
         &mut [
-            Entry {
-                team: &mut first,
-                mode: Mode::Greedy,
-            },
-            Entry {
-                team: &mut second,
-                mode: Mode::Greedy,
-            },
+            Entry::new(&mut first, Mode::Greedy),
+            Entry::new(&mut second, Mode::Greedy),
         ],
         0,
     )
@@ -333,14 +321,8 @@ fn teams_must_cover_every_action_once() {
     let err = run_teams(
         &mut game,
         &mut [
-            Entry {
-                team: &mut a,
-                mode: Mode::Greedy,
-            },
-            Entry {
-                team: &mut b,
-                mode: Mode::Greedy,
-            },
+            Entry::new(&mut a, Mode::Greedy),
+            Entry::new(&mut b, Mode::Greedy),
         ],
         0,
     )
@@ -355,14 +337,7 @@ fn teams_must_cover_every_action_once() {
         ),
         "{err:?}"
     );
-    let err = run_teams(
-        &mut game,
-        &mut [Entry {
-            team: &mut a,
-            mode: Mode::Greedy,
-        }],
-        0,
-    )
-    .expect_err("one of two");
+    let err =
+        run_teams(&mut game, &mut [Entry::new(&mut a, Mode::Greedy)], 0).expect_err("one of two");
     assert!(matches!(err, Error::ActionCount { .. }), "{err:?}");
 }

@@ -57,14 +57,8 @@ fn an_untrained_evader_flies_the_scripted_goal_seeker() {
     let mut pursuers = kc();
     let mut e = evader(Method::SkFacl, 3);
     let mut teams = [
-        Entry {
-            team: &mut pursuers,
-            mode: Mode::Greedy,
-        },
-        Entry {
-            team: &mut e,
-            mode: Mode::Greedy,
-        },
+        Entry::new(&mut pursuers, Mode::Greedy),
+        Entry::new(&mut e, Mode::Greedy),
     ];
     let learned = evaluate_teams(&mut game, &mut teams, 0).unwrap();
     let mut scripted = PursuitGame::new(Scenario::duel()).unwrap();
@@ -224,14 +218,8 @@ fn evader_policies_round_trip_and_sides_are_checked() {
     let mut pursuers = kc();
     let mut e = evader(Method::SkFacl, 1);
     let mut teams = [
-        Entry {
-            team: &mut pursuers,
-            mode: Mode::Greedy,
-        },
-        Entry {
-            team: &mut e,
-            mode: Mode::Train,
-        },
+        Entry::new(&mut pursuers, Mode::Greedy),
+        Entry::new(&mut e, Mode::Train),
     ];
     let config = TrainConfig {
         episodes: 5,
@@ -331,10 +319,7 @@ fn one_team_trains_as_train_does() {
     let mut alone = build();
     let single = train(&mut alone, &mut game, &config, |_| {}).unwrap();
     let mut team = build();
-    let mut teams = [Entry {
-        team: &mut team,
-        mode: Mode::Train,
-    }];
+    let mut teams = [Entry::new(&mut team, Mode::Train)];
     let multi = train_teams(&mut game, &mut teams, &config, |_| {}).unwrap();
     assert_eq!(multi.curves[0], single.curve);
     assert_eq!(multi.steps, single.steps);
@@ -386,14 +371,8 @@ fn pure_facl_for_the_evader_flies_its_absolute_base() {
     let mut pursuers = kc();
     let mut e = evader(Method::Facl(FaclBase::Absolute), 0);
     let mut teams = [
-        Entry {
-            team: &mut pursuers,
-            mode: Mode::Greedy,
-        },
-        Entry {
-            team: &mut e,
-            mode: Mode::Greedy,
-        },
+        Entry::new(&mut pursuers, Mode::Greedy),
+        Entry::new(&mut e, Mode::Greedy),
     ];
     game.set_recording(true);
     let m = evaluate_teams(&mut game, &mut teams, 0).unwrap();
