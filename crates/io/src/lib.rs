@@ -338,6 +338,21 @@ fn sync_folder(_folder: &Path) -> io::Result<()> {
     Ok(())
 }
 
+/// The names of the entries of `dir`, sorted (lossy for names that are not UTF-8):
+/// what the tests of this crate and of `skfacl-plot` compare to show that a failed
+/// write leaves no file behind. Test support, not part of the API.
+///
+/// # Errors
+/// Reading the directory or one of its entries.
+#[doc(hidden)]
+pub fn sorted_entry_names(dir: &Path) -> io::Result<Vec<String>> {
+    let mut names = fs::read_dir(dir)?
+        .map(|entry| Ok(entry?.file_name().to_string_lossy().into_owned()))
+        .collect::<io::Result<Vec<String>>>()?;
+    names.sort();
+    Ok(names)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

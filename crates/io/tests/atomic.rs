@@ -9,12 +9,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use skfacl_io::{AtomicWrite, AtomicWriteError, Step, write_atomic, write_atomic_with};
 
 fn names(dir: &Path) -> Vec<String> {
-    let mut names: Vec<String> = fs::read_dir(dir)
-        .unwrap()
-        .map(|entry| entry.unwrap().file_name().into_string().unwrap())
-        .collect();
-    names.sort();
-    names
+    skfacl_io::sorted_entry_names(dir).unwrap()
 }
 
 fn step(error: &io::Error) -> Option<Step> {

@@ -11,12 +11,7 @@ use skfacl_plot::{
 use crate::common::sweep;
 
 fn entries(dir: &Path) -> Vec<String> {
-    let mut names: Vec<String> = fs::read_dir(dir)
-        .unwrap()
-        .map(|entry| entry.unwrap().file_name().into_string().unwrap())
-        .collect();
-    names.sort();
-    names
+    skfacl_io::sorted_entry_names(dir).unwrap()
 }
 
 #[test]
