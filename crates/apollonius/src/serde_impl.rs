@@ -35,66 +35,47 @@ impl From<Apollonius> for ApolloniusSpec {
     }
 }
 
-/// `ProportionalNavigation` on disk: `{ "gain": N }`.
-#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ProportionalNavigationSpec {
-    gain: f64,
-}
-
-impl TryFrom<ProportionalNavigationSpec> for ProportionalNavigation {
-    type Error = Error;
-    fn try_from(spec: ProportionalNavigationSpec) -> Result<Self, Error> {
-        Self::new(spec.gain)
-    }
-}
-
-impl From<ProportionalNavigation> for ProportionalNavigationSpec {
-    fn from(law: ProportionalNavigation) -> Self {
-        Self { gain: law.gain() }
-    }
-}
-
-/// `Fixed` on disk: `{ "heading": radians }`.
-#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct FixedSpec {
-    heading: f64,
-}
-
-impl TryFrom<FixedSpec> for Fixed {
-    type Error = Error;
-    fn try_from(spec: FixedSpec) -> Result<Self, Error> {
-        Self::new(spec.heading)
-    }
-}
-
-impl From<Fixed> for FixedSpec {
-    fn from(law: Fixed) -> Self {
-        Self {
-            heading: law.angle(),
+/// A validated type stored on disk as its one `f64` field, `{ "<field>": value }`,
+/// and checked again by its `new` on load.
+macro_rules! one_field_spec {
+    ($(#[$doc:meta])* $spec:ident for $value:ident { $field:ident: $getter:ident }) => {
+        $(#[$doc])*
+        #[derive(Debug, Clone, Copy, Serialize, Deserialize)]
+        #[serde(deny_unknown_fields)]
+        pub struct $spec {
+            $field: f64,
         }
-    }
+
+        impl TryFrom<$spec> for $value {
+            type Error = Error;
+            fn try_from(spec: $spec) -> Result<Self, Error> {
+                Self::new(spec.$field)
+            }
+        }
+
+        impl From<$value> for $spec {
+            fn from(value: $value) -> Self {
+                Self {
+                    $field: value.$getter(),
+                }
+            }
+        }
+    };
 }
 
-/// `CaptureCone` on disk: `{ "zeta": ratio }`.
-#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ConeSpec {
-    zeta: f64,
+one_field_spec! {
+    /// `ProportionalNavigation` on disk: `{ "gain": N }`.
+    ProportionalNavigationSpec for ProportionalNavigation { gain: gain }
 }
 
-impl TryFrom<ConeSpec> for CaptureCone {
-    type Error = Error;
-    fn try_from(spec: ConeSpec) -> Result<Self, Error> {
-        Self::new(spec.zeta)
-    }
+one_field_spec! {
+    /// `Fixed` on disk: `{ "heading": radians }`.
+    FixedSpec for Fixed { heading: angle }
 }
 
-impl From<CaptureCone> for ConeSpec {
-    fn from(cone: CaptureCone) -> Self {
-        Self { zeta: cone.zeta() }
-    }
+one_field_spec! {
+    /// `CaptureCone` on disk: `{ "zeta": ratio }`.
+    ConeSpec for CaptureCone { zeta: zeta }
 }
 
 /// `ApolloniusCircle` on disk: its inputs; the locus is recomputed on load.
