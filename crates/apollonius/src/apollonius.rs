@@ -6,6 +6,7 @@ use nalgebra::Vector2;
 
 use crate::angle::wrap_angle;
 use crate::engagement::heading_vector;
+use crate::error::check_finite_non_negative;
 use crate::{Engagement, Error, GuideLaw};
 
 /// The suboptimal guided policy of SK-FACL, eq. (24), with the readings below
@@ -101,18 +102,7 @@ impl Apollonius {
     /// [`Error::NonFinite`] / [`Error::Negative`] (`"lead_time"`) unless
     /// `lead_time` is finite and `>= 0`.
     pub fn with_lead_time(lead_time: f64) -> Result<Self, Error> {
-        if !lead_time.is_finite() {
-            return Err(Error::NonFinite {
-                field: "lead_time",
-                value: lead_time,
-            });
-        }
-        if lead_time < 0.0 {
-            return Err(Error::Negative {
-                field: "lead_time",
-                value: lead_time,
-            });
-        }
+        check_finite_non_negative("lead_time", lead_time)?;
         Ok(Self {
             lead_time: Some(lead_time),
         })

@@ -116,6 +116,19 @@ pub(crate) fn check_overflow(quantity: &'static str, value: f64) -> Result<(), E
     }
 }
 
+/// `Ok(())` when `value` is finite and `>= 0`, else [`Error::NonFinite`] or
+/// [`Error::Negative`] naming `field`.
+#[inline]
+pub(crate) fn check_finite_non_negative(field: &'static str, value: f64) -> Result<(), Error> {
+    if !value.is_finite() {
+        return Err(Error::NonFinite { field, value });
+    }
+    if value < 0.0 {
+        return Err(Error::Negative { field, value });
+    }
+    Ok(())
+}
+
 /// [`check_overflow`] for a point or vector `(x, y)`: the error carries the first
 /// coordinate that is not finite.
 #[inline]

@@ -4,6 +4,7 @@
 use std::f64::consts::{FRAC_PI_2, PI};
 
 use crate::angle::wrap_angle;
+use crate::error::check_finite_non_negative;
 use crate::law::{Context, GuideLaw, PurePursuit};
 use crate::{Engagement, Error, heading_vector};
 use nalgebra::Point2;
@@ -178,18 +179,7 @@ impl ApolloniusEvasion {
     /// # Errors
     /// [`Error::NonFinite`] or [`Error::Negative`] naming `"margin"`.
     pub fn new(margin: f64) -> Result<Self, Error> {
-        if !margin.is_finite() {
-            return Err(Error::NonFinite {
-                field: "margin",
-                value: margin,
-            });
-        }
-        if margin < 0.0 {
-            return Err(Error::Negative {
-                field: "margin",
-                value: margin,
-            });
-        }
+        check_finite_non_negative("margin", margin)?;
         Ok(Self {
             margin,
             deadline: None,
@@ -204,18 +194,7 @@ impl ApolloniusEvasion {
     /// # Errors
     /// [`Error::NonFinite`] or [`Error::Negative`] naming `"deadline"`.
     pub fn with_deadline(mut self, deadline: f64) -> Result<Self, Error> {
-        if !deadline.is_finite() {
-            return Err(Error::NonFinite {
-                field: "deadline",
-                value: deadline,
-            });
-        }
-        if deadline < 0.0 {
-            return Err(Error::Negative {
-                field: "deadline",
-                value: deadline,
-            });
-        }
+        check_finite_non_negative("deadline", deadline)?;
         self.deadline = Some(deadline);
         Ok(self)
     }

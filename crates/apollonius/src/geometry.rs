@@ -6,7 +6,7 @@ use nalgebra::{Point2, Vector2};
 
 use crate::Error;
 use crate::angle::wrap_angle;
-use crate::error::{check_overflow, check_overflow_xy};
+use crate::error::{check_finite_non_negative, check_overflow, check_overflow_xy};
 
 /// The locus `{U : |PU| / |EU| = zeta}` as a plane curve.
 ///
@@ -324,12 +324,7 @@ impl CaptureCone {
             ("pursuer_speed", pursuer_speed),
             ("evader_speed", evader_speed),
         ] {
-            if !value.is_finite() {
-                return Err(Error::NonFinite { field, value });
-            }
-            if value < 0.0 {
-                return Err(Error::Negative { field, value });
-            }
+            check_finite_non_negative(field, value)?;
         }
         if evader_speed == 0.0 {
             if pursuer_speed == 0.0 {
