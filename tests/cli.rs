@@ -505,16 +505,18 @@ fn bad_input_fails_cleanly() {
 }
 
 /// Runs `skfacl` with its standard output a pipe whose read end is closed before
-/// the command gets to write (it still has to start, parse and load).
+/// the command starts, so that every write to it fails with a broken pipe however
+/// fast the command gets there (closing it after the start raced with commands
+/// that write at once).
 pub(crate) fn skfacl_into_closed_pipe(args: &[&str]) -> Output {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_skfacl"))
+    let (reader, writer) = std::io::pipe().expect("a pipe");
+    drop(reader);
+    Command::new(env!("CARGO_BIN_EXE_skfacl"))
         .args(args)
-        .stdout(Stdio::piped())
+        .stdout(writer)
         .stderr(Stdio::piped())
-        .spawn()
-        .expect("the binary starts");
-    drop(child.stdout.take());
-    child.wait_with_output().expect("the binary ends")
+        .output()
+        .expect("the binary runs")
 }
 
 #[test]
