@@ -310,29 +310,32 @@ impl Reward<View> for Closing {
 
 // ---------------------------------------------------------------------------------
 
+/// The boat: one fresh learner on the range-and-bearing features, rewarded for
+/// closing in, flying `guide`; `seed` seeds its exploration.
+fn boat(
+    guide: LeadPursuit,
+    seed: u64,
+) -> Result<SkFacl<LeadPursuit, LinearActorCritic, RangeAndBearing, Closing>, skfacl::sk::Error> {
+    SkFacl::try_new(
+        guide,
+        vec![LinearActorCritic::new(3)],
+        RangeAndBearing,
+        Closing::default(),
+        seed,
+    )
+}
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let guide = LeadPursuit { lead: 20.0 };
     let mut env = Whirlpool::new();
 
     // The guide alone: a learner whose correction is zero (`sigma = 0`, `w = 0`,
     // `beta = 0`), evaluated greedily.
-    let mut guide_only = SkFacl::new(
-        guide,
-        vec![LinearActorCritic::new(3)],
-        RangeAndBearing,
-        Closing::default(),
-        1,
-    );
+    let mut guide_only = boat(guide, 1)?;
     let alone = evaluate(&mut guide_only, &mut env, 0, Mode::Greedy)?;
 
     // Guide + learned correction, trained with the library's trainer.
-    let mut agent = SkFacl::new(
-        guide,
-        vec![LinearActorCritic::new(3)],
-        RangeAndBearing,
-        Closing::default(),
-        7,
-    );
+    let mut agent = boat(guide, 7)?;
     let config = TrainConfig {
         episodes: 400,
         eval_every: Some(100),
@@ -357,7 +360,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             e.episode, e.metrics.distance
         );
     }
-    let curve = &report.curve.min_distance[0];
+    let curve = &report.curve.miss[0];
     let mean = |xs: &[f64]| xs.iter().sum::<f64>() / xs.len() as f64;
     println!(
         "training episodes (with exploration): mean closest approach {:.1} m over the first 50, {:.1} m over the last 50",

@@ -1,7 +1,7 @@
 //! Options shared by several commands: the scenario, the method and its guide law,
 //! the learning configuration.
 
-use crate::output::{Failure, warn};
+use crate::output::{Failure, check_output_file, warn};
 use clap::{Args, ValueEnum};
 use sk_facl::Side;
 use sk_facl::{FaclBase, Guide, LearningConfig, Method, apollonius};
@@ -190,12 +190,19 @@ impl SideArg {
     }
 }
 
+/// What `simulate` and `train` play: a scenario and the pursuers' method.
 #[derive(Debug, Args)]
-pub(crate) struct SimulateArgs {
+pub(crate) struct GameChoice {
     #[command(flatten)]
     pub(crate) scenario: ScenarioChoice,
     #[command(flatten)]
     pub(crate) method: MethodChoice,
+}
+
+#[derive(Debug, Args)]
+pub(crate) struct SimulateArgs {
+    #[command(flatten)]
+    pub(crate) game: GameChoice,
     /// A policy saved by `skfacl train --save` (it defines method, guide and config,
     /// so --method, --guide, --facl-base and --config are errors with it). Without
     /// it a learning method runs untrained (a warning says so).
@@ -221,9 +228,7 @@ pub(crate) struct SimulateArgs {
 #[derive(Debug, Args)]
 pub(crate) struct TrainArgs {
     #[command(flatten)]
-    pub(crate) scenario: ScenarioChoice,
-    #[command(flatten)]
-    pub(crate) method: MethodChoice,
+    pub(crate) game: GameChoice,
     /// Training episodes (with the evaluations, within the limits of 10^10 simulated
     /// steps per command and an estimated 2 GiB of recorded curves).
     #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
@@ -268,4 +273,21 @@ pub(crate) struct TrainArgs {
     /// evader, the default).
     #[arg(long)]
     pub(crate) opponent: Option<String>,
+}
+
+impl TrainArgs {
+    /// Checks the output files before the training, which may run for minutes, so
+    /// that a run is not lost to a folder that does not exist (`--save`, then
+    /// `--curve`); warns that `--eval-every` is reported only with `--json`.
+    pub(crate) fn check_outputs(&self) -> Result<(), Failure> {
+        for (option, path) in [("--save", &self.save), ("--curve", &self.curve)] {
+            if let Some(path) = path {
+                check_output_file(option, path)?;
+            }
+        }
+        if self.eval_every.is_some() && !self.json {
+            warn("--eval-every: the periodic evaluations are reported only with --json");
+        }
+        Ok(())
+    }
 }

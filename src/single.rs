@@ -11,13 +11,13 @@ use crate::output::{
 use crate::scenarios::load_scenario;
 use crate::two_sided_cli;
 use clap::Args;
-use serde_json::{Value, json};
+use serde_json::Value;
 use sk_facl::{
     Agent, FaclBase, GuardParams, Guide, Method, Mode, Progress, TeamPolicy, TrainConfig,
     TrainReport, evaluate_with_trajectory, train, train_guarded,
 };
 use skfacl::report::team_rules;
-use skfacl::report::{TrainSummary, pursuers_json, simulate_json, train_json};
+use skfacl::report::{TrainSummary, simulate_json, train_json};
 use skfacl_facl::Facl;
 use skfacl_pursuit_game::PursuitGame;
 use std::fmt::Write as _;
@@ -27,7 +27,7 @@ pub(crate) fn run_simulate(a: &SimulateArgs) -> Result<(), Failure> {
     if let Some(path) = &a.trajectory {
         check_output_file("--trajectory", path)?;
     }
-    let (name, scenario, steps, source) = load_scenario(&a.scenario)?.into_parts();
+    let (name, scenario, steps, source) = load_scenario(&a.game.scenario)?.into_parts();
     let pursuers = scenario.pursuers.len();
     // The greedy episode is always recorded; its CSV only with --trajectory.
     Work {
@@ -52,7 +52,7 @@ pub(crate) fn run_simulate(a: &SimulateArgs) -> Result<(), Failure> {
             (agent, loaded.method, loaded.guide)
         }
         None => {
-            let (method, guide, config) = method_of(&a.method)?;
+            let (method, guide, config) = method_of(&a.game.method)?;
             let base = match method {
                 Method::KnowledgeControl => None,
                 Method::SkFacl => Some("knowledge control (--method kc)"),
@@ -93,19 +93,19 @@ pub(crate) fn run_simulate(a: &SimulateArgs) -> Result<(), Failure> {
 
 pub(crate) fn curve_csv(report: &TrainReport) -> String {
     let mut s = String::from("episode");
-    let n = report.curve.min_distance.len();
+    let n = report.curve.miss.len();
     for i in 0..n {
         let _ = write!(s, ",p{i}_min_distance,p{i}_min_distance_exact");
     }
     s.push('\n');
-    let episodes = report.curve.min_distance.first().map_or(0, Vec::len);
+    let episodes = report.curve.miss.first().map_or(0, Vec::len);
     for k in 0..episodes {
         let _ = write!(s, "{}", k + 1);
         for i in 0..n {
             let _ = write!(
                 s,
                 ",{},{}",
-                report.curve.min_distance[i][k], report.curve.min_distance_exact[i][k]
+                report.curve.miss[i][k], report.curve.miss_exact[i][k]
             );
         }
         s.push('\n');
@@ -117,22 +117,12 @@ pub(crate) fn run_train(a: &TrainArgs) -> Result<(), Failure> {
     if two_sided_cli::is_two_sided(a) {
         return two_sided_cli::run_train_two_sided(a);
     }
-    let (name, scenario, steps, source) = load_scenario(&a.scenario)?.into_parts();
-    let (method, guide, config) = method_of(&a.method)?;
+    let (name, scenario, steps, source) = load_scenario(&a.game.scenario)?.into_parts();
+    let (method, guide, config) = method_of(&a.game.method)?;
     if !method.learns() && a.save.is_some() {
         return Err("--save: knowledge control (--method kc) learns nothing to save".into());
     }
-    // Before the training, which may run for minutes: a run is not lost to a
-    // folder that does not exist.
-    if let Some(path) = &a.save {
-        check_output_file("--save", path)?;
-    }
-    if let Some(path) = &a.curve {
-        check_output_file("--curve", path)?;
-    }
-    if a.eval_every.is_some() && !a.json {
-        warn("--eval-every: the periodic evaluations are reported only with --json");
-    }
+    a.check_outputs()?;
     let pursuers = scenario.pursuers.len();
     // The final greedy evaluation records its trajectory.
     Work {
@@ -213,18 +203,7 @@ pub(crate) fn run_train(a: &TrainArgs) -> Result<(), Failure> {
         });
         two_sided_cli::add_evader_json(&mut object, &metrics, evader);
         if a.eval_every.is_some() {
-            object["evaluations"] = Value::Array(
-                report
-                    .evaluations
-                    .iter()
-                    .map(|e| {
-                        let mut entry =
-                            json!({"episode": e.episode, "pursuers": pursuers_json(&e.metrics)});
-                        two_sided_cli::add_evader_json(&mut entry, &e.metrics, evader);
-                        entry
-                    })
-                    .collect(),
-            );
+            object["evaluations"] = two_sided_cli::evaluations_json(&report.evaluations, evader);
         }
         out(&format!("{object}\n"))
     } else {

@@ -487,6 +487,11 @@ fn drive<S: Sweep>(
     Ok((output, start.elapsed().as_secs_f64()))
 }
 
+/// The report of a sweep that writes one table: `4 rows in 1.2 s: out/table.md`.
+fn table_line(count: usize, what: &str, seconds: f64, table: &Path) -> String {
+    format!("{count} {what} in {seconds:.1} s: {}\n", table.display())
+}
+
 /// Runs or collects a sweep and prints its one-line report.
 fn report(options: &Options, out: &Path, how: How) -> Result<(), Failure> {
     let line = match options {
@@ -502,27 +507,15 @@ fn report(options: &Options, out: &Path, how: How) -> Result<(), Failure> {
         }
         Options::Study(o) => {
             let (rows, seconds) = drive(o, out, how, "eq. 25 study")?;
-            format!(
-                "{} rows in {seconds:.1} s: {}\n",
-                rows.len(),
-                out.join("eq25_study.md").display()
-            )
+            table_line(rows.len(), "rows", seconds, &out.join("eq25_study.md"))
         }
         Options::Tune(o) => {
             let (results, seconds) = drive(o, out, how, "tune")?;
-            format!(
-                "{} results in {seconds:.1} s: {}\n",
-                results.len(),
-                out.join("tune.md").display()
-            )
+            table_line(results.len(), "results", seconds, &out.join("tune.md"))
         }
         Options::Ablation(o) => {
             let (rows, seconds) = drive(o, out, how, "ablation")?;
-            format!(
-                "{} ablations in {seconds:.1} s: {}\n",
-                rows.len(),
-                out.join("ablation.md").display()
-            )
+            table_line(rows.len(), "ablations", seconds, &out.join("ablation.md"))
         }
         Options::Claims(o) => {
             let (_, seconds) = drive(o.as_ref(), out, how, "claims")?;

@@ -1,57 +1,20 @@
 //! The `skfacl` binary: `reproduce --quick`, `simulate --json`, `train`, `rules`,
 //! `scenario`, bad input, work beyond the limits and a closed standard output.
 
+use crate::binary::{
+    arg, assert_clean_failure, assert_success, json, json_file, skfacl, skfacl_into_closed_pipe,
+    stderr, stdout, words,
+};
 use serde_json::Value;
 use std::path::Path;
-use std::process::{Command, Output, Stdio};
-
-pub(crate) fn skfacl(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_skfacl"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
-
-pub(crate) fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
-pub(crate) fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-/// A failure: non-zero exit, a one-line message naming `needle`, no panic.
-pub(crate) fn assert_clean_failure(o: &Output, needle: &str) {
-    assert!(
-        !o.status.success(),
-        "expected failure, got success: {}",
-        stdout(o)
-    );
-    let err = stderr(o);
-    assert!(
-        err.contains(needle),
-        "stderr does not name `{needle}`: {err}"
-    );
-    assert!(!err.contains("panicked"), "panic: {err}");
-    assert!(!err.contains("RUST_BACKTRACE"), "backtrace hint: {err}");
-}
 
 #[test]
 fn reproduce_quick_writes_the_summary_and_every_figure() {
     let dir = tempfile::tempdir().expect("temp dir");
     let out = dir.path().join("results");
-    let o = skfacl(&[
-        "reproduce",
-        "--quick",
-        "--episodes",
-        "40",
-        "--out",
-        out.to_str().expect("utf-8 path"),
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let summary: Value =
-        serde_json::from_slice(&std::fs::read(out.join("summary.json")).expect("summary.json"))
-            .expect("valid JSON");
+    let o = skfacl!("reproduce --quick --episodes 40 --out {}", arg(&out));
+    assert_success(&o);
+    let summary = json_file(&out.join("summary.json"));
     let files = summary["files"].as_array().expect("files list");
     for f in files {
         let f = f.as_str().expect("string");
@@ -101,9 +64,7 @@ fn walk(dir: &Path) -> Vec<String> {
 
 #[test]
 fn simulate_json_reports_every_pursuer() {
-    let o = skfacl(&["simulate", "--preset", "case2", "--method", "kc", "--json"]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let v: Value = serde_json::from_str(&stdout(&o)).expect("one JSON object");
+    let v = json(&skfacl!("simulate --preset case2 --method kc --json"));
     let pursuers = v["pursuers"].as_array().expect("pursuers array");
     assert_eq!(pursuers.len(), 2);
     for p in pursuers {
@@ -118,12 +79,10 @@ fn simulate_json_reports_every_pursuer() {
 #[test]
 fn simulate_agrees_with_the_dv_flags() {
     // --dv 0 on Case 2 is Case 1's error-free setting (same start).
-    let case1 = skfacl(&["simulate", "--preset", "case1", "--method", "kc", "--json"]);
-    let case2 = skfacl(&[
-        "simulate", "--preset", "case2", "--method", "kc", "--dv", "0", "--json",
-    ]);
-    let a: Value = serde_json::from_str(&stdout(&case1)).expect("json");
-    let b: Value = serde_json::from_str(&stdout(&case2)).expect("json");
+    let a = json(&skfacl!("simulate --preset case1 --method kc --json"));
+    let b = json(&skfacl!(
+        "simulate --preset case2 --method kc --dv 0 --json"
+    ));
     assert_eq!(a["pursuers"], b["pursuers"]);
 }
 
@@ -132,22 +91,11 @@ fn train_saves_a_policy_that_simulate_and_rules_read() {
     let dir = tempfile::tempdir().expect("temp dir");
     let policy = dir.path().join("policy.json");
     let curve = dir.path().join("curve.csv");
-    let o = skfacl(&[
-        "train",
-        "--preset",
-        "case2",
-        "--episodes",
-        "30",
-        "--eval-every",
-        "10",
-        "--save",
-        policy.to_str().expect("utf-8"),
-        "--curve",
-        curve.to_str().expect("utf-8"),
-        "--json",
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let v: Value = serde_json::from_str(&stdout(&o)).expect("json");
+    let v = json(&skfacl!(
+        "train --preset case2 --episodes 30 --eval-every 10 --save {} --curve {} --json",
+        arg(&policy),
+        arg(&curve)
+    ));
     let evals = v["evaluations"].as_array().expect("evaluations");
     let episodes: Vec<u64> = evals.iter().filter_map(|e| e["episode"].as_u64()).collect();
     assert_eq!(episodes, [0, 10, 20, 30]);
@@ -166,21 +114,15 @@ fn train_saves_a_policy_that_simulate_and_rules_read() {
     assert_eq!(from.len(), 2);
     assert!(v["guard"]["validation_episodes"].as_u64() >= Some(2 * 100));
 
-    let sim = skfacl(&[
-        "simulate",
-        "--preset",
-        "case2",
-        "--policy",
-        policy.to_str().expect("utf-8"),
-        "--json",
-    ]);
-    assert!(sim.status.success(), "{}", stderr(&sim));
-    let s: Value = serde_json::from_str(&stdout(&sim)).expect("json");
+    let s = json(&skfacl!(
+        "simulate --preset case2 --policy {} --json",
+        arg(&policy)
+    ));
     // The saved policy, evaluated greedily, gives the training run's final evaluation.
     assert_eq!(s["pursuers"], v["pursuers"]);
 
-    let rules = skfacl(&["rules", "--policy", policy.to_str().expect("utf-8")]);
-    assert!(rules.status.success(), "{}", stderr(&rules));
+    let rules = skfacl!("rules --policy {}", arg(&policy));
+    assert_success(&rules);
     let text = stdout(&rules);
     // The inputs in their own units, from the default configuration's features
     // (distance offset 1000, scale 100; the line-of-sight angle; rate scale 0.2).
@@ -308,30 +250,24 @@ fn dv_readings_take_either_spelling_on_the_command_line_and_in_files() {
             ),
         )
         .expect("write");
-        let from_file = run(&[
-            "simulate",
-            "--scenario",
-            path.to_str().expect("utf-8"),
-            "--method",
-            "kc",
-            "--json",
-        ]);
+        let from_file = run(&words(
+            "simulate --scenario {} --method kc --json",
+            &[arg(&path)],
+        ));
         assert_eq!(from_file, kebab, "{spelling}");
     }
 }
 
 #[test]
 fn train_without_the_guard_deploys_the_policy_as_trained() {
-    let run = |guard: &[&str]| -> Value {
-        let mut args = vec!["train", "--preset", "case3", "--episodes", "40", "--json"];
-        args.extend_from_slice(guard);
-        let o = skfacl(&args);
-        assert!(o.status.success(), "{}", stderr(&o));
-        serde_json::from_str(&stdout(&o)).expect("json")
+    let run = |guard: &str| -> Value {
+        json(&skfacl!(&format!(
+            "train --preset case3 --episodes 40 --json {guard}"
+        )))
     };
-    let plain = run(&["--no-guard"]);
+    let plain = run("--no-guard");
     assert_eq!(plain["guard"], Value::Null);
-    let guarded = run(&["--guard-every", "10", "--guard-episodes", "1"]);
+    let guarded = run("--guard-every 10 --guard-episodes 1");
     // Training is the same; what is deployed is no worse than the guide on
     // validation, pursuer by pursuer.
     assert_eq!(plain["steps"], guarded["steps"]);
@@ -349,62 +285,32 @@ fn turning_commands_write_their_tables() {
     let dir = tempfile::tempdir().expect("temp dir");
     let path = |name: &str| dir.path().join(name).to_str().expect("utf-8").to_owned();
     let (diagnose, tune, report) = (path("diagnose"), path("tune"), path("report"));
-    let o = skfacl(&[
-        "turning",
-        "--diagnose",
-        "--episodes",
-        "20",
-        "--seeds",
-        "1",
-        "--quiet",
-        "--out",
-        &diagnose,
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    let o = skfacl!(
+        "turning --diagnose --episodes 20 --seeds 1 --quiet --out {}",
+        &diagnose
+    );
+    assert_success(&o);
     let md = std::fs::read_to_string(dir.path().join("diagnose/turning_diagnosis.md")).expect("md");
     assert!(
         md.contains("| Case 3, two scripted turns | knowledge control | 616.4 (616.1) |"),
         "{md}"
     );
-    let o = skfacl(&[
-        "turning",
-        "--tune",
-        "--episodes",
-        "40",
-        "--trials",
-        "1",
-        "--seeds",
-        "1",
-        "--held-out",
-        "2",
-        "--quiet",
-        "--out",
-        &tune,
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let results: Value = serde_json::from_slice(
-        &std::fs::read(dir.path().join("tune/turning_tune.json")).expect("json"),
-    )
-    .expect("valid JSON");
+    let o = skfacl!(
+        "turning --tune --episodes 40 --trials 1 --seeds 1 --held-out 2 --quiet --out {}",
+        &tune
+    );
+    assert_success(&o);
+    let results = json_file(&dir.path().join("tune/turning_tune.json"));
     // Four candidates (paper, default, the other objective variant, one draw) for
     // three methods.
     assert_eq!(results.as_array().map(Vec::len), Some(3 * 4));
     let tuned = path("tune/turning_tune.json");
-    let o = skfacl(&[
-        "turning",
-        "--episodes",
-        "40",
-        "--seeds",
-        "1",
-        "--held-out",
-        "3",
-        "--tuned",
+    let o = skfacl!(
+        "turning --episodes 40 --seeds 1 --held-out 3 --tuned {} --quiet --out {}",
         &tuned,
-        "--quiet",
-        "--out",
-        &report,
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
+        &report
+    );
+    assert_success(&o);
     let md = std::fs::read_to_string(dir.path().join("report/turning.md")).expect("md");
     for row in [
         "| knowledge control |",
@@ -414,13 +320,11 @@ fn turning_commands_write_their_tables() {
         assert!(md.contains(row), "{row} missing in {md}");
     }
     assert_clean_failure(
-        &skfacl(&[
-            "turning",
-            "--tuned",
+        &skfacl!(
+            "turning --tuned {} --out {}",
             &path("missing.json"),
-            "--out",
-            &report,
-        ]),
+            &report
+        ),
         "--tuned",
     );
 }
@@ -429,111 +333,70 @@ fn turning_commands_write_their_tables() {
 fn scenario_template_round_trips_through_simulate() {
     let dir = tempfile::tempdir().expect("temp dir");
     let file = dir.path().join("case2.toml");
-    let o = skfacl(&[
-        "scenario",
-        "--preset",
-        "case2",
-        "--out",
-        file.to_str().expect("utf-8"),
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let from_file = skfacl(&[
-        "simulate",
-        "--scenario",
-        file.to_str().expect("utf-8"),
-        "--method",
-        "kc",
-        "--json",
-    ]);
-    let preset = skfacl(&["simulate", "--preset", "case2", "--method", "kc", "--json"]);
-    let a: Value = serde_json::from_str(&stdout(&from_file)).expect("json");
-    let b: Value = serde_json::from_str(&stdout(&preset)).expect("json");
+    assert_success(&skfacl!("scenario --preset case2 --out {}", arg(&file)));
+    let a = json(&skfacl!(
+        "simulate --scenario {} --method kc --json",
+        arg(&file)
+    ));
+    let b = json(&skfacl!("simulate --preset case2 --method kc --json"));
     assert_eq!(a["pursuers"], b["pursuers"]);
 }
 
 #[test]
 fn bad_input_fails_cleanly() {
     let dir = tempfile::tempdir().expect("temp dir");
+    let file = |name: &str, text: &str| {
+        let path = dir.path().join(name);
+        std::fs::write(&path, text).expect("write");
+        path
+    };
     assert_clean_failure(&skfacl(&["simulate", "--preset", "case9"]), "case9");
-    let bad_toml = dir.path().join("bad.toml");
-    std::fs::write(&bad_toml, "dt = [oops").expect("write");
-    assert_clean_failure(
-        &skfacl(&["simulate", "--scenario", bad_toml.to_str().expect("utf-8")]),
-        "bad.toml",
-    );
-    let invalid = dir.path().join("invalid.toml");
     let template = stdout(&skfacl(&["scenario", "--preset", "case2"]));
-    std::fs::write(&invalid, template.replacen("dt = 1.0", "dt = -1.0", 1)).expect("write");
-    assert_clean_failure(
-        &skfacl(&["simulate", "--scenario", invalid.to_str().expect("utf-8")]),
-        "dt",
+    for (path, needle) in [
+        (file("bad.toml", "dt = [oops"), "bad.toml"),
+        (
+            file(
+                "invalid.toml",
+                &template.replacen("dt = 1.0", "dt = -1.0", 1),
+            ),
+            "dt",
+        ),
+    ] {
+        assert_clean_failure(&skfacl!("simulate --scenario {}", arg(&path)), needle);
+    }
+    for (line, needle) in [
+        ("simulate --preset case2 --dv 1.5", "1.5"),
+        ("simulate --preset case2 --dt nan", "dt"),
+        ("train --episodes 0", "episodes"),
+        ("rules --policy /nonexistent/policy.json", "policy.json"),
+    ] {
+        assert_clean_failure(&skfacl!(line), needle);
+    }
+    let garbage = file(
+        "garbage.json",
+        "{\"format\": \"something-else\", \"version\": 7}",
     );
     assert_clean_failure(
-        &skfacl(&["simulate", "--preset", "case2", "--dv", "1.5"]),
-        "1.5",
-    );
-    assert_clean_failure(
-        &skfacl(&["simulate", "--preset", "case2", "--dt", "nan"]),
-        "dt",
-    );
-    assert_clean_failure(&skfacl(&["train", "--episodes", "0"]), "episodes");
-    assert_clean_failure(
-        &skfacl(&["rules", "--policy", "/nonexistent/policy.json"]),
-        "policy.json",
-    );
-    let garbage = dir.path().join("garbage.json");
-    std::fs::write(&garbage, "{\"format\": \"something-else\", \"version\": 7}").expect("write");
-    assert_clean_failure(
-        &skfacl(&["rules", "--policy", garbage.to_str().expect("utf-8")]),
+        &skfacl!("rules --policy {}", arg(&garbage)),
         "something-else",
     );
     // An output directory that cannot be created.
-    let blocker = dir.path().join("file");
-    std::fs::write(&blocker, "not a directory").expect("write");
-    let out = blocker.join("results");
+    let out = file("file", "not a directory").join("results");
     assert_clean_failure(
-        &skfacl(&[
-            "reproduce",
-            "--quick",
-            "--episodes",
-            "2",
-            "--out",
-            out.to_str().expect("utf-8"),
-        ]),
+        &skfacl!("reproduce --quick --episodes 2 --out {}", arg(&out)),
         "file",
     );
-}
-
-/// Runs `skfacl` with its standard output a pipe whose read end is closed before
-/// the command starts, so that every write to it fails with a broken pipe however
-/// fast the command gets there (closing it after the start raced with commands
-/// that write at once).
-pub(crate) fn skfacl_into_closed_pipe(args: &[&str]) -> Output {
-    let (reader, writer) = std::io::pipe().expect("a pipe");
-    drop(reader);
-    Command::new(env!("CARGO_BIN_EXE_skfacl"))
-        .args(args)
-        .stdout(writer)
-        .stderr(Stdio::piped())
-        .output()
-        .expect("the binary runs")
 }
 
 #[test]
 fn a_closed_stdout_ends_every_command_quietly_with_status_0() {
     let dir = tempfile::tempdir().expect("temp dir");
     let policy = dir.path().join("policy.json");
-    let policy = policy.to_str().expect("utf-8");
-    let o = skfacl(&[
-        "train",
-        "--preset",
-        "case2",
-        "--episodes",
-        "3",
-        "--save",
-        policy,
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    let policy = arg(&policy);
+    assert_success(&skfacl!(
+        "train --preset case2 --episodes 3 --save {}",
+        policy
+    ));
     let mut commands: Vec<Vec<&str>> = vec![
         vec!["rules", "--policy", policy],
         vec!["scenario", "--preset", "case2"],
@@ -547,15 +410,10 @@ fn a_closed_stdout_ends_every_command_quietly_with_status_0() {
     // /dev/stdout` names; /proc/self/fd/1 is the same pipe, and a regression could
     // not rename a file over it).
     if cfg!(target_os = "linux") {
-        commands.push(vec![
-            "simulate",
-            "--preset",
-            "case2",
-            "--method",
-            "kc",
-            "--trajectory",
-            "/proc/self/fd/1",
-        ]);
+        commands.push(words(
+            "simulate --preset case2 --method kc --trajectory /proc/self/fd/1",
+            &[],
+        ));
     }
     for args in commands {
         let o = skfacl_into_closed_pipe(&args);
@@ -573,7 +431,7 @@ fn a_closed_stdout_ends_every_command_quietly_with_status_0() {
 fn work_beyond_the_limits_is_refused_before_it_starts() {
     let dir = tempfile::tempdir().expect("temp dir");
     let out = dir.path().join("results");
-    let out = out.to_str().expect("utf-8");
+    let out = arg(&out);
     // 2 * 10^11 steps per episode: ran without end and grew past 1.4 GB.
     let o = skfacl(&["simulate", "--preset", "case2", "--dt", "1e-9"]);
     assert_clean_failure(&o, "--dt");
@@ -587,7 +445,7 @@ fn work_beyond_the_limits_is_refused_before_it_starts() {
         template.replacen("horizon = 200.0", "horizon = 1e12", 1),
     )
     .expect("write");
-    let huge = huge.to_str().expect("utf-8");
+    let huge = arg(&huge);
     for args in [
         vec!["simulate", "--scenario", huge],
         vec!["train", "--scenario", huge, "--episodes", "1"],
@@ -605,90 +463,46 @@ fn work_beyond_the_limits_is_refused_before_it_starts() {
     }
     // 6 * 10^9 training steps are allowed; evaluating after every episode doubles them.
     assert_clean_failure(
-        &skfacl(&[
-            "train",
-            "--preset",
-            "case2",
-            "--episodes",
-            "3000000",
-            "--eval-every",
-            "1",
-            "--dt",
-            "0.1",
-        ]),
+        &skfacl!("train --preset case2 --episodes 3000000 --eval-every 1 --dt 0.1"),
         "--eval-every",
     );
     // 10^7 steps per episode is allowed, but not 3 GiB of its trajectory as CSV.
     assert_clean_failure(
-        &skfacl(&[
-            "simulate",
-            "--preset",
-            "case2",
-            "--dt",
-            "2e-5",
-            "--trajectory",
-            dir.path().join("t.csv").to_str().expect("utf-8"),
-        ]),
+        &skfacl!(
+            "simulate --preset case2 --dt 2e-5 --trajectory {}",
+            arg(&dir.path().join("t.csv"))
+        ),
         "--trajectory",
     );
-    for (args, needle) in [
+    for (line, needle) in [
+        ("reproduce --episodes 100000000 --out {}", "--episodes"),
+        ("study --checkpoints 1,100000000 --out {}", "--checkpoints"),
+        ("tune --trials 18446744073709551615 --out {}", "--trials"),
         (
-            vec!["reproduce", "--episodes", "100000000", "--out", out],
+            "tune --ablation --episodes 1000000000 --out {}",
             "--episodes",
         ),
         (
-            vec!["study", "--checkpoints", "1,100000000", "--out", out],
-            "--checkpoints",
-        ),
-        (
-            vec!["tune", "--trials", "18446744073709551615", "--out", out],
-            "--trials",
-        ),
-        (
-            vec![
-                "tune",
-                "--ablation",
-                "--episodes",
-                "1000000000",
-                "--out",
-                out,
-            ],
-            "--episodes",
-        ),
-        (
-            vec!["claims", "--long-episodes", "200000000", "--out", out],
+            "claims --long-episodes 200000000 --out {}",
             "--long-episodes",
         ),
         (
-            vec!["claims", "--held-out", "18446744073709551615", "--out", out],
+            "claims --held-out 18446744073709551615 --out {}",
             "--held-out",
         ),
         (
-            vec!["jobs", "tune", "--trials", "18446744073709551615"],
-            "--trials",
-        ),
-        (
-            vec![
-                "collect",
-                "study",
-                "--checkpoints",
-                "1,100000000",
-                "--out",
-                out,
-            ],
+            "collect study --checkpoints 1,100000000 --out {}",
             "--checkpoints",
         ),
-        (
-            vec!["turning", "--episodes", "100000000", "--out", out],
-            "--episodes",
-        ),
-        (
-            vec!["turning", "--tune", "--trials", "10000", "--out", out],
-            "--trials",
-        ),
+        ("turning --episodes 100000000 --out {}", "--episodes"),
+        ("turning --tune --trials 10000 --out {}", "--trials"),
     ] {
-        assert_clean_failure(&skfacl(&args), needle);
+        assert_clean_failure(&skfacl!(line, out), needle);
     }
+    assert_clean_failure(
+        &skfacl!("jobs tune --trials 18446744073709551615"),
+        "--trials",
+    );
     // Refused before anything was written.
     assert!(!Path::new(out).exists());
 }
@@ -697,9 +511,8 @@ fn work_beyond_the_limits_is_refused_before_it_starts() {
 fn conflicting_flags_are_errors() {
     let dir = tempfile::tempdir().expect("temp dir");
     let policy = dir.path().join("policy.json");
-    let policy = policy.to_str().expect("utf-8");
-    let o = skfacl(&["train", "--episodes", "2", "--save", policy]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    let policy = arg(&policy);
+    assert_success(&skfacl(&["train", "--episodes", "2", "--save", policy]));
     // The policy defines method, guide, base and configuration.
     for flag in [
         ["--method", "kc"],
@@ -721,41 +534,38 @@ fn conflicting_flags_are_errors() {
     }
     // Pure FACL's label names no guide law.
     let o = skfacl(&["simulate", "--method", "facl", "--facl-base", "abs"]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    assert_success(&o);
     assert!(
         stdout(&o).starts_with("case2, facl-abs\n"),
         "{}",
         stdout(&o)
     );
     assert!(!stdout(&o).contains("apollonius"), "{}", stdout(&o));
-    let o = skfacl(&["simulate", "--method", "facl", "--json"]);
-    let v: Value = serde_json::from_str(&stdout(&o)).expect("json");
+    let v = json(&skfacl(&["simulate", "--method", "facl", "--json"]));
     assert_eq!(v["method"], "facl-los");
     assert!(v["guide"].is_null(), "{v}");
 }
 
 #[test]
 fn an_untrained_learner_is_warned_about_on_stderr() {
-    let kc = skfacl(&["simulate", "--preset", "case2", "--method", "kc", "--json"]);
-    assert!(kc.status.success(), "{}", stderr(&kc));
+    let kc = skfacl!("simulate --preset case2 --method kc --json");
+    assert_success(&kc);
     assert_eq!(
         stderr(&kc),
         "",
         "knowledge control learns nothing to warn about"
     );
     let sk = skfacl(&["simulate", "--preset", "case2", "--json"]);
-    assert!(sk.status.success(), "{}", stderr(&sk));
+    assert_success(&sk);
     let warning = stderr(&sk);
     assert_eq!(warning.lines().count(), 1, "{warning}");
     assert!(warning.starts_with("warning: "), "{warning}");
     assert!(warning.contains("untrained"), "{warning}");
     assert!(warning.contains("knowledge control"), "{warning}");
     // What the warning says: the untrained SK-FACL is knowledge control.
-    let a: Value = serde_json::from_str(&stdout(&kc)).expect("json");
-    let b: Value = serde_json::from_str(&stdout(&sk)).expect("json");
-    assert_eq!(a["pursuers"], b["pursuers"]);
+    assert_eq!(json(&kc)["pursuers"], json(&sk)["pursuers"]);
     let facl = skfacl(&["simulate", "--preset", "case2", "--method", "facl"]);
-    assert!(facl.status.success(), "{}", stderr(&facl));
+    assert_success(&facl);
     assert!(stderr(&facl).contains("untrained"), "{}", stderr(&facl));
     assert!(stderr(&facl).contains("base law"), "{}", stderr(&facl));
 }
@@ -764,13 +574,7 @@ fn an_untrained_learner_is_warned_about_on_stderr() {
 fn output_paths_are_checked_before_any_work() {
     let dir = tempfile::tempdir().expect("temp dir");
     let start = std::time::Instant::now();
-    let o = skfacl(&[
-        "train",
-        "--save",
-        "/nonexistent/dir/p.json",
-        "--episodes",
-        "1000000",
-    ]);
+    let o = skfacl!("train --save /nonexistent/dir/p.json --episodes 1000000");
     assert!(
         start.elapsed().as_secs_f64() < 1.0,
         "trained before failing"
@@ -779,18 +583,12 @@ fn output_paths_are_checked_before_any_work() {
     assert!(!stderr(&o).contains(".tmp"), "{}", stderr(&o));
     assert_eq!(stderr(&o).lines().count(), 1, "{}", stderr(&o));
     let missing = "/nonexistent/dir/out.csv";
-    for (args, option) in [
-        (
-            vec!["train", "--episodes", "1000000", "--curve", missing],
-            "--curve",
-        ),
-        (
-            vec!["simulate", "--method", "kc", "--trajectory", missing],
-            "--trajectory",
-        ),
-        (vec!["scenario", "--out", missing], "--out"),
+    for (line, option) in [
+        ("train --episodes 1000000 --curve {}", "--curve"),
+        ("simulate --method kc --trajectory {}", "--trajectory"),
+        ("scenario --out {}", "--out"),
     ] {
-        let o = skfacl(&args);
+        let o = skfacl!(line, missing);
         assert_clean_failure(&o, option);
         assert_clean_failure(&o, missing);
     }
@@ -798,17 +596,14 @@ fn output_paths_are_checked_before_any_work() {
     let blocker = dir.path().join("file");
     std::fs::write(&blocker, "not a directory").expect("write");
     let out = blocker.join("results");
-    let out = out.to_str().expect("utf-8");
-    for args in [
-        vec!["reproduce", "--out", out],
-        vec!["study", "--out", out],
-        vec!["tune", "--out", out],
-        vec!["claims", "--out", out],
-        vec!["turning", "--out", out],
-    ] {
+    let out = arg(&out);
+    for command in ["reproduce", "study", "tune", "claims", "turning"] {
         let start = std::time::Instant::now();
-        let o = skfacl(&args);
-        assert!(start.elapsed().as_secs_f64() < 1.0, "{args:?} worked first");
+        let o = skfacl(&[command, "--out", out]);
+        assert!(
+            start.elapsed().as_secs_f64() < 1.0,
+            "{command} worked first"
+        );
         assert_clean_failure(&o, "--out");
         assert_clean_failure(&o, out);
     }
@@ -824,35 +619,19 @@ fn written_files_are_reported_on_stderr() {
         path("t.csv"),
         path("s.toml"),
     );
-    let o = skfacl(&[
-        "train",
-        "--episodes",
-        "3",
-        "--save",
-        &policy,
-        "--curve",
-        &curve,
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    let o = skfacl!("train --episodes 3 --save {} --curve {}", &policy, &curve);
+    assert_success(&o);
     assert_eq!(stderr(&o), format!("wrote {curve}\nwrote {policy}\n"));
     let o = skfacl(&["simulate", "--policy", &policy, "--trajectory", &trajectory]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    assert_success(&o);
     assert_eq!(stderr(&o), format!("wrote {trajectory}\n"));
     let o = skfacl(&["scenario", "--out", &toml]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    assert_success(&o);
     assert_eq!(stderr(&o), format!("wrote {toml}\n"));
     assert_eq!(stdout(&o), "");
     let out = path("results");
-    let o = skfacl(&[
-        "reproduce",
-        "--quick",
-        "--episodes",
-        "2",
-        "--quiet",
-        "--out",
-        &out,
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    let o = skfacl!("reproduce --quick --episodes 2 --quiet --out {}", &out);
+    assert_success(&o);
     assert_eq!(stderr(&o), format!("wrote {out}\n"));
     // Written files are reported, never temporary ones.
     for name in ["p.json", "curve.csv", "t.csv", "s.toml"] {

@@ -1,5 +1,8 @@
 //! Cross-crate integration tests: the `skfacl` binary end to end.
 
+#[macro_use]
+#[path = "support/binary.rs"]
+mod binary;
 mod cli;
 mod readme;
 mod sweeps;

@@ -19,13 +19,13 @@ fn readme_hybrid_guide_law_composes_and_trains() -> Result<(), Box<dyn std::erro
     let learners = (0..2)
         .map(|_| Facl::new(Facl::paper_grid(), params))
         .collect();
-    let mut agent = SkFacl::new(
+    let mut agent = SkFacl::try_new(
         hybrid,
         learners,
         config.features.check()?,
         config.reward.check()?,
         7,
-    );
+    )?;
     let mut game = PursuitGame::new(Scenario::case2())?;
     let before = evaluate(&mut agent, &mut game, 0, Mode::Greedy)?;
     let config = TrainConfig {

@@ -1,14 +1,14 @@
 //! Sweeps that are interrupted, resumed, split into jobs and collected: each way
 //! gives the bytes of an uninterrupted in-process run.
 
-use crate::cli::{assert_clean_failure, skfacl, stderr, stdout};
+use crate::binary::{
+    BIN, arg, assert_clean_failure, assert_success, skfacl, stderr, stdout, words,
+};
 use std::collections::BTreeMap;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
-
-const BIN: &str = env!("CARGO_BIN_EXE_skfacl");
 
 /// Every file under `dir` but the per-run results (`runs/`), by relative path.
 fn outputs(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
@@ -62,42 +62,51 @@ fn run_results(dir: &Path) -> Vec<PathBuf> {
 /// Small versions of the sweeps but `reproduce` (whose own tests below kill it and
 /// run it through xargs): the options after the command name.
 fn small_sweeps() -> Vec<Vec<&'static str>> {
-    vec![
-        vec!["study", "--checkpoints", "4,6", "--seeds", "1"],
-        vec!["tune", "--trials", "1", "--episodes", "20", "--seeds", "2"],
-        vec!["tune", "--ablation", "--episodes", "10", "--seeds", "1"],
-        vec![
-            "claims",
-            "--seeds",
-            "1",
-            "--episodes",
-            "20",
-            "--long-episodes",
-            "40",
-            "--eval-every",
-            "10",
-            "--held-out",
-            "2",
-        ],
+    [
+        "study --checkpoints 4,6 --seeds 1",
+        "tune --trials 1 --episodes 20 --seeds 2",
+        "tune --ablation --episodes 10 --seeds 1",
+        "claims --seeds 1 --episodes 20 --long-episodes 40 --eval-every 10 --held-out 2",
     ]
+    .into_iter()
+    .map(|line| words(line, &[]))
+    .collect()
 }
 
-fn with_out<'a>(sweep: &[&'a str], extra: &[&'a str], out: &'a str) -> Vec<&'a str> {
+/// Each of the [`small_sweeps`] with two output folders of its own under `dir`,
+/// `{a}{k}` and `{b}{k}` for the `k`-th sweep.
+fn small_sweeps_into(dir: &Path, [a, b]: [&str; 2]) -> Vec<(Vec<&'static str>, [PathBuf; 2])> {
+    small_sweeps()
+        .into_iter()
+        .enumerate()
+        .map(|(k, sweep)| {
+            let folders = [a, b].map(|name| dir.join(format!("{name}{k}")));
+            (sweep, folders)
+        })
+        .collect()
+}
+
+/// The arguments of `sweep` with `extra` options, run quietly into `out`.
+fn with_out<'a>(sweep: &[&'a str], extra: &[&'a str], out: &'a Path) -> Vec<&'a str> {
     let mut args = sweep.to_vec();
     args.extend_from_slice(extra);
-    args.extend_from_slice(&["--quiet", "--out", out]);
+    args.extend_from_slice(&["--quiet", "--out", arg(out)]);
     args
+}
+
+/// Runs `sweep` with `extra` options quietly into `out` and asserts that it succeeded.
+fn run_sweep(sweep: &[&str], extra: &[&str], out: &Path) {
+    let o = skfacl(&with_out(sweep, extra, out));
+    assert!(o.status.success(), "{sweep:?}: {}", stderr(&o));
 }
 
 #[test]
 fn a_resumed_sweep_writes_the_bytes_of_an_uninterrupted_one() {
     let dir = tempfile::tempdir().expect("temp dir");
-    for (k, sweep) in small_sweeps().iter().enumerate() {
-        let whole = dir.path().join(format!("whole{k}"));
-        let resumed = dir.path().join(format!("resumed{k}"));
+    for (sweep, [whole, resumed]) in small_sweeps_into(dir.path(), ["whole", "resumed"]) {
+        let sweep = &sweep;
         for out in [&whole, &resumed] {
-            let o = skfacl(&with_out(sweep, &[], out.to_str().expect("utf-8")));
-            assert!(o.status.success(), "{sweep:?}: {}", stderr(&o));
+            run_sweep(sweep, &[], out);
         }
         // Lose every other run's result and every summary, as a run killed before
         // them would.
@@ -109,12 +118,7 @@ fn a_resumed_sweep_writes_the_bytes_of_an_uninterrupted_one() {
         for (name, _) in outputs(&resumed) {
             std::fs::remove_file(resumed.join(name)).expect("remove");
         }
-        let o = skfacl(&with_out(
-            sweep,
-            &["--resume"],
-            resumed.to_str().expect("utf-8"),
-        ));
-        assert!(o.status.success(), "{sweep:?}: {}", stderr(&o));
+        run_sweep(sweep, &["--resume"], &resumed);
         assert_eq!(run_results(&resumed), results, "{sweep:?}");
         assert_same_outputs(&whole, &resumed);
     }
@@ -124,24 +128,24 @@ fn a_resumed_sweep_writes_the_bytes_of_an_uninterrupted_one() {
 fn a_result_of_another_configuration_or_format_is_an_error_not_reused() {
     let dir = tempfile::tempdir().expect("temp dir");
     let out = dir.path().join("study");
-    let out = out.to_str().expect("utf-8");
-    let sweep = ["study", "--checkpoints", "4,6", "--seeds", "1"];
-    let o = skfacl(&with_out(&sweep, &[], out));
-    assert!(o.status.success(), "{}", stderr(&o));
+    run_sweep(
+        &["study", "--checkpoints", "4,6", "--seeds", "1"],
+        &[],
+        &out,
+    );
     let other = ["study", "--checkpoints", "4,8", "--seeds", "1"];
-    let o = skfacl(&with_out(&other, &["--resume"], out));
+    let o = skfacl(&with_out(&other, &["--resume"], &out));
     assert_clean_failure(&o, "job.spec.plan.training.episodes is 6 there, 8 now");
     // Without --resume the runs are simply run again.
-    let o = skfacl(&with_out(&other, &[], out));
-    assert!(o.status.success(), "{}", stderr(&o));
+    run_sweep(&other, &[], &out);
     // A file of another results version, and one cut short.
-    let path = Path::new(out).join("runs/eq25-kc.json");
+    let path = out.join("runs/eq25-kc.json");
     let text = std::fs::read_to_string(&path).expect("result");
     std::fs::write(&path, text.replacen("\"version\":1,", "\"version\":99,", 1)).expect("write");
-    let o = skfacl(&with_out(&other, &["--resume"], out));
+    let o = skfacl(&with_out(&other, &["--resume"], &out));
     assert_clean_failure(&o, "results format version 99");
     std::fs::write(&path, &text[..text.len() / 2]).expect("write");
-    let o = skfacl(&with_out(&other, &["--resume"], out));
+    let o = skfacl(&with_out(&other, &["--resume"], &out));
     assert_clean_failure(&o, "eq25-kc.json");
     assert_clean_failure(&o, "not JSON");
 }
@@ -152,15 +156,10 @@ fn a_sweep_killed_with_sigkill_resumes_to_the_same_bytes() {
     let whole = dir.path().join("whole");
     let killed = dir.path().join("killed");
     let sweep = ["reproduce", "--quick", "--episodes", "100"];
-    let o = skfacl(&with_out(&sweep, &[], whole.to_str().expect("utf-8")));
-    assert!(o.status.success(), "{}", stderr(&o));
+    run_sweep(&sweep, &[], &whole);
     // One thread, killed once a few runs are done: mid-way through the sweep.
     let mut child = Command::new(BIN)
-        .args(with_out(
-            &sweep,
-            &["--threads", "1"],
-            killed.to_str().expect("utf-8"),
-        ))
+        .args(with_out(&sweep, &["--threads", "1"], &killed))
         .stdout(Stdio::null())
         .stderr(Stdio::null())
         .spawn()
@@ -177,12 +176,7 @@ fn a_sweep_killed_with_sigkill_resumes_to_the_same_bytes() {
         !killed.join("summary.json").exists(),
         "the sweep finished before it was killed ({done} runs)"
     );
-    let o = skfacl(&with_out(
-        &sweep,
-        &["--resume"],
-        killed.to_str().expect("utf-8"),
-    ));
-    assert!(o.status.success(), "{}", stderr(&o));
+    run_sweep(&sweep, &["--resume"], &killed);
     assert_same_outputs(&whole, &killed);
 }
 
@@ -204,12 +198,11 @@ fn shell(script: &str, dir: &Path) -> std::process::Output {
 #[test]
 fn jobs_run_by_xargs_give_the_bytes_of_the_in_process_run() {
     let dir = tempfile::tempdir().expect("temp dir");
-    let o = skfacl(&with_out(
+    run_sweep(
         &["reproduce", "--quick", "--episodes", "40"],
         &[],
-        dir.path().join("in-process").to_str().expect("utf-8"),
-    ));
-    assert!(o.status.success(), "{}", stderr(&o));
+        &dir.path().join("in-process"),
+    );
     // The commands of docs/reproduction.md, "Running a sweep elsewhere".
     let o = shell(
         "skfacl jobs reproduce --quick --episodes 40 > jobs.jsonl && \
@@ -217,7 +210,7 @@ fn jobs_run_by_xargs_give_the_bytes_of_the_in_process_run() {
          skfacl collect reproduce --quick --episodes 40 --out results",
         dir.path(),
     );
-    assert!(o.status.success(), "{}", stderr(&o));
+    assert_success(&o);
     let lines = std::fs::read_to_string(dir.path().join("jobs.jsonl")).expect("jobs");
     assert_eq!(
         run_results(&dir.path().join("results")).len(),
@@ -229,11 +222,9 @@ fn jobs_run_by_xargs_give_the_bytes_of_the_in_process_run() {
 #[test]
 fn the_jobs_of_every_sweep_run_anywhere_and_collect_to_the_same_bytes() {
     let dir = tempfile::tempdir().expect("temp dir");
-    for (k, sweep) in small_sweeps().iter().enumerate() {
-        let here = dir.path().join(format!("here{k}"));
-        let there = dir.path().join(format!("there{k}"));
-        let o = skfacl(&with_out(sweep, &[], here.to_str().expect("utf-8")));
-        assert!(o.status.success(), "{sweep:?}: {}", stderr(&o));
+    for (sweep, [here, there]) in small_sweeps_into(dir.path(), ["here", "there"]) {
+        let sweep = &sweep;
+        run_sweep(sweep, &[], &here);
         let mut args = vec!["jobs"];
         args.extend_from_slice(sweep);
         let jobs = skfacl(&args);
@@ -244,7 +235,7 @@ fn the_jobs_of_every_sweep_run_anywhere_and_collect_to_the_same_bytes() {
         assert_eq!(stdout(&o).lines().count(), stdout(&jobs).lines().count());
         let mut args = vec!["collect"];
         args.extend_from_slice(sweep);
-        args.extend_from_slice(&["--out", there.to_str().expect("utf-8")]);
+        args.extend_from_slice(&["--out", arg(&there)]);
         let o = skfacl(&args);
         assert!(o.status.success(), "{sweep:?}: {}", stderr(&o));
         assert_same_outputs(&here, &there);
@@ -253,7 +244,7 @@ fn the_jobs_of_every_sweep_run_anywhere_and_collect_to_the_same_bytes() {
 
 fn run_job(stdin: &[u8], out: &Path, extra: &[&str]) -> std::process::Output {
     let mut child = Command::new(BIN)
-        .args(["run-job", "--quiet", "--out", out.to_str().expect("utf-8")])
+        .args(["run-job", "--quiet", "--out", arg(out)])
         .args(extra)
         .stdin(Stdio::piped())
         .stdout(Stdio::piped())
@@ -280,7 +271,7 @@ fn bad_job_lines_and_missing_results_are_clear_errors() {
     );
     assert_clean_failure(&run_job(b"\nnot json\n", &out, &[]), "line 2");
     let jobs = skfacl(&["jobs", "study", "--checkpoints", "2", "--seeds", "1"]);
-    assert!(jobs.status.success(), "{}", stderr(&jobs));
+    assert_success(&jobs);
     let first = stdout(&jobs)
         .lines()
         .nth(1)
@@ -294,20 +285,14 @@ fn bad_job_lines_and_missing_results_are_clear_errors() {
     assert!(start.elapsed() < Duration::from_secs(1));
     // One job ran, the others did not: collect names what is missing.
     let o = run_job(first.as_bytes(), &out, &[]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    assert_success(&o);
     assert!(stdout(&o).starts_with("eq25-corrected-exp-bonus-every-step-sk-facl-s0 in "));
     let again = run_job(first.as_bytes(), &out, &["--resume"]);
     assert!(stdout(&again).contains("kept"), "{}", stdout(&again));
-    let o = skfacl(&[
-        "collect",
-        "study",
-        "--checkpoints",
-        "2",
-        "--seeds",
-        "1",
-        "--out",
-        out.to_str().expect("utf-8"),
-    ]);
+    let o = skfacl!(
+        "collect study --checkpoints 2 --seeds 1 --out {}",
+        arg(&out)
+    );
     assert_clean_failure(&o, "24 of 25 runs have no result");
     assert_clean_failure(&o, "eq25-kc");
 }

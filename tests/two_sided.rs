@@ -1,19 +1,15 @@
 //! The two-sided game on the command line: `simulate --evader-policy`,
 //! `train --side evader | --opponent`, `selfplay`, `two-sided`, and their errors.
 
-use crate::cli::{assert_clean_failure, skfacl, skfacl_into_closed_pipe, stderr, stdout};
+use crate::binary::{
+    arg, assert_clean_failure, assert_success, json, json_file, skfacl, skfacl_into_closed_pipe,
+    stderr, stdout, words,
+};
 use serde_json::Value;
-
-fn json(o: &std::process::Output) -> Value {
-    assert!(o.status.success(), "{}", stderr(o));
-    serde_json::from_str(&stdout(o)).expect("one JSON object")
-}
 
 #[test]
 fn simulate_duel_reports_the_evader() {
-    let v = json(&skfacl(&[
-        "simulate", "--preset", "duel", "--method", "kc", "--json",
-    ]));
+    let v = json(&skfacl!("simulate --preset duel --method kc --json"));
     let e = &v["evader"];
     assert_eq!(e["method"], "goal-seeking");
     assert_eq!(e["reached_goal"], true);
@@ -30,9 +26,7 @@ fn simulate_duel_reports_the_evader() {
     assert_eq!(payoff.to_bits(), nearest.to_bits());
     assert_eq!(e["min_distance"], v["evader"]["payoff"]);
     // The paper's cases report no evader.
-    let v = json(&skfacl(&[
-        "simulate", "--preset", "case2", "--method", "kc", "--json",
-    ]));
+    let v = json(&skfacl!("simulate --preset case2 --method kc --json"));
     assert!(v.get("evader").is_none(), "{v}");
     // The text report has the evader's line.
     let o = skfacl(&["simulate", "--preset", "duel", "--method", "kc"]);
@@ -43,32 +37,16 @@ fn simulate_duel_reports_the_evader() {
 fn the_two_sides_train_save_and_play_each_other() {
     let dir = tempfile::tempdir().expect("temp dir");
     let evader = dir.path().join("evader.json");
-    let evader = evader.to_str().expect("utf-8");
+    let evader = arg(&evader);
     let pursuers = dir.path().join("pursuers.json");
-    let pursuers = pursuers.to_str().expect("utf-8");
+    let pursuers = arg(&pursuers);
     let curve = dir.path().join("curve.csv");
-    let v = json(&skfacl(&[
-        "train",
-        "--preset",
-        "duel",
-        "--side",
-        "evader",
-        "--method",
-        "sk-facl",
-        "--opponent",
-        "kc",
-        "--episodes",
-        "20",
-        "--seed",
-        "2",
-        "--eval-every",
-        "10",
-        "--save",
+    let v = json(&skfacl!(
+        "train --preset duel --side evader --method sk-facl --opponent kc --episodes 20 \
+         --seed 2 --eval-every 10 --save {} --curve {} --json",
         evader,
-        "--curve",
-        curve.to_str().expect("utf-8"),
-        "--json",
-    ]));
+        arg(&curve)
+    ));
     assert_eq!(v["side"], "evader");
     assert_eq!(v["method"], "sk-facl");
     assert_eq!(v["guide"], "evasion");
@@ -84,53 +62,32 @@ fn the_two_sides_train_save_and_play_each_other() {
     assert!(csv.starts_with("episode,evader_min_distance,evader_min_distance_exact,payoff\n"));
     assert_eq!(csv.lines().count(), 21);
     // The saved evader, played by simulate, gives the training run's last evaluation.
-    let s = json(&skfacl(&[
-        "simulate",
-        "--preset",
-        "duel",
-        "--method",
-        "kc",
-        "--evader-policy",
-        evader,
-        "--json",
-    ]));
+    let s = json(&skfacl!(
+        "simulate --preset duel --method kc --evader-policy {} --json",
+        evader
+    ));
     assert_eq!(s["evader"]["payoff"], v["evader"]["payoff"]);
     assert_eq!(s["evader"]["method"], "sk-facl");
     // The pursuers learn against it; then both policies play.
-    let p = json(&skfacl(&[
-        "train",
-        "--preset",
-        "duel",
-        "--side",
-        "pursuers",
-        "--opponent",
+    let p = json(&skfacl!(
+        "train --preset duel --side pursuers --opponent {} --episodes 20 --eval-every 20 \
+         --save {} --json",
         evader,
-        "--episodes",
-        "20",
-        "--eval-every",
-        "20",
-        "--save",
-        pursuers,
-        "--json",
-    ]));
+        pursuers
+    ));
     assert_eq!(p["side"], "pursuers");
     assert_eq!(p["opponent"], evader);
     assert!(p["evaluations"][1]["evader"]["payoff"].as_f64().is_some());
-    let both = json(&skfacl(&[
-        "simulate",
-        "--preset",
-        "duel",
-        "--policy",
+    let both = json(&skfacl!(
+        "simulate --preset duel --policy {} --evader-policy {} --json",
         pursuers,
-        "--evader-policy",
-        evader,
-        "--json",
-    ]));
+        evader
+    ));
     assert_eq!(both["evader"]["payoff"], p["evader"]["payoff"]);
     assert_eq!(both["pursuers"], p["pursuers"]);
     // The rules of the evader's policy.
     let rules = skfacl(&["rules", "--policy", evader]);
-    assert!(rules.status.success(), "{}", stderr(&rules));
+    assert_success(&rules);
     assert!(
         stdout(&rules).contains("IF threat distance is"),
         "{}",
@@ -141,17 +98,10 @@ fn the_two_sides_train_save_and_play_each_other() {
     assert_clean_failure(&o, "the pursuers' policy, not the evader's");
     let o = skfacl(&["simulate", "--preset", "duel", "--policy", evader]);
     assert_clean_failure(&o, "the evader's policy, not the pursuers'");
-    let o = skfacl(&[
-        "train",
-        "--preset",
-        "duel",
-        "--side",
-        "evader",
-        "--opponent",
-        evader,
-        "--episodes",
-        "1",
-    ]);
+    let o = skfacl!(
+        "train --preset duel --side evader --opponent {} --episodes 1",
+        evader
+    );
     assert_clean_failure(&o, "the evader's policy");
     // A NaN in the evader's file is refused.
     let text = std::fs::read_to_string(evader).expect("policy");
@@ -161,35 +111,19 @@ fn the_two_sides_train_save_and_play_each_other() {
         text.replacen("\"actor\": [\n", "\"actor\": [\n      NaN,\n", 1),
     )
     .expect("write");
-    let o = skfacl(&[
-        "simulate",
-        "--preset",
-        "duel",
-        "--evader-policy",
-        nan.to_str().expect("utf-8"),
-    ]);
+    let o = skfacl!("simulate --preset duel --evader-policy {}", arg(&nan));
     assert_clean_failure(&o, "nan.json");
 }
 
 #[test]
 fn selfplay_is_deterministic_for_a_seed() {
-    let args = [
-        "selfplay",
-        "--method",
-        "alternating",
-        "--preset",
-        "duel",
-        "--rounds",
-        "3",
-        "--episodes",
-        "15",
-        "--seed",
-        "5",
-        "--json",
-    ];
-    let a = json(&skfacl(&args));
-    let b = json(&skfacl(&args));
-    assert_eq!(a, b);
+    let run = || {
+        json(&skfacl!(
+            "selfplay --method alternating --preset duel --rounds 3 --episodes 15 --seed 5 --json"
+        ))
+    };
+    let a = run();
+    assert_eq!(a, run());
     let rounds = a["rounds"].as_array().expect("rounds");
     let sides: Vec<&str> = rounds.iter().filter_map(|r| r["side"].as_str()).collect();
     assert_eq!(sides, ["evader", "pursuers", "evader"]);
@@ -197,19 +131,10 @@ fn selfplay_is_deterministic_for_a_seed() {
         assert_eq!(r["round"].as_u64(), Some(k as u64));
         assert!(r["payoff"].as_f64().is_some(), "{r}");
     }
-    let both = json(&skfacl(&[
-        "selfplay",
-        "--method",
-        "alternating",
-        "--preset",
-        "duel",
-        "--rounds",
-        "1",
-        "--episodes",
-        "5",
-        "--simultaneous",
-        "--json",
-    ]));
+    let both = json(&skfacl!(
+        "selfplay --method alternating --preset duel --rounds 1 --episodes 5 --simultaneous \
+         --json"
+    ));
     assert_eq!(both["rounds"][0]["side"], "both");
 }
 
@@ -217,35 +142,20 @@ fn selfplay_is_deterministic_for_a_seed() {
 fn two_sided_quick_writes_its_tables_and_figures() {
     let dir = tempfile::tempdir().expect("temp dir");
     let out = dir.path().join("two-sided");
-    let o = skfacl(&[
-        "two-sided",
-        "--quick",
-        "--quiet",
-        "--out",
-        out.to_str().expect("utf-8"),
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    assert_success(&skfacl!("two-sided --quick --quiet --out {}", arg(&out)));
     let md = std::fs::read_to_string(out.join("two_sided.md")).expect("two_sided.md");
     assert!(md.contains("## Cross table"));
-    let v: Value =
-        serde_json::from_slice(&std::fs::read(out.join("two_sided.json")).expect("json"))
-            .expect("valid JSON");
+    let v = json_file(&out.join("two_sided.json"));
     for f in v["files"].as_array().expect("files") {
         let f = f.as_str().expect("string");
         assert!(out.join(f).is_file(), "listed file {f} is missing");
     }
     // The same bytes with one thread.
     let again = dir.path().join("again");
-    let o = skfacl(&[
-        "two-sided",
-        "--quick",
-        "--quiet",
-        "--threads",
-        "1",
-        "--out",
-        again.to_str().expect("utf-8"),
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    assert_success(&skfacl!(
+        "two-sided --quick --quiet --threads 1 --out {}",
+        arg(&again)
+    ));
     assert_eq!(
         std::fs::read(out.join("two_sided.json")).expect("json"),
         std::fs::read(again.join("two_sided.json")).expect("json")
@@ -255,118 +165,43 @@ fn two_sided_quick_writes_its_tables_and_figures() {
 #[test]
 fn bad_two_sided_input_fails_cleanly() {
     // The evader needs a goal; kc and --guide make no evader learner.
-    let o = skfacl(&[
-        "train",
-        "--preset",
-        "case2",
-        "--side",
-        "evader",
-        "--episodes",
-        "1",
-    ]);
-    assert_clean_failure(&o, "no goal");
-    let o = skfacl(&[
-        "train",
-        "--preset",
-        "duel",
-        "--side",
-        "evader",
-        "--method",
-        "kc",
-        "--episodes",
-        "1",
-    ]);
-    assert_clean_failure(&o, "learns nothing");
-    let o = skfacl(&[
-        "train",
-        "--preset",
-        "duel",
-        "--side",
-        "evader",
-        "--guide",
-        "pn",
-        "--episodes",
-        "1",
-    ]);
-    assert_clean_failure(&o, "--guide");
-    let o = skfacl(&[
-        "train",
-        "--preset",
-        "duel",
-        "--side",
-        "evader",
-        "--method",
-        "facl",
-        "--facl-base",
-        "los",
-        "--episodes",
-        "1",
-    ]);
-    assert_clean_failure(&o, "--facl-base los");
-    let o = skfacl(&[
-        "train",
-        "--preset",
-        "duel",
-        "--side",
-        "pursuers",
-        "--opponent",
-        "kc",
-        "--episodes",
-        "1",
-    ]);
-    assert_clean_failure(&o, "--opponent kc");
-    let o = skfacl(&[
-        "train",
-        "--preset",
-        "duel",
-        "--side",
-        "evader",
-        "--opponent",
-        "/nonexistent/p.json",
-        "--episodes",
-        "1",
-    ]);
-    assert_clean_failure(&o, "p.json");
+    for (line, needle) in [
+        ("--preset case2 --side evader", "no goal"),
+        ("--preset duel --side evader --method kc", "learns nothing"),
+        ("--preset duel --side evader --guide pn", "--guide"),
+        (
+            "--preset duel --side evader --method facl --facl-base los",
+            "--facl-base los",
+        ),
+        (
+            "--preset duel --side pursuers --opponent kc",
+            "--opponent kc",
+        ),
+        (
+            "--preset duel --side evader --opponent /nonexistent/p.json",
+            "p.json",
+        ),
+    ] {
+        let o = skfacl!(&format!("train {line} --episodes 1"));
+        assert_clean_failure(&o, needle);
+    }
     // A controlled evader in a scenario file needs a policy.
     let dir = tempfile::tempdir().expect("temp dir");
     let file = dir.path().join("controlled.toml");
     let template = stdout(&skfacl(&["scenario", "--preset", "duel"]));
     assert!(template.contains("goal_seeking"), "{template}");
     std::fs::write(&file, template.replace("goal_seeking", "controlled")).expect("write");
-    let o = skfacl(&[
-        "simulate",
-        "--scenario",
-        file.to_str().expect("utf-8"),
-        "--method",
-        "kc",
-    ]);
+    let o = skfacl!("simulate --scenario {} --method kc", arg(&file));
     assert_clean_failure(&o, "--evader-policy");
     // Work beyond the limits is refused before it starts.
-    let o = skfacl(&[
-        "selfplay",
-        "--method",
-        "alternating",
-        "--preset",
-        "duel",
-        "--rounds",
-        "100000",
-        "--episodes",
-        "100000",
-    ]);
+    let o =
+        skfacl!("selfplay --method alternating --preset duel --rounds 100000 --episodes 100000");
     assert_clean_failure(&o, "--rounds");
     // A closed standard output ends quietly.
-    let o = skfacl_into_closed_pipe(&[
-        "selfplay",
-        "--method",
-        "alternating",
-        "--preset",
-        "duel",
-        "--rounds",
-        "1",
-        "--episodes",
-        "2",
-        "--json",
-    ]);
+    let o = skfacl_into_closed_pipe(&words(
+        "selfplay --method alternating --preset duel --rounds 1 --episodes 2 --json",
+        &[],
+    ));
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
 }
 
@@ -388,30 +223,14 @@ fn psro_measures_exploitability_and_saves_its_equilibrium_mixtures() {
 /// Runs a population method on a small budget and checks its rounds, its
 /// determinism and that its saved mixtures play as they did in the run; returns the
 /// rounds.
-fn population_round_trip(method: &str) -> Vec<serde_json::Value> {
+fn population_round_trip(method: &str) -> Vec<Value> {
     let dir = tempfile::tempdir().expect("temp dir");
     let save = dir.path().join(method);
-    let save_str = save.to_str().expect("utf-8");
-    let args = [
-        "selfplay",
-        "--preset",
-        "duel",
-        "--method",
-        method,
-        "--rounds",
-        "2",
-        "--episodes",
-        "20",
-        "--best-response-episodes",
-        "20",
-        "--starts",
-        "3",
-        "--seed",
-        "4",
-        "--json",
-        "--save-dir",
-        save_str,
-    ];
+    let args = words(
+        "selfplay --preset duel --method {} --rounds 2 --episodes 20 \
+         --best-response-episodes 20 --starts 3 --seed 4 --json --save-dir {}",
+        &[method, arg(&save)],
+    );
     let a = json(&skfacl(&args));
     assert_eq!(a["method"], method);
     let rounds = a["rounds"].as_array().expect("rounds");
@@ -450,93 +269,59 @@ fn population_round_trip(method: &str) -> Vec<serde_json::Value> {
     // The mixtures play wherever a policy does.
     let pursuers = save.join("pursuers.json");
     let evader = save.join("evader.json");
-    let mixture: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&evader).expect("mixture")).expect("json");
+    let (pursuers, evader_path) = (arg(&pursuers), arg(&evader));
+    let mixture = json_file(&evader);
     assert_eq!(mixture["members"].as_array().map(Vec::len), Some(3));
-    let saved: Vec<&serde_json::Value> = mixture["members"]
+    let saved: Vec<&Value> = mixture["members"]
         .as_array()
         .expect("members")
         .iter()
         .map(|m| &m["weight"])
         .collect();
-    let last_weights: Vec<&serde_json::Value> = rounds[2]["weights"]["evader"]
+    let last_weights: Vec<&Value> = rounds[2]["weights"]["evader"]
         .as_array()
         .expect("weights")
         .iter()
         .collect();
     assert_eq!(saved, last_weights);
-    let e = json(&skfacl(&[
-        "evaluate",
-        "--preset",
-        "duel",
-        "--policy",
-        pursuers.to_str().expect("utf-8"),
-        "--evader-policy",
-        evader.to_str().expect("utf-8"),
-        "--starts",
-        "3",
-        "--seed",
-        "1000000",
-        "--json",
-    ]));
+    let e = json(&skfacl!(
+        "evaluate --preset duel --policy {} --evader-policy {} --starts 3 --seed 1000000 --json",
+        pursuers,
+        evader_path
+    ));
     let last = &rounds[2];
     assert_eq!(e["payoff"], last["payoff"], "{e} vs {last}");
     assert_eq!(e["starts"], 3);
-    let o = skfacl(&[
-        "simulate",
-        "--preset",
-        "duel",
-        "--policy",
-        pursuers.to_str().expect("utf-8"),
-        "--evader-policy",
-        evader.to_str().expect("utf-8"),
-        "--json",
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let o = skfacl(&[
-        "train",
-        "--preset",
-        "duel",
-        "--side",
-        "pursuers",
-        "--opponent",
-        evader.to_str().expect("utf-8"),
-        "--episodes",
-        "5",
-        "--json",
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    assert_success(&skfacl!(
+        "simulate --preset duel --policy {} --evader-policy {} --json",
+        pursuers,
+        evader_path
+    ));
+    assert_success(&skfacl!(
+        "train --preset duel --side pursuers --opponent {} --episodes 5 --json",
+        evader_path
+    ));
     rounds.clone()
 }
 
 #[test]
 fn evaluate_reports_the_payoff_on_held_out_starts() {
-    let args = [
-        "evaluate",
-        "--preset",
-        "duel",
-        "--evader-guide",
-        "evasion",
-        "--starts",
-        "4",
-        "--seed",
-        "9",
-        "--json",
-    ];
-    let a = json(&skfacl(&args));
-    assert_eq!(a, json(&skfacl(&args)));
+    let evaluate = |seed: &str| {
+        json(&skfacl!(
+            "evaluate --preset duel --evader-guide evasion --starts 4 --seed {} --json",
+            seed
+        ))
+    };
+    let a = evaluate("9");
+    assert_eq!(a, evaluate("9"));
     assert_eq!(a["starts"], 4);
     assert_eq!(a["evader"]["guide"], "evasion");
     let payoff = a["payoff"].as_f64().expect("payoff");
     assert!(payoff >= 0.0);
     // Another seed, other starts.
-    let mut other = args;
-    other[8] = "10";
-    assert_ne!(json(&skfacl(&other))["min_distance"], a["min_distance"]);
+    assert_ne!(evaluate("10")["min_distance"], a["min_distance"]);
     // Without an evader policy: the scripted goal-seeking evader.
-    let s = json(&skfacl(&[
-        "evaluate", "--preset", "duel", "--starts", "2", "--json",
-    ]));
+    let s = json(&skfacl!("evaluate --preset duel --starts 2 --json"));
     assert_eq!(s["evader"]["method"], "scripted");
     let o = skfacl(&["evaluate", "--preset", "duel", "--starts", "0"]);
     assert_clean_failure(&o, "--starts");
@@ -548,18 +333,10 @@ fn evaluate_reports_the_payoff_on_held_out_starts() {
 fn bad_mixture_files_name_the_file_and_the_member() {
     let dir = tempfile::tempdir().expect("temp dir");
     let evader = dir.path().join("evader.json");
-    let o = skfacl(&[
-        "train",
-        "--preset",
-        "duel",
-        "--side",
-        "evader",
-        "--episodes",
-        "2",
-        "--save",
-        evader.to_str().expect("utf-8"),
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    assert_success(&skfacl!(
+        "train --preset duel --side evader --episodes 2 --save {}",
+        arg(&evader)
+    ));
     let write = |name: &str, text: &str| {
         let path = dir.path().join(name);
         std::fs::write(&path, text).expect("write");
@@ -589,23 +366,16 @@ fn bad_mixture_files_name_the_file_and_the_member() {
     ];
     for (name, text, expected) in cases {
         let path = write(name, text);
-        let path = path.to_str().expect("utf-8");
-        let o = if name == "member-side.json" {
-            // A pursuers' mixture whose member is the evader's policy.
-            skfacl(&[
-                "evaluate", "--preset", "duel", "--policy", path, "--starts", "1",
-            ])
+        let path = arg(&path);
+        // A pursuers' mixture whose member is the evader's policy.
+        let option = if name == "member-side.json" {
+            "--policy"
         } else {
-            skfacl(&[
-                "evaluate",
-                "--preset",
-                "duel",
-                "--evader-policy",
-                path,
-                "--starts",
-                "1",
-            ])
+            "--evader-policy"
         };
+        let o = skfacl(&[
+            "evaluate", "--preset", "duel", option, path, "--starts", "1",
+        ]);
         assert_clean_failure(&o, expected);
         assert!(stderr(&o).contains(name), "{name}: {}", stderr(&o));
     }

@@ -51,6 +51,18 @@ def replayed_actions():
 
 
 @pytest.fixture
+def rejects():
+    """``rejects(kind, option, call, *args, **kwargs)``: asserts that
+    ``call(*args, **kwargs)`` raises ``kind`` with a message matching ``option``."""
+
+    def check(kind, option, call, *args, **kwargs):
+        with pytest.raises(kind, match=option):
+            call(*args, **kwargs)
+
+    return check
+
+
+@pytest.fixture
 def noisy_duel(tmp_path):
     path = tmp_path / "noisy_duel.toml"
     path.write_text(NOISY_DUEL)

@@ -221,19 +221,16 @@ def test_rgb_frames_of_the_duel():
         ({"preset": "case2", "evader_reward": "default"}, ValueError, "evader_reward"),
     ],
 )
-def test_bad_evader_options_name_the_option(options, kind, option):
-    options = {"preset": "duel", **options}
-    with pytest.raises(kind, match=option):
-        skfacl.parallel_env(**options)
+def test_bad_evader_options_name_the_option(options, kind, option, rejects):
+    rejects(kind, option, skfacl.parallel_env, **{"preset": "duel", **options})
 
 
-def test_bad_evader_actions():
+def test_bad_evader_actions(rejects):
     env = skfacl.parallel_env("duel")
     env.reset(seed=0)
-    with pytest.raises(ValueError, match="evader_0"):
-        env.step({"pursuer_0": np.zeros(1), "pursuer_1": np.zeros(1)})
-    with pytest.raises(ValueError, match="evader_0"):
-        env.step({"pursuer_0": np.zeros(1), "pursuer_1": np.zeros(1), "evader_0": np.array([np.inf])})
+    pursuers = {"pursuer_0": np.zeros(1), "pursuer_1": np.zeros(1)}
+    rejects(ValueError, "evader_0", env.step, pursuers)
+    rejects(ValueError, "evader_0", env.step, {**pursuers, "evader_0": np.array([np.inf])})
     obs, *_ = env.step(zeros(AGENTS))
     assert obs["evader_0"][-2] == 1.0
 

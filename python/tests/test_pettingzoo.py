@@ -189,26 +189,20 @@ def test_rgb_frames_show_the_trajectories():
         ({"colour": "red"}, TypeError, "colour"),
     ],
 )
-def test_bad_options_name_the_option(options, kind, option):
-    with pytest.raises(kind, match=option):
-        skfacl.parallel_env(**options)
+def test_bad_options_name_the_option(options, kind, option, rejects):
+    rejects(kind, option, skfacl.parallel_env, **options)
 
 
-def test_bad_actions_and_steps_after_the_end():
+def test_bad_actions_and_steps_after_the_end(rejects):
     env = skfacl.parallel_env("case1")
     env.reset(seed=0)
-    with pytest.raises(ValueError, match="pursuer_1"):
-        env.step({"pursuer_0": np.zeros(1)})
-    with pytest.raises(ValueError, match="actions"):
-        env.step({"pursuer_0": np.zeros(1), "pursuer_1": np.array([np.nan])})
-    with pytest.raises(ValueError, match="shape"):
-        env.step({"pursuer_0": np.zeros(2), "pursuer_1": np.zeros(1)})
-    with pytest.raises((ValueError, TypeError), match="seed"):
-        env.reset(seed=-1)
+    rejects(ValueError, "pursuer_1", env.step, {"pursuer_0": np.zeros(1)})
+    rejects(ValueError, "actions", env.step, {"pursuer_0": np.zeros(1), "pursuer_1": np.array([np.nan])})
+    rejects(ValueError, "shape", env.step, {"pursuer_0": np.zeros(2), "pursuer_1": np.zeros(1)})
+    rejects((ValueError, TypeError), "seed", env.reset, seed=-1)
     while env.agents:
         env.step({a: np.zeros(1) for a in env.agents})
-    with pytest.raises(RuntimeError, match="reset"):
-        env.step({a: np.zeros(1) for a in env.possible_agents})
+    rejects(RuntimeError, "reset", env.step, {a: np.zeros(1) for a in env.possible_agents})
     # The environment is still usable.
     obs, _ = env.reset(seed=0)
     assert obs["pursuer_0"][10] == 0.0

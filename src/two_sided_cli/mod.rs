@@ -20,9 +20,10 @@ use crate::output::{Failure, check_output_folder, out, progress_bar, wrote};
 use clap::{Args, ValueEnum};
 use serde_json::{Value, json};
 use sk_facl::{
-    Agent, EvaderAgent, EvaderLearningConfig, EvaderPolicy, FaclBase, Guide, LearningConfig,
-    Method, Mixture, apollonius,
+    Agent, EvaderLearningConfig, EvaderPolicy, FaclBase, Guide, LearningConfig, Method, Mixture,
+    apollonius,
 };
+use skfacl::report::pursuers_json;
 use skfacl_apollonius::ApolloniusEvasion;
 use skfacl_facl::FaclParams;
 use skfacl_pursuit_game::{BehaviourSpec, EpisodeMetrics, EvaderMetrics, Scenario, StartNoise};
@@ -213,6 +214,26 @@ pub(super) fn add_evader_json(object: &mut Value, metrics: &EpisodeMetrics, meth
     }
 }
 
+/// The `"evaluations"` of a JSON training report: each periodic greedy evaluation's
+/// episode and pursuers, and its evader (of `method`) where the game kept its
+/// metrics.
+pub(super) fn evaluations_json(
+    evaluations: &[sk_facl::Evaluation<EpisodeMetrics>],
+    method: &str,
+) -> Value {
+    Value::Array(
+        evaluations
+            .iter()
+            .map(|e| {
+                let mut entry =
+                    json!({"episode": e.episode, "pursuers": pursuers_json(&e.metrics)});
+                add_evader_json(&mut entry, &e.metrics, method);
+                entry
+            })
+            .collect(),
+    )
+}
+
 /// The evader's line of a text report (empty when the game keeps no evader metrics).
 pub(super) fn evader_text(metrics: &EpisodeMetrics) -> String {
     let Some(ev) = &metrics.evader else {
@@ -325,26 +346,27 @@ fn controlled(scenario: &Scenario, option: &str) -> Result<Scenario, Failure> {
         .with_evader_behaviour(BehaviourSpec::Controlled))
 }
 
-/// An evader's policy or mixture file, as the team that plays it, its method and
-/// guide (of the first member).
-fn load_evader(
-    path: &Path,
-    evader: usize,
-    seed: u64,
-) -> Result<(Mixture<EvaderAgent>, Method, Guide), Failure> {
-    let loaded = sk_facl::load_evader(path, evader, seed)?;
-    Ok((loaded.mixture, loaded.method, loaded.guide))
-}
-
-/// A pursuers' policy or mixture file, as the team that plays it, its method and
-/// guide (of the first member).
-fn load_pursuers(
+/// A policy or mixture file read by `load` (`sk_facl::load_pursuers` or
+/// `sk_facl::load_evader`), as the team that plays it, its method and guide (of the
+/// first member). `pursuers` is the scenario's number of pursuers: the size of the
+/// pursuers' team, the index of the evader's agent.
+fn load_team<A>(
+    load: fn(&Path, usize, u64) -> Result<sk_facl::LoadedPolicy<A>, sk_facl::PolicyError>,
     path: &Path,
     pursuers: usize,
     seed: u64,
-) -> Result<(Mixture<Agent>, Method, Guide), Failure> {
-    let loaded = sk_facl::load_pursuers(path, pursuers, seed)?;
+) -> Result<(Mixture<A>, Method, Guide), Failure> {
+    let loaded = load(path, pursuers, seed)?;
     Ok((loaded.mixture, loaded.method, loaded.guide))
+}
+
+/// The JSON object `entry` with the fields of the object `fields` added (a round's
+/// payoff with its number and what the method reports of it).
+fn with_fields(mut entry: Value, fields: Value) -> Value {
+    if let (Value::Object(entry), Value::Object(fields)) = (&mut entry, fields) {
+        entry.extend(fields);
+    }
+    entry
 }
 
 /// Knowledge-control pursuers (the Apollonius law alone).

@@ -3,8 +3,8 @@
 
 use super::{
     EvaderGuideArg, HELD_OUT_NOISE, add_evader_json, behaviour_name, check_work, controlled,
-    evader_guide, evader_label, evader_text, knowledge_control, load_evader, load_pursuers,
-    pursuers_label, require_scripted_evader,
+    evader_guide, evader_label, evader_text, knowledge_control, load_team, pursuers_label,
+    require_scripted_evader,
 };
 use crate::options::SimulateArgs;
 use crate::options::{ScenarioChoice, method_label, method_of};
@@ -62,11 +62,12 @@ pub(crate) fn run_simulate_two_sided(
     let pursuers = scenario.pursuers.len();
     let scenario = controlled(scenario, "--evader-policy")?;
     let evader_path = a.evader_policy.as_deref().unwrap_or(Path::new(""));
-    let (mut evader, evader_method, evader_guide_law) = load_evader(evader_path, pursuers, a.seed)?;
+    let (mut evader, evader_method, evader_guide_law) =
+        load_team(sk_facl::load_evader, evader_path, pursuers, a.seed)?;
     let (mut agent, method, guide) = match &a.policy {
-        Some(path) => load_pursuers(path, pursuers, a.seed)?,
+        Some(path) => load_team(sk_facl::load_pursuers, path, pursuers, a.seed)?,
         None => {
-            let (method, guide, config) = method_of(&a.method)?;
+            let (method, guide, config) = method_of(&a.game.method)?;
             if method.learns() {
                 warn(&format!(
                     "no --policy: the {} pursuers are untrained; train them with \
@@ -139,7 +140,7 @@ pub(crate) fn run_evaluate(a: &EvaluateArgs) -> Result<(), Failure> {
         require_scripted_evader(&scenario, "--evader-policy or --evader-guide")?;
     }
     let (mut pursuer_team, pursuer_method, guide) = match &a.policy {
-        Some(path) => load_pursuers(path, pursuers, a.seed)?,
+        Some(path) => load_team(sk_facl::load_pursuers, path, pursuers, a.seed)?,
         None => (
             Mixture::single(knowledge_control(pursuers)?),
             Method::KnowledgeControl,
@@ -150,7 +151,7 @@ pub(crate) fn run_evaluate(a: &EvaluateArgs) -> Result<(), Failure> {
         return Err("--margin: only with --evader-guide evasion".into());
     }
     let evader = match (&a.evader_policy, a.evader_guide) {
-        (Some(path), _) => Some(load_evader(path, pursuers, a.seed)?),
+        (Some(path), _) => Some(load_team(sk_facl::load_evader, path, pursuers, a.seed)?),
         (None, Some(g)) => {
             let guide = match (g, a.margin) {
                 (EvaderGuideArg::Evasion, None) => Guide::Evasion(ApolloniusEvasion::default()),

@@ -1,32 +1,39 @@
 //! `selfplay --method psro | fictitious`: population self-play, its rounds and the
 //! mixture files it saves.
 
-use super::{HELD_OUT_NOISE, SelfplayArgs, evader_guide, evader_label, pursuers_label};
+use super::{
+    HELD_OUT_NOISE, SelfplayArgs, evader_guide, evader_label, pursuers_label, with_fields,
+};
 use crate::options::method_label;
 use crate::output::{Failure, out, progress_bar, write_error, wrote};
 
 use serde_json::{Value, json};
 use sk_facl::{
-    Agent, EvaderAgent, EvaderLearningConfig, EvaderPolicy, Guide, LearningConfig, Method, Side,
-    TeamPolicy,
+    Agent, EvaderAgent, EvaderLearningConfig, EvaderPolicy, Guide, LearningConfig, Method,
+    PolicyError, Side, TeamPolicy,
 };
 use skfacl_pursuit_game::{PursuitGame, Scenario};
 use std::fmt::Write as _;
 use std::path::Path;
 use std::time::Instant;
 
+/// One side's learners, resolved from the arguments: their method, guide law and
+/// learning configuration (`LearningConfig` or `EvaderLearningConfig`).
+pub(crate) struct Learners<C> {
+    pub(crate) method: Method,
+    pub(crate) guide: Guide,
+    pub(crate) config: C,
+}
+
 /// Everything population self-play needs, resolved from the arguments.
 pub(crate) struct FictitiousSetup<'a> {
     pub(crate) solver: sk_facl::MetaSolver,
     pub(crate) name: &'a str,
     pub(crate) scenario: &'a Scenario,
+    /// The number of pursuers.
     pub(crate) pursuers: usize,
-    pub(crate) pursuer_method: Method,
-    pub(crate) guide: Guide,
-    pub(crate) pursuer_config: LearningConfig,
-    pub(crate) evader_method: Method,
-    pub(crate) evader_guide_law: Guide,
-    pub(crate) evader_config: EvaderLearningConfig,
+    pub(crate) pursuer: Learners<LearningConfig>,
+    pub(crate) evader: Learners<EvaderLearningConfig>,
     pub(crate) rounds: usize,
     pub(crate) episodes: usize,
 }
@@ -68,18 +75,19 @@ pub(crate) fn run_population(a: &SelfplayArgs, s: &FictitiousSetup<'_>) -> Resul
         &mut game,
         &mut eval_game,
         |k| {
-            s.pursuer_config.build(
-                s.pursuer_method,
-                s.guide,
+            s.pursuer.config.build(
+                s.pursuer.method,
+                s.pursuer.guide,
                 s.pursuers,
                 sk_facl::episode_seed(seed, 2 * k as usize),
             )
         },
         |k| {
-            Ok(s.evader_config
+            Ok(s.evader
+                .config
                 .build(
-                    s.evader_method,
-                    s.evader_guide_law,
+                    s.evader.method,
+                    s.evader.guide,
                     1,
                     sk_facl::episode_seed(seed, 2 * k as usize + 1),
                 )?
@@ -96,13 +104,14 @@ pub(crate) fn run_population(a: &SelfplayArgs, s: &FictitiousSetup<'_>) -> Resul
         .rounds
         .iter()
         .map(|r| {
-            let mut entry = pair_json(&r.payoff);
-            entry["round"] = json!(r.round);
-            entry["members"] = json!(r.members);
-            entry["weights"] = json!({
-                "pursuers": r.pursuer_weights,
-                "evader": r.evader_weights,
-            });
+            let mut entry = with_fields(
+                pair_json(&r.payoff),
+                json!({
+                    "round": r.round,
+                    "members": r.members,
+                    "weights": {"pursuers": r.pursuer_weights, "evader": r.evader_weights},
+                }),
+            );
             if let Some(meta) = &r.meta {
                 entry["meta_game"] = json!({
                     "value": meta.value,
@@ -127,8 +136,8 @@ pub(crate) fn run_population(a: &SelfplayArgs, s: &FictitiousSetup<'_>) -> Resul
             "seed": a.seed,
             "episodes": s.episodes,
             "best_response_episodes": config.best_response_episodes,
-            "pursuers": pursuers_label(s.pursuer_method, &s.guide),
-            "evader": {"method": s.evader_method.name(), "guide": evader_guide(s.evader_method, &s.evader_guide_law)},
+            "pursuers": pursuers_label(s.pursuer.method, &s.pursuer.guide),
+            "evader": {"method": s.evader.method.name(), "guide": evader_guide(s.evader.method, &s.evader.guide)},
             "rounds": rounds,
             "steps": report.steps,
         });
@@ -139,8 +148,8 @@ pub(crate) fn run_population(a: &SelfplayArgs, s: &FictitiousSetup<'_>) -> Resul
              per side, seed {} ({:.1} s)\n",
             s.name,
             s.solver.method_name(),
-            method_label(s.pursuer_method, &s.guide),
-            evader_label(s.evader_method, &s.evader_guide_law),
+            method_label(s.pursuer.method, &s.pursuer.guide),
+            evader_label(s.evader.method, &s.evader.guide),
             s.rounds,
             s.episodes,
             a.seed,
@@ -205,43 +214,41 @@ pub(crate) fn save_mixtures(
 ) -> Result<(), Failure> {
     std::fs::create_dir_all(dir).map_err(|e| format!("--save-dir {}: {e}", dir.display()))?;
     let last = report.rounds.last().ok_or("self-play ran no round")?;
-    let mut members = Vec::new();
-    for (k, (agent, &weight)) in report
-        .pursuers
-        .iter()
-        .zip(&last.pursuer_weights)
-        .enumerate()
-    {
-        let file = format!("pursuers-{k}.json");
-        let path = dir.join(&file);
-        TeamPolicy::of(agent, s.pursuer_method, s.pursuer_config)?
-            .save(&path)
-            .map_err(|e| write_error("--save-dir", &path, &e))?;
-        members.push(sk_facl::MixtureMember {
-            policy: file.into(),
-            weight,
-        });
-    }
-    let path = dir.join("pursuers.json");
-    sk_facl::MixturePolicy::new(Side::Pursuers, members)
-        .save(&path)
-        .map_err(|e| write_error("--save-dir", &path, &e))?;
-    let mut members = Vec::new();
-    for (k, (agent, &weight)) in report.evaders.iter().zip(&last.evader_weights).enumerate() {
-        let file = format!("evader-{k}.json");
-        let path = dir.join(&file);
-        EvaderPolicy::of(agent, s.evader_method, s.evader_config)?
-            .save(&path)
-            .map_err(|e| write_error("--save-dir", &path, &e))?;
-        members.push(sk_facl::MixtureMember {
-            policy: file.into(),
-            weight,
-        });
-    }
-    let path = dir.join("evader.json");
-    sk_facl::MixturePolicy::new(Side::Evader, members)
-        .save(&path)
-        .map_err(|e| write_error("--save-dir", &path, &e))?;
+    let pursuers = report.pursuers.iter().zip(&last.pursuer_weights);
+    let policy = |agent: &Agent| TeamPolicy::of(agent, s.pursuer.method, s.pursuer.config);
+    let save = |policy: &TeamPolicy, path: &Path| policy.save(path);
+    save_mixture(dir, Side::Pursuers, pursuers, policy, save)?;
+    let evaders = report.evaders.iter().zip(&last.evader_weights);
+    let policy = |agent: &EvaderAgent| EvaderPolicy::of(agent, s.evader.method, s.evader.config);
+    let save = |policy: &EvaderPolicy, path: &Path| policy.save(path);
+    save_mixture(dir, Side::Evader, evaders, policy, save)?;
     wrote(dir);
+    Ok(())
+}
+
+/// Writes one side's members (agents and weights) into `dir` as `{side}-K.json`,
+/// each the `policy` of its agent written by `save`, then their mixture as
+/// `{side}.json`.
+fn save_mixture<'a, A: 'a, P>(
+    dir: &Path,
+    side: Side,
+    members: impl IntoIterator<Item = (&'a A, &'a f64)>,
+    policy: impl Fn(&A) -> Result<P, PolicyError>,
+    save: impl Fn(&P, &Path) -> Result<(), PolicyError>,
+) -> Result<(), Failure> {
+    let mut mixture = Vec::new();
+    for (k, (agent, &weight)) in members.into_iter().enumerate() {
+        let file = format!("{}-{k}.json", side.name());
+        let path = dir.join(&file);
+        save(&policy(agent)?, &path).map_err(|e| write_error("--save-dir", &path, &e))?;
+        mixture.push(sk_facl::MixtureMember {
+            policy: file.into(),
+            weight,
+        });
+    }
+    let path = dir.join(format!("{}.json", side.name()));
+    sk_facl::MixturePolicy::new(side, mixture)
+        .save(&path)
+        .map_err(|e| write_error("--save-dir", &path, &e))?;
     Ok(())
 }

@@ -3,7 +3,7 @@
 use super::{
     EvaderGuideArg, EvaderMethodArg, SelfplayArgs, SelfplayMethodArg, check_work, controlled,
     evader_guide, evader_label, evader_method_of, population::FictitiousSetup,
-    population::run_population, pursuers_label,
+    population::Learners, population::run_population, pursuers_label, with_fields,
 };
 use crate::limits::product;
 use crate::options::SideArg;
@@ -122,12 +122,16 @@ pub(crate) fn run_selfplay(a: &SelfplayArgs) -> Result<(), Failure> {
                 name: &name,
                 scenario: &scenario,
                 pursuers,
-                pursuer_method,
-                guide,
-                pursuer_config,
-                evader_method,
-                evader_guide_law,
-                evader_config,
+                pursuer: Learners {
+                    method: pursuer_method,
+                    guide,
+                    config: pursuer_config,
+                },
+                evader: Learners {
+                    method: evader_method,
+                    guide: evader_guide_law,
+                    config: evader_config,
+                },
                 rounds: usize::try_from(rounds_n)?,
                 episodes: usize::try_from(episodes_n)?,
             },
@@ -202,11 +206,14 @@ pub(crate) fn run_selfplay(a: &SelfplayArgs) -> Result<(), Failure> {
             .rounds
             .iter()
             .map(|r| {
-                let mut entry = round_json(&r.metrics);
-                entry["round"] = json!(r.round);
-                entry["side"] = json!(side_name(r.side));
-                entry["training_payoff"] = json!(r.training_payoff);
-                entry
+                with_fields(
+                    round_json(&r.metrics),
+                    json!({
+                        "round": r.round,
+                        "side": side_name(r.side),
+                        "training_payoff": r.training_payoff,
+                    }),
+                )
             })
             .collect();
         let object = json!({

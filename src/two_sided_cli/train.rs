@@ -2,19 +2,17 @@
 
 use super::{
     add_evader_json, check_work, controlled, evader_guide, evader_label, evader_method_of,
-    evader_text, knowledge_control, load_evader, load_pursuers,
+    evader_text, evaluations_json, knowledge_control, load_team,
 };
 use crate::limits::evaluations;
 use crate::options::TrainArgs;
 use crate::options::{method_label, method_of};
 use crate::output::metrics_text;
-use crate::output::{
-    Failure, check_output_file, out, progress_bar, warn, write_error, write_text, wrote,
-};
+use crate::output::{Failure, out, progress_bar, write_error, write_text, wrote};
 use crate::scenarios::load_scenario;
 use skfacl::report::{guide_used, pursuers_json};
 
-use serde_json::{Value, json};
+use serde_json::json;
 use sk_facl::{
     Entry, EvaderPolicy, Method, Mixture, Mode, Side, TeamPolicy, TeamsReport, TrainConfig,
     apollonius, evaluate_teams, train_teams,
@@ -30,7 +28,7 @@ pub(crate) fn teams_curve_csv(report: &TeamsReport, team: usize, side: Side) -> 
     let Some(curve) = report.curves.get(team) else {
         return s;
     };
-    let n = curve.min_distance.len();
+    let n = curve.miss.len();
     for i in 0..n {
         let who = match side {
             Side::Pursuers => format!("p{i}"),
@@ -42,11 +40,7 @@ pub(crate) fn teams_curve_csv(report: &TeamsReport, team: usize, side: Side) -> 
     for (k, payoff) in report.payoff.iter().enumerate() {
         let _ = write!(s, "{}", k + 1);
         for i in 0..n {
-            let _ = write!(
-                s,
-                ",{},{}",
-                curve.min_distance[i][k], curve.min_distance_exact[i][k]
-            );
+            let _ = write!(s, ",{},{}", curve.miss[i][k], curve.miss_exact[i][k]);
         }
         let _ = writeln!(s, ",{payoff}");
     }
@@ -54,7 +48,7 @@ pub(crate) fn teams_curve_csv(report: &TeamsReport, team: usize, side: Side) -> 
 }
 
 pub(crate) fn run_train_two_sided(a: &TrainArgs) -> Result<(), Failure> {
-    let (name, scenario, steps, source) = load_scenario(&a.scenario)?.into_parts();
+    let (name, scenario, steps, source) = load_scenario(&a.game.scenario)?.into_parts();
     let pursuers = scenario.pursuers.len();
     let side = a.side.side();
     let option = match side {
@@ -62,15 +56,7 @@ pub(crate) fn run_train_two_sided(a: &TrainArgs) -> Result<(), Failure> {
         Side::Pursuers => "--opponent",
     };
     let scenario = controlled(&scenario, option)?;
-    if let Some(path) = &a.save {
-        check_output_file("--save", path)?;
-    }
-    if let Some(path) = &a.curve {
-        check_output_file("--curve", path)?;
-    }
-    if a.eval_every.is_some() && !a.json {
-        warn("--eval-every: the periodic evaluations are reported only with --json");
-    }
+    a.check_outputs()?;
     let episodes = u128::from(a.episodes);
     let evals = evaluations(episodes, a.eval_every.map(u128::from));
     check_work(
@@ -85,7 +71,7 @@ pub(crate) fn run_train_two_sided(a: &TrainArgs) -> Result<(), Failure> {
     // The learning side from the method flags, the other from --opponent.
     let (mut pursuer_team, pursuer_method, guide, pursuer_config) = match side {
         Side::Pursuers => {
-            let (method, guide, config) = method_of(&a.method)?;
+            let (method, guide, config) = method_of(&a.game.method)?;
             let agent = config.build(method, guide, pursuers, a.seed)?;
             (Mixture::single(agent), method, guide, Some(config))
         }
@@ -102,14 +88,15 @@ pub(crate) fn run_train_two_sided(a: &TrainArgs) -> Result<(), Failure> {
                     .into());
             }
             Some(path) => {
-                let (agent, method, guide) = load_pursuers(Path::new(path), pursuers, a.seed)?;
+                let (agent, method, guide) =
+                    load_team(sk_facl::load_pursuers, Path::new(path), pursuers, a.seed)?;
                 (agent, method, guide, None)
             }
         },
     };
     let (mut evader_team, evader_method, evader_guide_law, evader_config) = match side {
         Side::Evader => {
-            let (method, guide, config) = evader_method_of(&a.method)?;
+            let (method, guide, config) = evader_method_of(&a.game.method)?;
             if !method.learns() {
                 return Err(
                     "--method kc: the evader's knowledge control (goal seeking) learns \
@@ -131,7 +118,8 @@ pub(crate) fn run_train_two_sided(a: &TrainArgs) -> Result<(), Failure> {
                         .into(),
                 );
             }
-            let (agent, method, guide) = load_evader(Path::new(path), pursuers, a.seed)?;
+            let (agent, method, guide) =
+                load_team(sk_facl::load_evader, Path::new(path), pursuers, a.seed)?;
             (agent, method, guide, None)
         }
     };
@@ -208,18 +196,7 @@ pub(crate) fn run_train_two_sided(a: &TrainArgs) -> Result<(), Failure> {
         }
         add_evader_json(&mut object, &metrics, evader_method.name());
         if a.eval_every.is_some() {
-            object["evaluations"] = Value::Array(
-                report
-                    .evaluations
-                    .iter()
-                    .map(|e| {
-                        let mut entry =
-                            json!({"episode": e.episode, "pursuers": pursuers_json(&e.metrics)});
-                        add_evader_json(&mut entry, &e.metrics, evader_method.name());
-                        entry
-                    })
-                    .collect(),
-            );
+            object["evaluations"] = evaluations_json(&report.evaluations, evader_method.name());
         }
         out(&format!("{object}\n"))
     } else {

@@ -12,33 +12,10 @@ use tree_edit::{Step, Tree};
 
 impl_tree!(serde_json::Value, Object);
 
-/// Replacement texts for a number in a JSON file: huge, overflowing, NaN and
-/// infinity spellings, and values of the wrong type.
-pub const REPLACEMENTS: &[&str] = &[
-    "1e308",
-    "-1e308",
-    "1e400",
-    "-1e400",
-    "1e999",
-    "1e-320",
-    "nan",
-    "NaN",
-    "inf",
-    "-inf",
-    "Infinity",
-    "-Infinity",
-    "0",
-    "-0.0",
-    "-1",
-    "4294967296",
-    "18446744073709551616",
-    "\"fast\"",
-    "[1.0, 2.0]",
-    "{\"a\": 1}",
-    "null",
-    "true",
-    "",
-];
+/// Replacement texts for a number that only JSON spells so (beside the shared
+/// `text_mutation::NUMBER_SPELLINGS`): `-Infinity`, a `u32` overflow, an object and
+/// `null`.
+pub const REPLACEMENTS: &[&str] = &["-Infinity", "4294967296", "{\"a\": 1}", "null"];
 
 /// A structural mutation of the parsed document (see `tree_edit.rs`), with the
 /// raw text of a replacement value.

@@ -3,8 +3,9 @@
 //! flips, truncation, deleted, duplicated and inserted lines, numbers replaced by
 //! huge, non-finite or mistyped spellings. Each crate includes this file from its
 //! `tests/lib.rs` (`#[path]`) and supplies the replacement and insertion texts of
-//! its format.
+//! its format, beside the [`NUMBER_SPELLINGS`] every format shares.
 
+use std::fmt::Display;
 use std::path::Path;
 
 use proptest::prelude::*;
@@ -20,8 +21,42 @@ pub enum Mutation {
     InsertLine { at: usize, with: &'static str },
 }
 
-/// Any one text mutation, with replacement numbers and inserted lines drawn from the
-/// format's own lists.
+/// Replacement texts for a number in any format: huge, overflowing, NaN and infinity
+/// spellings, and values of the wrong type. A format adds its own (`-Infinity` in
+/// JSON, `+inf` in TOML, its spelling of a table).
+pub const NUMBER_SPELLINGS: &[&str] = &[
+    "1e308",
+    "-1e308",
+    "1e400",
+    "-1e400",
+    "1e999",
+    "1e-320",
+    "nan",
+    "NaN",
+    "inf",
+    "-inf",
+    "Infinity",
+    "0",
+    "-0.0",
+    "-1",
+    "18446744073709551616",
+    "\"fast\"",
+    "[1.0, 2.0]",
+    "true",
+    "",
+];
+
+/// A replacement for a number: one of the shared [`NUMBER_SPELLINGS`] or of the
+/// format's own `replacements`.
+fn replacement(replacements: &'static [&'static str]) -> impl Strategy<Value = &'static str> {
+    prop_oneof![
+        prop::sample::select(NUMBER_SPELLINGS),
+        prop::sample::select(replacements),
+    ]
+}
+
+/// Any one text mutation, with replacement numbers drawn from [`NUMBER_SPELLINGS`]
+/// and the format's own `replacements`, and inserted lines from its `insertions`.
 pub fn mutation(
     replacements: &'static [&'static str],
     insertions: &'static [&'static str],
@@ -31,7 +66,7 @@ pub fn mutation(
         any::<usize>().prop_map(|at| Mutation::Truncate { at }),
         any::<usize>().prop_map(|at| Mutation::DeleteLine { at }),
         any::<usize>().prop_map(|at| Mutation::DuplicateLine { at }),
-        (any::<usize>(), prop::sample::select(replacements))
+        (any::<usize>(), replacement(replacements))
             .prop_map(|(at, with)| Mutation::ReplaceNumber { at, with }),
         (any::<usize>(), prop::sample::select(insertions))
             .prop_map(|(at, with)| Mutation::InsertLine { at, with }),
@@ -116,4 +151,30 @@ pub fn entries(dir: &Path) -> Vec<String> {
         .collect();
     names.sort();
     names
+}
+
+/// Checks that failing saves leave nothing behind in the empty folder `dir`. `save`
+/// into a missing folder fails with an error that `is_io` accepts and that names
+/// the file `file_name`; `save` onto a folder (`taken`, holding one file) fails after
+/// the temporary file was written, and both folders hold what they held.
+pub fn assert_failing_saves_leave_nothing<E: Display>(
+    dir: &Path,
+    file_name: &str,
+    save: impl Fn(&Path) -> Result<(), E>,
+    is_io: impl Fn(&E) -> bool,
+) {
+    // The target folder is missing.
+    let Err(e) = save(&dir.join("missing").join(file_name)) else {
+        panic!("a save into a missing folder succeeded");
+    };
+    assert!(is_io(&e), "{e}");
+    assert!(e.to_string().contains(file_name), "{e}");
+    assert!(entries(dir).is_empty(), "{:?}", entries(dir));
+    // The target is a folder: the rename fails after the temporary file was written.
+    let target = dir.join("taken");
+    std::fs::create_dir(&target).expect("mkdir");
+    std::fs::write(target.join("inside"), b"x").expect("write");
+    assert!(save(&target).is_err());
+    assert_eq!(entries(dir), ["taken"]);
+    assert_eq!(entries(&target), ["inside"]);
 }

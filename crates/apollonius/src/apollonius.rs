@@ -49,14 +49,6 @@ use crate::{Engagement, Error, GuideLaw};
 ///   difference beyond `f64::MAX` is [`Error::Overflow`];
 /// - NaN / infinite fields: [`Error::NonFinite`] from [`Engagement::check`].
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
-#[cfg_attr(
-    feature = "serde",
-    derive(serde::Serialize, serde::Deserialize),
-    serde(
-        try_from = "crate::serde_impl::ApolloniusSpec",
-        into = "crate::serde_impl::ApolloniusSpec"
-    )
-)]
 pub struct Apollonius {
     lead_time: Option<f64>,
 }

@@ -389,6 +389,19 @@ mod tests {
         }
     }
 
+    /// A pursuer at the origin and an evader at `(100, 0)` flying `evader_heading`.
+    fn on_x_axis(evader_heading: f64, pursuer_speed: f64, evader_speed: f64) -> Engagement {
+        Engagement {
+            pursuer: Point2::origin(),
+            pursuer_heading: 0.0,
+            evader: Point2::new(100.0, 0.0),
+            evader_heading,
+            pursuer_speed,
+            evader_speed,
+            dt: 0.1,
+        }
+    }
+
     #[test]
     fn check_names_the_first_bad_field() {
         let mut e = sample();
@@ -506,15 +519,7 @@ mod tests {
     fn intercept_head_on_by_hand() {
         // P at 0, E at (100, 0) flying -x at 30, pursuer speed 20: they close at 50,
         // meet after 2 at x = 40.
-        let e = Engagement {
-            pursuer: Point2::origin(),
-            pursuer_heading: 0.0,
-            evader: Point2::new(100.0, 0.0),
-            evader_heading: PI,
-            pursuer_speed: 20.0,
-            evader_speed: 30.0,
-            dt: 0.1,
-        };
+        let e = on_x_axis(PI, 20.0, 30.0);
         let hit = e.intercept().unwrap().unwrap();
         assert!((hit.time - 2.0).abs() < 1e-12);
         assert!((hit.point.x - 40.0).abs() < 1e-10);
@@ -524,15 +529,7 @@ mod tests {
     #[test]
     fn intercept_of_a_slower_fleeing_evader() {
         // E at (100, 0) flying +x at 10, pursuer at 30: closes at 20, t = 5, x = 150.
-        let e = Engagement {
-            pursuer: Point2::origin(),
-            pursuer_heading: 0.0,
-            evader: Point2::new(100.0, 0.0),
-            evader_heading: 0.0,
-            pursuer_speed: 30.0,
-            evader_speed: 10.0,
-            dt: 0.1,
-        };
+        let e = on_x_axis(0.0, 30.0, 10.0);
         let hit = e.intercept().unwrap().unwrap();
         assert!((hit.time - 5.0).abs() < 1e-12);
         assert!((hit.point.x - 150.0).abs() < 1e-10);
@@ -540,15 +537,7 @@ mod tests {
 
     #[test]
     fn no_intercept_of_a_faster_fleeing_evader_or_equal_speed_runner() {
-        let mut e = Engagement {
-            pursuer: Point2::origin(),
-            pursuer_heading: 0.0,
-            evader: Point2::new(100.0, 0.0),
-            evader_heading: 0.0,
-            pursuer_speed: 30.0,
-            evader_speed: 40.0,
-            dt: 0.1,
-        };
+        let mut e = on_x_axis(0.0, 30.0, 40.0);
         assert_eq!(e.intercept(), Ok(None));
         e.evader_speed = 30.0;
         assert_eq!(e.intercept(), Ok(None));

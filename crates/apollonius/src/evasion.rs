@@ -5,7 +5,7 @@ use std::f64::consts::{FRAC_PI_2, PI};
 
 use crate::angle::wrap_angle;
 use crate::error::check_finite_non_negative;
-use crate::law::{Context, GuideLaw, PurePursuit};
+use crate::law::{Context, GuideLaw, PurePursuit, reads_context_law};
 use crate::{Engagement, Error, heading_vector};
 use nalgebra::Point2;
 
@@ -74,14 +74,6 @@ use nalgebra::Point2;
 /// # Ok::<(), skfacl_apollonius::Error>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(
-    feature = "serde",
-    derive(serde::Serialize, serde::Deserialize),
-    serde(
-        try_from = "crate::serde_impl::EvasionSpec",
-        into = "crate::serde_impl::EvasionSpec"
-    )
-)]
 pub struct ApolloniusEvasion {
     margin: f64,
     deadline: Option<f64>,
@@ -225,31 +217,25 @@ impl Default for ApolloniusEvasion {
     }
 }
 
-impl GuideLaw for ApolloniusEvasion {
+reads_context_law!(
+    ApolloniusEvasion,
+    base: |_law| PurePursuit,
     /// Goal seeking: with no threats to read, the law is [`PurePursuit`].
     ///
     /// # Errors
     /// As [`PurePursuit`].
-    fn heading(&self, engagement: &Engagement) -> Result<f64, Error> {
-        PurePursuit.heading(engagement)
-    }
-
-    fn heading_and_line_of_sight(
-        &self,
-        engagement: &Engagement,
-    ) -> Result<(f64, Option<f64>), Error> {
-        PurePursuit.heading_and_line_of_sight(engagement)
-    }
-
-    fn reads_context(&self) -> bool {
-        true
-    }
-
+    heading,
     /// # Errors
     /// [`Engagement::check`]'s errors for the own engagement or any threat;
     /// [`Error::Overflow`] when a difference of positions overflows;
     /// [`Error::Law`] for more than 16 threats.
-    fn heading_in_context(
+    in_context: |law, engagement, context| law.evade(engagement, context),
+);
+
+impl ApolloniusEvasion {
+    /// [`GuideLaw::heading_in_context`]: the goal course, or the safe tangent nearest
+    /// to it.
+    fn evade(
         &self,
         engagement: &Engagement,
         context: &Context<'_>,
@@ -393,6 +379,20 @@ mod tests {
         }
     }
 
+    /// The heading `law` commands for the evader of `e` among `threats` (no time).
+    fn heading_among(law: &ApolloniusEvasion, e: &Engagement, threats: &[Engagement]) -> f64 {
+        law.heading_in_context(e, &Context::new(threats, None))
+            .unwrap()
+            .0
+    }
+
+    /// The heading of a law with `margin` for an evader flying to `goal` with one
+    /// pursuer at `at` (speed 30, slower than the evader's 50).
+    fn one_threat(goal: (f64, f64), at: (f64, f64), margin: f64) -> f64 {
+        let law = ApolloniusEvasion::new(margin).unwrap();
+        heading_among(&law, &own(goal), &[threat(at, 30.0)])
+    }
+
     #[test]
     fn a_free_course_is_goal_seeking() {
         let law = ApolloniusEvasion::new(200.0).unwrap();
@@ -407,12 +407,7 @@ mod tests {
 
     #[test]
     fn a_blocked_course_turns_to_the_nearest_tangent() {
-        let e = own((2000.0, 0.0));
-        let t = threat((800.0, 100.0), 30.0);
-        let law = ApolloniusEvasion::new(0.0).unwrap();
-        let (heading, _) = law
-            .heading_in_context(&e, &Context::new(&[t], None))
-            .unwrap();
+        let heading = one_threat((2000.0, 0.0), (800.0, 100.0), 0.0);
         // The cone of eq. 17 about the direction to the pursuer, edge on the goal side.
         let direction = libm::atan2(100.0, 800.0);
         let expected = direction - libm::asin(0.6) - EDGE;
@@ -421,36 +416,17 @@ mod tests {
             "{heading} vs {expected}"
         );
         // A margin widens the turn.
-        let wide = ApolloniusEvasion::new(300.0).unwrap();
-        assert!(
-            wide.heading_in_context(&e, &Context::new(&[t], None))
-                .unwrap()
-                .0
-                < heading
-        );
+        assert!(one_threat((2000.0, 0.0), (800.0, 100.0), 300.0) < heading);
     }
 
     #[test]
     fn a_disc_beyond_the_goal_does_not_block() {
-        let e = own((300.0, 0.0));
-        let t = threat((2000.0, 0.0), 30.0);
-        let law = ApolloniusEvasion::new(0.0).unwrap();
-        assert_eq!(
-            law.heading_in_context(&e, &Context::new(&[t], None))
-                .unwrap()
-                .0,
-            0.0
-        );
+        assert_eq!(one_threat((300.0, 0.0), (2000.0, 0.0), 0.0), 0.0);
     }
 
     #[test]
     fn inside_a_disc_it_leaves_it() {
-        let e = own((2000.0, 0.0));
-        let t = threat((50.0, 0.0), 30.0);
-        let law = ApolloniusEvasion::new(500.0).unwrap();
-        let (heading, _) = law
-            .heading_in_context(&e, &Context::new(&[t], None))
-            .unwrap();
+        let heading = one_threat((2000.0, 0.0), (50.0, 0.0), 500.0);
         assert!(heading.abs() >= FRAC_PI_2, "{heading}");
     }
 
@@ -459,12 +435,7 @@ mod tests {
         let e = own((2000.0, 0.0));
         let law = ApolloniusEvasion::default();
         let fast = threat((800.0, 0.0), 60.0);
-        assert_eq!(
-            law.heading_in_context(&e, &Context::new(&[fast], None))
-                .unwrap()
-                .0,
-            0.0
-        );
+        assert_eq!(heading_among(&law, &e, &[fast]), 0.0);
         let mut bad = threat((800.0, 0.0), 30.0);
         bad.pursuer.x = f64::NAN;
         assert!(matches!(

@@ -56,14 +56,6 @@ impl Locus {
 /// `zeta = v_p / v_e` (eq. 13): the points both reach at the same time when flying
 /// straight.
 #[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(
-    feature = "serde",
-    derive(serde::Serialize, serde::Deserialize),
-    serde(
-        try_from = "crate::serde_impl::CircleSpec",
-        into = "crate::serde_impl::CircleSpec"
-    )
-)]
 pub struct ApolloniusCircle {
     pursuer: Point2<f64>,
     evader: Point2<f64>,
@@ -281,14 +273,6 @@ impl HeadingInterval {
 /// available as [`printed_eq19_region`](Self::printed_eq19_region). See
 /// `docs/paper-mapping.md`.
 #[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(
-    feature = "serde",
-    derive(serde::Serialize, serde::Deserialize),
-    serde(
-        try_from = "crate::serde_impl::ConeSpec",
-        into = "crate::serde_impl::ConeSpec"
-    )
-)]
 pub struct CaptureCone {
     zeta: f64,
 }

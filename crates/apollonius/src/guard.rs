@@ -2,7 +2,7 @@
 //! course to its goal, or wait at the goal when that course cannot be intercepted.
 
 use crate::apollonius::Apollonius;
-use crate::law::{Context, GuideLaw, PurePursuit};
+use crate::law::{GuideLaw, PurePursuit, reads_context_law};
 use crate::{Engagement, Error};
 
 /// Goal guarding: the Apollonius law (eq. 24) aimed at the evader's *goal course*
@@ -54,34 +54,28 @@ pub struct GoalGuard {
     pub apollonius: Apollonius,
 }
 
-impl GuideLaw for GoalGuard {
+reads_context_law!(
+    GoalGuard,
+    base: |law| law.apollonius,
     /// The Apollonius law (no goal to read).
     ///
     /// # Errors
     /// As [`Apollonius`].
-    fn heading(&self, engagement: &Engagement) -> Result<f64, Error> {
-        self.apollonius.heading(engagement)
-    }
-
-    fn heading_and_line_of_sight(
-        &self,
-        engagement: &Engagement,
-    ) -> Result<(f64, Option<f64>), Error> {
-        self.apollonius.heading_and_line_of_sight(engagement)
-    }
-
-    fn reads_context(&self) -> bool {
-        true
-    }
-
+    heading,
     /// # Errors
     /// [`Engagement::check`]'s errors for either engagement; the Apollonius law's.
-    fn heading_in_context(
+    in_context: |law, engagement, context| law.guard_goal(engagement, context.threats.first()),
+);
+
+impl GoalGuard {
+    /// [`GuideLaw::heading_in_context`] with the evader's `goal` course (the first
+    /// threat): the intercept of that course, or the goal.
+    fn guard_goal(
         &self,
         engagement: &Engagement,
-        context: &Context<'_>,
+        goal: Option<&Engagement>,
     ) -> Result<(f64, Option<f64>), Error> {
-        let Some(goal) = context.threats.first() else {
+        let Some(goal) = goal else {
             return self.apollonius.heading_and_line_of_sight(engagement);
         };
         goal.check()?;
@@ -112,6 +106,7 @@ impl GuideLaw for GoalGuard {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::law::Context;
     use nalgebra::Point2;
 
     fn pursuer(at: (f64, f64)) -> Engagement {

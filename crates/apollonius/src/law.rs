@@ -192,6 +192,54 @@ macro_rules! forward_boxed_law {
 
 forward_boxed_law!(dyn GuideLaw + '_, dyn GuideLaw + Send + Sync + '_);
 
+/// Implements [`GuideLaw`] for a law that reads its [`Context`]: without a context it
+/// is the law `base` (heading and line of sight, bit for bit), and
+/// [`GuideLaw::heading_in_context`] is the expression `in_context` (of the law, the
+/// engagement and the context). The docs given before `heading` and before
+/// `in_context` go on the trait methods.
+macro_rules! reads_context_law {
+    (
+        $law:ty,
+        base: |$this:ident| $base:expr,
+        $(#[$heading_doc:meta])*
+        heading,
+        $(#[$context_doc:meta])*
+        in_context: |$law_in:ident, $engagement:ident, $context:ident| $in_context:expr $(,)?
+    ) => {
+        impl $crate::law::GuideLaw for $law {
+            $(#[$heading_doc])*
+            fn heading(&self, engagement: &$crate::Engagement) -> Result<f64, $crate::Error> {
+                let $this = self;
+                $base.heading(engagement)
+            }
+
+            fn heading_and_line_of_sight(
+                &self,
+                engagement: &$crate::Engagement,
+            ) -> Result<(f64, Option<f64>), $crate::Error> {
+                let $this = self;
+                $base.heading_and_line_of_sight(engagement)
+            }
+
+            fn reads_context(&self) -> bool {
+                true
+            }
+
+            $(#[$context_doc])*
+            fn heading_in_context(
+                &self,
+                engagement: &$crate::Engagement,
+                context: &$crate::law::Context<'_>,
+            ) -> Result<(f64, Option<f64>), $crate::Error> {
+                let ($law_in, $engagement, $context) = (self, engagement, context);
+                $in_context
+            }
+        }
+    };
+}
+
+pub(crate) use reads_context_law;
+
 /// Pure pursuit: head at the evader's current position, `theta = beta`.
 ///
 /// Needs no speed. Coincident positions return the evader's heading (wrapped):
@@ -223,14 +271,6 @@ impl GuideLaw for PurePursuit {
 /// learner that commands the absolute heading itself (`Fixed::zero()` plus the
 /// actor's output is the actor's output).
 #[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(
-    feature = "serde",
-    derive(serde::Serialize, serde::Deserialize),
-    serde(
-        try_from = "crate::serde_impl::FixedSpec",
-        into = "crate::serde_impl::FixedSpec"
-    )
-)]
 pub struct Fixed {
     angle: f64,
 }

@@ -81,14 +81,6 @@ impl GuideLaw for ParallelNavigation {
 /// turn `N lambda_dot dt` or the new heading overflows; errors of
 /// [`Engagement::check`].
 #[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(
-    feature = "serde",
-    derive(serde::Serialize, serde::Deserialize),
-    serde(
-        try_from = "crate::serde_impl::ProportionalNavigationSpec",
-        into = "crate::serde_impl::ProportionalNavigationSpec"
-    )
-)]
 pub struct ProportionalNavigation {
     gain: f64,
 }

@@ -1,11 +1,12 @@
 //! Serde shapes of the validated types: deserialising goes through the same
 //! constructors as code does, so an invalid file is a typed error, not a bad value.
 //!
-//! The structs are `pub` inside a private module so they can appear in the serde
-//! attributes of public types without becoming part of the API.
+//! Each validated type is written as its spec and read back through `TryFrom`
+//! (`serde_through_spec!`, serde's `into` / `try_from` written out once); the
+//! specs are private, so they are no part of the API.
 
 use nalgebra::Point2;
-use serde::{Deserialize, Serialize};
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 use crate::{
     Apollonius, ApolloniusCircle, ApolloniusEvasion, CaptureCone, Error, Fixed,
@@ -78,6 +79,12 @@ one_field_spec! {
     ConeSpec for CaptureCone { zeta: zeta }
 }
 
+one_field_spec! {
+    /// `ApolloniusEvasion` on disk: `{ "margin": distance }` (the deadline is not
+    /// stored).
+    EvasionSpec for ApolloniusEvasion { margin: margin }
+}
+
 /// `ApolloniusCircle` on disk: its inputs; the locus is recomputed on load.
 #[derive(Debug, Clone, Copy, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -102,6 +109,37 @@ impl From<ApolloniusCircle> for CircleSpec {
             zeta: circle.zeta(),
         }
     }
+}
+
+/// Implements `Serialize` and `Deserialize` for each validated type through its spec:
+/// written as the spec, read as the spec and checked by the spec's `TryFrom` (what
+/// serde's `#[serde(into = "Spec", try_from = "Spec")]` generates, in one place).
+macro_rules! serde_through_spec {
+    ($($value:ty => $spec:ty),* $(,)?) => {
+        $(
+            impl Serialize for $value {
+                fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+                    <$spec>::from(*self).serialize(serializer)
+                }
+            }
+
+            impl<'de> Deserialize<'de> for $value {
+                fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+                    let spec = <$spec>::deserialize(deserializer)?;
+                    Self::try_from(spec).map_err(serde::de::Error::custom)
+                }
+            }
+        )*
+    };
+}
+
+serde_through_spec! {
+    Apollonius => ApolloniusSpec,
+    ApolloniusCircle => CircleSpec,
+    ApolloniusEvasion => EvasionSpec,
+    CaptureCone => ConeSpec,
+    Fixed => FixedSpec,
+    ProportionalNavigation => ProportionalNavigationSpec,
 }
 
 #[cfg(test)]
@@ -130,7 +168,7 @@ mod tests {
         assert!(from_pairs::<Fixed>(vec![("heading", f64::NAN)]).is_err());
 
         // serde's value deserializers cannot feed an Option field, so the optional
-        // lead time is checked through the same TryFrom the derive calls.
+        // lead time is checked through the same TryFrom `Deserialize` calls.
         let law = Apollonius::try_from(ApolloniusSpec {
             lead_time: Some(2.0),
         })
@@ -159,27 +197,5 @@ mod tests {
             ApolloniusCircle::new(Point2::new(1.0, 2.0), Point2::new(-3.0, 0.5), 0.8).unwrap();
         let again = ApolloniusCircle::try_from(CircleSpec::from(circle)).unwrap();
         assert_eq!(again, circle);
-    }
-}
-
-/// `ApolloniusEvasion` on disk: `{ "margin": distance }`.
-#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct EvasionSpec {
-    margin: f64,
-}
-
-impl TryFrom<EvasionSpec> for ApolloniusEvasion {
-    type Error = Error;
-    fn try_from(spec: EvasionSpec) -> Result<Self, Error> {
-        Self::new(spec.margin)
-    }
-}
-
-impl From<ApolloniusEvasion> for EvasionSpec {
-    fn from(law: ApolloniusEvasion) -> Self {
-        Self {
-            margin: law.margin(),
-        }
     }
 }

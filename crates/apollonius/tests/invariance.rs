@@ -5,6 +5,7 @@ use std::f64::consts::PI;
 use proptest::prelude::*;
 use skfacl_apollonius::{Engagement, Point2, Vector2};
 
+use crate::scenes::section_5_1;
 use crate::strategies::{
     SCENE, all_laws, angle_close, away_from_boundaries, engagement, relative_laws,
 };
@@ -187,15 +188,8 @@ proptest! {
 
 #[test]
 fn coincident_positions_have_no_line_of_sight() {
-    let e = Engagement {
-        pursuer: Point2::new(3.0, 4.0),
-        pursuer_heading: 0.0,
-        evader: Point2::new(3.0, 4.0),
-        evader_heading: 1.0,
-        pursuer_speed: 45.0,
-        evader_speed: 50.0,
-        dt: 0.1,
-    };
+    let mut e = section_5_1();
+    e.evader = e.pursuer;
     for (name, law) in all_laws() {
         let (_, sight) = law.heading_and_line_of_sight(&e).expect(name);
         assert_eq!(sight, None, "{name}");

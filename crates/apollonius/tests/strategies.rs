@@ -55,40 +55,25 @@ pub fn speed() -> impl Strategy<Value = f64> {
     0.1_f64..100.0
 }
 
+prop_compose! {
+    /// Any engagement of the scene box: speeds in `[0.1, 100)`, `dt` in `[0.01, 1)`.
+    fn scene_engagement()(
+        pursuer in point(SCENE),
+        pursuer_heading in heading(),
+        evader in point(SCENE),
+        evader_heading in heading(),
+        pursuer_speed in speed(),
+        evader_speed in speed(),
+        dt in 0.01_f64..1.0,
+    ) -> Engagement {
+        Engagement { pursuer, pursuer_heading, evader, evader_heading, pursuer_speed, evader_speed, dt }
+    }
+}
+
 /// A realistic engagement: positions in the scene box at least 1 apart, speeds in
 /// `[0.1, 100)`, `dt` in `[0.01, 1)`.
 pub fn engagement() -> impl Strategy<Value = Engagement> {
-    (
-        point(SCENE),
-        heading(),
-        point(SCENE),
-        heading(),
-        speed(),
-        speed(),
-        0.01_f64..1.0,
-    )
-        .prop_map(
-            |(
-                pursuer,
-                pursuer_heading,
-                evader,
-                evader_heading,
-                pursuer_speed,
-                evader_speed,
-                dt,
-            )| {
-                Engagement {
-                    pursuer,
-                    pursuer_heading,
-                    evader,
-                    evader_heading,
-                    pursuer_speed,
-                    evader_speed,
-                    dt,
-                }
-            },
-        )
-        .prop_filter("distinct positions", |e| e.distance() >= 1.0)
+    scene_engagement().prop_filter("distinct positions", |e| e.distance() >= 1.0)
 }
 
 /// An engagement whose evader heading lies inside the capture cone at a fraction

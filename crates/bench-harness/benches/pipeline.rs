@@ -187,13 +187,14 @@ fn scaling(c: &mut Criterion) {
             RuleGrid::uniform(&[(-10.0, 10.0), (-1.0, 1.0), (-1.0, 1.0)], sets).expect("valid");
         let params = config.facl.check().expect("valid");
         let learners = (0..2).map(|_| Facl::new(grid.clone(), params)).collect();
-        let mut agent = SkFacl::new(
+        let mut agent = SkFacl::try_new(
             apollonius(),
             learners,
             config.features.check().expect("valid"),
             config.reward.check().expect("valid"),
             1,
-        );
+        )
+        .expect("dimensions match");
         let mut game = PursuitGame::new(scenario).expect("valid");
         g.bench_with_input(BenchmarkId::from_parameter(sets), &sets, |b, _| {
             per_step(b, &mut agent, &mut game);

@@ -17,5 +17,5 @@
 //! ```
 
 pub use skfacl_io::{
-    AtomicWrite, AtomicWriteError, DEFAULT_MODE, Step, write_atomic, write_atomic_with,
+    AtomicWrite, AtomicWriteError, DEFAULT_MODE, WriteStep, write_atomic, write_atomic_with,
 };

@@ -2,6 +2,10 @@ use std::path::PathBuf;
 
 /// Everything that can go wrong in this crate. Each variant names the offending
 /// field or path and its value.
+///
+/// A variant that wraps a cause returns it from `source()` and does not repeat it
+/// in its own message (the workspace's convention): print the whole chain with a
+/// reporter such as [`sk_facl::Report`].
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum Error {
@@ -10,7 +14,7 @@ pub enum Error {
     Plot(#[from] skfacl_plot::Error),
     /// A file could not be written (missing or read-only directory, full disk...).
     /// No partial file remains at `path`.
-    #[error("cannot write `{}`: {source}", path.display())]
+    #[error("cannot write `{}`", path.display())]
     Io {
         /// The file that was to be written.
         path: PathBuf,
@@ -19,7 +23,7 @@ pub enum Error {
         source: std::io::Error,
     },
     /// A run of the reproduction failed.
-    #[error("run `{id}`: {source}")]
+    #[error("run `{id}`")]
     Experiment {
         /// The run's id.
         id: String,
@@ -28,7 +32,7 @@ pub enum Error {
         source: Box<sk_facl::Error>,
     },
     /// A result could not be serialised to JSON.
-    #[error("serialising results to JSON: {0}")]
+    #[error("serialising results to JSON")]
     Json(#[source] serde_json::Error),
     /// Options that give no valid sweep.
     #[error("{field} = {value}: {reason}")]
@@ -41,7 +45,7 @@ pub enum Error {
         reason: &'static str,
     },
     /// A file could not be read.
-    #[error("cannot read `{}`: {source}", path.display())]
+    #[error("cannot read `{}`", path.display())]
     Read {
         /// The file.
         path: PathBuf,
@@ -107,4 +111,31 @@ pub enum Error {
         /// What is missing.
         reason: &'static str,
     },
+}
+
+impl Error {
+    /// [`Error::Experiment`]: the run `id` failed with `source`.
+    pub(crate) fn experiment(id: impl Into<String>, source: sk_facl::Error) -> Self {
+        Error::Experiment {
+            id: id.into(),
+            source: Box::new(source),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Error;
+
+    #[test]
+    fn a_reporter_prints_each_cause_once() {
+        let error = Error::Io {
+            path: "out/x.json".into(),
+            source: std::io::Error::other("disk full"),
+        };
+        assert_eq!(
+            sk_facl::Report(&error).to_string(),
+            "cannot write `out/x.json`: disk full"
+        );
+    }
 }

@@ -84,6 +84,22 @@ impl Plan {
     }
 }
 
+/// The `with_*` methods of [`RunSpec`], one per field of its [`Plan`], each with
+/// its own docs: `name(argument: Type) sets field;` writes a `#[must_use]` method
+/// that returns the spec with `plan.field` replaced by `argument`.
+macro_rules! plan_setters {
+    ($($(#[$doc:meta])+ $name:ident($arg:ident: $type:ty) sets $field:ident;)+) => {
+        $(
+            $(#[$doc])+
+            #[must_use]
+            pub fn $name(mut self, $arg: $type) -> Self {
+                self.plan.$field = $arg;
+                self
+            }
+        )+
+    };
+}
+
 /// Everything one run needs.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -139,32 +155,15 @@ impl RunSpec {
         self
     }
 
-    /// This run with `training` (none: evaluate the agent as built).
-    #[must_use]
-    pub fn with_training(mut self, training: Option<TrainConfig>) -> Self {
-        self.plan.training = training;
-        self
-    }
-
-    /// This run evaluated greedily after training at each of `seeds`.
-    #[must_use]
-    pub fn with_evaluations(mut self, seeds: Vec<u64>) -> Self {
-        self.plan.evaluations = seeds;
-        self
-    }
-
-    /// This run recording the first evaluation's trajectory, if `record`.
-    #[must_use]
-    pub fn with_record(mut self, record: bool) -> Self {
-        self.plan.record = record;
-        self
-    }
-
-    /// This run trained with `guard` (none: trained plainly).
-    #[must_use]
-    pub fn with_guard(mut self, guard: Option<GuardParams>) -> Self {
-        self.plan.guard = guard;
-        self
+    plan_setters! {
+        /// This run with `training` (none: evaluate the agent as built).
+        with_training(training: Option<TrainConfig>) sets training;
+        /// This run evaluated greedily after training at each of `seeds`.
+        with_evaluations(seeds: Vec<u64>) sets evaluations;
+        /// This run recording the first evaluation's trajectory, if `record`.
+        with_record(record: bool) sets record;
+        /// This run trained with `guard` (none: trained plainly).
+        with_guard(guard: Option<GuardParams>) sets guard;
     }
 
     /// Builds the agent of [`RunSpec::method`] for the scenario's pursuers and runs
@@ -229,9 +228,9 @@ impl std::fmt::Display for Stage {
     }
 }
 
-/// A failed run: the stage and the reason.
+/// A failed run: the stage (its message) and the reason (its `source()`).
 #[derive(Debug, thiserror::Error)]
-#[error("{stage}: {source}")]
+#[error("{stage}")]
 pub struct RunError {
     /// Where it failed.
     pub stage: Stage,
@@ -311,6 +310,30 @@ where
         trajectory,
         deployed_from,
     })
+}
+
+/// A greedy evaluation during training: what the reproduction's learning curves
+/// and the eq. (25) study's rows hold.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct EvaluationPoint {
+    /// Training episodes completed.
+    pub episode: usize,
+    /// Sampled minimum distance per pursuer.
+    pub min_distance: Vec<f64>,
+    /// Exact closest approach per pursuer.
+    pub min_distance_exact: Vec<f64>,
+}
+
+impl EvaluationPoint {
+    /// The greedy episode `metrics` after `episode` training episodes.
+    pub fn of(episode: usize, metrics: &EpisodeMetrics) -> Self {
+        let (min_distance, min_distance_exact) = misses(metrics);
+        Self {
+            episode,
+            min_distance,
+            min_distance_exact,
+        }
+    }
 }
 
 /// `(sampled, exact)` minimum distance per pursuer of one episode.
@@ -417,13 +440,14 @@ mod tests {
         let learners = (0..3)
             .map(|_| Facl::new(Facl::paper_grid(), FaclParams::paper().check().unwrap()))
             .collect();
-        let mut agent = SkFacl::new(
+        let mut agent = SkFacl::try_new(
             law,
             learners,
             FeatureParams::default().check().unwrap(),
             RewardParams::default().check().unwrap(),
             0,
-        );
+        )
+        .unwrap();
         let output = run_agent(&mut agent, &scenario, &plan(6), &|_| {}).unwrap();
         assert_eq!(output.evaluations[0].pursuers.len(), 3);
         assert_eq!(output.trajectory.map(|t| t.pursuers.len()), Some(3));

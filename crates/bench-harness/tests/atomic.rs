@@ -4,7 +4,7 @@
 use std::fs;
 use std::io;
 
-use skfacl_bench_harness::atomic::{AtomicWriteError, Step, write_atomic, write_atomic_with};
+use skfacl_bench_harness::atomic::{AtomicWriteError, WriteStep, write_atomic, write_atomic_with};
 
 #[test]
 fn creates_and_replaces_files() {
@@ -30,7 +30,7 @@ fn a_missing_directory_fails_without_leftovers() {
     assert_eq!(error.kind(), io::ErrorKind::NotFound);
     assert_eq!(
         AtomicWriteError::of(&error).map(AtomicWriteError::step),
-        Some(Step::CreateTemporary)
+        Some(WriteStep::CreateTemporary)
     );
     assert_eq!(fs::read_dir(dir.path()).unwrap().count(), 0);
 }

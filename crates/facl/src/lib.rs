@@ -26,8 +26,8 @@
 //!   fuzzified once in the usual loop; nothing allocates per step), the actions,
 //!   eq. (4)'s TD error, and divergence detection ([`Error::Diverged`] instead of
 //!   NaN, the learner left as before the call) with rollback. [`FaclCore::td_step`]
-//!   hands an update a [`Step`].
-//! - [`Update`]: how a [`Step`] changes the consequents, one required method (a
+//!   hands an update an [`UpdateStep`].
+//! - [`Update`]: how an [`UpdateStep`] changes the consequents, one required method (a
 //!   closure is one). [`OneStep`] is eq. (12); [`Traces`], the default, is
 //!   [`OneStep`] without traces and accumulating or replacing eligibility traces
 //!   otherwise.
@@ -115,7 +115,7 @@ mod traces;
 mod update;
 mod ziggurat_tables;
 
-pub use crate::core::{FaclCore, Step};
+pub use crate::core::{FaclCore, UpdateStep};
 pub use error::{Error, Quantity};
 pub use facl::{Facl, FaclLambda};
 pub use lambda_params::FaclLambdaParams;

@@ -45,6 +45,22 @@ pub struct PolicyFile {
     pub params: FaclValidParams,
 }
 
+/// [`Error::Io`] for `path`, to give to `map_err`.
+fn io_error(path: &Path) -> impl FnOnce(std::io::Error) -> Error + '_ {
+    move |source| Error::Io {
+        path: path.to_owned(),
+        source,
+    }
+}
+
+/// [`Error::Json`] for `path`, to give to `map_err`.
+fn json_error(path: &Path) -> impl FnOnce(serde_json::Error) -> Error + '_ {
+    move |source| Error::Json {
+        path: path.to_owned(),
+        source,
+    }
+}
+
 /// Only the tag and version, read first so a newer file gives a version error rather
 /// than a shape error.
 #[derive(Deserialize)]
@@ -75,15 +91,8 @@ impl PolicyFile {
     /// [`Error::Json`] (which also covers an invalid grid or invalid parameters).
     pub fn read(path: impl AsRef<Path>) -> Result<Self, Error> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
-            path: path.to_owned(),
-            source,
-        })?;
-        let json_error = |source| Error::Json {
-            path: path.to_owned(),
-            source,
-        };
-        let header: Header = serde_json::from_str(&text).map_err(json_error)?;
+        let text = std::fs::read_to_string(path).map_err(io_error(path))?;
+        let header: Header = serde_json::from_str(&text).map_err(json_error(path))?;
         if header.format != POLICY_FORMAT {
             return Err(Error::PolicyFormat {
                 path: path.to_owned(),
@@ -98,7 +107,7 @@ impl PolicyFile {
                 supported: POLICY_VERSION,
             });
         }
-        serde_json::from_str(&text).map_err(json_error)
+        serde_json::from_str(&text).map_err(json_error(path))
     }
 
     /// Writes the file atomically and durably through `skfacl-io`: a temporary file
@@ -109,16 +118,9 @@ impl PolicyFile {
     /// [`Error::Io`] or [`Error::Json`].
     pub fn write(&self, path: impl AsRef<Path>) -> Result<(), Error> {
         let path = path.as_ref();
-        let io_error = |source| Error::Io {
-            path: path.to_owned(),
-            source,
-        };
-        let mut text = serde_json::to_string_pretty(self).map_err(|source| Error::Json {
-            path: path.to_owned(),
-            source,
-        })?;
+        let mut text = serde_json::to_string_pretty(self).map_err(json_error(path))?;
         text.push('\n');
-        skfacl_io::write_atomic(path, text.as_bytes()).map_err(io_error)
+        skfacl_io::write_atomic(path, text.as_bytes()).map_err(io_error(path))
     }
 
     /// Checks that the stored grid is `expected`: same inputs, names, peaks (bit for

@@ -1,11 +1,11 @@
 //! How a learning step changes the consequents: the [`Update`] trait and the
 //! paper's one-step rule, [`OneStep`].
 
-use crate::{Error, Step};
+use crate::{Error, UpdateStep};
 
 /// An update rule for the consequents of a [`FaclCore`](crate::FaclCore): given one
 /// learning step (the firing of `s_t`, the TD error, the exploration and the
-/// hyperparameters, see [`Step`]), change the actor and critic.
+/// hyperparameters, see [`UpdateStep`]), change the actor and critic.
 ///
 /// [`Facl`](crate::Facl) drives one: `td_step`, then [`Update::apply`], then
 /// `advance`; [`Update::start_episode`] at the start of every episode and after a
@@ -13,20 +13,20 @@ use crate::{Error, Step};
 /// adds eligibility traces (and is [`OneStep`] when the parameters ask for none).
 ///
 /// **Contract.** If `apply` fails, the consequents and the update's own state must
-/// be as before the call: [`Step::add_scaled`] keeps this by itself, and [`Step`]
+/// be as before the call: [`UpdateStep::add_scaled`] keeps this by itself, and [`UpdateStep`]
 /// has what an update that writes directly needs.
 ///
-/// A closure `FnMut(&mut Step<'_>) -> Result<(), Error>` is an update, so a new rule is
+/// A closure `FnMut(&mut UpdateStep<'_>) -> Result<(), Error>` is an update, so a new rule is
 /// one line. A critic that learns while the actor stays fixed (evaluating a given
 /// policy):
 ///
 /// ```
 /// use rand::SeedableRng;
 /// use rand_chacha::ChaCha8Rng;
-/// use skfacl_facl::{Facl, FaclParams, Learner, Step, Transition};
+/// use skfacl_facl::{Facl, FaclParams, Learner, UpdateStep, Transition};
 ///
 /// let params = FaclParams::default().with_critic_rate(0.5).check()?;
-/// let critic_only = |step: &mut Step<'_>| {
+/// let critic_only = |step: &mut UpdateStep<'_>| {
 ///     let alpha_delta = step.params().critic_rate() * step.delta();
 ///     step.add_scaled(0.0, alpha_delta)
 /// };
@@ -45,16 +45,16 @@ pub trait Update {
     /// # Errors
     /// Typically [`Error::Diverged`] for a value that would become non-finite; the
     /// consequents and the update are then as before the call.
-    fn apply(&mut self, step: &mut Step<'_>) -> Result<(), Error>;
+    fn apply(&mut self, step: &mut UpdateStep<'_>) -> Result<(), Error>;
 
     /// Forgets what the update carries from step to step within an episode (the
     /// traces of [`Traces`](crate::Traces)). Default: nothing.
     fn start_episode(&mut self) {}
 }
 
-impl<G: FnMut(&mut Step<'_>) -> Result<(), Error>> Update for G {
+impl<G: FnMut(&mut UpdateStep<'_>) -> Result<(), Error>> Update for G {
     #[inline]
-    fn apply(&mut self, step: &mut Step<'_>) -> Result<(), Error> {
+    fn apply(&mut self, step: &mut UpdateStep<'_>) -> Result<(), Error> {
         self(step)
     }
 }
@@ -72,7 +72,7 @@ pub struct OneStep;
 
 impl Update for OneStep {
     #[inline]
-    fn apply(&mut self, step: &mut Step<'_>) -> Result<(), Error> {
+    fn apply(&mut self, step: &mut UpdateStep<'_>) -> Result<(), Error> {
         let params = step.params();
         let (delta, eps) = (step.delta(), step.exploration());
         step.add_scaled(

@@ -6,9 +6,9 @@
 
 use std::path::Path;
 
-use crate::json_edit::{REPLACEMENTS, apply_edit, edit};
+use crate::json_edit::{Edit, REPLACEMENTS, apply_edit, edit};
 use crate::strategies::consequent_bits;
-use crate::text_mutation::{apply, entries, mutation};
+use crate::text_mutation::{Mutation, apply, assert_failing_saves_leave_nothing, mutation};
 use proptest::prelude::*;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -129,8 +129,10 @@ fn check_error(e: &Error) -> Result<(), TestCaseError> {
     Ok(())
 }
 
-/// The contract for one file, through every reader.
-fn check_file(dir: &Path, bytes: &[u8]) -> Result<(), TestCaseError> {
+/// The contract for one file, through every reader (in a fresh temporary folder).
+fn check_file(bytes: &[u8]) -> Result<(), TestCaseError> {
+    let temp = tempfile::tempdir().expect("temp dir");
+    let dir = temp.path();
     let path = dir.join("fuzzed.json");
     std::fs::write(&path, bytes).expect("temp file");
     match PolicyFile::read(&path) {
@@ -159,33 +161,29 @@ fn check_file(dir: &Path, bytes: &[u8]) -> Result<(), TestCaseError> {
     Ok(())
 }
 
+/// One to three text mutations of a policy file.
+fn text_mutations() -> impl Strategy<Value = Vec<Mutation>> {
+    prop::collection::vec(mutation(REPLACEMENTS, INSERTIONS), 1..=3)
+}
+
+/// One or two structural edits of a policy file.
+fn json_edits() -> impl Strategy<Value = Vec<Edit>> {
+    prop::collection::vec(edit(), 1..=2)
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(1024))]
 
     #[test]
-    fn mutated_policy_text_never_panics(
-        seed in 0usize..3,
-        mutations in prop::collection::vec(mutation(REPLACEMENTS, INSERTIONS), 1..=3),
-    ) {
-        let dir = tempfile::tempdir().expect("temp dir");
-        let mut bytes = SEEDS.with(|s| s[seed].clone()).into_bytes();
-        for m in &mutations {
-            bytes = apply(&bytes, m);
-        }
-        check_file(dir.path(), &bytes)?;
+    fn mutated_policy_text_never_panics(seed in 0usize..3, mutations in text_mutations()) {
+        let seed = SEEDS.with(|s| s[seed].clone()).into_bytes();
+        check_file(&mutations.iter().fold(seed, |bytes, m| apply(&bytes, m)))?;
     }
 
     #[test]
-    fn edited_policy_values_never_panic(
-        seed in 0usize..3,
-        edits in prop::collection::vec(edit(), 1..=2),
-    ) {
-        let dir = tempfile::tempdir().expect("temp dir");
-        let mut text = SEEDS.with(|s| s[seed].clone());
-        for e in &edits {
-            text = apply_edit(&text, e);
-        }
-        check_file(dir.path(), text.as_bytes())?;
+    fn edited_policy_values_never_panic(seed in 0usize..3, edits in json_edits()) {
+        let seed = SEEDS.with(|s| s[seed].clone());
+        check_file(edits.iter().fold(seed, |text, e| apply_edit(&text, e)).as_bytes())?;
     }
 }
 
@@ -198,19 +196,14 @@ thread_local! {
 fn failing_saves_leave_no_file_behind() {
     let dir = tempfile::tempdir().expect("temp dir");
     let facl = Facl::paper();
-    // The target folder is missing.
-    let e = facl
-        .save(dir.path().join("missing").join("p.json"))
-        .unwrap_err();
-    assert!(matches!(e, Error::Io { .. }), "{e}");
-    assert!(e.to_string().contains("p.json"), "{e}");
-    assert!(entries(dir.path()).is_empty(), "{:?}", entries(dir.path()));
-    // The target is a folder: the rename fails after the temporary file was written.
-    let target = dir.path().join("taken");
-    std::fs::create_dir(&target).expect("mkdir");
-    std::fs::write(target.join("inside"), b"x").expect("write");
-    assert!(facl.save(&target).is_err());
-    assert!(PolicyFile::of(&facl).write(&target).is_err());
-    assert_eq!(entries(dir.path()), ["taken"]);
-    assert_eq!(entries(&target), ["inside"]);
+    // Both writers try every target; each must fail and leave nothing behind.
+    assert_failing_saves_leave_nothing(
+        dir.path(),
+        "p.json",
+        |path| {
+            let written = PolicyFile::of(&facl).write(path);
+            facl.save(path).and(written)
+        },
+        |e| matches!(e, Error::Io { .. }),
+    );
 }

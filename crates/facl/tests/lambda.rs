@@ -12,7 +12,7 @@ use skfacl_facl::{
 };
 use skfacl_fuzzy::{FuzzyInference, RuleGrid};
 
-use crate::strategies::{bits, consequent_bits, params, setup};
+use crate::strategies::{Setup, bits, consequent_bits, params, setup};
 
 fn trace_kind() -> impl Strategy<Value = TraceKind> {
     prop_oneof![Just(TraceKind::Accumulating), Just(TraceKind::Replacing)]
@@ -139,7 +139,7 @@ proptest! {
     /// same TD errors and the same consequents after the same random transitions.
     #[test]
     fn zero_decay_is_facl_bit_for_bit(
-        (grid, actor, critic, _, _) in setup(),
+        setup in setup(),
         one_step in params(),
         trace in trace_kind(),
         zero_gamma in any::<bool>(),
@@ -151,10 +151,9 @@ proptest! {
         } else {
             (one_step, 0.0)
         };
-        let k = grid.num_inputs();
-        let mut facl = Facl::with_consequents(grid.clone(), one_step, &actor, &critic).unwrap();
-        let params = traced(one_step, lambda, trace);
-        let mut traced = Facl::with_consequents(grid, params, &actor, &critic).unwrap();
+        let k = setup.grid.num_inputs();
+        let mut facl = setup.learner(one_step);
+        let mut traced = setup.learner(traced(one_step, lambda, trace));
         let a = drive(&mut facl, k, seed, 40);
         let b = drive(&mut traced, k, seed, 40);
         prop_assert_eq!(a, b);
@@ -164,15 +163,16 @@ proptest! {
     /// Forty random steps (with episode ends) agree with the dense equations.
     #[test]
     fn steps_match_the_dense_trace_equations(
-        (grid, actor, critic, _, _) in setup(),
+        setup in setup(),
         one_step in params(),
         trace in any_trace_kind(),
         lambda in 0.0..=1.0f64,
         seed in any::<u64>(),
     ) {
         let params = traced(one_step, lambda, trace);
+        let mut traced = setup.learner(params);
+        let Setup { grid, actor, critic, .. } = setup;
         let k = grid.num_inputs();
-        let mut traced = Facl::with_consequents(grid.clone(), params, &actor, &critic).unwrap();
         let rules = grid.num_rules();
         let mut dense = Dense {
             grid,

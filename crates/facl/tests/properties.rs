@@ -8,7 +8,7 @@ use rand::distr::Distribution;
 use rand_chacha::ChaCha8Rng;
 use skfacl_facl::{Action, Error, Facl, Learner, StandardNormal, Transition};
 
-use crate::strategies::{bits, consequent_bits, params, setup};
+use crate::strategies::{Setup, bits, consequent_bits, params, setup};
 
 fn dot(phi: &[f64], w: &[f64]) -> f64 {
     phi.iter().zip(w).map(|(p, w)| p * w).sum()
@@ -17,13 +17,15 @@ fn dot(phi: &[f64], w: &[f64]) -> f64 {
 proptest! {
     #[test]
     fn one_step_matches_the_dense_equations(
-        (grid, actor, critic, s, s_next) in setup(),
+        setup in setup(),
         params in params(),
         reward in -10.0..10.0f64,
         greedy in -1.0..1.0f64,
         eps in -0.5..0.5f64,
         terminal in any::<bool>(),
     ) {
+        let mut facl = setup.learner(params);
+        let Setup { grid, actor, critic, s, s_next } = setup;
         let phi = grid.fire_dense(&s).unwrap();
         let phi_next = grid.fire_dense(&s_next).unwrap();
         let v_next = if terminal { 0.0 } else { dot(&phi_next, &critic) };
@@ -31,7 +33,6 @@ proptest! {
         let action = Action { greedy, explored: greedy + eps };
         let eps = action.exploration();
 
-        let mut facl = Facl::with_consequents(grid.clone(), params, &actor, &critic).unwrap();
         prop_assert!((facl.greedy(&s).unwrap() - dot(&phi, &actor)).abs() < 1e-12);
         let got = facl.learn(&Transition::new(&s, action, reward, &s_next, terminal)).unwrap();
         assert_relative_eq!(got, delta, epsilon = 1e-10, max_relative = 1e-10);
@@ -50,20 +51,20 @@ proptest! {
 
     #[test]
     fn the_cache_never_changes_a_result(
-        (grid, actor, critic, s, s_next) in setup(),
+        setup in setup(),
         params in params(),
         seed in any::<u64>(),
         reward in -10.0..10.0f64,
     ) {
+        let (mut a, mut b) = (setup.learner(params), setup.learner(params));
+        let Setup { s, s_next, .. } = setup;
         // A: the usual loop (s cached by act, s_next cached by learn).
-        let mut a = Facl::with_consequents(grid.clone(), params, &actor, &critic).unwrap();
         let mut rng_a = ChaCha8Rng::seed_from_u64(seed);
         let act_a = a.act(&s, &mut rng_a).unwrap();
         let delta_a = a.learn(&Transition::new(&s, act_a, reward, &s_next, false)).unwrap();
         let next_a = a.act(&s_next, &mut rng_a).unwrap();
 
         // B: act on an unrelated state first, so every state of learn is a cache miss.
-        let mut b = Facl::with_consequents(grid, params, &actor, &critic).unwrap();
         let mut rng_b = ChaCha8Rng::seed_from_u64(seed);
         let other: Vec<f64> = s.iter().map(|x| -x + 0.123).collect();
         let _ = b.greedy(&other).unwrap();
@@ -81,11 +82,12 @@ proptest! {
 
     #[test]
     fn act_adds_sigma_times_one_standard_normal_draw(
-        (grid, actor, critic, s, _s_next) in setup(),
+        setup in setup(),
         params in params(),
         seed in any::<u64>(),
     ) {
-        let mut facl = Facl::with_consequents(grid, params, &actor, &critic).unwrap();
+        let mut facl = setup.learner(params);
+        let s = setup.s;
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let mut reference = rng.clone();
         for _ in 0..3 {
@@ -98,14 +100,14 @@ proptest! {
 
     #[test]
     fn a_terminal_transition_never_reads_the_next_state(
-        (grid, actor, critic, s, s_next) in setup(),
+        setup in setup(),
         params in params(),
         reward in -10.0..10.0f64,
         eps in -0.5..0.5f64,
     ) {
         let action = Action { greedy: 0.1, explored: 0.1 + eps };
-        let mut a = Facl::with_consequents(grid.clone(), params, &actor, &critic).unwrap();
-        let mut b = Facl::with_consequents(grid, params, &actor, &critic).unwrap();
+        let (mut a, mut b) = (setup.learner(params), setup.learner(params));
+        let Setup { s, s_next, .. } = setup;
         let garbage = vec![f64::NAN; s_next.len() + 1];
         let da = a.learn(&Transition::new(&s, action, reward, &s_next, true)).unwrap();
         let db = b.learn(&Transition::new(&s, action, reward, &garbage, true)).unwrap();
@@ -115,12 +117,13 @@ proptest! {
 
     #[test]
     fn a_nan_state_is_a_typed_error_and_changes_nothing(
-        (grid, actor, critic, s, s_next) in setup(),
+        setup in setup(),
         params in params(),
         at in any::<prop::sample::Index>(),
         in_next in any::<bool>(),
     ) {
-        let mut facl = Facl::with_consequents(grid, params, &actor, &critic).unwrap();
+        let mut facl = setup.learner(params);
+        let Setup { actor, critic, s, s_next, .. } = setup;
         let index = at.index(s.len());
         let (mut bad_s, mut bad_next) = (s.clone(), s_next.clone());
         if in_next { bad_next[index] = f64::NAN } else { bad_s[index] = f64::NAN }

@@ -31,8 +31,31 @@ pub fn component() -> impl Strategy<Value = f64> {
     prop_oneof![8 => -8.0..8.0f64, 1 => -1e3..1e3f64, 1 => Just(f64::INFINITY)]
 }
 
+/// A grid, its consequents and two states, as [`setup`] draws them.
+#[derive(Debug, Clone)]
+pub struct Setup {
+    /// The rule grid.
+    pub grid: RuleGrid,
+    /// Actor consequents, one per rule.
+    pub actor: Vec<f64>,
+    /// Critic consequents, one per rule.
+    pub critic: Vec<f64>,
+    /// A state.
+    pub s: Vec<f64>,
+    /// A next state.
+    pub s_next: Vec<f64>,
+}
+
+impl Setup {
+    /// A learner on the grid, with these consequents and `params`.
+    pub fn learner(&self, params: FaclValidParams) -> Facl {
+        Facl::with_consequents(self.grid.clone(), params, &self.actor, &self.critic)
+            .expect("consequents sized by the grid")
+    }
+}
+
 /// A grid, its consequents (actor, critic) and two states.
-pub fn setup() -> impl Strategy<Value = (RuleGrid, Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>)> {
+pub fn setup() -> impl Strategy<Value = Setup> {
     grid().prop_flat_map(|g| {
         let (k, m) = (
             skfacl_fuzzy::FuzzyInference::num_inputs(&g),
@@ -45,6 +68,13 @@ pub fn setup() -> impl Strategy<Value = (RuleGrid, Vec<f64>, Vec<f64>, Vec<f64>,
             prop::collection::vec(component(), k),
             prop::collection::vec(component(), k),
         )
+            .prop_map(|(grid, actor, critic, s, s_next)| Setup {
+                grid,
+                actor,
+                critic,
+                s,
+                s_next,
+            })
     })
 }
 

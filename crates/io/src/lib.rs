@@ -18,7 +18,7 @@
 //! 5. on any error before the rename, remove the temporary file.
 //!
 //! Errors are [`std::io::Error`]s of the failing operation's kind, carrying an
-//! [`AtomicWriteError`] that names the [`Step`] and the file or folder involved.
+//! [`AtomicWriteError`] that names the [`WriteStep`] and the file or folder involved.
 //!
 //! ```
 //! # fn main() -> std::io::Result<()> {
@@ -34,7 +34,7 @@
 //! let error = skfacl_io::write_atomic(dir.path().join("missing/x.csv"), b"a,b").unwrap_err();
 //! assert_eq!(error.kind(), std::io::ErrorKind::NotFound);
 //! let step = skfacl_io::AtomicWriteError::of(&error).map(|e| e.step());
-//! assert_eq!(step, Some(skfacl_io::Step::CreateTemporary));
+//! assert_eq!(step, Some(skfacl_io::WriteStep::CreateTemporary));
 //! # Ok(())
 //! # }
 //! ```
@@ -57,7 +57,7 @@ pub const DEFAULT_MODE: u32 = 0o644;
 /// # Errors
 /// `InvalidInput` if `path` names no file (`""`, `"/"`, `".."`); otherwise the
 /// failing step's error, carrying an [`AtomicWriteError`]. The temporary file never
-/// survives an error; only a failed [`Step::SyncFolder`] comes after the target was
+/// survives an error; only a failed [`WriteStep::SyncFolder`] comes after the target was
 /// replaced.
 pub fn write_atomic(path: impl AsRef<Path>, bytes: &[u8]) -> io::Result<()> {
     AtomicWrite::new().write(path, bytes)
@@ -128,11 +128,11 @@ impl AtomicWrite {
         let fail = |step, source| target.fail(step, temp_name.clone(), source);
         temp.write_all(bytes)
             .and_then(|()| temp.flush())
-            .map_err(|e| fail(Step::Write, e))?;
-        set_mode(temp.as_file(), self.mode).map_err(|e| fail(Step::SetPermissions, e))?;
+            .map_err(|e| fail(WriteStep::Write, e))?;
+        set_mode(temp.as_file(), self.mode).map_err(|e| fail(WriteStep::SetPermissions, e))?;
         temp.as_file()
             .sync_all()
-            .map_err(|e| fail(Step::SyncFile, e))?;
+            .map_err(|e| fail(WriteStep::SyncFile, e))?;
         target.persist(temp)
     }
 
@@ -154,9 +154,9 @@ impl AtomicWrite {
         let file = OpenOptions::new()
             .write(true)
             .open(&temp_name)
-            .map_err(|e| fail(Step::SyncFile, e))?;
-        set_mode(&file, self.mode).map_err(|e| fail(Step::SetPermissions, e))?;
-        file.sync_all().map_err(|e| fail(Step::SyncFile, e))?;
+            .map_err(|e| fail(WriteStep::SyncFile, e))?;
+        set_mode(&file, self.mode).map_err(|e| fail(WriteStep::SetPermissions, e))?;
+        file.sync_all().map_err(|e| fail(WriteStep::SyncFile, e))?;
         drop(file);
         target.persist(temp)
     }
@@ -165,7 +165,7 @@ impl AtomicWrite {
 /// The step of an atomic write that failed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 #[non_exhaustive]
-pub enum Step {
+pub enum WriteStep {
     /// Creating the temporary file in the target's folder (a missing or read-only
     /// folder fails here).
     CreateTemporary,
@@ -182,26 +182,26 @@ pub enum Step {
     SyncFolder,
 }
 
-impl Step {
+impl WriteStep {
     fn describe(self) -> &'static str {
         match self {
-            Step::CreateTemporary => "cannot create a temporary file in",
-            Step::Write => "cannot write",
-            Step::SetPermissions => "cannot set the mode of",
-            Step::SyncFile => "cannot sync to disk",
-            Step::Rename => "cannot rename over the target",
-            Step::SyncFolder => "replaced the target but cannot sync its folder",
+            WriteStep::CreateTemporary => "cannot create a temporary file in",
+            WriteStep::Write => "cannot write",
+            WriteStep::SetPermissions => "cannot set the mode of",
+            WriteStep::SyncFile => "cannot sync to disk",
+            WriteStep::Rename => "cannot rename over the target",
+            WriteStep::SyncFolder => "replaced the target but cannot sync its folder",
         }
     }
 }
 
-/// What failed in an atomic write: the [`Step`], the file or folder it acted on,
+/// What failed in an atomic write: the [`WriteStep`], the file or folder it acted on,
 /// the target, and the operating system's error (its [`source`](std::error::Error::source)).
 /// Returned inside an [`io::Error`] of the same kind; [`AtomicWriteError::of`] gets
 /// it back.
 #[derive(Debug)]
 pub struct AtomicWriteError {
-    step: Step,
+    step: WriteStep,
     path: PathBuf,
     target: PathBuf,
     source: io::Error,
@@ -210,12 +210,12 @@ pub struct AtomicWriteError {
 impl AtomicWriteError {
     /// The step that failed.
     #[must_use]
-    pub fn step(&self) -> Step {
+    pub fn step(&self) -> WriteStep {
         self.step
     }
 
     /// The file or folder the failing step acted on: the folder for
-    /// [`Step::CreateTemporary`] and [`Step::SyncFolder`], else the temporary file.
+    /// [`WriteStep::CreateTemporary`] and [`WriteStep::SyncFolder`], else the temporary file.
     #[must_use]
     pub fn path(&self) -> &Path {
         &self.path
@@ -276,7 +276,7 @@ impl<'a> Target<'a> {
         Ok(Self { path, folder, name })
     }
 
-    fn fail(&self, step: Step, path: PathBuf, source: io::Error) -> io::Error {
+    fn fail(&self, step: WriteStep, path: PathBuf, source: io::Error) -> io::Error {
         io::Error::new(
             source.kind(),
             AtomicWriteError {
@@ -302,7 +302,7 @@ impl<'a> Target<'a> {
             .prefix(&prefix)
             .suffix(&suffix)
             .tempfile_in(self.folder)
-            .map_err(|e| self.fail(Step::CreateTemporary, self.folder.to_owned(), e))
+            .map_err(|e| self.fail(WriteStep::CreateTemporary, self.folder.to_owned(), e))
     }
 
     /// Renames `temp` over the target, then syncs the folder.
@@ -310,8 +310,9 @@ impl<'a> Target<'a> {
         let temp_name = temp.path().to_owned();
         // On failure `temp` comes back inside the error and is removed on drop.
         temp.persist(self.path)
-            .map_err(|e| self.fail(Step::Rename, temp_name, e.error))?;
-        sync_folder(self.folder).map_err(|e| self.fail(Step::SyncFolder, self.folder.to_owned(), e))
+            .map_err(|e| self.fail(WriteStep::Rename, temp_name, e.error))?;
+        sync_folder(self.folder)
+            .map_err(|e| self.fail(WriteStep::SyncFolder, self.folder.to_owned(), e))
     }
 }
 
@@ -376,7 +377,7 @@ mod tests {
     #[test]
     fn the_message_names_step_file_and_target() {
         let error = Target::new(Path::new("out/a.csv")).unwrap().fail(
-            Step::Rename,
+            WriteStep::Rename,
             PathBuf::from("out/.a.csv.x.tmp.csv"),
             io::Error::from(io::ErrorKind::PermissionDenied),
         );

@@ -3,23 +3,31 @@
 
 use std::fs;
 use std::io;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 
-use skfacl_io::{AtomicWrite, AtomicWriteError, Step, write_atomic, write_atomic_with};
+use tempfile::TempDir;
+
+use skfacl_io::{AtomicWrite, AtomicWriteError, WriteStep, write_atomic, write_atomic_with};
 
 fn names(dir: &Path) -> Vec<String> {
     skfacl_io::sorted_entry_names(dir).unwrap()
 }
 
-fn step(error: &io::Error) -> Option<Step> {
+fn step(error: &io::Error) -> Option<WriteStep> {
     AtomicWriteError::of(error).map(AtomicWriteError::step)
+}
+
+/// A fresh folder (removed on drop) and the path `name` inside it.
+fn scratch(name: &str) -> (TempDir, PathBuf) {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join(name);
+    (dir, path)
 }
 
 #[test]
 fn creates_and_replaces_files() {
-    let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("summary.md");
+    let (dir, path) = scratch("summary.md");
     write_atomic(&path, b"first").unwrap();
     assert_eq!(fs::read(&path).unwrap(), b"first");
     write_atomic(&path, b"second, longer").unwrap();
@@ -34,8 +42,7 @@ fn creates_and_replaces_files() {
 fn files_get_mode_0644_unless_asked_otherwise() {
     use std::os::unix::fs::PermissionsExt;
     let mode = |path: &Path| fs::metadata(path).unwrap().permissions().mode() & 0o7777;
-    let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("policy.json");
+    let (dir, path) = scratch("policy.json");
     write_atomic(&path, b"{}").unwrap();
     assert_eq!(mode(&path), 0o644);
     // A replaced file takes the writer's mode, not the old file's.
@@ -56,17 +63,16 @@ fn files_get_mode_0644_unless_asked_otherwise() {
 
 #[test]
 fn a_missing_folder_fails_naming_it_without_leftovers() {
-    let dir = tempfile::tempdir().unwrap();
-    let missing = dir.path().join("missing");
+    let (dir, missing) = scratch("missing");
     let error = write_atomic(missing.join("x.csv"), b"a,b").unwrap_err();
     assert_eq!(error.kind(), io::ErrorKind::NotFound);
     let detail = AtomicWriteError::of(&error).unwrap();
-    assert_eq!(detail.step(), Step::CreateTemporary);
+    assert_eq!(detail.step(), WriteStep::CreateTemporary);
     assert_eq!(detail.path(), missing);
     assert_eq!(detail.target(), missing.join("x.csv"));
     assert!(error.to_string().contains("missing"), "{error}");
     let error = write_atomic_with(missing.join("x.png"), |_| panic!("not called")).unwrap_err();
-    assert_eq!(step(&error), Some(Step::CreateTemporary));
+    assert_eq!(step(&error), Some(WriteStep::CreateTemporary));
     assert!(names(dir.path()).is_empty());
 }
 
@@ -78,15 +84,14 @@ fn a_failed_rename_keeps_the_old_file_and_removes_the_temporary() {
     fs::create_dir(&target).unwrap();
     fs::write(target.join("keep"), "kept").unwrap();
     let error = write_atomic(&target, b"{}").unwrap_err();
-    assert_eq!(step(&error), Some(Step::Rename));
+    assert_eq!(step(&error), Some(WriteStep::Rename));
     assert_eq!(names(dir.path()), ["out.json"]);
     assert_eq!(fs::read_to_string(target.join("keep")).unwrap(), "kept");
 }
 
 #[test]
 fn a_failing_writer_leaves_nothing_and_its_error_is_returned_unchanged() {
-    let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("half.csv");
+    let (dir, path) = scratch("half.csv");
     fs::write(&path, "old").unwrap();
     let result = write_atomic_with(&path, |temp| {
         fs::write(temp, "half of the new")?;
@@ -101,18 +106,16 @@ fn a_failing_writer_leaves_nothing_and_its_error_is_returned_unchanged() {
 
 #[test]
 fn a_writer_that_removes_its_file_fails_at_the_sync() {
-    let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("gone.txt");
+    let (dir, path) = scratch("gone.txt");
     let error = write_atomic_with(&path, |temp| fs::remove_file(temp)).unwrap_err();
     assert_eq!(error.kind(), io::ErrorKind::NotFound);
-    assert_eq!(step(&error), Some(Step::SyncFile));
+    assert_eq!(step(&error), Some(WriteStep::SyncFile));
     assert!(names(dir.path()).is_empty());
 }
 
 #[test]
 fn the_writer_gets_an_existing_hidden_sibling_with_the_same_extension() {
-    let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("fig.png");
+    let (dir, path) = scratch("fig.png");
     write_atomic_with(&path, |temp| {
         assert_eq!(temp.parent(), Some(dir.path()));
         assert_eq!(temp.extension().unwrap(), "png");
@@ -135,8 +138,7 @@ fn the_writer_gets_an_existing_hidden_sibling_with_the_same_extension() {
 
 #[test]
 fn a_reader_only_ever_sees_the_old_or_the_new_file() {
-    let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("large.bin");
+    let (dir, path) = scratch("large.bin");
     // Large enough that a plain write would be seen half-done.
     let versions: Vec<Vec<u8>> = (0..2u8).map(|i| vec![b'a' + i; 4 << 20]).collect();
     write_atomic(&path, &versions[0]).unwrap();
@@ -168,8 +170,7 @@ fn a_reader_only_ever_sees_the_old_or_the_new_file() {
 
 #[test]
 fn concurrent_writers_leave_one_complete_version() {
-    let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("shared.txt");
+    let (dir, path) = scratch("shared.txt");
     let contents: Vec<Vec<u8>> = (0..8u8)
         .map(|i| vec![b'a' + i; 10_000 + usize::from(i)])
         .collect();

@@ -82,8 +82,10 @@ pub enum Error {
         message: String,
     },
     /// A file could not be written (missing or read-only directory, full disk...).
-    /// No partial file remains at `path`.
-    #[error("cannot write `{}`: {source}", path.display())]
+    /// No partial file remains at `path`. The message names the file; the reason is
+    /// the [`source`](std::error::Error::source) (a reporter that prints the chain,
+    /// such as the command line's, shows both: ``cannot write `PATH`: REASON``).
+    #[error("cannot write `{}`", path.display())]
     Io {
         /// The file that was to be written.
         path: PathBuf,

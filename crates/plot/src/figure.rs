@@ -71,6 +71,21 @@ impl LineStyle {
     }
 }
 
+/// Builder setters, one per field: `fn with_x(x: T)` returns `self` with the field
+/// `x` set, under the docs written above it.
+macro_rules! setters {
+    ($($(#[doc = $doc:literal])* fn $name:ident($field:ident: $type:ty);)+) => {
+        $(
+            $(#[doc = $doc])*
+            #[must_use]
+            pub fn $name(mut self, $field: $type) -> Self {
+                self.$field = $field;
+                self
+            }
+        )+
+    };
+}
+
 /// One data series of a panel: a polyline, markers, vertical range bars, or any
 /// combination.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -124,25 +139,13 @@ impl Series {
         Self::scatter(label, Vec::new(), color, marker)
     }
 
-    /// This series with a marker at every point.
-    #[must_use]
-    pub fn with_marker(mut self, marker: Marker) -> Self {
-        self.marker = marker;
-        self
-    }
-
-    /// This series with its line drawn in `style`.
-    #[must_use]
-    pub fn with_line_style(mut self, style: LineStyle) -> Self {
-        self.line_style = style;
-        self
-    }
-
-    /// This series with vertical range bars `(x, lo, hi)`.
-    #[must_use]
-    pub fn with_ranges(mut self, ranges: Vec<(f64, f64, f64)>) -> Self {
-        self.ranges = ranges;
-        self
+    setters! {
+        /// This series with a marker at every point.
+        fn with_marker(marker: Marker);
+        /// This series with its line drawn in `line_style`.
+        fn with_line_style(line_style: LineStyle);
+        /// This series with vertical range bars `(x, lo, hi)`.
+        fn with_ranges(ranges: Vec<(f64, f64, f64)>);
     }
 }
 

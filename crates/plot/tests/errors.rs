@@ -119,7 +119,14 @@ fn a_missing_directory_is_an_io_error_naming_the_file() {
         }
         other => panic!("expected Error::Io, got {other:?}"),
     }
-    assert!(error.to_string().contains("fig.svg"), "{error}");
+    // The message names the file; the reason is the source, printed once by a
+    // reporter that follows the chain.
+    let svg = stem.with_file_name("fig.svg");
+    assert_eq!(
+        error.to_string(),
+        format!("cannot write `{}`", svg.display())
+    );
+    assert!(std::error::Error::source(&error).is_some());
     assert!(entries(dir.path()).is_empty());
 }
 

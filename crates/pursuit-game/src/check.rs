@@ -341,10 +341,7 @@ where
 
         // Pass 1: record an episode.
         let initial = {
-            let obs = env.reset(seed).map_err(|e| ConformanceError::ResetFailed {
-                seed,
-                source: boxed(e),
-            })?;
+            let obs = reset(env, seed)?;
             let mut flat = Vec::new();
             obs.flatten_into(&mut flat);
             check_finite(obs, &flat, seed, 0)?;
@@ -411,10 +408,7 @@ where
 
         // Pass 2: same seed, same actions, same episode.
         {
-            let obs = env.reset(seed).map_err(|e| ConformanceError::ResetFailed {
-                seed,
-                source: boxed(e),
-            })?;
+            let obs = reset(env, seed)?;
             let mut flat = Vec::new();
             obs.flatten_into(&mut flat);
             if let Some((value, first, second)) = first_difference(obs, &initial, &flat) {
@@ -438,10 +432,7 @@ where
         })?;
 
         // Pass 3: rejected inputs first, then the replay must still match.
-        env.reset(seed).map_err(|e| ConformanceError::ResetFailed {
-            seed,
-            source: boxed(e),
-        })?;
+        reset(env, seed)?;
         report.episodes += 1;
         for &count in &wrong_counts {
             let mut actions = draw(&mut rng);
@@ -473,6 +464,14 @@ where
         })?;
     }
     Ok(report)
+}
+
+/// `env.reset(seed)`, its failure as [`ConformanceError::ResetFailed`].
+fn reset<E: Environment>(env: &mut E, seed: u64) -> Result<&E::Observation, ConformanceError> {
+    env.reset(seed).map_err(|e| ConformanceError::ResetFailed {
+        seed,
+        source: Box::new(e),
+    })
 }
 
 /// Every agent's sampled and exact miss, in that order per agent.

@@ -77,7 +77,7 @@ impl Recording for crate::PursuitGame {
 
 /// The result of one [`Environment::step`].
 #[derive(Debug)]
-pub struct Step<'a, O> {
+pub struct Step<'a, O: ?Sized> {
     /// The observation after the step.
     pub observation: &'a O,
     /// The episode reached a terminal state (here: a capture).
@@ -89,7 +89,7 @@ pub struct Step<'a, O> {
     pub truncated: bool,
 }
 
-impl<O> Step<'_, O> {
+impl<O: ?Sized> Step<'_, O> {
     /// `terminated || truncated`: the episode has ended.
     pub fn done(&self) -> bool {
         self.terminated || self.truncated

@@ -116,6 +116,19 @@ pub struct PursuerSpec {
     pub model_error: Option<ModelError>,
 }
 
+/// Builder setters that each set one field of `self` and return it: `name(arg:
+/// Type) => field.path;`, each with its own docs.
+macro_rules! field_setters {
+    ($($(#[$doc:meta])* $name:ident($arg:ident: $ty:ty) => $($field:ident).+;)*) => {$(
+        $(#[$doc])*
+        #[must_use]
+        pub fn $name(mut self, $arg: $ty) -> Self {
+            self.$($field).+ = $arg;
+            self
+        }
+    )*};
+}
+
 impl Scenario {
     /// Sets the scenario-wide named speed error (`reading`, fraction `dv`). Checked
     /// by [`Scenario::check`], not here.
@@ -125,46 +138,19 @@ impl Scenario {
         self
     }
 
-    /// Sets (or clears) the capture distance.
-    #[must_use]
-    pub fn with_capture_distance(mut self, capture_distance: Option<f64>) -> Self {
-        self.capture_distance = capture_distance;
-        self
-    }
-
-    /// Sets (or clears) the start perturbation.
-    #[must_use]
-    pub fn with_start_noise(mut self, start_noise: Option<StartNoise>) -> Self {
-        self.start_noise = start_noise;
-        self
-    }
-
-    /// Sets the time step (s).
-    #[must_use]
-    pub fn with_dt(mut self, dt: f64) -> Self {
-        self.dt = dt;
-        self
-    }
-
-    /// Sets the horizon (s).
-    #[must_use]
-    pub fn with_horizon(mut self, horizon: f64) -> Self {
-        self.horizon = horizon;
-        self
-    }
-
-    /// Sets the evader's behaviour.
-    #[must_use]
-    pub fn with_evader_behaviour(mut self, behaviour: BehaviourSpec) -> Self {
-        self.evader.behaviour = behaviour;
-        self
-    }
-
-    /// Sets (or clears) the evader's goal.
-    #[must_use]
-    pub fn with_goal(mut self, goal: Option<Goal>) -> Self {
-        self.goal = goal;
-        self
+    field_setters! {
+        /// Sets (or clears) the capture distance.
+        with_capture_distance(capture_distance: Option<f64>) => capture_distance;
+        /// Sets (or clears) the start perturbation.
+        with_start_noise(start_noise: Option<StartNoise>) => start_noise;
+        /// Sets the time step (s).
+        with_dt(dt: f64) => dt;
+        /// Sets the horizon (s).
+        with_horizon(horizon: f64) => horizon;
+        /// Sets the evader's behaviour.
+        with_evader_behaviour(behaviour: BehaviourSpec) => evader.behaviour;
+        /// Sets (or clears) the evader's goal.
+        with_goal(goal: Option<Goal>) => goal;
     }
 
     /// Number of steps of an episode that is not ended early by a capture:

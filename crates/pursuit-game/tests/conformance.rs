@@ -181,45 +181,42 @@ fn verdict(flaw: Flaw) -> ConformanceError {
     check_env(&mut Broken::new(flaw), &config).expect_err("a broken double must fail")
 }
 
+/// Asserts that the double with `flaw` fails with a verdict matching `pattern`
+/// (a pattern, so a macro).
+macro_rules! assert_verdict {
+    ($flaw:expr, $pattern:pat) => {{
+        let e = verdict($flaw);
+        assert!(matches!(e, $pattern), "{:?}: {e}", $flaw);
+    }};
+}
+
 #[test]
 fn broken_doubles_fail_with_the_right_verdict() {
-    assert!(matches!(
-        verdict(Flaw::ResetUsesCounter),
-        ConformanceError::NonDeterministicReset { .. }
-    ));
-    assert!(matches!(
-        verdict(Flaw::PadsActions),
-        ConformanceError::WrongActionCountAccepted {
+    use ConformanceError as E;
+    assert_verdict!(Flaw::ResetUsesCounter, E::NonDeterministicReset { .. });
+    assert_verdict!(
+        Flaw::PadsActions,
+        E::WrongActionCountAccepted {
             expected: 2,
             got: 3,
             ..
         }
-    ));
-    assert!(matches!(
-        verdict(Flaw::RejectsAfterStepping),
-        ConformanceError::RejectedStepChangedState { step: 1, .. }
-    ));
-    assert!(matches!(
-        verdict(Flaw::AutoReset),
-        ConformanceError::StepAfterEndAccepted { step: 30, .. }
-    ));
-    assert!(matches!(
-        verdict(Flaw::SwallowsNan),
-        ConformanceError::NanActionAccepted { index: 1, .. }
-    ));
-    let e = verdict(Flaw::NanObservation);
-    assert!(
-        matches!(&e, ConformanceError::NonFiniteObservation { step: 5, .. }),
-        "{e}"
     );
-    assert!(matches!(
-        verdict(Flaw::StepUsesCounter),
-        ConformanceError::NonDeterministicStep { step: 1, .. }
-    ));
-    assert!(matches!(
-        verdict(Flaw::NeverEnds),
-        ConformanceError::NeverEnded { max_steps: 500, .. }
-    ));
+    assert_verdict!(
+        Flaw::RejectsAfterStepping,
+        E::RejectedStepChangedState { step: 1, .. }
+    );
+    assert_verdict!(Flaw::AutoReset, E::StepAfterEndAccepted { step: 30, .. });
+    assert_verdict!(Flaw::SwallowsNan, E::NanActionAccepted { index: 1, .. });
+    assert_verdict!(
+        Flaw::NanObservation,
+        E::NonFiniteObservation { step: 5, .. }
+    );
+    assert_verdict!(
+        Flaw::StepUsesCounter,
+        E::NonDeterministicStep { step: 1, .. }
+    );
+    assert_verdict!(Flaw::NeverEnds, E::NeverEnded { max_steps: 500, .. });
 }
 
 #[test]

@@ -3,10 +3,10 @@
 //! give a typed error with a message, or a scenario that validates, round-trips and
 //! runs a few steps; never a panic. A failing save leaves nothing behind.
 
-use std::path::Path;
-
 use crate::strategies::rich;
-use crate::text_mutation::{apply, entries, mutation};
+use crate::text_mutation::{
+    Mutation, apply, assert_failing_saves_leave_nothing, entries, mutation,
+};
 use crate::tree_edit::{self, Edit, Step, Tree, edit};
 use proptest::prelude::*;
 use skfacl_pursuit_game::{
@@ -43,33 +43,10 @@ fn seeds() -> Vec<String> {
     .collect()
 }
 
-/// Replacement texts for a number: huge, overflowing, NaN and infinity spellings,
-/// and values of the wrong type.
-const REPLACEMENTS: &[&str] = &[
-    "1e308",
-    "-1e308",
-    "1e400",
-    "-1e400",
-    "1e999",
-    "1e-320",
-    "nan",
-    "-nan",
-    "NaN",
-    "inf",
-    "-inf",
-    "+inf",
-    "Infinity",
-    "0",
-    "-0.0",
-    "-1",
-    "18446744073709551616",
-    "9223372036854775807",
-    "\"fast\"",
-    "[1.0, 2.0]",
-    "{ a = 1 }",
-    "true",
-    "",
-];
+/// Replacement texts for a number that only TOML spells so (beside the shared
+/// `text_mutation::NUMBER_SPELLINGS`): signed NaN and infinity, an `i64` limit and
+/// an inline table.
+const REPLACEMENTS: &[&str] = &["-nan", "+inf", "9223372036854775807", "{ a = 1 }"];
 
 /// Lines inserted at a random place: unknown keys, stray headers, duplicates.
 const INSERTIONS: &[&str] = &[
@@ -216,10 +193,11 @@ fn check(loaded: Result<ValidScenario, Error>) -> Result<(), TestCaseError> {
     Ok(())
 }
 
-/// Loads `bytes` both from a file (invalid UTF-8 included) and, when it is text,
-/// from a string.
-fn load_both(dir: &Path, bytes: &[u8]) -> Result<(), TestCaseError> {
-    let path = dir.join("fuzzed.toml");
+/// Loads `bytes` both from a file in a fresh temporary folder (invalid UTF-8
+/// included) and, when it is text, from a string.
+fn load_both(bytes: &[u8]) -> Result<(), TestCaseError> {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let path = dir.path().join("fuzzed.toml");
     std::fs::write(&path, bytes).expect("temp file");
     check(Scenario::load(&path).and_then(|s| s.check()))?;
     if let Ok(text) = std::str::from_utf8(bytes) {
@@ -228,20 +206,18 @@ fn load_both(dir: &Path, bytes: &[u8]) -> Result<(), TestCaseError> {
     Ok(())
 }
 
+/// One to three text mutations of a scenario file.
+fn text_mutations() -> impl Strategy<Value = Vec<Mutation>> {
+    prop::collection::vec(mutation(REPLACEMENTS, INSERTIONS), 1..=3)
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(1024))]
 
     #[test]
-    fn mutated_scenario_text_never_panics(
-        seed in 0usize..5,
-        mutations in prop::collection::vec(mutation(REPLACEMENTS, INSERTIONS), 1..=3),
-    ) {
-        let dir = tempfile::tempdir().expect("temp dir");
-        let mut bytes = seeds()[seed].clone().into_bytes();
-        for m in &mutations {
-            bytes = apply(&bytes, m);
-        }
-        load_both(dir.path(), &bytes)?;
+    fn mutated_scenario_text_never_panics(seed in 0usize..5, mutations in text_mutations()) {
+        let seed = seeds()[seed].clone().into_bytes();
+        load_both(&mutations.iter().fold(seed, |bytes, m| apply(&bytes, m)))?;
     }
 
     #[test]
@@ -277,19 +253,12 @@ proptest! {
 #[test]
 fn failing_saves_leave_no_file_behind() {
     let dir = tempfile::tempdir().expect("temp dir");
-    // The target folder is missing.
-    let missing = dir.path().join("missing").join("case.toml");
-    let e = Scenario::case2().save(&missing).unwrap_err();
-    assert!(matches!(e, Error::Io { .. }), "{e}");
-    assert!(!e.to_string().is_empty());
-    assert!(entries(dir.path()).is_empty(), "{:?}", entries(dir.path()));
-    // The target is a folder: the rename fails after the temporary file was written.
-    let target = dir.path().join("taken");
-    std::fs::create_dir(&target).expect("mkdir");
-    std::fs::write(target.join("inside"), b"x").expect("write");
-    assert!(Scenario::case2().save(&target).is_err());
-    assert_eq!(entries(dir.path()), ["taken"]);
-    assert_eq!(entries(&target), ["inside"]);
+    assert_failing_saves_leave_nothing(
+        dir.path(),
+        "case.toml",
+        |path| Scenario::case2().save(path),
+        |e| matches!(e, Error::Io { .. }),
+    );
     // An invalid scenario is refused before anything is written.
     let path = dir.path().join("bad.toml");
     assert!(Scenario::case1().with_dt(f64::NAN).save(&path).is_err());

@@ -101,11 +101,19 @@ fn dv_reading(text: &str) -> Result<DvReading, Error> {
         "actuation" => Ok(DvReading::Actuation),
         "estimate-own" => Ok(DvReading::EstimateOwn),
         "estimate-evader" => Ok(DvReading::EstimateEvader),
-        _ => Err(Error::option(
+        _ => Err(unknown(
             "dv_reading",
-            format!("unknown reading {text:?}; use actuation, estimate-own or estimate-evader"),
+            "reading",
+            text,
+            "actuation, estimate-own or estimate-evader",
         )),
     }
+}
+
+/// The error of a name `text` that `option` does not know: `unknown {what} {text:?};
+/// use {choices}`.
+fn unknown(option: &str, what: &str, text: &str, choices: &str) -> Error {
+    Error::option(option, format!("unknown {what} {text:?}; use {choices}"))
 }
 
 /// How an environment plays the evader: the options `evader` (`"agent"` or
@@ -145,9 +153,11 @@ impl EvaderOptions {
             Some("agent") => true,
             Some("scripted") => false,
             Some(other) => {
-                return Err(Error::option(
+                return Err(unknown(
                     "evader",
-                    format!("unknown evader {other:?}; use \"agent\" or \"scripted\""),
+                    "evader",
+                    other,
+                    "\"agent\" or \"scripted\"",
                 ));
             }
             None => {
@@ -196,9 +206,11 @@ pub fn guide(option: &str, name: &str) -> Result<Guide, Error> {
         "pn" => ProportionalNavigation::new(3.0)
             .map(Guide::Proportional)
             .map_err(Error::engine),
-        _ => Err(Error::option(
+        _ => Err(unknown(
             option,
-            format!("unknown guide law {name:?}; use apollonius, pure-pursuit, parallel or pn"),
+            "guide law",
+            name,
+            "apollonius, pure-pursuit, parallel or pn",
         )),
     }
 }
@@ -226,10 +238,7 @@ impl MethodOptions {
         let base = |text: &str| match text {
             "los" => Ok(FaclBase::LineOfSight),
             "abs" => Ok(FaclBase::Absolute),
-            _ => Err(Error::option(
-                "facl_base",
-                format!("unknown base {text:?}; use los or abs"),
-            )),
+            _ => Err(unknown("facl_base", "base", text, "los or abs")),
         };
         let method = match self.method.as_deref().unwrap_or("sk-facl") {
             "kc" => Method::KnowledgeControl,
@@ -238,11 +247,11 @@ impl MethodOptions {
             "facl-los" => Method::Facl(FaclBase::LineOfSight),
             "facl-abs" => Method::Facl(FaclBase::Absolute),
             other => {
-                return Err(Error::option(
+                return Err(unknown(
                     "method",
-                    format!(
-                        "unknown method {other:?}; use kc, sk-facl, facl, facl-los or facl-abs"
-                    ),
+                    "method",
+                    other,
+                    "kc, sk-facl, facl, facl-los or facl-abs",
                 ));
             }
         };
@@ -353,14 +362,8 @@ fn named_or_json<T: Clone + serde::de::DeserializeOwned>(
             .map_err(|e| Error::option(option, format!("not {}: {e}", what.1)));
     }
     let names: Vec<String> = named.iter().map(|(name, _)| format!("{name:?}")).collect();
-    Err(Error::option(
-        option,
-        format!(
-            "unknown {} {text:?}; use {} or a dict",
-            what.0,
-            names.join(", ")
-        ),
-    ))
+    let choices = format!("{} or a dict", names.join(", "));
+    Err(unknown(option, what.0, text, &choices))
 }
 
 #[cfg(test)]

@@ -7,7 +7,7 @@ use crate::observation::OBS_DIM;
 use crate::options::NamedScenario;
 use serde_json::Value;
 use sk_facl::{Agent, Method, Mode, TeamPolicy, evaluate_with_trajectory};
-use skfacl_pursuit_game::{AgentState, Observation, Point2, PursuerObservation, PursuitGame};
+use skfacl_pursuit_game::{AgentState, Observation, Point2, PursuerObservation, PursuitGame, Step};
 use std::path::{Path, PathBuf};
 
 /// The trained agent of one row of a batch, and whether it has begun an episode.
@@ -100,7 +100,7 @@ impl PolicyActor {
 
     /// Number of pursuers it steers.
     pub fn num_pursuers(&self) -> usize {
-        self.agent.num_pursuers()
+        self.agent.num_agents()
     }
 
     /// Forgets every row's memory (the next observations start episodes).
@@ -140,8 +140,12 @@ impl PolicyActor {
             if !row.started || self.scratch.time == 0.0 {
                 row.agent.begin_episode(&self.scratch, 0, Mode::Greedy)
             } else {
-                row.agent
-                    .after_step(&self.scratch, false, false, Mode::Greedy)
+                let step = Step {
+                    observation: &self.scratch,
+                    terminated: false,
+                    truncated: false,
+                };
+                row.agent.after_step(&step, Mode::Greedy)
             }
             .map_err(Error::engine)?;
             row.started = true;

@@ -282,8 +282,8 @@ mod tests {
         })
         .unwrap();
         assert_eq!(calls, 10);
-        assert_eq!(run.report.curve.min_distance.len(), 2);
-        assert_eq!(run.report.curve.min_distance[0].len(), 10);
+        assert_eq!(run.report.curve.miss.len(), 2);
+        assert_eq!(run.report.curve.miss[0].len(), 10);
         assert_eq!(run.report.evaluations.len(), 3);
         let summary = run.summary();
         assert_eq!(summary["episodes"], 10);

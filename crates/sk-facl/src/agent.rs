@@ -8,7 +8,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use skfacl_apollonius::{Context, Engagement, GuideLaw};
 use skfacl_facl::{Action, Learner, Transition};
-use skfacl_pursuit_game::{Environment, wrap_angle};
+use skfacl_pursuit_game::{Environment, Step, wrap_angle};
 
 /// How often the guide heading is recomputed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
@@ -116,11 +116,15 @@ where
     G: GuideLaw,
     L: Learner,
 {
-    /// One learner per pursuer (in scenario order), the guide law, a feature map and a
-    /// reward (each cloned per pursuer), and the seed of the exploration noise.
+    /// The unchecked constructor: one learner per pursuer (in scenario order), the
+    /// guide law, a feature map and a reward (each cloned per pursuer), and the seed
+    /// of the exploration noise.
     ///
-    /// Unchecked: [`SkFacl::try_new`] also refuses learners whose input count
-    /// differs from the feature map's dimension.
+    /// Nothing is checked here: a learner whose input count differs from the feature
+    /// map's dimension is accepted and fails only at its first action. For parts a
+    /// user gives, use [`SkFacl::try_new`], which refuses such a mismatch up front
+    /// ([`Error::DimensionMismatch`]); `new` is for parts known to fit (built
+    /// together from one checked configuration) or for tests of the unchecked path.
     pub fn new(guide: G, learners: Vec<L>, features: F, reward: R, seed: u64) -> Self
     where
         F: Clone,
@@ -216,10 +220,10 @@ where
     /// rewards and the action slots of those agents. With several teams in one
     /// environment (pursuers and a controlled evader, say), each team is an `SkFacl`
     /// with its own first agent, run together by [`run_teams`](crate::run_teams).
-    #[must_use]
     ///
     /// Learner `i` draws its exploration noise from stream `first + i` of the seed,
     /// so a team split in two draws what it drew as one.
+    #[must_use]
     pub fn with_first_agent(mut self, first: usize) -> Self {
         self.first_agent = first;
         for (i, a) in self.agents.iter_mut().enumerate() {
@@ -239,7 +243,7 @@ where
     }
 
     /// Number of agents (learners).
-    pub fn num_pursuers(&self) -> usize {
+    pub fn num_agents(&self) -> usize {
         self.agents.len()
     }
 
@@ -306,7 +310,7 @@ where
         loop {
             let step = env.step(&self.headings).map_err(Error::env)?;
             let (terminated, truncated) = (step.terminated, step.truncated);
-            self.after_step(step.observation, terminated, truncated, mode)?;
+            self.after_step(&step, mode)?;
             if terminated || truncated {
                 return Ok(EpisodeOutcome {
                     steps: self.steps,
@@ -359,23 +363,23 @@ where
         self.act(mode)
     }
 
-    /// Learns from the step that led to `obs` (in [`Mode::Train`]) and, unless the
-    /// episode ended, chooses the next actions (then in [`SkFacl::headings`]).
+    /// Learns from `step`, the step that led to its observation (in [`Mode::Train`]),
+    /// and, unless the episode ended, chooses the next actions (then in
+    /// [`SkFacl::headings`]).
     ///
     /// # Errors
     /// The guide's and the learners' errors, naming the agent.
-    pub fn after_step<O>(
-        &mut self,
-        obs: &O,
-        terminated: bool,
-        truncated: bool,
-        mode: Mode,
-    ) -> Result<(), Error>
+    pub fn after_step<O>(&mut self, step: &Step<'_, O>, mode: Mode) -> Result<(), Error>
     where
         O: Engagements + ?Sized,
         F: FeatureMap<O>,
         R: Reward<O>,
     {
+        let &Step {
+            observation: obs,
+            terminated,
+            truncated,
+        } = step;
         self.steps += 1;
         let done = terminated || truncated;
         let terminal = terminated || (truncated && !self.bootstrap_truncated);

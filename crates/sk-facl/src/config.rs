@@ -427,7 +427,7 @@ mod tests {
         assert_eq!(valid.config(), &config);
         let a = valid.build(Method::SkFacl, apollonius(), 2, 5);
         let b = config.build(Method::SkFacl, apollonius(), 2, 5).unwrap();
-        assert_eq!(a.num_pursuers(), b.num_pursuers());
+        assert_eq!(a.num_agents(), b.num_agents());
         assert_eq!(
             a.learner(0)
                 .and_then(AnyLearner::as_facl)

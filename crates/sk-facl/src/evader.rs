@@ -143,14 +143,9 @@ impl EvaderFeatures {
 
     fn fill(&mut self, obs: &Observation, course: Option<f64>, out: &mut [f64]) {
         let (bearing, distance) = Self::threat(obs, course);
-        let rate = wrap_angle(bearing - self.previous_bearing);
-        self.previous_bearing = bearing;
         let p = &self.params;
-        write_state(
-            (p.distance_offset, p.distance_scale, p.rate_scale),
-            [distance, bearing, rate],
-            out,
-        );
+        let scales = (p.distance_offset, p.distance_scale, p.rate_scale);
+        write_state(scales, distance, bearing, &mut self.previous_bearing, out);
     }
 }
 

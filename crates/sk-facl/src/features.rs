@@ -147,13 +147,18 @@ pub(crate) fn check_scales(offset: f64, distance_scale: f64, rate_scale: f64) ->
 }
 
 /// Writes a three-input state: a distance, an angle (rad) and its change over one
-/// step (rad), each scaled to its universe and clamped to it (section 4.2).
+/// step (rad; from `previous_angle`, which becomes `angle`), each scaled to its
+/// universe and clamped to it (section 4.2).
 #[inline]
 pub(crate) fn write_state(
     (offset, distance_scale, rate_scale): (f64, f64, f64),
-    [distance, angle, rate]: [f64; 3],
+    distance: f64,
+    angle: f64,
+    previous_angle: &mut f64,
     out: &mut [f64],
 ) {
+    let rate = wrap_angle(angle - *previous_angle);
+    *previous_angle = angle;
     out[0] = ((distance - offset) / distance_scale).clamp(DISTANCE_UNIVERSE.0, DISTANCE_UNIVERSE.1);
     out[1] = (angle / PI).clamp(ANGLE_UNIVERSE.0, ANGLE_UNIVERSE.1);
     out[2] = (rate / rate_scale).clamp(ANGLE_UNIVERSE.0, ANGLE_UNIVERSE.1);
@@ -210,15 +215,10 @@ impl Features {
         out: &mut [f64],
     ) {
         let p = &self.params;
+        let scales = (p.distance_offset, p.distance_scale, p.rate_scale);
         let distance = obs.pursuers[pursuer].distance;
         let angle = self.angle(obs, pursuer, line_of_sight);
-        let rate = wrap_angle(angle - self.previous_angle);
-        self.previous_angle = angle;
-        write_state(
-            (p.distance_offset, p.distance_scale, p.rate_scale),
-            [distance, angle, rate],
-            out,
-        );
+        write_state(scales, distance, angle, &mut self.previous_angle, out);
     }
 }
 

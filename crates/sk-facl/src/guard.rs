@@ -5,12 +5,14 @@
 use crate::Error;
 use crate::agent::{Mode, SkFacl};
 use crate::features::FeatureMap;
-use crate::guide::Engagements;
 use crate::reward::Reward;
-use crate::train::{Progress, TrainConfig, TrainReport, evaluate, train_with_hook};
+use crate::train::{
+    EvalEnvironment, Progress, TrainConfig, TrainEnvironment, TrainReport, evaluate,
+    train_with_hook,
+};
 use skfacl_apollonius::GuideLaw;
 use skfacl_facl::{Learner, Snapshot};
-use skfacl_pursuit_game::{Environment, Misses};
+use skfacl_pursuit_game::Misses;
 
 /// What the guard compares per agent: a `(first, second)` pair of which lower is
 /// better, averaged over the validation episodes; an agent's policy is accepted
@@ -182,23 +184,18 @@ pub struct GuardReport<S> {
 ///
 /// # Errors
 /// As [`evaluate`].
-pub fn validate_greedy<E, G, L, F, R, S>(
+pub fn validate_greedy<E: EvalEnvironment, G: GuideLaw, L: Learner, F, R, S>(
     agent: &mut SkFacl<G, L, F, R>,
     env: &mut E,
     guard: &GuardParams,
     score: &S,
 ) -> Result<Vec<(f64, f64)>, Error>
 where
-    E: Environment,
-    E::Observation: Engagements,
-    E::Metrics: Clone,
-    G: GuideLaw,
-    L: Learner,
     F: FeatureMap<E::Observation>,
     R: Reward<E::Observation>,
     S: GuardScore<E::Metrics> + ?Sized,
 {
-    let (n, first) = (agent.num_pursuers(), agent.first_agent());
+    let (n, first) = (agent.num_agents(), agent.first_agent());
     let mut sums = vec![(0.0, 0.0); n];
     for j in 0..guard.episodes {
         let metrics = evaluate(agent, env, guard.seed.wrapping_add(j as u64), Mode::Greedy)?;
@@ -243,7 +240,7 @@ where
     G: GuideLaw,
     L: Learner + Snapshot,
 {
-    (0..agent.num_pursuers())
+    (0..agent.num_agents())
         .filter_map(|i| agent.learner(i).map(|l| (i, l)))
         .map(|(i, l)| {
             l.snapshot().ok_or(Error::NoSnapshot {
@@ -282,7 +279,7 @@ where
 /// # Errors
 /// [`Error::InvalidParameter`] for bad guard parameters; otherwise as
 /// [`train`](crate::train).
-pub fn train_guarded<E, G, L, F, R>(
+pub fn train_guarded<E: TrainEnvironment, G: GuideLaw, L: Learner + Snapshot, F, R>(
     agent: &mut SkFacl<G, L, F, R>,
     env: &mut E,
     config: &TrainConfig,
@@ -290,11 +287,6 @@ pub fn train_guarded<E, G, L, F, R>(
     progress: impl FnMut(Progress),
 ) -> Result<Guarded<E::Metrics, L::State>, Error>
 where
-    E: Environment,
-    E::Observation: Engagements,
-    E::Metrics: Misses + Clone,
-    G: GuideLaw,
-    L: Learner + Snapshot,
     F: FeatureMap<E::Observation>,
     R: Reward<E::Observation>,
 {
@@ -307,7 +299,7 @@ where
 ///
 /// # Errors
 /// As [`train_guarded`].
-pub fn train_guarded_by<E, G, L, F, R, S>(
+pub fn train_guarded_by<E: TrainEnvironment, G: GuideLaw, L: Learner + Snapshot, F, R, S>(
     agent: &mut SkFacl<G, L, F, R>,
     env: &mut E,
     config: &TrainConfig,
@@ -316,17 +308,12 @@ pub fn train_guarded_by<E, G, L, F, R, S>(
     progress: impl FnMut(Progress),
 ) -> Result<Guarded<E::Metrics, L::State>, Error>
 where
-    E: Environment,
-    E::Observation: Engagements,
-    E::Metrics: Misses + Clone,
-    G: GuideLaw,
-    L: Learner + Snapshot,
     F: FeatureMap<E::Observation>,
     R: Reward<E::Observation>,
     S: GuardScore<E::Metrics> + ?Sized,
 {
     guard.check()?;
-    let n = agent.num_pursuers();
+    let n = agent.num_agents();
     let start = snapshots(agent)?;
     let mut count = 0;
     let mut validate = |agent: &mut SkFacl<G, L, F, R>, env: &mut E| {

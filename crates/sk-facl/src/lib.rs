@@ -39,7 +39,7 @@
 //!
 //! let mut sk = config.build(Method::SkFacl, apollonius(), 2, 7)?;
 //! let report = train(&mut sk, &mut game, &TrainConfig { episodes: 20, ..Default::default() }, |_| {})?;
-//! assert_eq!(report.curve.min_distance[0].len(), 20);
+//! assert_eq!(report.curve.miss[0].len(), 20);
 //! let sk_metrics = evaluate(&mut sk, &mut game, 0, Mode::Greedy)?;
 //! println!("KC {:.1} vs SK-FACL {:.1}", kc_metrics.pursuers[0].min_distance, sk_metrics.pursuers[0].min_distance);
 //! # Ok::<(), sk_facl::Error>(())
@@ -62,6 +62,11 @@ mod rules;
 mod teams;
 mod train;
 mod two_sided;
+
+/// Hand-built observations for the unit tests, shared with the integration tests.
+#[cfg(test)]
+#[path = "../tests/support/observation.rs"]
+mod test_observation;
 
 pub use agent::{EpisodeOutcome, Mode, Replan, SkFacl};
 pub use config::{
@@ -89,7 +94,7 @@ pub use policy::{
 };
 pub use population::{
     Exploitability, FictitiousConfig, FictitiousReport, FictitiousRound, MetaSolver,
-    fictitious_selfplay, population_selfplay, psro,
+    population_selfplay,
 };
 pub use reward::{
     AnyReward, BonusTerm, GlobalTiming, LocalTerm, MissMeasure, MissPotential, PaperReward,
@@ -100,8 +105,8 @@ pub use teams::{
     Entry, Team, TeamsReport, evaluate_teams, run_teams, train_teams, train_teams_with_payoff,
 };
 pub use train::{
-    Evaluation, LearningCurve, Progress, TrainConfig, TrainReport, episode_seed, evaluate,
-    evaluate_with_trajectory, train, train_with_hook,
+    EvalEnvironment, Evaluation, LearningCurve, Progress, TrainConfig, TrainEnvironment,
+    TrainReport, episode_seed, evaluate, evaluate_with_trajectory, train, train_with_hook,
 };
 pub use two_sided::{
     PairEvaluation, SelfPlayConfig, SelfPlayReport, SelfPlayRound, evaluate_pair, evaluate_starts,

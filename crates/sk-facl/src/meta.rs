@@ -120,45 +120,25 @@ impl MetaGame {
                 (lo.min(p), hi.max(p))
             });
         let tolerance = 1e-9 * (hi - lo).max(1.0);
-        let mut regret_p = vec![0.0; m];
-        let mut regret_e = vec![0.0; n];
-        let mut avg_p = vec![0.0; m];
-        let mut avg_e = vec![0.0; n];
-        let mut p = vec![1.0 / m as f64; m];
-        let mut e = vec![1.0 / n as f64; n];
+        let mut side_p = Side::new(m);
+        let mut side_e = Side::new(n);
         let mut iterations = 0;
         while iterations < META_ITERATIONS {
             iterations += 1;
             let weight = iterations as f64;
             // The pursuers move first (they minimise), then the evader answers.
-            regret_match(&regret_p, &mut p);
-            let rows = self.row_values(&e);
-            let value: f64 = p.iter().zip(&rows).map(|(a, b)| a * b).sum();
-            for (r, row) in regret_p.iter_mut().zip(&rows) {
-                *r = (*r + value - row).max(0.0);
-            }
-            regret_match(&regret_p, &mut p);
-            for (a, x) in avg_p.iter_mut().zip(&p) {
-                *a += weight * x;
-            }
-            regret_match(&regret_e, &mut e);
-            let cols = self.column_values(&p);
-            let value: f64 = e.iter().zip(&cols).map(|(a, b)| a * b).sum();
-            for (r, col) in regret_e.iter_mut().zip(&cols) {
-                *r = (*r + col - value).max(0.0);
-            }
-            regret_match(&regret_e, &mut e);
-            for (a, x) in avg_e.iter_mut().zip(&e) {
-                *a += weight * x;
-            }
+            let rows = self.row_values(&side_e.strategy);
+            side_p.step(&rows, weight, |r, value, row| (r + value - row).max(0.0));
+            let cols = self.column_values(&side_p.strategy);
+            side_e.step(&cols, weight, |r, value, col| (r + col - value).max(0.0));
             if iterations.is_multiple_of(1000)
-                && self.gap(&normalised(&avg_p), &normalised(&avg_e)) <= tolerance
+                && self.gap(&normalised(&side_p.average), &normalised(&side_e.average)) <= tolerance
             {
                 break;
             }
         }
-        let pursuers = pruned(&normalised(&avg_p));
-        let evader = pruned(&normalised(&avg_e));
+        let pursuers = pruned(&normalised(&side_p.average));
+        let evader = pruned(&normalised(&side_e.average));
         let value = self
             .row_values(&evader)
             .iter()
@@ -172,6 +152,42 @@ impl MetaGame {
             value,
             gap,
             iterations,
+        }
+    }
+}
+
+/// One side of the meta-game in [`MetaGame::solve`]: its regrets, its current
+/// strategy and its weighted average strategy.
+struct Side {
+    regret: Vec<f64>,
+    strategy: Vec<f64>,
+    average: Vec<f64>,
+}
+
+impl Side {
+    /// A side of `members` members: no regret, no average, the uniform strategy.
+    fn new(members: usize) -> Self {
+        Self {
+            regret: vec![0.0; members],
+            strategy: vec![1.0 / members as f64; members],
+            average: vec![0.0; members],
+        }
+    }
+
+    /// One round of regret matching+ against `values` (the payoff of each of the
+    /// side's members against the other side's strategy): the strategy is matched
+    /// to the regrets, each regret becomes `update(regret, value, values[i])` with
+    /// `value` the strategy's payoff, the strategy is matched again and added to the
+    /// average with `weight`.
+    fn step(&mut self, values: &[f64], weight: f64, update: impl Fn(f64, f64, f64) -> f64) {
+        regret_match(&self.regret, &mut self.strategy);
+        let value: f64 = self.strategy.iter().zip(values).map(|(a, b)| a * b).sum();
+        for (r, v) in self.regret.iter_mut().zip(values) {
+            *r = update(*r, value, *v);
+        }
+        regret_match(&self.regret, &mut self.strategy);
+        for (a, x) in self.average.iter_mut().zip(&self.strategy) {
+            *a += weight * x;
         }
     }
 }

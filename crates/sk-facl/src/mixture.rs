@@ -6,10 +6,11 @@ use crate::Error;
 use crate::agent::Mode;
 use crate::config::{Agent, EvaderAgent, Method};
 use crate::guide::Guide;
-use crate::policy::{EvaderPolicy, PolicyError, Side, TeamPolicy};
+use crate::policy::{EvaderPolicy, PolicyError, Side, SidePolicy, TeamPolicy};
 use crate::teams::Team;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use skfacl_pursuit_game::Step;
 use std::path::{Path, PathBuf};
 
 /// The `format` tag of a mixture policy file.
@@ -159,14 +160,8 @@ impl<O: ?Sized, T: Team<O>> Team<O> for Mixture<T> {
         self.members[self.current].actions()
     }
 
-    fn after_step(
-        &mut self,
-        obs: &O,
-        terminated: bool,
-        truncated: bool,
-        mode: Mode,
-    ) -> Result<(), Error> {
-        self.members[self.current].after_step(obs, terminated, truncated, mode)
+    fn after_step(&mut self, step: &Step<'_, O>, mode: Mode) -> Result<(), Error> {
+        self.members[self.current].after_step(step, mode)
     }
 }
 
@@ -368,6 +363,24 @@ fn single<A>((agent, method, guide): (A, Method, Guide)) -> LoadedPolicy<A> {
     }
 }
 
+/// Loads a policy file or mixture file of `P`'s side (a single policy is a mixture
+/// of one member); `agent` as in [`SidePolicy::build`].
+fn load_side<P: SidePolicy>(
+    path: &Path,
+    agent: usize,
+    seed: u64,
+) -> Result<LoadedPolicy<P::Agent>, PolicyError> {
+    let load = |p: &Path| -> Result<(P::Agent, Method, Guide), PolicyError> {
+        let policy = P::load_file(p)?;
+        let (method, guide) = policy.trained_with();
+        Ok((policy.build(agent, seed, p)?, method, guide))
+    };
+    match read_mixture(path, P::SIDE)? {
+        Some(mixture) => load_members(path, mixture, load),
+        None => load(path).map(single),
+    }
+}
+
 /// Loads a pursuers' policy file or mixture file (a single policy is a mixture of
 /// one member).
 ///
@@ -379,15 +392,7 @@ pub fn load_pursuers(
     pursuers: usize,
     seed: u64,
 ) -> Result<LoadedPolicy<Agent>, PolicyError> {
-    let load = |p: &Path| {
-        let policy = TeamPolicy::load(p)?;
-        let (method, guide) = (policy.method, policy.guide);
-        Ok((policy.into_agent(pursuers, seed, p)?, method, guide))
-    };
-    match read_mixture(path, Side::Pursuers)? {
-        Some(mixture) => load_members(path, mixture, load),
-        None => load(path).map(single),
-    }
+    load_side::<TeamPolicy>(path, pursuers, seed)
 }
 
 /// Loads an evader's policy file or mixture file (the evader is agent `evader`);
@@ -400,15 +405,7 @@ pub fn load_evader(
     evader: usize,
     seed: u64,
 ) -> Result<LoadedPolicy<EvaderAgent>, PolicyError> {
-    let load = |p: &Path| {
-        let policy = EvaderPolicy::load(p)?;
-        let (method, guide) = (policy.method, policy.guide);
-        Ok((policy.into_agent(evader, seed, p)?, method, guide))
-    };
-    match read_mixture(path, Side::Evader)? {
-        Some(mixture) => load_members(path, mixture, load),
-        None => load(path).map(single),
-    }
+    load_side::<EvaderPolicy>(path, evader, seed)
 }
 
 #[cfg(test)]

@@ -310,13 +310,63 @@ impl EvaderPolicy {
     }
 }
 
+/// A side's policy file, as the loaders of policy and mixture files read it
+/// ([`load_pursuers`](crate::load_pursuers), [`load_evader`](crate::load_evader)).
+pub(crate) trait SidePolicy: Sized {
+    /// The agent the policy builds.
+    type Agent;
+    /// The side whose files these are.
+    const SIDE: Side;
+    /// Reads and checks a policy file of this side.
+    fn load_file(path: &Path) -> Result<Self, PolicyError>;
+    /// The method and the guide law the policy was trained with.
+    fn trained_with(&self) -> (Method, Guide);
+    /// Builds the agent with the learned consequents: `agent` is the number of
+    /// pursuers (pursuers' policy) or the evader's agent index (evader's policy).
+    fn build(self, agent: usize, seed: u64, path: &Path) -> Result<Self::Agent, PolicyError>;
+}
+
+impl SidePolicy for TeamPolicy {
+    type Agent = Agent;
+    const SIDE: Side = Side::Pursuers;
+
+    fn load_file(path: &Path) -> Result<Self, PolicyError> {
+        Self::load(path)
+    }
+
+    fn trained_with(&self) -> (Method, Guide) {
+        (self.method, self.guide)
+    }
+
+    fn build(self, pursuers: usize, seed: u64, path: &Path) -> Result<Agent, PolicyError> {
+        self.into_agent(pursuers, seed, path)
+    }
+}
+
+impl SidePolicy for EvaderPolicy {
+    type Agent = EvaderAgent;
+    const SIDE: Side = Side::Evader;
+
+    fn load_file(path: &Path) -> Result<Self, PolicyError> {
+        Self::load(path)
+    }
+
+    fn trained_with(&self) -> (Method, Guide) {
+        (self.method, self.guide)
+    }
+
+    fn build(self, evader: usize, seed: u64, path: &Path) -> Result<EvaderAgent, PolicyError> {
+        self.into_agent(evader, seed, path)
+    }
+}
+
 /// Every learner's FACL policy, with the one-step hyperparameters (the traces are in
 /// the configuration).
 fn learner_files<F, R>(
     agent: &SkFacl<Guide, AnyLearner, F, R>,
     method: Method,
 ) -> Result<Vec<PolicyFile>, PolicyError> {
-    (0..agent.num_pursuers())
+    (0..agent.num_agents())
         .map(|i| {
             agent
                 .learner(i)

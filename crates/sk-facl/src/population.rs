@@ -37,7 +37,7 @@ impl MetaSolver {
     }
 }
 
-/// How [`fictitious_selfplay`] and [`psro`] run.
+/// How [`population_selfplay`] runs: fictitious self-play or PSRO.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct FictitiousConfig {
@@ -111,7 +111,7 @@ pub struct Exploitability {
     pub nash_conv: f64,
 }
 
-/// One round of [`fictitious_selfplay`] or [`psro`]: the pair of mixtures after it.
+/// One round of [`population_selfplay`]: the pair of mixtures after it.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct FictitiousRound {
     /// Round index; round 0 is the pair before any training.
@@ -131,7 +131,7 @@ pub struct FictitiousRound {
     pub exploitability: Option<Exploitability>,
 }
 
-/// What [`fictitious_selfplay`] and [`psro`] return: the populations, the final
+/// What [`population_selfplay`] returns: the populations, the final
 /// weights and every round.
 #[derive(Debug, Clone)]
 pub struct FictitiousReport<P, V> {
@@ -194,6 +194,25 @@ where
     Ok((fresh, report.steps))
 }
 
+/// The best evaluation of a best response: `play` of the trained `response`, then
+/// of a copy of every member in order, keeping the first whose payoff is `better`
+/// than the best so far (`better(candidate, best)`).
+fn best_of<T: Clone>(
+    response: &mut T,
+    members: &[T],
+    mut play: impl FnMut(&mut T) -> Result<PairEvaluation, Error>,
+    better: impl Fn(f64, f64) -> bool,
+) -> Result<PairEvaluation, Error> {
+    let mut best = play(response)?;
+    for member in members {
+        let candidate = play(&mut member.clone())?;
+        if better(candidate.payoff, best.payoff) {
+            best = candidate;
+        }
+    }
+    Ok(best)
+}
+
 /// The mixture of the members with a positive weight.
 fn mixture_of<T: Clone>(members: &[T], weights: &[f64]) -> Result<Mixture<T>, Error> {
     if weights.iter().all(|&w| w > 0.0) {
@@ -206,74 +225,6 @@ fn mixture_of<T: Clone>(members: &[T], weights: &[f64]) -> Result<Mixture<T>, Er
         .map(|(m, &w)| (m.clone(), w))
         .unzip();
     Mixture::new(kept, kept_weights)
-}
-
-/// Fictitious self-play (Heinrich, Lanctot and Silver, 2015, in its simplest
-/// form): the strategy of each side is the uniform mixture of its members; in every
-/// round each side trains one new member, a best response to the other side's
-/// current mixture, and adds it. Before round 1 each side has one untrained member
-/// (for SK-FACL, its guide alone).
-///
-/// After round 0 (the untrained pair) and after every round, the pair is played on
-/// [`FictitiousConfig::starts`] held-out starts of `eval_env` (an environment with
-/// start noise) and, with [`FictitiousConfig::best_response_episodes`] > 0, its
-/// [`Exploitability`] is measured with fresh best responses trained in `env`. When
-/// the best responses' budget equals the members' (the default), the best
-/// responses measuring round `r` are the members of round `r + 1`, trained once.
-///
-/// `new_pursuers(k)` and `new_evader(k)` build fresh, untrained teams (`k` counts
-/// the teams built, for seeds); `progress` counts training episodes.
-///
-/// # Errors
-/// As [`population_selfplay`].
-pub fn fictitious_selfplay<E, P, V>(
-    env: &mut E,
-    eval_env: &mut E,
-    new_pursuers: impl FnMut(u64) -> Result<P, Error>,
-    new_evader: impl FnMut(u64) -> Result<V, Error>,
-    config: &FictitiousConfig,
-    progress: impl FnMut(usize),
-) -> Result<FictitiousReport<P, V>, Error>
-where
-    E: Environment<Metrics = EpisodeMetrics>,
-    P: Team<E::Observation> + Clone,
-    V: Team<E::Observation> + Clone,
-{
-    let config = FictitiousConfig {
-        solver: MetaSolver::Uniform,
-        ..*config
-    };
-    population_selfplay(env, eval_env, new_pursuers, new_evader, &config, progress)
-}
-
-/// PSRO, policy-space response oracles (Lanctot et al., 2017): as
-/// [`fictitious_selfplay`], but each side's strategy is the equilibrium of the
-/// meta-game: every pursuer member is played against every evader member on
-/// [`FictitiousConfig::meta_starts`] starts (seed [`FictitiousConfig::meta_seed`])
-/// and the matrix of mean payoffs is solved by [`MetaGame::solve`]. A member an
-/// equilibrium does not play gets weight 0 (and may come back in a later round);
-/// new members best-respond to the equilibrium mixtures.
-///
-/// # Errors
-/// As [`population_selfplay`].
-pub fn psro<E, P, V>(
-    env: &mut E,
-    eval_env: &mut E,
-    new_pursuers: impl FnMut(u64) -> Result<P, Error>,
-    new_evader: impl FnMut(u64) -> Result<V, Error>,
-    config: &FictitiousConfig,
-    progress: impl FnMut(usize),
-) -> Result<FictitiousReport<P, V>, Error>
-where
-    E: Environment<Metrics = EpisodeMetrics>,
-    P: Team<E::Observation> + Clone,
-    V: Team<E::Observation> + Clone,
-{
-    let config = FictitiousConfig {
-        solver: MetaSolver::Nash,
-        ..*config
-    };
-    population_selfplay(env, eval_env, new_pursuers, new_evader, &config, progress)
 }
 
 /// The payoffs of the meta-game, extended to `pursuers × evaders` members: the
@@ -312,8 +263,33 @@ where
     Ok(out)
 }
 
-/// Population self-play with the configuration's [`MetaSolver`]:
-/// [`fictitious_selfplay`] or [`psro`].
+/// Population self-play, the method chosen by [`FictitiousConfig::solver`]
+/// ([`FictitiousConfig::default`] for fictitious self-play,
+/// [`FictitiousConfig::psro`] for PSRO).
+///
+/// Fictitious self-play (Heinrich, Lanctot and Silver, 2015, in its simplest
+/// form, [`MetaSolver::Uniform`]): the strategy of each side is the uniform mixture
+/// of its members; in every round each side trains one new member, a best response
+/// to the other side's current mixture, and adds it. Before round 1 each side has
+/// one untrained member (for SK-FACL, its guide alone).
+///
+/// PSRO, policy-space response oracles (Lanctot et al., 2017,
+/// [`MetaSolver::Nash`]): the same, but each side's strategy is the equilibrium of
+/// the meta-game: every pursuer member is played against every evader member on
+/// [`FictitiousConfig::meta_starts`] starts (seed [`FictitiousConfig::meta_seed`])
+/// and the matrix of mean payoffs is solved by [`MetaGame::solve`]. A member an
+/// equilibrium does not play gets weight 0 (and may come back in a later round);
+/// new members best-respond to the equilibrium mixtures.
+///
+/// After round 0 (the untrained pair) and after every round, the pair is played on
+/// [`FictitiousConfig::starts`] held-out starts of `eval_env` (an environment with
+/// start noise) and, with [`FictitiousConfig::best_response_episodes`] > 0, its
+/// [`Exploitability`] is measured with fresh best responses trained in `env`. When
+/// the best responses' budget equals the members' (the default), the best
+/// responses measuring round `r` are the members of round `r + 1`, trained once.
+///
+/// `new_pursuers(k)` and `new_evader(k)` build fresh, untrained teams (`k` counts
+/// the teams built, for seeds); `progress` counts training episodes.
 ///
 /// # Errors
 /// As [`train_teams`] and [`evaluate_pair`]; [`Error::InvalidParameter`] for zero
@@ -346,10 +322,16 @@ where
             });
         }
     }
+    // A fresh, untrained pair of teams; the k-th pair built gets k, for its seeds.
     let mut built = 0u64;
-    let mut pursuers = vec![new_pursuers(built)?];
-    let mut evaders = vec![new_evader(built)?];
-    built += 1;
+    let mut fresh = || -> Result<(P, V), Error> {
+        let pair = (new_pursuers(built)?, new_evader(built)?);
+        built += 1;
+        Ok(pair)
+    };
+    let (first_p, first_e) = fresh()?;
+    let mut pursuers = vec![first_p];
+    let mut evaders = vec![first_e];
     let mut rounds = Vec::with_capacity(config.rounds + 1);
     let mut steps = 0;
     let shared = config.best_response_episodes == config.episodes;
@@ -392,13 +374,10 @@ where
         )?;
         let seed = episode_seed(config.env_seed, round);
         // The best responses to this round's pair: the next members.
-        let train_pair = |episodes: usize,
-                          env: &mut E,
-                          p_mix: &mut Mixture<P>,
-                          e_mix: &mut Mixture<V>,
-                          fresh_p: P,
-                          fresh_e: V,
-                          progress: &mut dyn FnMut(usize)|
+        let mut train_pair = |episodes: usize,
+                              p_mix: &mut Mixture<P>,
+                              e_mix: &mut Mixture<V>,
+                              (fresh_p, fresh_e): (P, V)|
          -> Result<(P, V, usize), Error> {
             let (br_e, s1) = best_response(
                 env,
@@ -407,7 +386,7 @@ where
                 false,
                 episodes,
                 episode_seed(seed, 1),
-                progress,
+                &mut progress,
             )?;
             let (br_p, s2) = best_response(
                 env,
@@ -416,46 +395,33 @@ where
                 true,
                 episodes,
                 episode_seed(seed, 0),
-                progress,
+                &mut progress,
             )?;
             Ok((br_p, br_e, s1 + s2))
         };
         let mut exploitability = None;
         if config.best_response_episodes > 0 {
-            let (fresh_p, fresh_e) = (new_pursuers(built)?, new_evader(built)?);
-            built += 1;
             let (mut br_p, mut br_e, s) = train_pair(
                 config.best_response_episodes,
-                env,
                 &mut p_mix,
                 &mut e_mix,
-                fresh_p,
-                fresh_e,
-                &mut progress,
+                fresh()?,
             )?;
             // Any policy's payoff bounds the best response's: the trained one or
             // a member of the population, whichever does best.
             let (starts, eval_seed) = (config.starts, config.eval_seed);
-            let mut best_evader =
-                evaluate_pair(eval_env, &mut p_mix, &mut br_e, starts, eval_seed)?;
-            for member in &evaders {
-                let mut member = member.clone();
-                let candidate =
-                    evaluate_pair(eval_env, &mut p_mix, &mut member, starts, eval_seed)?;
-                if candidate.payoff > best_evader.payoff {
-                    best_evader = candidate;
-                }
-            }
-            let mut best_pursuers =
-                evaluate_pair(eval_env, &mut br_p, &mut e_mix, starts, eval_seed)?;
-            for member in &pursuers {
-                let mut member = member.clone();
-                let candidate =
-                    evaluate_pair(eval_env, &mut member, &mut e_mix, starts, eval_seed)?;
-                if candidate.payoff < best_pursuers.payoff {
-                    best_pursuers = candidate;
-                }
-            }
+            let best_evader = best_of(
+                &mut br_e,
+                &evaders,
+                |e| evaluate_pair(eval_env, &mut p_mix, e, starts, eval_seed),
+                |candidate, best| candidate > best,
+            )?;
+            let best_pursuers = best_of(
+                &mut br_p,
+                &pursuers,
+                |p| evaluate_pair(eval_env, p, &mut e_mix, starts, eval_seed),
+                |candidate, best| candidate < best,
+            )?;
             exploitability = Some(Exploitability {
                 best_evader,
                 best_pursuers,
@@ -481,17 +447,7 @@ where
         let (member_p, member_e) = match ahead.take() {
             Some(pair) => pair,
             None => {
-                let (fresh_p, fresh_e) = (new_pursuers(built)?, new_evader(built)?);
-                built += 1;
-                let (p, e, s) = train_pair(
-                    config.episodes,
-                    env,
-                    &mut p_mix,
-                    &mut e_mix,
-                    fresh_p,
-                    fresh_e,
-                    &mut progress,
-                )?;
+                let (p, e, s) = train_pair(config.episodes, &mut p_mix, &mut e_mix, fresh()?)?;
                 steps += s;
                 (p, e)
             }

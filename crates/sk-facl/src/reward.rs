@@ -327,6 +327,12 @@ impl MissTracker {
         }
     }
 
+    /// The episode's tracker in `slot`, started at `obs` if the episode has none
+    /// yet (a reward asked before `start_episode`).
+    fn resume<'a>(slot: &'a mut Option<Self>, obs: &Observation, pursuer: usize) -> &'a mut Self {
+        slot.get_or_insert_with(|| Self::start(obs, pursuer))
+    }
+
     /// Advances to `obs`; returns the velocities observed over the step.
     fn advance(&mut self, obs: &Observation, pursuer: usize) -> (Vector2<f64>, Vector2<f64>) {
         let p = &obs.pursuers[pursuer];
@@ -387,9 +393,7 @@ impl Reward<Observation> for TerminalMiss {
     }
 
     fn reward(&mut self, obs: &Observation, pursuer: usize, done: bool) -> f64 {
-        let tracker = self
-            .tracker
-            .get_or_insert_with(|| MissTracker::start(obs, pursuer));
+        let tracker = MissTracker::resume(&mut self.tracker, obs, pursuer);
         tracker.advance(obs, pursuer);
         if done {
             -self.scale * tracker.miss(self.measure)
@@ -448,6 +452,23 @@ pub fn zero_effort_miss(relative_position: Vector2<f64>, relative_velocity: Vect
     (relative_position + relative_velocity * t).norm()
 }
 
+/// The zero-effort miss of `pursuer` from the observed positions and the velocities
+/// `(pursuer, evader)` observed over the step.
+fn observed_zem(obs: &Observation, pursuer: usize, (vp, ve): (Vector2<f64>, Vector2<f64>)) -> f64 {
+    zero_effort_miss(
+        obs.pursuers[pursuer].position - obs.evader.position,
+        vp - ve,
+    )
+}
+
+/// One step of potential-based shaping: `scale (Phi_{t-1} - Phi_t)`, or 0 on the
+/// first step (no `previous` potential); `previous` becomes `potential`.
+fn shaping_step(previous: &mut Option<f64>, scale: f64, potential: f64) -> f64 {
+    let r = previous.map_or(0.0, |before| scale * (before - potential));
+    *previous = Some(potential);
+    r
+}
+
 impl Reward<Observation> for ZemShaping {
     fn start_episode(&mut self, obs: &Observation, pursuer: usize) {
         self.tracker = Some(MissTracker::start(obs, pursuer));
@@ -458,19 +479,11 @@ impl Reward<Observation> for ZemShaping {
     }
 
     fn reward(&mut self, obs: &Observation, pursuer: usize, _done: bool) -> f64 {
-        let tracker = self
-            .tracker
-            .get_or_insert_with(|| MissTracker::start(obs, pursuer));
+        let tracker = MissTracker::resume(&mut self.tracker, obs, pursuer);
         // Only the velocities: this reward never reads the minima.
         let (vp, ve) = tracker.velocities(obs, pursuer);
-        let zem = zero_effort_miss(
-            obs.pursuers[pursuer].position - obs.evader.position,
-            vp - ve,
-        );
-        let r = self
-            .previous_zem
-            .map_or(0.0, |before| self.scale * (before - zem));
-        self.previous_zem = Some(zem);
+        let zem = observed_zem(obs, pursuer, (vp, ve));
+        let r = shaping_step(&mut self.previous_zem, self.scale, zem);
         let distance = obs.pursuers[pursuer].distance;
         if self.stop_at_pass
             && distance > self.previous_distance
@@ -521,24 +534,15 @@ impl Reward<Observation> for MissPotential {
     }
 
     fn reward(&mut self, obs: &Observation, pursuer: usize, done: bool) -> f64 {
-        let tracker = self
-            .tracker
-            .get_or_insert_with(|| MissTracker::start(obs, pursuer));
+        let tracker = MissTracker::resume(&mut self.tracker, obs, pursuer);
         let (vp, ve) = tracker.advance(obs, pursuer);
         let so_far = tracker.miss(self.measure);
         let potential = if done {
             so_far
         } else {
-            so_far.min(zero_effort_miss(
-                obs.pursuers[pursuer].position - obs.evader.position,
-                vp - ve,
-            ))
+            so_far.min(observed_zem(obs, pursuer, (vp, ve)))
         };
-        let r = self
-            .previous
-            .map_or(0.0, |before| self.scale * (before - potential));
-        self.previous = Some(potential);
-        r
+        shaping_step(&mut self.previous, self.scale, potential)
     }
 }
 
@@ -590,31 +594,9 @@ impl Reward<Observation> for AnyReward {
 mod tests {
     use super::*;
     use proptest::prelude::*;
-    use skfacl_pursuit_game::{AgentState, PursuerObservation};
 
     fn obs(p: (f64, f64), e: (f64, f64), dt: f64) -> Observation {
-        let (pp, ee) = (Point2::new(p.0, p.1), Point2::new(e.0, e.1));
-        Observation {
-            step: 0,
-            time: 0.0,
-            dt,
-            evader: AgentState {
-                position: ee,
-                heading: 0.0,
-                speed: 50.0,
-            },
-            pursuers: vec![PursuerObservation {
-                position: pp,
-                heading: 0.0,
-                true_speed: 45.0,
-                believed_speed: 45.0,
-                believed_evader_speed: 50.0,
-                distance: (pp - ee).norm(),
-            }],
-            goal: None,
-            evader_controlled: false,
-            goal_reached: false,
-        }
+        crate::test_observation::one_pursuer(p, 0.0, e, 0.0, dt)
     }
 
     proptest! {

@@ -9,7 +9,7 @@ use crate::reward::Reward;
 use crate::train::{Evaluation, LearningCurve, Progress, TrainConfig, episode_seed};
 use skfacl_apollonius::GuideLaw;
 use skfacl_facl::Learner;
-use skfacl_pursuit_game::{Environment, EpisodeMetrics, Misses, Payoff};
+use skfacl_pursuit_game::{Environment, EpisodeMetrics, Misses, Payoff, Step};
 
 /// A group of consecutive agents acting in an environment beside other groups: what
 /// [`run_teams`] steps. [`SkFacl`] is a team; any other controller implements the
@@ -26,18 +26,12 @@ pub trait Team<O: ?Sized> {
     fn begin_episode(&mut self, obs: &O, env_seed: u64, mode: Mode) -> Result<(), Error>;
     /// The actions chosen for the coming step, one per agent of the team.
     fn actions(&self) -> &[f64];
-    /// Learns from the step that led to `obs` (when training) and, unless the episode
-    /// ended, chooses the next actions.
+    /// Learns from `step`, the step that led to its observation (when training), and,
+    /// unless the episode ended, chooses the next actions.
     ///
     /// # Errors
     /// The team's own errors, naming the agent.
-    fn after_step(
-        &mut self,
-        obs: &O,
-        terminated: bool,
-        truncated: bool,
-        mode: Mode,
-    ) -> Result<(), Error>;
+    fn after_step(&mut self, step: &Step<'_, O>, mode: Mode) -> Result<(), Error>;
 }
 
 impl<O, G, L, F, R> Team<O> for SkFacl<G, L, F, R>
@@ -53,7 +47,7 @@ where
     }
 
     fn num_agents(&self) -> usize {
-        self.num_pursuers()
+        SkFacl::num_agents(self)
     }
 
     fn begin_episode(&mut self, obs: &O, env_seed: u64, mode: Mode) -> Result<(), Error> {
@@ -64,14 +58,8 @@ where
         self.headings()
     }
 
-    fn after_step(
-        &mut self,
-        obs: &O,
-        terminated: bool,
-        truncated: bool,
-        mode: Mode,
-    ) -> Result<(), Error> {
-        SkFacl::after_step(self, obs, terminated, truncated, mode)
+    fn after_step(&mut self, step: &Step<'_, O>, mode: Mode) -> Result<(), Error> {
+        SkFacl::after_step(self, step, mode)
     }
 }
 
@@ -160,9 +148,7 @@ where
         steps += 1;
         let (terminated, truncated) = (step.terminated, step.truncated);
         for entry in teams.iter_mut() {
-            entry
-                .team
-                .after_step(step.observation, terminated, truncated, entry.mode)?;
+            entry.team.after_step(&step, entry.mode)?;
         }
         if terminated || truncated {
             return Ok(EpisodeOutcome { steps, terminated });
@@ -246,7 +232,7 @@ where
 /// let config = TrainConfig { episodes: 5, ..TrainConfig::default() };
 /// let report = train_teams(&mut game, &mut teams, &config, |_| {})?;
 /// assert_eq!(report.payoff.len(), 5);
-/// assert_eq!(report.curves[1].min_distance.len(), 1); // the evader's miss
+/// assert_eq!(report.curves[1].miss.len(), 1); // the evader's miss
 /// # Ok::<(), sk_facl::Error>(())
 /// ```
 ///

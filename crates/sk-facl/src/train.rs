@@ -9,6 +9,22 @@ use skfacl_apollonius::GuideLaw;
 use skfacl_facl::Learner;
 use skfacl_pursuit_game::{Environment, EpisodeMetrics, Misses, Recording};
 
+/// The environments an [`SkFacl`] is evaluated in: observations that carry the
+/// engagements ([`Engagements`]), metrics that can be kept. A named set of bounds,
+/// implemented for every such environment; a bound `E: EvalEnvironment` gives the
+/// bounds on `E::Observation` and `E::Metrics` to its users.
+pub trait EvalEnvironment: Environment<Observation: Engagements, Metrics: Clone> {}
+
+impl<E> EvalEnvironment for E where E: Environment<Observation: Engagements, Metrics: Clone> + ?Sized
+{}
+
+/// The environments an [`SkFacl`] is trained in: an [`EvalEnvironment`] whose
+/// metrics report the misses of the learning curve ([`Misses`]). Implemented for
+/// every such environment.
+pub trait TrainEnvironment: EvalEnvironment<Metrics: Misses> {}
+
+impl<E> TrainEnvironment for E where E: EvalEnvironment<Metrics: Misses> + ?Sized {}
+
 /// How to train.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -40,11 +56,12 @@ impl Default for TrainConfig {
 /// Fig. 15.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct LearningCurve {
-    /// `min_distance[i][k]`: sampled minimum distance of learner `i`'s agent in
-    /// episode `k` ([`Misses::miss`]).
-    pub min_distance: Vec<Vec<f64>>,
-    /// `min_distance_exact[i][k]`: exact closest approach ([`Misses::miss_exact`]).
-    pub min_distance_exact: Vec<Vec<f64>>,
+    /// `miss[i][k]`: the sampled miss of learner `i`'s agent in episode `k`
+    /// ([`Misses::miss`]; for a pursuit game, its minimum distance).
+    pub miss: Vec<Vec<f64>>,
+    /// `miss_exact[i][k]`: the exact miss ([`Misses::miss_exact`]; for a pursuit
+    /// game, its closest approach).
+    pub miss_exact: Vec<Vec<f64>>,
 }
 
 impl TrainConfig {
@@ -78,18 +95,15 @@ impl LearningCurve {
     /// An empty curve of `agents` agents, with room for `episodes` episodes.
     pub(crate) fn with_capacity(agents: usize, episodes: usize) -> Self {
         Self {
-            min_distance: vec![Vec::with_capacity(episodes); agents],
-            min_distance_exact: vec![Vec::with_capacity(episodes); agents],
+            miss: vec![Vec::with_capacity(episodes); agents],
+            miss_exact: vec![Vec::with_capacity(episodes); agents],
         }
     }
 
     /// Appends one episode: the misses of agents `first, first + 1, ...` (NaN where
     /// the metrics have none).
     pub(crate) fn record(&mut self, metrics: &impl Misses, first: usize) {
-        let curves = self
-            .min_distance
-            .iter_mut()
-            .zip(&mut self.min_distance_exact);
+        let curves = self.miss.iter_mut().zip(&mut self.miss_exact);
         for (i, (sampled, exact)) in curves.enumerate() {
             sampled.push(metrics.miss(first + i).unwrap_or(f64::NAN));
             exact.push(metrics.miss_exact(first + i).unwrap_or(f64::NAN));
@@ -150,18 +164,13 @@ pub fn episode_seed(seed: u64, episode: usize) -> u64 {
 /// # Errors
 /// Whatever [`SkFacl::run_episode`] returns; training stops at the first error (for
 /// example a diverged learner), naming the agent.
-pub fn train<E, G, L, F, R>(
+pub fn train<E: TrainEnvironment, G: GuideLaw, L: Learner, F, R>(
     agent: &mut SkFacl<G, L, F, R>,
     env: &mut E,
     config: &TrainConfig,
     progress: impl FnMut(Progress),
 ) -> Result<TrainReport<E::Metrics>, Error>
 where
-    E: Environment,
-    E::Observation: Engagements,
-    E::Metrics: Misses + Clone,
-    G: GuideLaw,
-    L: Learner,
     F: FeatureMap<E::Observation>,
     R: Reward<E::Observation>,
 {
@@ -177,7 +186,7 @@ where
 ///
 /// # Errors
 /// As [`train`], and the hook's errors.
-pub fn train_with_hook<E, G, L, F, R>(
+pub fn train_with_hook<E: TrainEnvironment, G: GuideLaw, L: Learner, F, R>(
     agent: &mut SkFacl<G, L, F, R>,
     env: &mut E,
     config: &TrainConfig,
@@ -185,15 +194,10 @@ pub fn train_with_hook<E, G, L, F, R>(
     mut after_episode: impl FnMut(usize, &mut SkFacl<G, L, F, R>, &mut E) -> Result<(), Error>,
 ) -> Result<TrainReport<E::Metrics>, Error>
 where
-    E: Environment,
-    E::Observation: Engagements,
-    E::Metrics: Misses + Clone,
-    G: GuideLaw,
-    L: Learner,
     F: FeatureMap<E::Observation>,
     R: Reward<E::Observation>,
 {
-    let n = agent.num_pursuers();
+    let n = agent.num_agents();
     let mut report = TrainReport {
         curve: LearningCurve::with_capacity(n, config.episodes),
         evaluations: Vec::new(),
@@ -231,18 +235,13 @@ where
 ///
 /// # Errors
 /// As [`SkFacl::run_episode`].
-pub fn evaluate<E, G, L, F, R>(
+pub fn evaluate<E: EvalEnvironment, G: GuideLaw, L: Learner, F, R>(
     agent: &mut SkFacl<G, L, F, R>,
     env: &mut E,
     env_seed: u64,
     mode: Mode,
 ) -> Result<E::Metrics, Error>
 where
-    E: Environment,
-    E::Observation: Engagements,
-    E::Metrics: Clone,
-    G: GuideLaw,
-    L: Learner,
     F: FeatureMap<E::Observation>,
     R: Reward<E::Observation>,
 {
@@ -261,18 +260,13 @@ where
 ///
 /// # Errors
 /// As [`SkFacl::run_episode`].
-pub fn evaluate_with_trajectory<E, G, L, F, R>(
+pub fn evaluate_with_trajectory<E: Recording + EvalEnvironment, G: GuideLaw, L: Learner, F, R>(
     agent: &mut SkFacl<G, L, F, R>,
     env: &mut E,
     env_seed: u64,
     mode: Mode,
 ) -> Result<(E::Metrics, E::Trajectory), Error>
 where
-    E: Recording,
-    E::Observation: Engagements,
-    E::Metrics: Clone,
-    G: GuideLaw,
-    L: Learner,
     F: FeatureMap<E::Observation>,
     R: Reward<E::Observation>,
 {

@@ -4,8 +4,9 @@
 //! One side learning against the other, frozen, is one call of
 //! [`train_teams`](crate::train_teams) with the learning side in [`Mode::Train`] and
 //! the other in [`Mode::Greedy`]; [`selfplay`] chains such calls. The population
-//! methods are [`fictitious_selfplay`](crate::fictitious_selfplay) and
-//! [`psro`](crate::psro); they measure every payoff with [`evaluate_pair`].
+//! methods are fictitious self-play and PSRO, both run by
+//! [`population_selfplay`](crate::population_selfplay); they measure every payoff
+//! with [`evaluate_pair`].
 
 use crate::Error;
 use crate::agent::Mode;

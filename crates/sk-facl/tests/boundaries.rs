@@ -2,18 +2,25 @@
 //! bad actions and mismatched dimensions name the agent, and boxed learners can be
 //! guarded.
 
+use crate::support::{case2_game, guard_every, random_case2, training};
 use rand::RngCore;
 use sk_facl::{
     EnvironmentError, Error, GuardParams, LearnerError, LearningConfig, MissScore, Mode, Report,
-    SkFacl, TrainConfig, apollonius, evaluate, evaluate_with_trajectory, train_guarded,
-    train_guarded_by, train_with_hook,
+    SkFacl, apollonius, evaluate, evaluate_with_trajectory, train_guarded, train_guarded_by,
+    train_with_hook,
 };
 use skfacl_apollonius::Engagement;
 use skfacl_facl::{Action, Facl, Learner, Transition};
 use skfacl_pursuit_game::{
-    BehaviourSpec, Environment, EpisodeMetrics, Misses, Observation, PursuitGame,
-    RandomEvaderParams, Recording, Scenario, Step,
+    Environment, EpisodeMetrics, Misses, Observation, PursuitGame, Recording, Step,
 };
+
+/// Asserts that the error `err` matches `pattern`, printing it otherwise.
+macro_rules! assert_error {
+    ($err:expr, $pattern:pat $(,)?) => {
+        assert!(matches!($err, $pattern), "{:?}", $err)
+    };
+}
 
 /// A user learner's own error type.
 #[derive(Debug, PartialEq, thiserror::Error)]
@@ -77,21 +84,21 @@ impl Learner for Diverging {
     }
 }
 
-fn game() -> PursuitGame {
-    PursuitGame::new(Scenario::case2()).expect("valid")
-}
-
 fn agent<L: Learner>(learners: Vec<L>) -> SkFacl<sk_facl::Guide, L> {
     let config = LearningConfig::project_default();
     let features = config.features.check().expect("valid");
     let reward = config.reward.check().expect("valid");
-    SkFacl::new(apollonius(), learners, features, reward, 0)
+    SkFacl::try_new(apollonius(), learners, features, reward, 0).expect("dimensions match")
+}
+
+/// The error that ends a greedy case-2 episode of `agent(learners)`.
+fn greedy_error<L: Learner>(learners: Vec<L>) -> Error {
+    evaluate(&mut agent(learners), &mut case2_game(), 0, Mode::Greedy).unwrap_err()
 }
 
 #[test]
 fn a_user_learners_error_is_matched_without_a_downcast() {
-    let mut agent = agent(vec![Scripted::new(1000, 0.0), Scripted::new(3, 0.0)]);
-    let err = evaluate(&mut agent, &mut game(), 0, Mode::Greedy).unwrap_err();
+    let err = greedy_error(vec![Scripted::new(1000, 0.0), Scripted::new(3, 0.0)]);
     match err.learner_error::<Tired>() {
         Some((agent, Tired::After(n))) => assert_eq!((agent, *n), (1, 3)),
         None => panic!("{err:?}"),
@@ -105,17 +112,13 @@ fn a_facl_divergence_in_a_boxed_team_arrives_as_facl() {
         Box::new(Scripted::new(1000, 0.0).erased()),
         Box::new(Diverging),
     ];
-    let mut agent = agent(learners);
-    let err = evaluate(&mut agent, &mut game(), 0, Mode::Greedy).unwrap_err();
-    assert!(
-        matches!(
-            err,
-            Error::Learner {
-                agent: 1,
-                source: LearnerError::Facl(skfacl_facl::Error::Diverged { .. }),
-            }
-        ),
-        "{err:?}"
+    let err = greedy_error(learners);
+    assert_error!(
+        err,
+        Error::Learner {
+            agent: 1,
+            source: LearnerError::Facl(skfacl_facl::Error::Diverged { .. }),
+        }
     );
     // The same for environments: a wrapped error is not wrapped again.
     let game_error = EnvironmentError::new(skfacl_pursuit_game::Error::NoPursuers);
@@ -162,27 +165,25 @@ fn a_user_guide_laws_and_hooks_errors_come_back_typed() {
         )))
     };
     let config = LearningConfig::project_default();
-    let mut agent = SkFacl::new(
+    let mut agent = SkFacl::try_new(
         law,
         vec![Scripted::new(1000, 0.0); 2],
         config.features.check().expect("valid"),
         config.reward.check().expect("valid"),
         0,
-    );
-    let err = evaluate(&mut agent, &mut game(), 0, Mode::Greedy).unwrap_err();
+    )
+    .expect("dimensions match");
+    let err = evaluate(&mut agent, &mut case2_game(), 0, Mode::Greedy).unwrap_err();
     let (who, terrain) = err.guide_error::<NoTerrain>().expect("typed");
     assert_eq!(who, 0);
     assert!(terrain.0.is_finite());
 
     // A training hook's own error has its variant, not the environment's.
     let mut agent = agent_of_scripted();
-    let config = TrainConfig {
-        episodes: 3,
-        ..TrainConfig::default()
-    };
+    let config = training(3, 0);
     let err = train_with_hook(
         &mut agent,
-        &mut game(),
+        &mut case2_game(),
         &config,
         |_| {},
         |done, _, _| {
@@ -206,8 +207,7 @@ fn agent_of_scripted() -> SkFacl<sk_facl::Guide, Scripted> {
 
 #[test]
 fn every_cause_is_printed_once_along_the_source_chain() {
-    let mut agent = agent(vec![Scripted::new(1000, 0.0), Scripted::new(3, 0.0)]);
-    let err = evaluate(&mut agent, &mut game(), 0, Mode::Greedy).unwrap_err();
+    let err = greedy_error(vec![Scripted::new(1000, 0.0), Scripted::new(3, 0.0)]);
     let mut messages = vec![err.to_string()];
     let mut source = std::error::Error::source(&err);
     while let Some(cause) = source {
@@ -234,21 +234,17 @@ fn every_cause_is_printed_once_along_the_source_chain() {
 
 #[test]
 fn a_nan_action_names_the_agent() {
-    let mut agent = agent(vec![
+    let err = greedy_error(vec![
         Scripted::new(1000, 0.0),
         Scripted::new(1000, f64::NAN),
     ]);
-    let err = evaluate(&mut agent, &mut game(), 0, Mode::Greedy).unwrap_err();
-    assert!(
-        matches!(
-            err,
-            Error::NonFiniteAction {
-                agent: 1,
-                field: "greedy",
-                ..
-            }
-        ),
-        "{err:?}"
+    assert_error!(
+        err,
+        Error::NonFiniteAction {
+            agent: 1,
+            field: "greedy",
+            ..
+        }
     );
 }
 
@@ -280,16 +276,13 @@ fn a_dimension_mismatch_is_refused_at_composition() {
         .check()
         .expect("valid");
     let err = SkFacl::try_new(apollonius(), learners.clone(), Two, reward.clone(), 0).unwrap_err();
-    assert!(
-        matches!(
-            err,
-            Error::DimensionMismatch {
-                agent: 0,
-                features: 2,
-                learner: 3
-            }
-        ),
-        "{err:?}"
+    assert_error!(
+        err,
+        Error::DimensionMismatch {
+            agent: 0,
+            features: 2,
+            learner: 3
+        }
     );
     assert_eq!(
         err.to_string(),
@@ -304,18 +297,9 @@ fn a_dimension_mismatch_is_refused_at_composition() {
 
 #[test]
 fn a_boxed_team_is_guarded_as_the_unboxed_one() {
-    let scenario = Scenario::case2()
-        .with_evader_behaviour(BehaviourSpec::Random(RandomEvaderParams::default()));
-    let config = TrainConfig {
-        episodes: 60,
-        env_seed: 4,
-        ..TrainConfig::default()
-    };
-    let guard = GuardParams {
-        every: 20,
-        episodes: 2,
-        ..GuardParams::default()
-    };
+    let scenario = random_case2();
+    let config = training(60, 4);
+    let guard = guard_every(20, 2);
     let params = LearningConfig::project_default()
         .facl
         .check()
@@ -377,19 +361,16 @@ fn a_learner_without_a_state_cannot_be_guarded() {
         Box::new(Scripted::new(usize::MAX, 0.0)),
     ];
     let mut boxed = agent(boxed);
-    let config = TrainConfig {
-        episodes: 2,
-        ..TrainConfig::default()
-    };
+    let config = training(2, 0);
     let err = train_guarded(
         &mut boxed,
-        &mut game(),
+        &mut case2_game(),
         &config,
         &GuardParams::default(),
         |_| {},
     )
     .unwrap_err();
-    assert!(matches!(err, Error::NoSnapshot { agent: 0 }), "{err:?}");
+    assert_error!(err, Error::NoSnapshot { agent: 0 });
 }
 
 #[test]
@@ -425,8 +406,7 @@ fn a_user_fuzzy_systems_error_comes_back_typed() {
         .facl
         .check()
         .expect("valid");
-    let mut agent = agent(vec![Facl::new(Blind, params), Facl::new(Blind, params)]);
-    let err = evaluate(&mut agent, &mut game(), 0, Mode::Greedy).unwrap_err();
+    let err = greedy_error(vec![Facl::new(Blind, params), Facl::new(Blind, params)]);
     let (who, down) = err.learner_error::<SensorDown>().expect("typed");
     assert_eq!((who, down.0), (0, 0));
 }
@@ -459,7 +439,7 @@ struct Wrapped {
 
 impl Wrapped {
     fn new() -> Self {
-        let game = game();
+        let game = case2_game();
         let metrics = MissesOnly(game.metrics().clone());
         Self { game, metrics }
     }
@@ -514,7 +494,7 @@ impl Recording for Wrapped {
 fn any_recording_environment_gives_its_trajectory_and_trains_without_a_payoff() {
     let mut kc = agent(vec![sk_facl::NoLearning; 2]);
     let (metrics, trajectory) =
-        evaluate_with_trajectory(&mut kc, &mut game(), 0, Mode::Greedy).expect("episode");
+        evaluate_with_trajectory(&mut kc, &mut case2_game(), 0, Mode::Greedy).expect("episode");
     let mut wrapped = Wrapped::new();
     let (own, own_trajectory) =
         evaluate_with_trajectory(&mut kc, &mut wrapped, 0, Mode::Greedy).expect("episode");
@@ -523,13 +503,10 @@ fn any_recording_environment_gives_its_trajectory_and_trains_without_a_payoff() 
 
     // `train_teams` without a payoff: the metrics have none.
     let mut teams = [sk_facl::Entry::new(&mut kc, Mode::Greedy)];
-    let config = TrainConfig {
-        episodes: 2,
-        ..TrainConfig::default()
-    };
+    let config = training(2, 0);
     let report =
         sk_facl::train_teams_with_payoff(&mut wrapped, &mut teams, &config, |_| None, |_| {})
             .expect("training");
     assert!(report.payoff.iter().all(|p| p.is_nan()));
-    assert_eq!(report.curves[0].min_distance[0].len(), 2);
+    assert_eq!(report.curves[0].miss[0].len(), 2);
 }

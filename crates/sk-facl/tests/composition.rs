@@ -1,8 +1,10 @@
 //! The methods are compositions: knowledge control is the guide alone, an untrained
 //! learner changes nothing, and a seed fixes a run bit for bit.
 
+use crate::support::{case2_game, project_agent, training, two};
 use sk_facl::{
-    FaclBase, LearningConfig, Method, Mode, TrainConfig, apollonius, engagement, evaluate, train,
+    Agent, FaclBase, LearningConfig, Method, Mode, TrainConfig, apollonius, engagement, evaluate,
+    train,
 };
 use skfacl_apollonius::{Apollonius, GuideLaw, PurePursuit};
 use skfacl_pursuit_game::{Environment, EpisodeMetrics, PursuitGame, Scenario};
@@ -52,7 +54,7 @@ fn untrained_learners_reproduce_their_base_law() {
         ),
     ];
     for (method, expected) in cases {
-        let mut game = PursuitGame::new(Scenario::case2()).expect("valid");
+        let mut game = case2_game();
         let mut agent = config.build(method, apollonius(), 2, 9).expect("valid");
         let got = evaluate(&mut agent, &mut game, 0, Mode::Greedy).expect("episode");
         assert_eq!(got, expected, "{}", method.name());
@@ -62,7 +64,7 @@ fn untrained_learners_reproduce_their_base_law() {
 #[test]
 fn training_is_deterministic_and_the_seed_matters() {
     let run = |seed: u64| {
-        let mut game = PursuitGame::new(Scenario::case2()).expect("valid");
+        let mut game = case2_game();
         let mut agent = LearningConfig::paper()
             .build(Method::SkFacl, apollonius(), 2, seed)
             .expect("valid");
@@ -90,7 +92,7 @@ fn training_is_deterministic_and_the_seed_matters() {
     assert_eq!(a, b);
     assert_eq!(actors_a, actors_b);
     assert_ne!(actors_a, actors_c);
-    assert_eq!(a.curve.min_distance[1].len(), 30);
+    assert_eq!(a.curve.miss[1].len(), 30);
     let eval_episodes: Vec<usize> = a.evaluations.iter().map(|e| e.episode).collect();
     assert_eq!(eval_episodes, [0, 10, 20, 30]);
 }
@@ -99,7 +101,7 @@ fn training_is_deterministic_and_the_seed_matters() {
 fn evaluation_does_not_change_training() {
     // Same seed, with and without interleaved evaluations: same learned actor.
     let actor = |eval_every: Option<usize>| {
-        let mut game = PursuitGame::new(Scenario::case2()).expect("valid");
+        let mut game = case2_game();
         let mut agent = LearningConfig::paper()
             .build(Method::SkFacl, apollonius(), 2, 11)
             .expect("valid");
@@ -119,17 +121,19 @@ fn evaluation_does_not_change_training() {
     assert_eq!(actor(None), actor(Some(3)));
 }
 
+/// SK-FACL for `pursuers` pursuers with the paper's configuration, seed 0.
+fn paper_sk_facl(pursuers: usize) -> Agent {
+    LearningConfig::paper()
+        .build(Method::SkFacl, apollonius(), pursuers, 0)
+        .expect("valid")
+}
+
 #[test]
 fn progress_is_reported_every_episode() {
     let mut game = PursuitGame::new(Scenario::case1()).expect("valid");
-    let mut agent = LearningConfig::paper()
-        .build(Method::SkFacl, apollonius(), 2, 0)
-        .expect("valid");
+    let mut agent = paper_sk_facl(2);
     let mut seen = Vec::new();
-    let config = TrainConfig {
-        episodes: 5,
-        ..TrainConfig::default()
-    };
+    let config = training(5, 0);
     train(&mut agent, &mut game, &config, |p| {
         seen.push((p.done, p.total))
     })
@@ -139,10 +143,8 @@ fn progress_is_reported_every_episode() {
 
 #[test]
 fn a_wrong_number_of_learners_is_an_error() {
-    let mut game = PursuitGame::new(Scenario::case2()).expect("valid");
-    let mut agent = LearningConfig::paper()
-        .build(Method::SkFacl, apollonius(), 3, 0)
-        .expect("valid");
+    let mut game = case2_game();
+    let mut agent = paper_sk_facl(3);
     let err = evaluate(&mut agent, &mut game, 0, Mode::Greedy).expect_err("3 vs 2");
     assert!(
         matches!(
@@ -164,64 +166,53 @@ fn a_wrong_number_of_learners_is_an_error() {
 
 #[test]
 fn learning_changes_the_actor_only_in_training() {
-    let mut game = PursuitGame::new(Scenario::case2()).expect("valid");
-    let mut agent = LearningConfig::paper()
-        .build(Method::SkFacl, apollonius(), 2, 0)
-        .expect("valid");
+    let mut game = case2_game();
+    let mut agent = paper_sk_facl(2);
     evaluate(&mut agent, &mut game, 0, Mode::Explore).expect("episode");
     let facl = agent.learner(0).and_then(|l| l.as_facl()).expect("facl");
     assert!(facl.actor().iter().all(|&w| w == 0.0));
     // Two episodes: eq. (25) pays nothing in the first one here (no predecessor to
     // compare with, and the minimum stays above v4), so nothing is learned before the
     // second.
-    let config = TrainConfig {
-        episodes: 2,
-        ..TrainConfig::default()
-    };
+    let config = training(2, 0);
     train(&mut agent, &mut game, &config, |_| {}).expect("train");
     let facl = agent.learner(0).and_then(|l| l.as_facl()).expect("facl");
     assert!(facl.actor().iter().any(|&w| w != 0.0));
+}
+
+/// Trains SK-FACL with `learners` (project default features and reward, seed 11)
+/// for 40 episodes of case 2, then evaluates it greedily.
+fn train_then_evaluate<L: skfacl_facl::Learner>(
+    learners: Vec<L>,
+) -> (sk_facl::LearningCurve, EpisodeMetrics) {
+    let config = LearningConfig::project_default();
+    let features = config.features.check().expect("valid");
+    let reward = config.reward.check().expect("valid");
+    let mut game = case2_game();
+    let mut agent = sk_facl::SkFacl::try_new(apollonius(), learners, features, reward, 11)
+        .expect("dimensions match");
+    let report = train(&mut agent, &mut game, &training(40, 0), |_| {}).expect("train");
+    let metrics = evaluate(&mut agent, &mut game, 0, Mode::Greedy).expect("evaluate");
+    (report.curve, metrics)
 }
 
 /// A learner chosen at run time behind `Box<dyn Learner>` (no closed enum) trains
 /// exactly as the concrete type does: the same seed gives the same bits.
 #[test]
 fn boxed_learners_train_like_concrete_ones() {
-    use sk_facl::SkFacl;
     use skfacl_facl::{Facl, Learner};
 
-    let config = LearningConfig::project_default();
-    let params = config.facl.check().expect("valid");
-    let run = |boxed: bool| {
-        let mut game = PursuitGame::new(Scenario::case2()).expect("valid");
-        let features = config.features.check().expect("valid");
-        let reward = config.reward.check().expect("valid");
-        let train_config = TrainConfig {
-            episodes: 40,
-            ..TrainConfig::default()
-        };
-        if boxed {
-            let learners: Vec<Box<dyn Learner<Error = skfacl_facl::Error>>> = (0..2)
-                .map(|_| Box::new(Facl::new(Facl::paper_grid(), params)) as Box<_>)
-                .collect();
-            let mut agent = SkFacl::new(apollonius(), learners, features, reward, 11);
-            let report = train(&mut agent, &mut game, &train_config, |_| {}).expect("train");
-            let metrics = evaluate(&mut agent, &mut game, 0, Mode::Greedy).expect("evaluate");
-            (report.curve, metrics)
-        } else {
-            let learners = (0..2)
-                .map(|_| Facl::new(Facl::paper_grid(), params))
-                .collect();
-            let mut agent = SkFacl::new(apollonius(), learners, features, reward, 11);
-            let report = train(&mut agent, &mut game, &train_config, |_| {}).expect("train");
-            let metrics = evaluate(&mut agent, &mut game, 0, Mode::Greedy).expect("evaluate");
-            (report.curve, metrics)
-        }
-    };
-    let (boxed_curve, boxed_metrics) = run(true);
-    let (curve, metrics) = run(false);
+    let params = LearningConfig::project_default()
+        .facl
+        .check()
+        .expect("valid");
+    let facl = || Facl::new(Facl::paper_grid(), params);
+    let boxed: Vec<Box<dyn Learner<Error = skfacl_facl::Error>>> =
+        (0..2).map(|_| Box::new(facl()) as Box<_>).collect();
+    let (boxed_curve, boxed_metrics) = train_then_evaluate(boxed);
+    let (curve, metrics) = train_then_evaluate((0..2).map(|_| facl()).collect());
     let bits = |c: &sk_facl::LearningCurve| {
-        c.min_distance_exact
+        c.miss_exact
             .iter()
             .flatten()
             .map(|d| d.to_bits())
@@ -236,46 +227,24 @@ fn boxed_learners_train_like_concrete_ones() {
 /// slots and each learner keeps its noise stream.
 #[test]
 fn two_teams_train_as_one_agent() {
-    use sk_facl::{Entry, episode_seed, run_teams};
-    let config = LearningConfig::project_default();
-    let mut game = PursuitGame::new(Scenario::case2()).expect("valid");
-    let mut whole = config
-        .build(Method::SkFacl, apollonius(), 2, 7)
-        .expect("valid");
+    use sk_facl::{episode_seed, run_teams};
+    let mut game = case2_game();
+    let mut whole = project_agent(Method::SkFacl, 2, 7);
     let episodes = 20;
-    train(
-        &mut whole,
-        &mut game,
-        &TrainConfig {
-            episodes,
-            ..TrainConfig::default()
-        },
-        |_| {},
-    )
-    .expect("train");
+    train(&mut whole, &mut game, &training(episodes, 0), |_| {}).expect("train");
     let expected = evaluate(&mut whole, &mut game, 0, Mode::Greedy).expect("evaluate");
 
-    let mut first = config
-        .build(Method::SkFacl, apollonius(), 1, 7)
-        .expect("valid");
-    let mut second = config
-        .build(Method::SkFacl, apollonius(), 1, 7)
-        .expect("valid")
-        .with_first_agent(1);
+    let mut first = project_agent(Method::SkFacl, 1, 7);
+    let mut second = project_agent(Method::SkFacl, 1, 7).with_first_agent(1);
     for k in 0..episodes {
         run_teams(
             &mut game,
-            &mut [
-                Entry::new(&mut second, Mode::Train),
-                Entry::new(&mut first, Mode::Train),
-            ],
+            &mut two((&mut second, Mode::Train), (&mut first, Mode::Train)),
             episode_seed(0, k),
         )
         .expect("episode");
     }
-    let untrained = config
-        .build(Method::SkFacl, apollonius(), 1, 7)
-        .expect("valid");
+    let untrained = project_agent(Method::SkFacl, 1, 7);
     let untrained = untrained
         .learner(0)
         .and_then(|l| l.as_facl())
@@ -294,10 +263,7 @@ fn two_teams_train_as_one_agent() {
     }
     let outcome = run_teams(
         &mut game,
-        &mut [
-            Entry::new(&mut first, Mode::Greedy),
-            Entry::new(&mut second, Mode::Greedy),
-        ],
+        &mut two((&mut first, Mode::Greedy), (&mut second, Mode::Greedy)),
         0,
     )
     .expect("greedy");
@@ -310,20 +276,12 @@ fn two_teams_train_as_one_agent() {
 #[test]
 fn teams_must_cover_every_action_once() {
     use sk_facl::{Entry, Error, run_teams};
-    let config = LearningConfig::project_default();
-    let mut game = PursuitGame::new(Scenario::case2()).expect("valid");
-    let mut a = config
-        .build(Method::KnowledgeControl, apollonius(), 1, 0)
-        .expect("valid");
-    let mut b = config
-        .build(Method::KnowledgeControl, apollonius(), 1, 0)
-        .expect("valid");
+    let mut game = case2_game();
+    let mut a = project_agent(Method::KnowledgeControl, 1, 0);
+    let mut b = project_agent(Method::KnowledgeControl, 1, 0);
     let err = run_teams(
         &mut game,
-        &mut [
-            Entry::new(&mut a, Mode::Greedy),
-            Entry::new(&mut b, Mode::Greedy),
-        ],
+        &mut two((&mut a, Mode::Greedy), (&mut b, Mode::Greedy)),
         0,
     )
     .expect_err("both at agent 0");

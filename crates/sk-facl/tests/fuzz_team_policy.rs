@@ -4,14 +4,15 @@
 //! with a message, or an agent that runs a short episode; never a panic. A failing
 //! save leaves nothing behind.
 
+use crate::support::training;
 use std::path::{Path, PathBuf};
 
 use crate::json_edit::{REPLACEMENTS, apply_edit, edit};
-use crate::text_mutation::{apply, entries, mutation};
+use crate::text_mutation::{apply, assert_failing_saves_leave_nothing, mutation};
 use proptest::prelude::*;
 use sk_facl::{
-    FaclBase, LearningConfig, Method, Mode, PolicyError, TeamPolicy, TraceParams, TrainConfig,
-    apollonius, evaluate, train,
+    FaclBase, LearningConfig, Method, Mode, PolicyError, TeamPolicy, TraceParams, apollonius,
+    evaluate, train,
 };
 use skfacl_facl::TraceKind;
 use skfacl_pursuit_game::{PursuitGame, Scenario};
@@ -61,10 +62,7 @@ fn seeds() -> Vec<String> {
     let mut sk = paper
         .build(Method::SkFacl, apollonius(), PURSUERS, 7)
         .expect("valid config");
-    let config = TrainConfig {
-        episodes: 3,
-        ..TrainConfig::default()
-    };
+    let config = training(3, 0);
     train(&mut sk, &mut game, &config, |_| {}).expect("training runs");
     let mut traced = LearningConfig::project_default();
     traced.traces = Some(TraceParams {
@@ -185,20 +183,12 @@ fn failing_saves_leave_no_file_behind() {
         .build(Method::SkFacl, apollonius(), PURSUERS, 0)
         .expect("valid");
     let policy = TeamPolicy::of(&agent, Method::SkFacl, config).expect("learners");
-    // The target folder is missing.
-    let e = policy
-        .save(dir.path().join("missing").join("team.json"))
-        .unwrap_err();
-    assert!(matches!(e, PolicyError::Io { .. }), "{e}");
-    assert!(e.to_string().contains("team.json"), "{e}");
-    assert!(entries(dir.path()).is_empty(), "{:?}", entries(dir.path()));
-    // The target is a folder: the rename fails after the temporary file was written.
-    let target = dir.path().join("taken");
-    std::fs::create_dir(&target).expect("mkdir");
-    std::fs::write(target.join("inside"), b"x").expect("write");
-    assert!(policy.save(&target).is_err());
-    assert_eq!(entries(dir.path()), ["taken"]);
-    assert_eq!(entries(&target), ["inside"]);
+    assert_failing_saves_leave_nothing(
+        dir.path(),
+        "team.json",
+        |path| policy.save(path),
+        |e| matches!(e, PolicyError::Io { .. }),
+    );
     // Knowledge control has nothing to save.
     let kc = config
         .build(Method::KnowledgeControl, apollonius(), PURSUERS, 0)

@@ -1,11 +1,12 @@
 //! The guard: training is unchanged, and every pursuer ends no worse than knowledge
 //! control on the validation episodes.
 
+use crate::support::{guard_every, project_agent, random_case2, training};
 use sk_facl::{
     AnyLearner, GuardParams, LearningConfig, Method, Mode, TrainConfig, apollonius, evaluate,
     train, train_guarded,
 };
-use skfacl_pursuit_game::{BehaviourSpec, PursuitGame, RandomEvaderParams, Scenario};
+use skfacl_pursuit_game::{PursuitGame, Scenario};
 
 /// Mean greedy (sampled, exact) miss per pursuer of `method` over the guard's
 /// validation episodes, measured here independently of the guard.
@@ -15,7 +16,7 @@ fn mean_misses(
     guard: &GuardParams,
 ) -> Vec<(f64, f64)> {
     let mut game = PursuitGame::new(scenario.clone()).expect("valid");
-    let mut sums = vec![(0.0, 0.0); agent.num_pursuers()];
+    let mut sums = vec![(0.0, 0.0); agent.num_agents()];
     for j in 0..guard.episodes {
         let m = evaluate(agent, &mut game, guard.seed + j as u64, Mode::Greedy).expect("episode");
         for (sum, p) in sums.iter_mut().zip(&m.pursuers) {
@@ -45,28 +46,18 @@ fn kc_misses(scenario: &Scenario, guard: &GuardParams) -> Vec<(f64, f64)> {
 
 #[test]
 fn the_guard_leaves_training_alone_and_deploys_no_worse_than_the_guide() {
-    let scenario = Scenario::case2()
-        .with_evader_behaviour(BehaviourSpec::Random(RandomEvaderParams::default()));
+    let scenario = random_case2();
     let config = TrainConfig {
         episodes: 500,
         env_seed: 4,
         eval_every: Some(250),
         eval_seed: 0,
     };
-    let guard = GuardParams {
-        every: 100,
-        episodes: 4,
-        ..GuardParams::default()
-    };
-    let learning = LearningConfig::project_default();
+    let guard = guard_every(100, 4);
     let mut game = PursuitGame::new(scenario.clone()).expect("valid");
-    let mut plain = learning
-        .build(Method::SkFacl, apollonius(), 2, 4)
-        .expect("valid");
+    let mut plain = project_agent(Method::SkFacl, 2, 4);
     let plain_report = train(&mut plain, &mut game, &config, |_| {}).expect("training");
-    let mut guarded = learning
-        .build(Method::SkFacl, apollonius(), 2, 4)
-        .expect("valid");
+    let mut guarded = project_agent(Method::SkFacl, 2, 4);
     let (report, decision) =
         train_guarded(&mut guarded, &mut game, &config, &guard, |_| {}).expect("training");
 
@@ -115,15 +106,8 @@ fn a_policy_worse_than_the_guide_is_not_deployed() {
     // The paper's configuration drifts away from the guide within a few hundred
     // episodes of Case 2 (docs/learning.md, section 1).
     let scenario = Scenario::case2();
-    let config = TrainConfig {
-        episodes: 300,
-        ..TrainConfig::default()
-    };
-    let guard = GuardParams {
-        every: 100,
-        episodes: 1,
-        ..GuardParams::default()
-    };
+    let config = training(300, 0);
+    let guard = guard_every(100, 1);
     let mut game = PursuitGame::new(scenario.clone()).expect("valid");
     let mut agent = LearningConfig::paper()
         .build(Method::SkFacl, apollonius(), 2, 1)

@@ -14,6 +14,7 @@ mod guard;
 mod json_edit;
 mod pinned;
 mod rewards;
+mod support;
 #[path = "../../../tests/support/text_mutation.rs"]
 mod text_mutation;
 mod two_sided;

@@ -7,7 +7,8 @@
 //! `cargo test --release -p sk-facl --test lib pinned -- --nocapture`, copy the
 //! printed values here, and regenerate the documented results.
 
-use sk_facl::{LearningConfig, Method, Mode, TrainConfig, apollonius, evaluate, train};
+use crate::support::training;
+use sk_facl::{LearningConfig, Method, Mode, apollonius, evaluate, train};
 use skfacl_pursuit_game::{PursuitGame, Scenario};
 
 /// FNV-1a over the bits of a sequence of `f64`.
@@ -35,17 +36,14 @@ fn run(method: Method, episodes: usize, seed: u64) -> Pinned {
     let mut agent = LearningConfig::project_default()
         .build(method, apollonius(), 2, seed)
         .expect("the default configuration is valid");
-    let config = TrainConfig {
-        episodes,
-        ..TrainConfig::default()
-    };
+    let config = training(episodes, 0);
     let report = train(&mut agent, &mut game, &config, |_| {}).expect("training runs");
     let metrics = evaluate(&mut agent, &mut game, 0, Mode::Greedy).expect("evaluation runs");
     let curve = report
         .curve
-        .min_distance
+        .miss
         .iter()
-        .chain(&report.curve.min_distance_exact)
+        .chain(&report.curve.miss_exact)
         .flatten()
         .copied();
     let consequents = (0..2).flat_map(|i| {

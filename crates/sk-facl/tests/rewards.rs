@@ -6,33 +6,12 @@ use sk_facl::{
     MissPotential, PaperReward, PaperRewardParams, Reward, RewardParams, TerminalMiss, ZemShaping,
     zero_effort_miss,
 };
-use skfacl_pursuit_game::{AgentState, Observation, Point2, PursuerObservation, Vector2};
+use skfacl_pursuit_game::{Observation, Vector2};
 
 /// An observation with one pursuer at `p` (heading `hp`) and the evader at `e`
 /// (heading `he`).
 fn obs(p: (f64, f64), hp: f64, e: (f64, f64), he: f64) -> Observation {
-    let (pp, ee) = (Point2::new(p.0, p.1), Point2::new(e.0, e.1));
-    Observation {
-        step: 0,
-        time: 0.0,
-        dt: 1.0,
-        evader: AgentState {
-            position: ee,
-            heading: he,
-            speed: 50.0,
-        },
-        pursuers: vec![PursuerObservation {
-            position: pp,
-            heading: hp,
-            true_speed: 45.0,
-            believed_speed: 45.0,
-            believed_evader_speed: 50.0,
-            distance: (pp - ee).norm(),
-        }],
-        goal: None,
-        evader_controlled: false,
-        goal_reached: false,
-    }
+    crate::support::observation::one_pursuer(p, hp, e, he, 1.0)
 }
 
 /// Observations at the given distances along the x axis (evader at the origin).
@@ -42,12 +21,36 @@ fn at_distances(ds: &[f64]) -> Vec<Observation> {
         .collect()
 }
 
+/// Runs one episode of `reward` along `path` (started at its first observation,
+/// done at its last); returns the rewards of the steps.
+fn rewards_along(
+    reward: &mut (impl Reward<Observation> + ?Sized),
+    path: &[Observation],
+) -> Vec<f64> {
+    reward.start_episode(&path[0], 0);
+    (1..path.len())
+        .map(|t| reward.reward(&path[t], 0, t + 1 == path.len()))
+        .collect()
+}
+
 /// Runs one episode of `reward` over the distances; returns the rewards.
 fn episode(reward: &mut impl Reward<Observation>, ds: &[f64]) -> Vec<f64> {
-    let o = at_distances(ds);
-    reward.start_episode(&o[0], 0);
-    (1..o.len())
-        .map(|t| reward.reward(&o[t], 0, t + 1 == o.len()))
+    rewards_along(reward, &at_distances(ds))
+}
+
+/// A pursuer on `steps` points of an ellipse around the evader fixed at `(5, -3)`:
+/// point `k` at angle `turn * k`, semi-axes `radii`, centred at `(centre_x, 0)`.
+fn orbit(steps: i32, turn: f64, centre_x: f64, (rx, ry): (f64, f64)) -> Vec<Observation> {
+    (0..steps)
+        .map(|k| {
+            let a = turn * f64::from(k);
+            obs(
+                (rx * a.cos() + centre_x, ry * a.sin()),
+                0.0,
+                (5.0, -3.0),
+                0.0,
+            )
+        })
         .collect()
 }
 
@@ -161,22 +164,8 @@ fn exact_terminal_miss_sees_a_pass_between_samples() {
 #[test]
 fn zem_shaping_telescopes() {
     // Pursuer on a curved path around a fixed evader.
-    let path: Vec<Observation> = (0..8)
-        .map(|k| {
-            let a = 0.3 * f64::from(k);
-            obs(
-                (100.0 * a.cos() + 20.0, 60.0 * a.sin()),
-                0.0,
-                (5.0, -3.0),
-                0.0,
-            )
-        })
-        .collect();
-    let mut r = ZemShaping::new(2.0);
-    r.start_episode(&path[0], 0);
-    let total: f64 = (1..path.len())
-        .map(|t| r.reward(&path[t], 0, t + 1 == path.len()))
-        .sum();
+    let path = orbit(8, 0.3, 20.0, (100.0, 60.0));
+    let total: f64 = rewards_along(&mut ZemShaping::new(2.0), &path).iter().sum();
     let zem = |t: usize| {
         let o = &path[t];
         let vp = o.pursuers[0].position - path[t - 1].pursuers[0].position;
@@ -196,12 +185,7 @@ fn miss_potential_ends_at_the_miss_where_zem_shaping_ends_at_the_horizon() {
         .iter()
         .map(|&x| obs((x, 30.0), 0.0, (0.0, 0.0), 0.0))
         .collect();
-    let run = |reward: &mut dyn Reward<Observation>| -> Vec<f64> {
-        reward.start_episode(&path[0], 0);
-        (1..path.len())
-            .map(|t| reward.reward(&path[t], 0, t + 1 == path.len()))
-            .collect()
-    };
+    let run = |reward: &mut dyn Reward<Observation>| rewards_along(reward, &path);
     let d = |x: f64| (x * x + 900.0f64).sqrt();
     // Approaching, ZEM = 30 (the pass ahead); at x = -50 it is receding and ZEM = d.
     // Sampled: the potential becomes the sampled miss d(-50) there and stays.
@@ -222,22 +206,9 @@ fn miss_potential_ends_at_the_miss_where_zem_shaping_ends_at_the_horizon() {
 #[test]
 fn miss_potential_telescopes_to_the_miss() {
     // A curved path around a fixed evader that comes close, leaves and comes back.
-    let path: Vec<Observation> = (0..12)
-        .map(|k| {
-            let a = 0.6 * f64::from(k);
-            obs(
-                (100.0 * a.cos() + 40.0, 70.0 * a.sin()),
-                0.0,
-                (5.0, -3.0),
-                0.0,
-            )
-        })
-        .collect();
+    let path = orbit(12, 0.6, 40.0, (100.0, 70.0));
     let mut r = MissPotential::new(0.5, MissMeasure::Sampled);
-    r.start_episode(&path[0], 0);
-    let total: f64 = (1..path.len())
-        .map(|t| r.reward(&path[t], 0, t + 1 == path.len()))
-        .sum();
+    let total: f64 = rewards_along(&mut r, &path).iter().sum();
     let distance = |o: &Observation| o.pursuers[0].distance;
     let miss = path.iter().map(distance).fold(f64::INFINITY, f64::min);
     let first = {

@@ -1,6 +1,7 @@
 //! The two-sided game: the evader's engagement, features and reward, its policy
 //! files, the multi-team trainer and self-play.
 
+use crate::support::{training, two};
 use sk_facl::{
     Engagements, Entry, Error, EvaderFeatureParams, EvaderLearningConfig, EvaderPolicy,
     EvaderRewardParams, FaclBase, FeatureMap, Guide, LearningConfig, Method, Mode, PolicyError,
@@ -56,10 +57,7 @@ fn an_untrained_evader_flies_the_scripted_goal_seeker() {
     let mut game = controlled_duel();
     let mut pursuers = kc();
     let mut e = evader(Method::SkFacl, 3);
-    let mut teams = [
-        Entry::new(&mut pursuers, Mode::Greedy),
-        Entry::new(&mut e, Mode::Greedy),
-    ];
+    let mut teams = two((&mut pursuers, Mode::Greedy), (&mut e, Mode::Greedy));
     let learned = evaluate_teams(&mut game, &mut teams, 0).unwrap();
     let mut scripted = PursuitGame::new(Scenario::duel()).unwrap();
     let mut alone = kc();
@@ -139,9 +137,7 @@ fn rewarded_episode(
         let done = step.done();
         let obs = step.observation.clone();
         sum += reward.reward(&obs, 2, done);
-        pursuers
-            .after_step(&obs, step.terminated, step.truncated, Mode::Greedy)
-            .unwrap();
+        pursuers.after_step(&step, Mode::Greedy).unwrap();
         if done {
             return (sum, game.metrics().clone(), first, obs);
         }
@@ -210,6 +206,18 @@ fn bad_evader_parameters_are_rejected_naming_the_field() {
     assert!(matches!(config.check(), Err(Error::InvalidFacl(_))));
 }
 
+/// Asserts that `err` refuses a policy file of side `found` where one of side
+/// `expected` was asked for.
+fn assert_wrong_side(err: &PolicyError, found: Side, expected: Side) {
+    assert!(
+        matches!(
+            err,
+            PolicyError::WrongSide { found: f, expected: e, .. } if *f == found && *e == expected
+        ),
+        "{err}"
+    );
+}
+
 #[test]
 fn evader_policies_round_trip_and_sides_are_checked() {
     let dir = std::env::temp_dir().join(format!("sk-facl-two-sided-{}", std::process::id()));
@@ -217,14 +225,8 @@ fn evader_policies_round_trip_and_sides_are_checked() {
     let mut game = controlled_duel();
     let mut pursuers = kc();
     let mut e = evader(Method::SkFacl, 1);
-    let mut teams = [
-        Entry::new(&mut pursuers, Mode::Greedy),
-        Entry::new(&mut e, Mode::Train),
-    ];
-    let config = TrainConfig {
-        episodes: 5,
-        ..TrainConfig::default()
-    };
+    let mut teams = two((&mut pursuers, Mode::Greedy), (&mut e, Mode::Train));
+    let config = training(5, 0);
     train_teams(&mut game, &mut teams, &config, |_| {}).unwrap();
     let path = dir.join("evader.json");
     let policy =
@@ -244,17 +246,7 @@ fn evader_policies_round_trip_and_sides_are_checked() {
     assert_eq!(a.critic(), b.critic());
     // A pursuers' file is not an evader's, and the other way round.
     let err = TeamPolicy::load(&path).unwrap_err();
-    assert!(
-        matches!(
-            err,
-            PolicyError::WrongSide {
-                found: Side::Evader,
-                expected: Side::Pursuers,
-                ..
-            }
-        ),
-        "{err}"
-    );
+    assert_wrong_side(&err, Side::Evader, Side::Pursuers);
     assert!(
         err.to_string()
             .contains("the evader's policy, not the pursuers'"),
@@ -271,17 +263,7 @@ fn evader_policies_round_trip_and_sides_are_checked() {
         .save(&team_path)
         .unwrap();
     let err = EvaderPolicy::load(&team_path).unwrap_err();
-    assert!(
-        matches!(
-            err,
-            PolicyError::WrongSide {
-                found: Side::Pursuers,
-                expected: Side::Evader,
-                ..
-            }
-        ),
-        "{err}"
-    );
+    assert_wrong_side(&err, Side::Pursuers, Side::Evader);
     // A NaN consequent is rejected, naming the learner.
     let nan = text.replacen("\"actor\": [\n", "\"actor\": [\n      NaN,\n", 1);
     assert_ne!(nan, text);
@@ -370,10 +352,7 @@ fn pure_facl_for_the_evader_flies_its_absolute_base() {
     let mut game = controlled_duel();
     let mut pursuers = kc();
     let mut e = evader(Method::Facl(FaclBase::Absolute), 0);
-    let mut teams = [
-        Entry::new(&mut pursuers, Mode::Greedy),
-        Entry::new(&mut e, Mode::Greedy),
-    ];
+    let mut teams = two((&mut pursuers, Mode::Greedy), (&mut e, Mode::Greedy));
     game.set_recording(true);
     let m = evaluate_teams(&mut game, &mut teams, 0).unwrap();
     let t = game.trajectory().unwrap();

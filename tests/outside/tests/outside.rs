@@ -53,8 +53,8 @@ fn the_mixed_crew_trains_through_the_facade() -> Result {
     let mut agent = mixed(TableLearner::new(3))?;
     let before = evaluate(&mut agent, &mut harbour, 0, Mode::Greedy)?;
     let report = train(&mut agent, &mut harbour, &config(), |_| {})?;
-    assert_eq!(report.curve.min_distance.len(), TUGS);
-    for curve in &report.curve.min_distance {
+    assert_eq!(report.curve.miss.len(), TUGS);
+    for curve in &report.curve.miss {
         assert_eq!(curve.len(), EPISODES);
         assert!(curve.iter().all(|d| d.is_finite() && *d >= 0.0));
     }
@@ -80,7 +80,7 @@ fn the_same_seed_trains_the_same_crew() -> Result {
         let mut agent = mixed(TableLearner::new(3))?;
         Ok(train(&mut agent, &mut Harbour::new(), &config(), |_| {})?
             .curve
-            .min_distance)
+            .miss)
     };
     assert_eq!(run()?, run()?);
     Ok(())
@@ -288,13 +288,13 @@ fn the_guide_laws_own_error_comes_back() -> Result {
         lead: 5.0,
         radius: 5.0,
     };
-    let mut agent = SkFacl::new(
+    let mut agent = SkFacl::try_new(
         small,
         crew(3, TableLearner::new(3))?,
         RangeBearing,
         Closing::default(),
         7,
-    );
+    )?;
     let e = evaluate(&mut agent, &mut Harbour::new(), 0, Mode::Greedy)
         .err()
         .ok_or("the law refuses outside the harbour")?;

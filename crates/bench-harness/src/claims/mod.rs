@@ -15,7 +15,7 @@
 
 use crate::Error;
 use crate::run::config_for;
-use crate::sweep::at_least_one;
+use crate::sweep::sizes_at_least_one;
 use sk_facl::{FaclBase, LearningConfig, Method};
 
 mod key;
@@ -82,12 +82,12 @@ impl ClaimsOptions {
     /// # Errors
     /// [`Error::InvalidOption`] naming the size.
     pub fn check(&self) -> Result<(), Error> {
-        at_least_one(&[
-            ("seeds", self.seeds),
-            ("episodes", self.episodes),
-            ("long_episodes", self.long_episodes),
-            ("eval_every", self.eval_every),
-        ])?;
+        sizes_at_least_one!(
+            self.seeds,
+            self.episodes,
+            self.long_episodes,
+            self.eval_every
+        )?;
         if !self.episodes.is_multiple_of(self.eval_every)
             || !self.long_episodes.is_multiple_of(self.eval_every)
         {

@@ -10,17 +10,22 @@ fn at(run: &ClaimRun, episode: usize) -> Option<&(usize, Vec<f64>, Vec<f64>)> {
     run.evaluations.iter().find(|e| e.0 == episode)
 }
 
+/// `P0 a, P1 b`: each pursuer's name and `cell` of its value.
+fn per_pursuer<T>(values: &[T], cell: impl Fn(&T) -> String) -> String {
+    values
+        .iter()
+        .enumerate()
+        .map(|(i, v)| format!("P{i} {}", cell(v)))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
 pub(super) fn claims_markdown(c: &Claims, o: &ClaimsOptions) -> String {
     let mut s = String::from("# SK-FACL claims, Case 2 (Delta v = 30 % actuation)\n\n");
-    let kc: Vec<String> =
-        c.kc.iter()
-            .enumerate()
-            .map(|(i, (s, x))| format!("P{i} {s:.1} ({x:.1} exact)"))
-            .collect();
+    let kc = per_pursuer(&c.kc, |(s, x)| format!("{s:.1} ({x:.1} exact)"));
     let _ = writeln!(
         s,
-        "Knowledge control: {}. Target: at most half of it, sampled and exact, for each pursuer.\n",
-        kc.join(", ")
+        "Knowledge control: {kc}. Target: at most half of it, sampled and exact, for each pursuer.\n"
     );
     // `P0 / P1`, and the misses in that order.
     let pursuers: Vec<String> = (0..c.kc.len()).map(|i| format!("P{i}")).collect();
@@ -98,16 +103,10 @@ pub(super) fn claims_markdown(c: &Claims, o: &ClaimsOptions) -> String {
             shown.join(", ")
         );
     }
-    let kc_dv0: Vec<String> = c
-        .kc_dv0
-        .iter()
-        .enumerate()
-        .map(|(i, (s, _))| format!("P{i} {s:.1}"))
-        .collect();
+    let kc_dv0 = per_pursuer(&c.kc_dv0, |(s, _)| format!("{s:.1}"));
     let _ = writeln!(
         s,
-        "\n## Delta v = 0: SK-FACL against knowledge control ({})\n",
-        kc_dv0.join(", ")
+        "\n## Delta v = 0: SK-FACL against knowledge control ({kc_dv0})\n"
     );
     let _ = writeln!(
         s,

@@ -6,7 +6,7 @@ use super::key::{ClaimsKey, Experiment};
 use super::report::claims_markdown;
 use super::result::{ClaimRun, Claims, ClaimsRow, Generalisation};
 use crate::Error;
-use crate::common::output::write_files;
+use crate::common::output::write_report;
 use crate::run::{RunSpec, misses};
 use crate::sweep::{Job, JobKey, Sweep, method_name};
 use sk_facl::{FaclBase, Method, TrainConfig};
@@ -17,10 +17,7 @@ impl JobKey for ClaimsKey {
     type Row = ClaimsRow;
 
     fn run(job: &Job<Self>, progress: &(dyn Fn(u64) + Sync)) -> Result<ClaimsRow, Error> {
-        let output = job.spec.run(progress).map_err(|e| Error::Experiment {
-            id: job.key.to_string(),
-            source: Box::new(e.source),
-        })?;
+        let output = job.run_spec(progress)?;
         let evaluations = output.report.map_or_else(Vec::new, |report| {
             report
                 .evaluations
@@ -199,9 +196,12 @@ impl Sweep for ClaimsOptions {
             runs,
             generalisation,
         };
-        let json = serde_json::to_vec_pretty(&claims).map_err(Error::Json)?;
-        let md = claims_markdown(&claims, self);
-        write_files(out, &[("claims.json", &json), ("claims.md", md.as_bytes())])?;
+        write_report(
+            out,
+            "claims",
+            &[("md", &claims_markdown(&claims, self))],
+            &claims,
+        )?;
         Ok(claims)
     }
 }

@@ -3,6 +3,40 @@
 use super::stats::mean_range;
 use std::fmt::{Display, Write as _};
 
+/// The ranks per method that a search's Markdown table shows (its CSV has every
+/// candidate).
+pub(crate) const MARKDOWN_RANKS: usize = 15;
+
+/// Writes the ranked tables of a search: `results` come grouped by `method`, best
+/// first; `header` opens the Markdown section of each method at its first result,
+/// then `lines(rank, result)` gives the CSV line (written for every result) and the
+/// Markdown line (written for the first [`MARKDOWN_RANKS`] of each method) of each
+/// result, ranked from 1 within its method.
+pub(crate) fn ranked_tables<R, M: PartialEq>(
+    results: &[R],
+    (md, csv): (&mut String, &mut String),
+    method: impl Fn(&R) -> M,
+    mut header: impl FnMut(&mut String, &R),
+    mut lines: impl FnMut(usize, &R) -> (String, String),
+) {
+    let mut last = None;
+    let mut rank = 0;
+    for r in results {
+        let m = method(r);
+        if last.as_ref() != Some(&m) {
+            last = Some(m);
+            rank = 0;
+            header(md, r);
+        }
+        rank += 1;
+        let (csv_line, md_line) = lines(rank, r);
+        let _ = writeln!(csv, "{csv_line}");
+        if rank <= MARKDOWN_RANKS {
+            let _ = writeln!(md, "{md_line}");
+        }
+    }
+}
+
 /// `mean (lo–hi)` of `values`, to one decimal.
 pub(crate) fn fmt_range(values: &[f64]) -> String {
     let (mean, (lo, hi)) = mean_range(values);
@@ -18,6 +52,15 @@ pub(crate) fn fmt_count_range(values: &[f64], seeds: usize) -> String {
         values.len(),
         seeds
     )
+}
+
+/// `values`, each to `decimals` decimals, separated by commas.
+pub(crate) fn fmt_list(values: &[f64], decimals: usize) -> String {
+    values
+        .iter()
+        .map(|x| format!("{x:.decimals$}"))
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 /// Writes the head of a table of numbers, `| corner | column | ... |` and its
@@ -49,4 +92,10 @@ pub(crate) fn table_rows(
         }
         md.push('\n');
     }
+}
+
+/// Writes a section of a report: the heading `## title`, then `head`, the head of
+/// its table (columns and rule, as one text).
+pub(crate) fn section(md: &mut String, title: &str, head: &str) {
+    let _ = writeln!(md, "\n## {title}\n\n{head}");
 }

@@ -25,16 +25,20 @@ pub(crate) fn write_files(out: &Path, files: &[(&str, &[u8])]) -> Result<(), Err
     Ok(())
 }
 
-/// Writes `STEM.md` (`md`) and then `STEM.json` (`value`, pretty-printed) into
-/// the folder `out`: a study's report and its numbers.
-pub(crate) fn write_md_json(
+/// Writes a report and its numbers into the folder `out`, creating it:
+/// `STEM.EXT` for each of `texts` (extension, text), then `STEM.json` (`value`,
+/// pretty-printed). Nothing is written if `value` cannot be serialised.
+pub(crate) fn write_report(
     out: &Path,
     stem: &str,
-    md: &str,
+    texts: &[(&str, &str)],
     value: &impl serde::Serialize,
 ) -> Result<(), Error> {
-    write_file(&out.join(format!("{stem}.md")), md.as_bytes())?;
     let json = serde_json::to_vec_pretty(value).map_err(Error::Json)?;
+    create_dir(out)?;
+    for (extension, text) in texts {
+        write_file(&out.join(format!("{stem}.{extension}")), text.as_bytes())?;
+    }
     write_file(&out.join(format!("{stem}.json")), &json)
 }
 

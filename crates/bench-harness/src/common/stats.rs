@@ -7,3 +7,21 @@ pub(crate) fn mean_range(values: &[f64]) -> (f64, (f64, f64)) {
     let hi = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     (mean, (lo, hi))
 }
+
+/// Cell `(i, j)` of each seed's cross table (rows: pursuers, columns: evaders),
+/// for the seeds that have it.
+pub(crate) fn cross_cells<'a, T: Copy + 'a>(
+    tables: impl Iterator<Item = &'a Vec<Vec<T>>>,
+    i: usize,
+    j: usize,
+) -> Vec<T> {
+    tables
+        .filter_map(|table| table.get(i).and_then(|row| row.get(j)).copied())
+        .collect()
+}
+
+/// The episodes at which runs first got somewhere (`None`: a run that never did),
+/// as numbers for the statistics, leaving out the runs that never did.
+pub(crate) fn episodes_found(first: impl Iterator<Item = Option<usize>>) -> Vec<f64> {
+    first.flatten().map(|e| e as f64).collect()
+}

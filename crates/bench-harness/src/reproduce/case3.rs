@@ -17,7 +17,7 @@ pub use super::key::{TurnPolicy, TurnReading};
 use super::result::RunResult;
 use crate::Error;
 use crate::common::figures::{LENGTH_UNIT, tracks, turn_events};
-use crate::common::output::{FigureDir, write_file};
+use crate::common::output::{FigureDir, write_report};
 use crate::common::stats::mean_range;
 use crate::plot::{Figure, StageOptions, trajectory_stages_with};
 use crate::run::RunSpec;
@@ -170,14 +170,8 @@ pub fn write(runs: &[RunResult], out: &Path) -> Result<Vec<String>, Error> {
     let mut files = figures.into_files();
     let listed: Vec<&TurnRun> = turns.iter().map(|(r, _)| r).collect();
     let episodes = turns.iter().map(|(_, run)| run.episodes).max().unwrap_or(0);
-    write_file(
-        &out.join("case3.md"),
-        case3_markdown(&listed, episodes).as_bytes(),
-    )?;
-    write_file(
-        &out.join("case3.json"),
-        &serde_json::to_vec_pretty(&listed).map_err(Error::Json)?,
-    )?;
+    let md = case3_markdown(&listed, episodes);
+    write_report(out, "case3", &[("md", &md)], &listed)?;
     files.push("case3.md".into());
     files.push("case3.json".into());
     Ok(files)

@@ -1,7 +1,7 @@
 //! The numbers the paper reports beside ours.
 
-use super::key::{ConfigName, ReproduceKey, seed_of};
-use super::result::{Comparison, RunResult, distance, need, select};
+use super::key::{ConfigName, ReproduceKey};
+use super::result::{Comparison, RunResult, distance, every_seed, need};
 use crate::Error;
 use crate::common::stats::mean_range;
 use crate::reference::{Measured, PAPER_VALUES, PaperValue};
@@ -68,13 +68,8 @@ pub fn compare(runs: &[RunResult]) -> Result<Vec<Comparison>, Error> {
             } else {
                 ("no error", "dv = 0")
             };
-            push(
-                value,
-                format!("Case 1, KC, {setting}: min distance P{pursuer}"),
-                &[run],
-                pursuer,
-                reading.to_owned(),
-            )?;
+            let quantity = format!("Case 1, KC, {setting}: min distance P{pursuer}");
+            push(value, quantity, &[run], pursuer, reading.to_owned())?;
         }
     }
     for config in ConfigName::ALL {
@@ -85,20 +80,17 @@ pub fn compare(runs: &[RunResult]) -> Result<Vec<Comparison>, Error> {
             };
             for &ours in method.ours() {
                 let what = format!("case2-actuation-{}-{c}-s*", ours.name());
-                let chosen = select(runs, &what, |k| {
-                    k == ReproduceKey::Case2 {
-                        reading: DvReading::Actuation,
-                        method: ours,
-                        config,
-                        seed: seed_of(k),
-                    }
+                let chosen = every_seed(runs, &what, |seed| ReproduceKey::Case2 {
+                    reading: DvReading::Actuation,
+                    method: ours,
+                    config,
+                    seed,
                 })?;
+                let label = method_label(ours);
+                let quantity = format!("Case 2, {label} after training: min distance P{pursuer}");
                 push(
                     value,
-                    format!(
-                        "Case 2, {} after training: min distance P{pursuer}",
-                        method_label(ours)
-                    ),
+                    quantity,
                     &chosen,
                     pursuer,
                     format!("actuation, {c} config"),
@@ -115,10 +107,10 @@ pub fn compare(runs: &[RunResult]) -> Result<Vec<Comparison>, Error> {
             continue;
         };
         let dv = if speed_error { 30 } else { 0 };
-        let chosen = select(runs, &format!("fig17-kc-dv{dv:02}-s*"), |k| {
-            k == ReproduceKey::Fig17Kc {
+        let chosen = every_seed(runs, &format!("fig17-kc-dv{dv:02}-s*"), |seed| {
+            ReproduceKey::Fig17Kc {
                 dv_percent: dv,
-                seed: seed_of(k),
+                seed,
             }
         })?;
         let (setting, reading) = if speed_error {
@@ -126,16 +118,9 @@ pub fn compare(runs: &[RunResult]) -> Result<Vec<Comparison>, Error> {
         } else {
             ("dv = 0", "perturbed starts")
         };
-        push(
-            value,
-            format!(
-                "Fig. 17, KC, {setting}: min distance P{pursuer}{}",
-                paper_range(value)
-            ),
-            &chosen,
-            pursuer,
-            reading.to_owned(),
-        )?;
+        let range = paper_range(value);
+        let quantity = format!("Fig. 17, KC, {setting}: min distance P{pursuer}{range}");
+        push(value, quantity, &chosen, pursuer, reading.to_owned())?;
     }
     for config in ConfigName::ALL {
         let c = config.name();
@@ -144,22 +129,15 @@ pub fn compare(runs: &[RunResult]) -> Result<Vec<Comparison>, Error> {
                 continue;
             };
             let what = format!("fig17-sk-facl-{c}-dv30-s*");
-            let chosen = select(runs, &what, |k| {
-                k == ReproduceKey::Fig17SkFacl {
-                    config,
-                    seed: seed_of(k),
-                }
+            let chosen = every_seed(runs, &what, |seed| ReproduceKey::Fig17SkFacl {
+                config,
+                seed,
             })?;
-            push(
-                value,
-                format!(
-                    "Fig. 17, SK-FACL, dv = 30 %: min distance P{pursuer}{}, {c} config",
-                    paper_range(value)
-                ),
-                &chosen,
-                pursuer,
-                format!("actuation, perturbed starts, {c} config"),
-            )?;
+            let range = paper_range(value);
+            let quantity =
+                format!("Fig. 17, SK-FACL, dv = 30 %: min distance P{pursuer}{range}, {c} config");
+            let reading = format!("actuation, perturbed starts, {c} config");
+            push(value, quantity, &chosen, pursuer, reading)?;
         }
     }
     Ok(out)

@@ -2,8 +2,8 @@
 //! curves (Fig. 15) and the speed-error sweep (Fig. 17).
 
 use super::job_list::{SWEEP_DV, percent};
-use super::key::{ConfigName, LEARNING_METHODS, ReproduceKey, seed_of};
-use super::result::{Reproduction, RunResult, distance, need, select};
+use super::key::{ConfigName, LEARNING_METHODS, ReproduceKey};
+use super::result::{Reproduction, RunResult, distance, every_seed, need};
 use crate::Error;
 use crate::common::figures::{LENGTH_UNIT, tracks, turn_events};
 use crate::common::output::FigureDir;
@@ -220,11 +220,10 @@ pub(super) fn sweep_figure(repro: &Reproduction) -> Result<Figure, Error> {
     let mut kc_ranges = Vec::new();
     for dv in SWEEP_DV {
         let pct = percent(dv);
-        let chosen = select(&repro.runs, &format!("fig17-kc-dv{pct:02}-s*"), |k| {
-            k == ReproduceKey::Fig17Kc {
-                dv_percent: pct,
-                seed: seed_of(k),
-            }
+        let what = format!("fig17-kc-dv{pct:02}-s*");
+        let chosen = every_seed(&repro.runs, &what, |seed| ReproduceKey::Fig17Kc {
+            dv_percent: pct,
+            seed,
         })?;
         let (mean, (lo, hi)) = mean_range(&p1(&chosen)?);
         kc_points.push((dv * 100.0, mean));
@@ -245,11 +244,9 @@ pub(super) fn sweep_figure(repro: &Reproduction) -> Result<Figure, Error> {
         (ConfigName::Default, 31.0, Marker::Triangle),
     ] {
         let what = format!("fig17-sk-facl-{}-dv30-s*", config.name());
-        let chosen = select(&repro.runs, &what, |key| {
-            key == ReproduceKey::Fig17SkFacl {
-                config,
-                seed: seed_of(key),
-            }
+        let chosen = every_seed(&repro.runs, &what, |seed| ReproduceKey::Fig17SkFacl {
+            config,
+            seed,
         })?;
         let (mean, (lo, hi)) = mean_range(&p1(&chosen)?);
         let series = Series::scatter(

@@ -18,7 +18,7 @@
 //! [`Sweep`]: crate::sweep::Sweep
 
 use crate::Error;
-use crate::sweep::at_least_one;
+use crate::sweep::sizes_at_least_one;
 
 pub mod case3;
 
@@ -31,10 +31,11 @@ mod summary;
 #[cfg(test)]
 mod tests;
 
+pub use crate::run::EvaluationPoint;
 pub use compare::compare;
 pub use job_list::{SWEEP_DV, SWEEP_HEADING_NOISE, SWEEP_POSITION_NOISE, jobs, perturbed};
 pub use key::{Case, ConfigName, ReproduceKey, TurnPolicy, TurnReading};
-pub use result::{Comparison, EvaluationPoint, PursuerResult, Reproduction, RunRecord, RunResult};
+pub use result::{Comparison, PursuerResult, Reproduction, RunRecord, RunResult};
 pub use summary::trajectory_csv;
 
 /// Sizes of a reproduction.
@@ -76,11 +77,11 @@ impl ReproduceOptions {
     /// # Errors
     /// [`Error::InvalidOption`] naming the size.
     pub fn check(&self) -> Result<(), Error> {
-        at_least_one(&[
-            ("episodes", self.episodes),
-            ("seeds", self.seeds),
-            ("sweep_seeds", self.sweep_seeds),
-            ("evaluations", self.evaluations),
-        ])
+        sizes_at_least_one!(
+            self.episodes,
+            self.seeds,
+            self.sweep_seeds,
+            self.evaluations
+        )
     }
 }

@@ -1,7 +1,8 @@
 //! What one run of the reproduction leaves behind, and how a job runs into it.
 
-use super::key::{Case, ConfigName, ReproduceKey};
+use super::key::{Case, ConfigName, ReproduceKey, seed_of};
 use crate::Error;
+use crate::run::EvaluationPoint;
 use crate::sweep::{Job, JobKey, method_name};
 use serde::{Deserialize, Serialize};
 use sk_facl::Method;
@@ -30,17 +31,6 @@ fn pursuer_results(m: &EpisodeMetrics) -> Vec<PursuerResult> {
             captured_at: p.captured_at,
         })
         .collect()
-}
-
-/// A greedy evaluation during training.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct EvaluationPoint {
-    /// Training episodes completed.
-    pub episode: usize,
-    /// Sampled minimum distance per pursuer.
-    pub min_distance: Vec<f64>,
-    /// Exact closest approach per pursuer.
-    pub min_distance_exact: Vec<f64>,
 }
 
 /// The result of one run.
@@ -124,10 +114,7 @@ impl JobKey for ReproduceKey {
     type Row = RunRecord;
 
     fn run(job: &Job<Self>, progress: &(dyn Fn(u64) + Sync)) -> Result<RunRecord, Error> {
-        let output = job.spec.run(progress).map_err(|e| Error::Experiment {
-            id: job.key.to_string(),
-            source: Box::new(e.source),
-        })?;
+        let output = job.run_spec(progress)?;
         let metrics = output.evaluations.first().ok_or(Error::MissingRun {
             id: job.key.to_string(),
             reason: "the plan has no evaluation after training",
@@ -144,20 +131,11 @@ impl JobKey for ReproduceKey {
                 report
                     .evaluations
                     .iter()
-                    .map(|e| EvaluationPoint {
-                        episode: e.episode,
-                        min_distance: e.metrics.pursuers.iter().map(|p| p.min_distance).collect(),
-                        min_distance_exact: e
-                            .metrics
-                            .pursuers
-                            .iter()
-                            .map(|p| p.min_distance_exact)
-                            .collect(),
-                    })
+                    .map(|e| EvaluationPoint::of(e.episode, &e.metrics))
                     .collect(),
                 report
                     .curve
-                    .min_distance
+                    .miss
                     .iter()
                     .map(|c| {
                         c.chunks(curve_block)
@@ -246,13 +224,17 @@ pub(super) fn need(runs: &[RunResult], key: ReproduceKey) -> Result<&RunResult, 
         })
 }
 
-/// The runs that `select` picks (at least one), `what` naming them for the error.
-pub(super) fn select<'a>(
+/// The runs of every seed of one run (at least one): those whose key is
+/// `of_seed(seed)` for their seed ([`seed_of`]), `what` naming them for the error.
+pub(super) fn every_seed<'a>(
     runs: &'a [RunResult],
     what: &str,
-    select: impl Fn(ReproduceKey) -> bool,
+    of_seed: impl Fn(u64) -> ReproduceKey,
 ) -> Result<Vec<&'a RunResult>, Error> {
-    let chosen: Vec<&RunResult> = runs.iter().filter(|r| select(r.key)).collect();
+    let chosen: Vec<&RunResult> = runs
+        .iter()
+        .filter(|r| r.key == of_seed(seed_of(r.key)))
+        .collect();
     if chosen.is_empty() {
         return Err(Error::MissingRun {
             id: what.to_owned(),

@@ -9,7 +9,7 @@ use super::key::{ReproduceKey, reading_tag};
 use super::result::{Reproduction, RunRecord, RunResult};
 use crate::Error;
 use crate::common::output::create_dir;
-use crate::common::output::write_file;
+use crate::common::output::{write_file, write_report};
 use crate::sweep::{Job, Sweep};
 use skfacl_pursuit_game::Trajectory;
 use std::fmt::Write as _;
@@ -63,9 +63,8 @@ impl Sweep for ReproduceOptions {
         files.push("summary.md".into());
         files.push("summary.json".into());
         repro.files = files;
-        let json = serde_json::to_vec_pretty(&repro).map_err(Error::Json)?;
-        write_file(&out.join("summary.json"), &json)?;
-        write_file(&out.join("summary.md"), summary_markdown(&repro).as_bytes())?;
+        let md = summary_markdown(&repro);
+        write_report(out, "summary", &[("md", &md)], &repro)?;
         Ok(repro)
     }
 }

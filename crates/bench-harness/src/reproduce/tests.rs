@@ -3,10 +3,11 @@ use super::compare::compare;
 use super::figures::{learning_curve_figure, method_colour, sweep_figure};
 use super::job_list::{SWEEP_DV, jobs};
 use super::key::{ConfigName, ReproduceKey, seed_of};
-use super::result::{EvaluationPoint, PursuerResult, Reproduction, RunResult};
+use super::result::{PursuerResult, Reproduction, RunResult};
 use crate::Error;
 use crate::plot::{Figure, Series};
 use crate::reference::{Measured, PAPER_VALUES};
+use crate::run::EvaluationPoint;
 use sk_facl::Method;
 use skfacl_pursuit_game::DvReading;
 

@@ -13,6 +13,7 @@
 //!
 //! [`Sweep`]: crate::sweep::Sweep
 
+use crate::run::EvaluationPoint;
 use crate::sweep::method_name;
 use serde::{Deserialize, Serialize};
 use sk_facl::Method;
@@ -37,12 +38,11 @@ pub struct StudyRow {
     pub method: Method,
     /// Learning seed.
     pub seed: u64,
-    /// Training episodes completed.
-    pub episode: usize,
-    /// Greedy sampled minimum distance per pursuer.
-    pub min_distance: Vec<f64>,
-    /// Greedy exact closest approach per pursuer.
-    pub min_distance_exact: Vec<f64>,
+    /// The greedy evaluation: training episodes completed, sampled minimum
+    /// distance and exact closest approach per pursuer (its fields stand in place
+    /// in JSON).
+    #[serde(flatten)]
+    pub point: EvaluationPoint,
 }
 
 impl StudyRow {

@@ -23,14 +23,18 @@ pub(super) fn markdown(checkpoints: &[usize], rows: &[StudyRow], pursuers: usize
     md.push('\n');
     let cell = |chosen: &[&StudyRow], p: usize| {
         let n = chosen.len().max(1) as f64;
-        let s: f64 = chosen.iter().map(|r| r.min_distance[p]).sum::<f64>() / n;
-        let x: f64 = chosen.iter().map(|r| r.min_distance_exact[p]).sum::<f64>() / n;
+        let s: f64 = chosen.iter().map(|r| r.point.min_distance[p]).sum::<f64>() / n;
+        let x: f64 = chosen
+            .iter()
+            .map(|r| r.point.min_distance_exact[p])
+            .sum::<f64>()
+            / n;
         format!(" {s:.1} ({x:.1}) |")
     };
     if let Some(kc) = rows.iter().find(|r| r.reading.is_none()) {
         let _ = write!(md, "| - | {} |", kc.method.name());
         for _ in checkpoints {
-            for p in 0..pursuers.min(kc.min_distance.len()) {
+            for p in 0..pursuers.min(kc.point.min_distance.len()) {
                 md.push_str(&cell(&[kc], p));
             }
         }
@@ -42,13 +46,15 @@ pub(super) fn markdown(checkpoints: &[usize], rows: &[StudyRow], pursuers: usize
             for &c in checkpoints {
                 let chosen: Vec<&StudyRow> = rows
                     .iter()
-                    .filter(|r| r.reading == Some(reading) && r.method == method && r.episode == c)
+                    .filter(|r| {
+                        r.reading == Some(reading) && r.method == method && r.point.episode == c
+                    })
                     .collect();
                 for p in 0..pursuers {
                     let present: Vec<&StudyRow> = chosen
                         .iter()
                         .copied()
-                        .filter(|r| p < r.min_distance.len())
+                        .filter(|r| p < r.point.min_distance.len())
                         .collect();
                     md.push_str(&cell(&present, p));
                 }

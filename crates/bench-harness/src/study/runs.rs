@@ -7,7 +7,7 @@ use super::report::{gcd, markdown};
 use super::{StudyOptions, StudyRow};
 use crate::Error;
 use crate::common::output::write_files;
-use crate::run::{RunSpec, misses};
+use crate::run::{EvaluationPoint, RunSpec};
 use crate::sweep::{Job, JobKey, Sweep};
 use sk_facl::{LearningConfig, Method, RewardParams};
 use skfacl_pursuit_game::Scenario;
@@ -23,16 +23,11 @@ impl JobKey for StudyKey {
             id: job.key.to_string(),
             source: Box::new(e.source),
         })?;
-        let row = |reading, episode, metrics| {
-            let (min_distance, min_distance_exact) = misses(metrics);
-            StudyRow {
-                reading,
-                method: job.spec.method,
-                seed: job.spec.seed,
-                episode,
-                min_distance,
-                min_distance_exact,
-            }
+        let row = |reading, episode, metrics| StudyRow {
+            reading,
+            method: job.spec.method,
+            seed: job.spec.seed,
+            point: EvaluationPoint::of(episode, metrics),
         };
         Ok(match (job.key, &output.report) {
             (StudyKey::Learn { reading, .. }, Some(report)) => report
@@ -106,9 +101,13 @@ impl Sweep for StudyOptions {
         let rows: Vec<StudyRow> = rows
             .into_iter()
             .flatten()
-            .filter(|r| r.reading.is_none() || self.checkpoints.contains(&r.episode))
+            .filter(|r| r.reading.is_none() || self.checkpoints.contains(&r.point.episode))
             .collect();
-        let pursuers = rows.iter().map(|r| r.min_distance.len()).max().unwrap_or(0);
+        let pursuers = rows
+            .iter()
+            .map(|r| r.point.min_distance.len())
+            .max()
+            .unwrap_or(0);
         let mut csv = String::from("reading,method,seed,episode");
         for p in 0..pursuers {
             let _ = write!(csv, ",p{p}_min,p{p}_min_exact");
@@ -121,14 +120,18 @@ impl Sweep for StudyOptions {
                 r.reading_name(),
                 r.method.name(),
                 r.seed,
-                r.episode
+                r.point.episode
             );
             for p in 0..pursuers {
                 let _ = write!(
                     csv,
                     ",{},{}",
-                    r.min_distance.get(p).copied().unwrap_or(f64::NAN),
-                    r.min_distance_exact.get(p).copied().unwrap_or(f64::NAN)
+                    r.point.min_distance.get(p).copied().unwrap_or(f64::NAN),
+                    r.point
+                        .min_distance_exact
+                        .get(p)
+                        .copied()
+                        .unwrap_or(f64::NAN)
                 );
             }
             csv.push('\n');

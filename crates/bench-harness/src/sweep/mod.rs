@@ -46,7 +46,7 @@
 
 use crate::Error;
 use crate::common::output::create_dir;
-use crate::run::RunSpec;
+use crate::run::{RunOutput, RunSpec};
 use rayon::prelude::*;
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
@@ -82,6 +82,18 @@ pub struct Job<K> {
     pub key: K,
     /// What to run.
     pub spec: RunSpec,
+}
+
+impl<K: Display> Job<K> {
+    /// Runs the job's [`RunSpec`], as most [`JobKey::run`]s start.
+    ///
+    /// # Errors
+    /// [`Error::Experiment`] naming the job.
+    pub(crate) fn run_spec(&self, progress: &(dyn Fn(u64) + Sync)) -> Result<RunOutput, Error> {
+        self.spec
+            .run(progress)
+            .map_err(|e| Error::experiment(self.key.to_string(), e.source))
+    }
 }
 
 /// The key type of a sweep's jobs, and how one job runs into one row.
@@ -226,6 +238,8 @@ pub fn total_episodes<K>(jobs: &[Job<K>]) -> u64 {
 }
 
 /// Refuses a size of 0 among `sizes` (option name, value).
+///
+/// Called through [`sizes_at_least_one!`], which names each size after its field.
 pub(crate) fn at_least_one(sizes: &[(&'static str, usize)]) -> Result<(), Error> {
     match sizes.iter().find(|(_, value)| *value == 0) {
         Some(&(field, value)) => Err(Error::InvalidOption {
@@ -236,3 +250,12 @@ pub(crate) fn at_least_one(sizes: &[(&'static str, usize)]) -> Result<(), Error>
         None => Ok(()),
     }
 }
+
+/// [`at_least_one`] over fields, each named in the error as it is spelled:
+/// `sizes_at_least_one!(self.episodes, self.seeds)`.
+macro_rules! sizes_at_least_one {
+    ($($owner:ident . $field:ident),+ $(,)?) => {
+        $crate::sweep::at_least_one(&[$((stringify!($field), $owner.$field)),+])
+    };
+}
+pub(crate) use sizes_at_least_one;

@@ -2,11 +2,11 @@
 //! seed ([`AblationKey`]), assembled into the ablation's table.
 
 use super::TuneResult;
-use super::score::{SeedScore, group, scored_key, tuning_job};
+use super::score::{SeedScore, group, scored_key, tuning_jobs};
 use crate::Error;
 use crate::common::configs::undiscounted_accumulating;
-use crate::common::output::write_files;
-use crate::sweep::{Job, Sweep, UnknownKey, at_least_one, canonical, key_as_id};
+use crate::common::output::write_report;
+use crate::sweep::{Job, Sweep, UnknownKey, canonical, key_as_id, sizes_at_least_one};
 use sk_facl::{AngleFeature, LearningConfig, Method, MissMeasure, RewardParams, TraceParams};
 use skfacl_facl::TraceKind;
 use skfacl_pursuit_game::Scenario;
@@ -115,15 +115,15 @@ impl Sweep for AblationOptions {
     type Output = Vec<(String, TuneResult)>;
 
     fn jobs(&self) -> Result<Vec<Job<AblationKey>>, Error> {
-        at_least_one(&[("episodes", self.episodes), ("seeds", self.seeds)])?;
+        sizes_at_least_one!(self.episodes, self.seeds)?;
         let (scenario, episodes) = (&self.scenario, self.episodes);
         let mut jobs = Vec::new();
         for (ablation, (_, config)) in ablations().into_iter().enumerate() {
-            for seed in 0..self.seeds as u64 {
-                let key = AblationKey { ablation, seed };
-                let method = Method::SkFacl;
-                jobs.push(tuning_job(key, scenario, method, config, seed, episodes));
-            }
+            let key = |seed| AblationKey { ablation, seed };
+            let method = Method::SkFacl;
+            jobs.extend(tuning_jobs(
+                self.seeds, key, scenario, method, config, episodes,
+            ));
         }
         Ok(jobs)
     }
@@ -157,11 +157,7 @@ impl Sweep for AblationOptions {
                 r.score, r.mean_final, r.mean_final_exact, r.worst_final
             );
         }
-        let json = serde_json::to_vec_pretty(&results).map_err(Error::Json)?;
-        write_files(
-            out,
-            &[("ablation.md", md.as_bytes()), ("ablation.json", &json)],
-        )?;
+        write_report(out, "ablation", &[("md", &md)], &results)?;
         Ok(results)
     }
 }

@@ -38,21 +38,23 @@ pub struct PursuerScore {
     pub worst_tail: f64,
 }
 
-/// The plan of every tuning run: `episodes` of training, evaluated 20 times, then a
-/// final greedy evaluation.
-pub(super) fn tuning_job<K>(
-    key: K,
-    scenario: &Scenario,
+/// The jobs of one tuning candidate, `method` with `config` on `scenario`, at the
+/// learning seeds `0..seeds` (keyed `key(seed)`), in seed order. The plan of every
+/// tuning run: `episodes` of training, evaluated 20 times, then a final greedy
+/// evaluation.
+pub(super) fn tuning_jobs<'a, K>(
+    seeds: usize,
+    key: impl Fn(u64) -> K + 'a,
+    scenario: &'a Scenario,
     method: Method,
     config: LearningConfig,
-    seed: u64,
     episodes: usize,
-) -> Job<K> {
-    Job {
-        key,
+) -> impl Iterator<Item = Job<K>> + 'a {
+    (0..seeds as u64).map(move |seed| Job {
+        key: key(seed),
         spec: RunSpec::new(scenario.clone(), method, config, seed)
             .trained(episodes, Some((episodes / 20).max(1))),
-    }
+    })
 }
 
 /// Runs one tuning job into its [`SeedScore`].
@@ -70,10 +72,7 @@ pub(super) fn score_run(
             });
         }
         Err(e) => {
-            return Err(Error::Experiment {
-                id,
-                source: Box::new(e.source),
-            });
+            return Err(Error::experiment(id, e.source));
         }
     };
     let (Some(report), Some(m)) = (&output.report, output.evaluations.first()) else {

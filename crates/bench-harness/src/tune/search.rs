@@ -1,13 +1,14 @@
 //! The random search: one run per method, candidate and seed ([`TuneKey`]),
 //! assembled into `tune.json` and `tune.md`.
 
-use super::score::{SeedScore, group, scored_key, tuning_job};
+use super::score::{SeedScore, group, scored_key, tuning_jobs};
 use super::{TuneOptions, TuneResult, candidates};
 use crate::Error;
 use crate::common::configs::reward_name;
-use crate::common::output::write_files;
+use crate::common::markdown::ranked_tables;
+use crate::common::output::write_report;
 use crate::sweep::{
-    Job, Sweep, UnknownKey, at_least_one, canonical, key_as_id, method_name, strip_one,
+    Job, Sweep, UnknownKey, canonical, key_as_id, method_name, sizes_at_least_one, strip_one,
 };
 use sk_facl::{AngleFeature, Method};
 use skfacl_facl::TraceKind;
@@ -66,20 +67,20 @@ impl Sweep for TuneOptions {
 
     /// Every method x candidate x seed, method first.
     fn jobs(&self) -> Result<Vec<Job<TuneKey>>, Error> {
-        at_least_one(&[("episodes", self.episodes), ("seeds", self.seeds)])?;
+        sizes_at_least_one!(self.episodes, self.seeds)?;
         let configs = candidates(self.trials, self.seed);
         let (scenario, episodes) = (&self.scenario, self.episodes);
         let mut jobs = Vec::new();
         for &method in &self.methods {
             for (candidate, &config) in configs.iter().enumerate() {
-                for seed in 0..self.seeds as u64 {
-                    let key = TuneKey {
-                        method,
-                        candidate,
-                        seed,
-                    };
-                    jobs.push(tuning_job(key, scenario, method, config, seed, episodes));
-                }
+                let key = |seed| TuneKey {
+                    method,
+                    candidate,
+                    seed,
+                };
+                jobs.extend(tuning_jobs(
+                    self.seeds, key, scenario, method, config, episodes,
+                ));
             }
         }
         Ok(jobs)
@@ -109,73 +110,59 @@ impl Sweep for TuneOptions {
             "# Tuning: {} candidates x {} seeds x {} episodes per method\n\nScore: mean over seeds and pursuers of the worst greedy minimum distance over the final evaluation and the last quarter of the periodic evaluations (lower is better).\n",
             candidates, self.seeds, self.episodes
         );
-        let mut last_method = None;
-        let mut rank = 0;
-        for r in &results {
-            if last_method != Some(r.method) {
-                last_method = Some(r.method);
-                rank = 0;
-                let _ = write!(
-                    md,
-                    "\n## {}\n\n| rank | cand. | score | mean final | mean exact | worst | critic rate | actor rate | gamma | sigma | lambda | reward | s2 |\n|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---|---|\n",
-                    r.method.name()
-                );
-            }
-            rank += 1;
-            let f = &r.config.facl;
-            let (lambda, trace) =
-                r.config
-                    .traces
-                    .map_or((String::from("0 (one-step)"), "-"), |t| {
-                        (
-                            format!("{}", t.lambda),
-                            match t.kind {
-                                TraceKind::None => "none",
-                                TraceKind::Accumulating => "accumulating",
-                                TraceKind::Replacing => "replacing",
-                            },
-                        )
-                    });
-            let reward = reward_name(&r.config.reward);
-            let angle = match r.config.features.angle {
-                AngleFeature::Heading => "heading",
-                AngleFeature::LineOfSight => "line-of-sight",
-            };
-            // The learning parameters as written: critic and actor rate, gamma, sigma.
-            let rates = [f.critic_rate, f.actor_rate, f.gamma, f.sigma].map(|x| x.to_string());
-            let _ = writeln!(
-                csv,
-                "{},{rank},{},{},{},{},{},{},{lambda},{trace},{reward},{angle}",
-                r.method.name(),
-                r.candidate,
-                r.score,
-                r.mean_final,
-                r.mean_final_exact,
-                r.worst_final,
-                rates.join(",")
+        let header = |md: &mut String, r: &TuneResult| {
+            let _ = write!(
+                md,
+                "\n## {}\n\n| rank | cand. | score | mean final | mean exact | worst | critic rate | actor rate | gamma | sigma | lambda | reward | s2 |\n|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---|---|\n",
+                r.method.name()
             );
-            if rank <= 15 {
-                let _ = writeln!(
-                    md,
-                    "| {rank} | {} | {:.1} | {:.1} | {:.1} | {:.1} | {} | {lambda} {trace} | {reward} | {angle} |",
+        };
+        ranked_tables(
+            &results,
+            (&mut md, &mut csv),
+            |r| r.method,
+            header,
+            |rank, r| {
+                let f = &r.config.facl;
+                let (lambda, trace) =
+                    r.config
+                        .traces
+                        .map_or((String::from("0 (one-step)"), "-"), |t| {
+                            (
+                                format!("{}", t.lambda),
+                                match t.kind {
+                                    TraceKind::None => "none",
+                                    TraceKind::Accumulating => "accumulating",
+                                    TraceKind::Replacing => "replacing",
+                                },
+                            )
+                        });
+                let reward = reward_name(&r.config.reward);
+                let angle = match r.config.features.angle {
+                    AngleFeature::Heading => "heading",
+                    AngleFeature::LineOfSight => "line-of-sight",
+                };
+                // The score and the final misses, and the learning parameters (critic and
+                // actor rate, gamma, sigma), as written.
+                let scores = [r.score, r.mean_final, r.mean_final_exact, r.worst_final];
+                let rates = [f.critic_rate, f.actor_rate, f.gamma, f.sigma].map(|x| x.to_string());
+                let csv_line = format!(
+                    "{},{rank},{},{},{},{lambda},{trace},{reward},{angle}",
+                    r.method.name(),
                     r.candidate,
-                    r.score,
-                    r.mean_final,
-                    r.mean_final_exact,
-                    r.worst_final,
+                    scores.map(|x| x.to_string()).join(","),
+                    rates.join(",")
+                );
+                let md_line = format!(
+                    "| {rank} | {} | {} | {} | {lambda} {trace} | {reward} | {angle} |",
+                    r.candidate,
+                    scores.map(|x| format!("{x:.1}")).join(" | "),
                     rates.join(" | ")
                 );
-            }
-        }
-        let json = serde_json::to_vec_pretty(&results).map_err(Error::Json)?;
-        write_files(
-            out,
-            &[
-                ("tune.csv", csv.as_bytes()),
-                ("tune.md", md.as_bytes()),
-                ("tune.json", &json),
-            ],
-        )?;
+                (csv_line, md_line)
+            },
+        );
+        write_report(out, "tune", &[("csv", &csv), ("md", &md)], &results)?;
         Ok(results)
     }
 }

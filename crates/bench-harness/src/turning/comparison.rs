@@ -4,9 +4,11 @@
 use super::search::config_columns;
 use super::{
     TEST_SEED, behaviour_kind, behaviours, kc_agent, mean, misses_on, new_game, range,
-    with_learners, worst, wrap, write_outputs,
+    with_learners, worst, wrap,
 };
 use crate::Error;
+use crate::common::markdown::section;
+use crate::common::output::write_report;
 use crate::common::scenarios::two_turns;
 use rayon::prelude::*;
 use serde::Serialize;
@@ -322,8 +324,12 @@ pub fn turning(
         policies,
         guard,
     };
-    let json = serde_json::to_vec_pretty(&report).map_err(Error::Json)?;
-    write_outputs(out, "turning", &turning_markdown(&report, options), &json)?;
+    write_report(
+        out,
+        "turning",
+        &[("md", &turning_markdown(&report, options))],
+        &report,
+    )?;
     Ok(report)
 }
 
@@ -339,6 +345,15 @@ const POLICIES: [(&str, &str); 7] = [
     ("facl-los", "FACL, line-of-sight base"),
     ("facl-abs", "FACL, absolute base"),
 ];
+
+/// Each policy of [`POLICIES`] that `r` ran, in that order: its label and its runs
+/// (one per seed).
+fn policy_runs(r: &TurningReport) -> impl Iterator<Item = (&'static str, Vec<&PolicyResult>)> {
+    POLICIES.into_iter().filter_map(|(key, label)| {
+        let runs: Vec<&PolicyResult> = r.policies.iter().filter(|p| p.policy == key).collect();
+        (!runs.is_empty()).then_some((label, runs))
+    })
+}
 
 fn turning_markdown(r: &TurningReport, o: &TurningOptions) -> String {
     let mut s = String::from(
@@ -371,19 +386,12 @@ fn turning_markdown(r: &TurningReport, o: &TurningOptions) -> String {
     for (label, config) in configs {
         let _ = writeln!(s, "- {label}: {}", config_columns(&config).join(", "));
     }
-    let _ = writeln!(
-        s,
-        "\n## Per pursuer (mean over seeds; range of the per-seed means)\n"
+    section(
+        &mut s,
+        "Per pursuer (mean over seeds; range of the per-seed means)",
+        "| policy | P0 mean | P0 worst | P1 mean | P1 worst | worse than KC (P0 / P1) |\n|---|---|---:|---|---:|---|",
     );
-    let _ = writeln!(
-        s,
-        "| policy | P0 mean | P0 worst | P1 mean | P1 worst | worse than KC (P0 / P1) |\n|---|---|---:|---|---:|---|"
-    );
-    for (key, label) in POLICIES {
-        let runs: Vec<&PolicyResult> = r.policies.iter().filter(|p| p.policy == key).collect();
-        if runs.is_empty() {
-            continue;
-        }
+    for (label, runs) in policy_runs(r) {
         let cell = |i: usize| {
             let means: Vec<f64> = runs.iter().map(|p| p.held_out[i].mean).collect();
             let (lo, hi) = range(&means);
@@ -414,10 +422,10 @@ fn turning_markdown(r: &TurningReport, o: &TurningOptions) -> String {
             worse(1)
         );
     }
-    let _ = writeln!(s, "\n## SK-FACL per seed, guarded (unguarded)\n");
-    let _ = writeln!(
-        s,
-        "| policy | seed | P0 mean | P0 worst | P1 mean | P1 worst | deployed from episode (P0 / P1) | checks rejected (P0 / P1) | validation episodes |\n|---|---:|---|---|---|---|---|---|---:|"
+    section(
+        &mut s,
+        "SK-FACL per seed, guarded (unguarded)",
+        "| policy | seed | P0 mean | P0 worst | P1 mean | P1 worst | deployed from episode (P0 / P1) | checks rejected (P0 / P1) | validation episodes |\n|---|---:|---|---|---|---|---|---|---:|",
     );
     for g in &r.guard {
         let find = |key: &str| {
@@ -461,11 +469,7 @@ fn turning_markdown(r: &TurningReport, o: &TurningOptions) -> String {
         let _ = write!(s, " {kind} ({count}) |");
     }
     let _ = writeln!(s, "\n|---|---|---|---|");
-    for (key, label) in POLICIES {
-        let runs: Vec<&PolicyResult> = r.policies.iter().filter(|p| p.policy == key).collect();
-        if runs.is_empty() {
-            continue;
-        }
+    for (label, runs) in policy_runs(r) {
         let _ = write!(s, "| {label} |");
         for (k, _) in KINDS.iter().enumerate() {
             let per = |i: usize| {
@@ -495,19 +499,12 @@ fn turning_markdown(r: &TurningReport, o: &TurningOptions) -> String {
         }
         s.push('\n');
     }
-    let _ = writeln!(
-        s,
-        "\n## The presets, with policies trained on the distribution: sampled miss P0 / P1 (mean over seeds; range)\n"
+    section(
+        &mut s,
+        "The presets, with policies trained on the distribution: sampled miss P0 / P1 (mean over seeds; range)",
+        "| policy | Case 2 | Case 3, smart evader | Case 3, two scripted turns |\n|---|---|---|---|",
     );
-    let _ = writeln!(
-        s,
-        "| policy | Case 2 | Case 3, smart evader | Case 3, two scripted turns |\n|---|---|---|---|"
-    );
-    for (key, label) in POLICIES {
-        let runs: Vec<&PolicyResult> = r.policies.iter().filter(|p| p.policy == key).collect();
-        if runs.is_empty() {
-            continue;
-        }
+    for (label, runs) in policy_runs(r) {
         let _ = write!(s, "| {label} |");
         for (k, _) in presets().iter().enumerate() {
             let cell = |i: usize| {

@@ -2,9 +2,11 @@
 //! its guide when the evader turns, the ZEM return decomposed along the greedy
 //! episodes.
 
-use super::{kc_agent, mean, new_game, range, with_learners, wrap, write_outputs};
+use super::{kc_agent, mean, new_game, range, with_learners, wrap};
 use crate::Error;
 use crate::common::configs::undiscounted_accumulating;
+use crate::common::markdown::{fmt_list, section};
+use crate::common::output::write_report;
 use crate::common::scenarios::two_turns;
 use rayon::prelude::*;
 use serde::Serialize;
@@ -102,11 +104,25 @@ pub struct Decomposition {
     /// Scenario.
     pub scenario: &'static str,
     /// `knowledge control` or the configuration trained (seed 0).
-    pub method: String,
+    pub method: &'static str,
     /// Pursuer.
     pub pursuer: usize,
     /// Sampled miss.
     pub miss: f64,
+    /// What the pursuer saw at the evader's turns (its fields stand in place in
+    /// JSON).
+    #[serde(flatten)]
+    pub turns: AtTurns,
+    /// Where the ZEM-shaping return went (its fields stand in place in JSON).
+    #[serde(flatten)]
+    pub split: ReturnSplit,
+    /// The distance at the horizon (`ZEM_T` once the evader runs away).
+    pub final_distance: f64,
+}
+
+/// The evader's turns as one pursuer saw them in a [`Decomposition`].
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct AtTurns {
     /// Start times of the evader's turns (s).
     pub turn_times: Vec<f64>,
     /// The pursuer's distance to the evader at each turn.
@@ -114,6 +130,12 @@ pub struct Decomposition {
     /// Its zero-effort miss just before the first turn (the miss it was heading
     /// for had the evader not turned).
     pub zem_before_first_turn: Option<f64>,
+}
+
+/// A pursuer's ZEM-shaping return split by when it was earned: the three parts
+/// add up to the return (up to rounding).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ReturnSplit {
     /// ZEM-shaping reward (scale 0.05) of the two steps at each turn (the jump of
     /// the prediction and the re-aim), summed over the turns.
     pub reward_at_turns: f64,
@@ -123,8 +145,30 @@ pub struct Decomposition {
     pub reward_after_pass: f64,
     /// The ZEM-shaping return, `0.05 (ZEM_1 - ZEM_T)`.
     pub zem_return: f64,
-    /// The distance at the horizon (`ZEM_T` once the evader runs away).
-    pub final_distance: f64,
+}
+
+impl ReturnSplit {
+    /// Splits `rewards` (`rewards[k]`: the step that ends at instant `k`;
+    /// `rewards[0]` unused) into the steps `turn_steps` and the other steps up to
+    /// and after the instant `pass`.
+    fn of(rewards: &[f64], turn_steps: &[usize], pass: usize) -> Self {
+        let (mut at_turns, mut before, mut after) = (0.0, 0.0, 0.0);
+        for (k, &r) in rewards.iter().enumerate().skip(1) {
+            if turn_steps.contains(&k) {
+                at_turns += r;
+            } else if k <= pass {
+                before += r;
+            } else {
+                after += r;
+            }
+        }
+        Self {
+            reward_at_turns: at_turns,
+            reward_before_pass: before,
+            reward_after_pass: after,
+            zem_return: rewards.iter().sum(),
+        }
+    }
 }
 
 /// Everything the diagnosis measured.
@@ -178,7 +222,7 @@ pub(super) fn observations(t: &Trajectory, dt: f64) -> Vec<Observation> {
 
 pub(super) fn decompose(
     scenario: &'static str,
-    method: &str,
+    method: &'static str,
     t: &Trajectory,
     dt: f64,
     pursuer: usize,
@@ -211,16 +255,6 @@ pub(super) fn decompose(
         .flat_map(|&time| [instant(time) + 1, instant(time) + 2])
         .filter(|&k| k <= last)
         .collect();
-    let (mut at_turns, mut before, mut after) = (0.0, 0.0, 0.0);
-    for (k, &r) in rewards.iter().enumerate().skip(1) {
-        if turn_steps.contains(&k) {
-            at_turns += r;
-        } else if k <= pass {
-            before += r;
-        } else {
-            after += r;
-        }
-    }
     let zem_before_first_turn = turn_times.first().and_then(|&time| {
         let k = instant(time);
         (k >= 1).then(|| {
@@ -235,19 +269,18 @@ pub(super) fn decompose(
     });
     Decomposition {
         scenario,
-        method: method.to_owned(),
+        method,
         pursuer,
         miss: (0..=last).map(distance).fold(f64::INFINITY, f64::min),
-        distance_at_turns: turn_times
-            .iter()
-            .map(|&time| distance(instant(time)))
-            .collect(),
-        turn_times,
-        zem_before_first_turn,
-        reward_at_turns: at_turns,
-        reward_before_pass: before,
-        reward_after_pass: after,
-        zem_return: rewards.iter().sum(),
+        turns: AtTurns {
+            distance_at_turns: turn_times
+                .iter()
+                .map(|&time| distance(instant(time)))
+                .collect(),
+            turn_times,
+            zem_before_first_turn,
+        },
+        split: ReturnSplit::of(&rewards, &turn_steps, pass),
         final_distance: distance(last),
     }
 }
@@ -353,13 +386,8 @@ pub fn diagnose(
         runs,
         decompositions,
     };
-    let json = serde_json::to_vec_pretty(&diagnosis).map_err(Error::Json)?;
-    write_outputs(
-        out,
-        "turning_diagnosis",
-        &diagnosis_markdown(&diagnosis, options),
-        &json,
-    )?;
+    let md = diagnosis_markdown(&diagnosis, options);
+    write_report(out, "turning_diagnosis", &[("md", &md)], &diagnosis)?;
     Ok(diagnosis)
 }
 
@@ -414,20 +442,12 @@ fn diagnosis_markdown(d: &Diagnosis, o: &DiagnoseOptions) -> String {
             );
         }
     }
-    let _ = writeln!(
-        s,
-        "\n## Where the reward went (greedy episode, seed 0; ZEM-shaping reward at scale 0.05)\n"
+    section(
+        &mut s,
+        "Where the reward went (greedy episode, seed 0; ZEM-shaping reward at scale 0.05)",
+        "| scenario | pursuer | method | miss | turns at (s) | distance at the turns | ZEM before turn 1 | reward at the turns | other reward before the pass | reward after the pass | ZEM return | distance at 200 s |\n|---|---:|---|---:|---|---|---:|---:|---:|---:|---:|---:|",
     );
-    let _ = writeln!(
-        s,
-        "| scenario | pursuer | method | miss | turns at (s) | distance at the turns | ZEM before turn 1 | reward at the turns | other reward before the pass | reward after the pass | ZEM return | distance at 200 s |\n|---|---:|---|---:|---|---|---:|---:|---:|---:|---:|---:|"
-    );
-    let list = |v: &[f64]| {
-        v.iter()
-            .map(|x| format!("{x:.0}"))
-            .collect::<Vec<_>>()
-            .join(", ")
-    };
+    let list = |v: &[f64]| fmt_list(v, 0);
     for p in &d.decompositions {
         let _ = writeln!(
             s,
@@ -436,14 +456,15 @@ fn diagnosis_markdown(d: &Diagnosis, o: &DiagnoseOptions) -> String {
             p.pursuer,
             p.method,
             p.miss,
-            list(&p.turn_times),
-            list(&p.distance_at_turns),
-            p.zem_before_first_turn
+            list(&p.turns.turn_times),
+            list(&p.turns.distance_at_turns),
+            p.turns
+                .zem_before_first_turn
                 .map_or(String::from("—"), |z| format!("{z:.1}")),
-            p.reward_at_turns,
-            p.reward_before_pass,
-            p.reward_after_pass,
-            p.zem_return,
+            p.split.reward_at_turns,
+            p.split.reward_before_pass,
+            p.split.reward_after_pass,
+            p.split.zem_return,
             p.final_distance
         );
     }

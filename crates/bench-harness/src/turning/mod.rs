@@ -17,13 +17,11 @@
 //! [`GuardParams::default`]: sk_facl::GuardParams::default
 
 use crate::Error;
-use crate::common::output::write_files;
 pub use crate::common::scenarios::two_turns;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use sk_facl::{Agent, LearningConfig, Method, Mode, apollonius, evaluate};
 use skfacl_pursuit_game::{BehaviourSpec, PursuitGame, RandomEvaderParams, Scenario};
-use std::path::Path;
 
 mod comparison;
 mod diagnose;
@@ -35,10 +33,11 @@ pub use comparison::{
     GuardSummary, HeldOutMisses, KindMisses, PolicyResult, TurningOptions, TurningReport, turning,
 };
 pub use diagnose::{
-    Decomposition, DiagnoseOptions, Diagnosis, DiagnosisRun, diagnose, diagnosis_configs,
+    AtTurns, Decomposition, DiagnoseOptions, Diagnosis, DiagnosisRun, ReturnSplit, diagnose,
+    diagnosis_configs,
 };
 pub use search::{
-    SearchOptions, SearchResult, kc_held_out, search, search_candidates, search_config,
+    FinalMisses, SearchOptions, SearchResult, kc_held_out, search, search_candidates, search_config,
 };
 
 /// Held-out test behaviours of the comparison: resets `TEST_SEED + k`.
@@ -70,10 +69,7 @@ pub fn behaviour_kind(seed: u64) -> &'static str {
 }
 
 fn wrap(id: &str) -> impl Fn(sk_facl::Error) -> Error + '_ {
-    move |source| Error::Experiment {
-        id: id.to_owned(),
-        source: Box::new(source),
-    }
+    move |source| Error::experiment(id, source)
 }
 
 fn new_game(scenario: &Scenario, id: &str) -> Result<PursuitGame, Error> {
@@ -89,7 +85,7 @@ pub fn misses_on(
     game: &mut PursuitGame,
     seeds: &[u64],
 ) -> Result<Misses, sk_facl::Error> {
-    let n = agent.num_pursuers();
+    let n = agent.num_agents();
     let mut sampled = vec![Vec::with_capacity(seeds.len()); n];
     let mut exact = vec![Vec::with_capacity(seeds.len()); n];
     for &seed in seeds {
@@ -132,16 +128,6 @@ fn with_learners(agent: &Agent, learners: &[sk_facl::AnyLearner]) -> Agent {
         }
     }
     raw
-}
-
-fn write_outputs(out: &Path, stem: &str, md: &str, json: &[u8]) -> Result<(), Error> {
-    write_files(
-        out,
-        &[
-            (&format!("{stem}.md"), md.as_bytes()),
-            (&format!("{stem}.json"), json),
-        ],
-    )
 }
 
 // ---------------------------------------------------------------------------------

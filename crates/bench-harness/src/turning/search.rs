@@ -4,7 +4,8 @@
 use super::{SEARCH_SEED, behaviours, kc_agent, mean, misses_on, new_game, worst, wrap};
 use crate::Error;
 use crate::common::configs::{choose, random_config, reward_name};
-use crate::common::output::write_files;
+use crate::common::markdown::ranked_tables;
+use crate::common::output::write_report;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
@@ -67,12 +68,32 @@ pub struct SearchResult {
     /// the last quarter of training (the final one included), of the mean sampled
     /// miss over the held-out behaviours. Lower is better.
     pub score: f64,
+    /// The held-out misses at the end of training (its fields stand in place in
+    /// JSON).
+    #[serde(flatten)]
+    pub finals: FinalMisses,
+}
+
+/// A candidate's held-out misses at the end of training.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FinalMisses {
     /// Final mean held-out sampled miss per pursuer, mean over seeds.
     pub mean_final: Vec<f64>,
     /// Final mean held-out exact miss per pursuer, mean over seeds.
     pub mean_final_exact: Vec<f64>,
     /// Worst single held-out sampled miss at the end, over seeds and pursuers.
     pub worst_final: f64,
+}
+
+impl FinalMisses {
+    /// Those of a candidate that diverged on a seed, for `n` pursuers: infinite.
+    fn diverged(n: usize) -> Self {
+        Self {
+            mean_final: vec![f64::INFINITY; n],
+            mean_final_exact: vec![f64::INFINITY; n],
+            worst_final: f64::INFINITY,
+        }
+    }
 }
 
 /// The project default's learning parameters with ZEM shaping and with miss
@@ -243,33 +264,30 @@ pub fn search(
             progress((options.episodes * options.seeds) as u64);
             let n = kc.len();
             let scored: Vec<&Scored> = runs.iter().flatten().collect();
-            let result = if scored.len() < runs.len() {
-                SearchResult {
-                    method: method.name(),
-                    candidate: index,
-                    config,
-                    score: f64::INFINITY,
-                    mean_final: vec![f64::INFINITY; n],
-                    mean_final_exact: vec![f64::INFINITY; n],
-                    worst_final: f64::INFINITY,
-                }
+            let (score, finals) = if scored.len() < runs.len() {
+                (f64::INFINITY, FinalMisses::diverged(n))
             } else {
                 let per_pursuer = |pick: &dyn Fn(&Scored) -> &Vec<f64>| -> Vec<f64> {
                     (0..n)
                         .map(|i| mean(&scored.iter().map(|s| pick(s)[i]).collect::<Vec<_>>()))
                         .collect()
                 };
-                SearchResult {
-                    method: method.name(),
-                    candidate: index,
-                    config,
-                    score: mean(&per_pursuer(&|s| &s.score)),
-                    mean_final: per_pursuer(&|s| &s.final_sampled),
-                    mean_final_exact: per_pursuer(&|s| &s.final_exact),
-                    worst_final: scored.iter().map(|s| s.worst).fold(0.0, f64::max),
-                }
+                (
+                    mean(&per_pursuer(&|s| &s.score)),
+                    FinalMisses {
+                        mean_final: per_pursuer(&|s| &s.final_sampled),
+                        mean_final_exact: per_pursuer(&|s| &s.final_exact),
+                        worst_final: scored.iter().map(|s| s.worst).fold(0.0, f64::max),
+                    },
+                )
             };
-            Ok(result)
+            Ok(SearchResult {
+                method: method.name(),
+                candidate: index,
+                config,
+                score,
+                finals,
+            })
         })
         .collect::<Result<Vec<_>, _>>()?;
     results.sort_by(|a, b| {
@@ -279,15 +297,7 @@ pub fn search(
             .then(a.candidate.cmp(&b.candidate))
     });
     let (md, csv) = search_tables(&results, &kc, configs.len(), options);
-    let json = serde_json::to_vec_pretty(&results).map_err(Error::Json)?;
-    write_files(
-        out,
-        &[
-            ("turning_tune.md", md.as_bytes()),
-            ("turning_tune.csv", csv.as_bytes()),
-            ("turning_tune.json", &json),
-        ],
-    )?;
+    write_report(out, "turning_tune", &[("md", &md), ("csv", &csv)], &results)?;
     Ok(results)
 }
 
@@ -334,45 +344,43 @@ fn search_tables(
     let mut csv = String::from(
         "method,rank,candidate,score,final_p0,final_p1,final_exact_p0,final_exact_p1,worst_final,critic_rate,actor_rate,gamma,sigma,traces,reward,angle\n",
     );
-    let mut method = "";
-    let mut rank = 0;
-    for r in results {
-        if r.method != method {
-            method = r.method;
-            rank = 0;
-            let _ = write!(
-                md,
-                "\n## {method}\n\n| rank | cand. | score | final P0 | final P1 | worst | critic rate | actor rate | gamma | sigma | lambda | reward | s2 |\n|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---|---|\n"
-            );
-        }
-        rank += 1;
-        let columns = config_columns(&r.config);
-        let at = |v: &[f64], i: usize| v.get(i).copied().unwrap_or(f64::NAN);
-        let _ = writeln!(
-            csv,
-            "{method},{rank},{},{},{},{},{},{},{},{}",
-            r.candidate,
-            r.score,
-            at(&r.mean_final, 0),
-            at(&r.mean_final, 1),
-            at(&r.mean_final_exact, 0),
-            at(&r.mean_final_exact, 1),
-            r.worst_final,
-            columns.join(",")
+    let header = |md: &mut String, r: &SearchResult| {
+        let _ = write!(
+            md,
+            "\n## {}\n\n| rank | cand. | score | final P0 | final P1 | worst | critic rate | actor rate | gamma | sigma | lambda | reward | s2 |\n|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---|---|\n",
+            r.method
         );
-        if rank <= 15 {
-            let _ = writeln!(
-                md,
-                "| {rank} | {} | {:.1} | {:.1} | {:.1} | {:.1} | {} |",
+    };
+    ranked_tables(
+        results,
+        (&mut md, &mut csv),
+        |r| r.method,
+        header,
+        |rank, r| {
+            let columns = config_columns(&r.config);
+            let f = &r.finals;
+            let at = |v: &[f64], i: usize| v.get(i).copied().unwrap_or(f64::NAN);
+            let (final_p0, final_p1) = (at(&f.mean_final, 0), at(&f.mean_final, 1));
+            let csv_line = format!(
+                "{},{rank},{},{},{final_p0},{final_p1},{},{},{},{}",
+                r.method,
                 r.candidate,
                 r.score,
-                at(&r.mean_final, 0),
-                at(&r.mean_final, 1),
-                r.worst_final,
+                at(&f.mean_final_exact, 0),
+                at(&f.mean_final_exact, 1),
+                f.worst_final,
+                columns.join(",")
+            );
+            let md_line = format!(
+                "| {rank} | {} | {:.1} | {final_p0:.1} | {final_p1:.1} | {:.1} | {} |",
+                r.candidate,
+                r.score,
+                f.worst_final,
                 columns.join(" | ")
             );
-        }
-    }
+            (csv_line, md_line)
+        },
+    );
     (md, csv)
 }
 

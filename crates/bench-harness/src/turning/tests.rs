@@ -13,10 +13,11 @@ fn the_decomposition_adds_up_to_the_zem_return() {
     let (m, t) = evaluate_with_trajectory(&mut kc, &mut game, 0, Mode::Greedy).unwrap();
     for i in 0..2 {
         let d = decompose("two turns", "kc", &t, 1.0, i);
-        assert_eq!(d.turn_times, vec![35.0, 60.0]);
+        assert_eq!(d.turns.turn_times, vec![35.0, 60.0]);
         assert!((d.miss - m.pursuers[i].min_distance).abs() < 1e-9);
-        let parts = d.reward_at_turns + d.reward_before_pass + d.reward_after_pass;
-        assert!((parts - d.zem_return).abs() < 1e-9, "{d:?}");
+        let s = d.split;
+        let parts = s.reward_at_turns + s.reward_before_pass + s.reward_after_pass;
+        assert!((parts - s.zem_return).abs() < 1e-9, "{d:?}");
         // Receding at the horizon: ZEM_T is the distance there.
         let obs = observations(&t, 1.0);
         let (a, b) = (&obs[1], &obs[0]);
@@ -24,7 +25,7 @@ fn the_decomposition_adds_up_to_the_zem_return() {
             - (a.evader.position - b.evader.position);
         let zem_1 = zero_effort_miss(a.pursuers[i].position - a.evader.position, v);
         assert!(
-            (d.zem_return - 0.05 * (zem_1 - d.final_distance)).abs() < 1e-6,
+            (d.split.zem_return - 0.05 * (zem_1 - d.final_distance)).abs() < 1e-6,
             "{d:?}"
         );
     }

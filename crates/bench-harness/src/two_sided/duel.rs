@@ -1,7 +1,6 @@
 //! The duel both two-sided studies play: its game, its agents, and one training
 //! run or greedy episode of a pair of teams.
 
-use crate::Error;
 use sk_facl::{
     Agent, Entry, EvaderAgent, EvaderLearningConfig, Guide, LearningConfig, Method, Mode, Side,
     Team, TeamsReport, TrainConfig, apollonius, evaluate_teams, train_teams,
@@ -9,13 +8,6 @@ use sk_facl::{
 use skfacl_pursuit_game::{
     BehaviourSpec, EpisodeMetrics, Observation, PursuitGame, Scenario, Trajectory,
 };
-
-pub(super) fn experiment(id: &str, source: sk_facl::Error) -> Error {
-    Error::Experiment {
-        id: id.to_owned(),
-        source: Box::new(source),
-    }
-}
 
 pub(super) fn game(scenario: Scenario) -> Result<PursuitGame, sk_facl::Error> {
     Ok(PursuitGame::new(scenario)?)

@@ -36,7 +36,8 @@ pub(super) fn curves_csv(s: &TwoSided) -> String {
 }
 
 /// Mean over seeds of the evaluation curves (same episodes in every seed).
-fn mean_curve(curves: &[&Curve]) -> Vec<(f64, f64)> {
+fn mean_curve<'a>(curves: impl IntoIterator<Item = &'a Curve>) -> Vec<(f64, f64)> {
+    let curves: Vec<&Curve> = curves.into_iter().collect();
     let Some(first) = curves.first() else {
         return Vec::new();
     };
@@ -97,14 +98,8 @@ pub(super) fn write_figures(study: &TwoSided, out: &Path) -> Result<Vec<String>,
     }
 
     // Learning: the evader against KC, the pursuers against the learned evader.
-    let evader_curve = |k: usize| {
-        let curves: Vec<&Curve> = study
-            .results
-            .iter()
-            .filter_map(|r| r.evader_runs.get(k).map(|run| &run.evaluations))
-            .collect();
-        mean_curve(&curves)
-    };
+    let evader_curve =
+        |k: usize| mean_curve(study.evader_runs(k).into_iter().map(|run| &run.evaluations));
     let mut evader_panel = Panel::new("(a) the evader learns against KC", "episode", "payoff");
     let x_max = study.evader_episodes as f64;
     evader_panel.series = vec![
@@ -113,12 +108,12 @@ pub(super) fn write_figures(study: &TwoSided, out: &Path) -> Result<Vec<String>,
         flat("goal-seeking evader", study.kc_vs_goal_seeking, x_max, GREY),
     ];
     let pursuer_curve = |k: usize| {
-        let curves: Vec<&Curve> = study
-            .results
-            .iter()
-            .filter_map(|r| r.pursuer_runs.get(k).map(|run| &run.evaluations))
-            .collect();
-        mean_curve(&curves)
+        mean_curve(
+            study
+                .pursuer_runs(k)
+                .into_iter()
+                .map(|run| &run.evaluations),
+        )
     };
     let kc_mean = mean_range(
         &study

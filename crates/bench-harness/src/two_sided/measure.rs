@@ -3,8 +3,8 @@
 //! whole study written to its files.
 
 use super::duel::{
-    controlled, curve, duel_train, evader, experiment, game, knowledge_control, late_mean, payoff,
-    play, pursuers, reached,
+    controlled, curve, duel_train, evader, game, knowledge_control, late_mean, payoff, play,
+    pursuers, reached,
 };
 use super::figures::{curves_csv, write_figures};
 use super::report::markdown;
@@ -16,10 +16,11 @@ use super::{HELD_OUT_NOISE, HELD_OUT_SEED, TARGET_FRACTION, TwoSidedOptions};
 use crate::Error;
 use crate::common::output::create_dir;
 use crate::common::output::write_file;
-use crate::common::output::write_md_json;
+use crate::common::output::write_report;
 use rayon::prelude::*;
 use sk_facl::{
-    Agent, FaclBase, Method, Mode, SelfPlayConfig, Side, TeamsReport, TrainConfig, selfplay, train,
+    Agent, FaclBase, Method, Mode, SelfPlayConfig, Side, Team, TeamsReport, TrainConfig, selfplay,
+    train,
 };
 use skfacl_pursuit_game::{
     BehaviourSpec, EvaderBehaviour, GoalSeeking, Observation, PursuitGame, Scenario,
@@ -33,14 +34,15 @@ fn run_seed(
 ) -> Result<SeedResult, Error> {
     let id = |what: &str| format!("two-sided-{what}-s{seed}");
     let duel = Scenario::duel();
-    let mut kc = knowledge_control().map_err(|e| experiment(&id("kc"), e))?;
+    let mut kc = knowledge_control().map_err(|e| Error::experiment(id("kc"), e))?;
 
     // The evader learns against knowledge control: SK-FACL, then pure FACL.
-    let mut learned = evader(Method::SkFacl, seed).map_err(|e| experiment(&id("evader"), e))?;
+    let mut learned =
+        evader(Method::SkFacl, seed).map_err(|e| Error::experiment(id("evader"), e))?;
     let mut evader_runs = Vec::new();
     for method in [Method::SkFacl, Method::Facl(FaclBase::Absolute)] {
         let tag = id(&format!("evader-{}", method.name()));
-        let mut fresh = evader(method, seed).map_err(|e| experiment(&tag, e))?;
+        let mut fresh = evader(method, seed).map_err(|e| Error::experiment(&tag, e))?;
         let team = if method == Method::SkFacl {
             &mut learned
         } else {
@@ -55,7 +57,7 @@ fn run_seed(
             seed,
             progress,
         )
-        .map_err(|e| experiment(&tag, e))?;
+        .map_err(|e| Error::experiment(&tag, e))?;
         let last = report.evaluations.last().map(|e| &e.metrics);
         let evaluations = curve(&report);
         evader_runs.push(EvaderRun {
@@ -78,7 +80,7 @@ fn run_seed(
         Method::Facl(FaclBase::Absolute),
     ] {
         let tag = id(&format!("pursuers-{}", method.name()));
-        let mut team = pursuers(method, seed).map_err(|e| experiment(&tag, e))?;
+        let mut team = pursuers(method, seed).map_err(|e| Error::experiment(&tag, e))?;
         let report = duel_train(
             &mut team,
             &mut learned,
@@ -88,7 +90,7 @@ fn run_seed(
             seed,
             progress,
         )
-        .map_err(|e| experiment(&tag, e))?;
+        .map_err(|e| Error::experiment(&tag, e))?;
         let evaluations = curve(&report);
         let target = TARGET_FRACTION * kc_payoff;
         pursuer_runs.push(PursuerRun {
@@ -112,10 +114,10 @@ fn run_seed(
     // SK-FACL pursuers trained against the straight-flying evader (the scripted
     // duel with a straight evader), for the cross table.
     let mut vs_straight =
-        pursuers(Method::SkFacl, seed).map_err(|e| experiment(&id("vs-straight"), e))?;
+        pursuers(Method::SkFacl, seed).map_err(|e| Error::experiment(id("vs-straight"), e))?;
     {
         let mut g = game(duel.clone().with_evader_behaviour(BehaviourSpec::Straight))
-            .map_err(|e| experiment(&id("vs-straight"), e))?;
+            .map_err(|e| Error::experiment(id("vs-straight"), e))?;
         let config = TrainConfig {
             episodes: o.pursuer_episodes,
             env_seed: seed,
@@ -123,13 +125,13 @@ fn run_seed(
             eval_seed: 0,
         };
         train(&mut vs_straight, &mut g, &config, |_| progress(1))
-            .map_err(|e| experiment(&id("vs-straight"), e))?;
+            .map_err(|e| Error::experiment(id("vs-straight"), e))?;
     }
 
     // Self-play, the evader first, then a best response to each final policy.
     let tag = id("selfplay");
-    let mut sp_pursuers = pursuers(Method::SkFacl, seed).map_err(|e| experiment(&tag, e))?;
-    let mut sp_evader = evader(Method::SkFacl, seed).map_err(|e| experiment(&tag, e))?;
+    let mut sp_pursuers = pursuers(Method::SkFacl, seed).map_err(|e| Error::experiment(&tag, e))?;
+    let mut sp_evader = evader(Method::SkFacl, seed).map_err(|e| Error::experiment(&tag, e))?;
     let config = SelfPlayConfig {
         rounds: o.rounds,
         episodes: o.round_episodes,
@@ -139,37 +141,33 @@ fn run_seed(
         simultaneous: false,
     };
     let report = {
-        let mut g = game(controlled(&duel)).map_err(|e| experiment(&tag, e))?;
+        let mut g = game(controlled(&duel)).map_err(|e| Error::experiment(&tag, e))?;
         selfplay(&mut g, &mut sp_pursuers, &mut sp_evader, &config, |_| {
             progress(1);
         })
-        .map_err(|e| experiment(&tag, e))?
+        .map_err(|e| Error::experiment(&tag, e))?
     };
     let tag = id("best-response");
-    let mut br_evader = evader(Method::SkFacl, seed).map_err(|e| experiment(&tag, e))?;
-    let mut frozen = sp_pursuers.clone();
-    let evader_br = duel_train(
-        &mut frozen,
-        &mut br_evader,
-        Side::Evader,
-        o.best_response_episodes,
-        o.best_response_episodes,
-        seed,
-        progress,
-    )
-    .map_err(|e| experiment(&tag, e))?;
-    let mut br_pursuers = pursuers(Method::SkFacl, seed).map_err(|e| experiment(&tag, e))?;
-    let mut frozen = sp_evader.clone();
-    let pursuer_br = duel_train(
-        &mut br_pursuers,
-        &mut frozen,
-        Side::Pursuers,
-        o.best_response_episodes,
-        o.best_response_episodes,
-        seed,
-        progress,
-    )
-    .map_err(|e| experiment(&tag, e))?;
+    // `learner` trains against a frozen copy of the other side's final policy.
+    let best_response = |pursuer_team: &mut dyn Team<Observation>,
+                         evader_team: &mut dyn Team<Observation>,
+                         learner: Side| {
+        let episodes = o.best_response_episodes;
+        duel_train(
+            pursuer_team,
+            evader_team,
+            learner,
+            episodes,
+            episodes,
+            seed,
+            progress,
+        )
+        .map_err(|e| Error::experiment(&tag, e))
+    };
+    let mut br_evader = evader(Method::SkFacl, seed).map_err(|e| Error::experiment(&tag, e))?;
+    let evader_br = best_response(&mut sp_pursuers.clone(), &mut br_evader, Side::Evader)?;
+    let mut br_pursuers = pursuers(Method::SkFacl, seed).map_err(|e| Error::experiment(&tag, e))?;
+    let pursuer_br = best_response(&mut br_pursuers, &mut sp_evader.clone(), Side::Pursuers)?;
     let last_payoff = |r: &TeamsReport| {
         r.evaluations
             .last()
@@ -190,7 +188,7 @@ fn run_seed(
     let tag = id("cross");
     let mut retrained = match retrained {
         Some(team) => team,
-        None => pursuers(Method::SkFacl, seed).map_err(|e| experiment(&tag, e))?,
+        None => pursuers(Method::SkFacl, seed).map_err(|e| Error::experiment(&tag, e))?,
     };
     let noisy = duel.clone().with_start_noise(Some(HELD_OUT_NOISE));
     let scripted = [
@@ -218,7 +216,7 @@ fn run_seed(
                         (None, 3) => play(&noisy, team, Some(&mut learned), start),
                         (None, _) => play(&noisy, team, Some(&mut sp_evader), start),
                     }
-                    .map_err(|e| experiment(&tag, e))?;
+                    .map_err(|e| Error::experiment(&tag, e))?;
                     sum += payoff(&m);
                     count += usize::from(reached(&m));
                 }
@@ -239,7 +237,7 @@ fn run_seed(
     .into_iter()
     .map(|r| r.map(|(_, t)| t))
     .collect::<Result<Vec<_>, _>>()
-    .map_err(|e| experiment(&tag, e))?;
+    .map_err(|e| Error::experiment(&tag, e))?;
 
     Ok(SeedResult {
         seed,
@@ -314,8 +312,8 @@ pub fn two_sided(
     let kc_vs_goal_seeking = knowledge_control()
         .and_then(|mut kc| play(&Scenario::duel(), &mut kc, None, 0))
         .map(|(m, _)| payoff(&m))
-        .map_err(|e| experiment("two-sided-kc", e))?;
-    let detour = best_detour().map_err(|e| experiment("two-sided-detour", e))?;
+        .map_err(|e| Error::experiment("two-sided-kc", e))?;
+    let detour = best_detour().map_err(|e| Error::experiment("two-sided-detour", e))?;
     let mut study = TwoSided {
         seeds: options.seeds,
         evader_episodes: options.evader_episodes,
@@ -338,6 +336,11 @@ pub fn two_sided(
     files.push("two_sided.md".into());
     files.push("two_sided.json".into());
     study.files.clone_from(&files);
-    write_md_json(&options.out, "two_sided", &markdown(&study), &study)?;
+    write_report(
+        &options.out,
+        "two_sided",
+        &[("md", &markdown(&study))],
+        &study,
+    )?;
     Ok(files)
 }

@@ -1,9 +1,9 @@
 //! `two_sided.md`: the two-sided study's measurements as Markdown tables.
 
-use super::result::{EVADER_POLICIES, EvaderRun, PURSUER_POLICIES, PursuerRun, Round, TwoSided};
+use super::result::{EVADER_POLICIES, PURSUER_POLICIES, Round, TwoSided};
 use super::{HELD_OUT_NOISE, TARGET_FRACTION};
 use crate::common::markdown::{fmt_count_range, fmt_range, table_head, table_rows};
-use crate::common::stats::mean_range;
+use crate::common::stats::{cross_cells, episodes_found, mean_range};
 use std::fmt::Write as _;
 
 pub(super) fn markdown(s: &TwoSided) -> String {
@@ -35,17 +35,10 @@ pub(super) fn markdown(s: &TwoSided) -> String {
         s.kc_vs_goal_seeking
     );
     for (k, label) in ["SK-FACL", "FACL (absolute base)"].iter().enumerate() {
-        let runs: Vec<&EvaderRun> = s
-            .results
-            .iter()
-            .filter_map(|r| r.evader_runs.get(k))
-            .collect();
+        let runs = s.evader_runs(k);
         let payoffs: Vec<f64> = runs.iter().map(|r| r.payoff).collect();
         let late: Vec<f64> = runs.iter().map(|r| r.late_training_payoff).collect();
-        let first: Vec<f64> = runs
-            .iter()
-            .filter_map(|r| r.first_goal.map(|e| e as f64))
-            .collect();
+        let first = episodes_found(runs.iter().map(|r| r.first_goal));
         let first = if first.is_empty() {
             format!("never (0/{} seeds)", runs.len())
         } else {
@@ -122,16 +115,9 @@ pub(super) fn markdown(s: &TwoSided) -> String {
         mean_range(&s.results.iter().map(|r| r.kc_payoff).collect::<Vec<_>>()).0
     );
     for k in 0..methods.len() {
-        let runs: Vec<&PursuerRun> = s
-            .results
-            .iter()
-            .filter_map(|r| r.pursuer_runs.get(k))
-            .collect();
+        let runs = s.pursuer_runs(k);
         let payoffs: Vec<f64> = runs.iter().map(|p| p.payoff).collect();
-        let reached: Vec<f64> = runs
-            .iter()
-            .filter_map(|p| p.episodes_to_target.map(|e| e as f64))
-            .collect();
+        let reached = episodes_found(runs.iter().map(|p| p.episodes_to_target));
         let _ = write!(
             md,
             " {:.1} | {} ({}/{} seeds) |",
@@ -201,11 +187,7 @@ pub(super) fn markdown(s: &TwoSided) -> String {
     table_head(&mut md, "pursuers \\ evader", &EVADER_POLICIES);
     let games = (s.held_out * s.results.len()).max(1) as f64;
     table_rows(&mut md, &PURSUER_POLICIES, EVADER_POLICIES.len(), |i, j| {
-        let cells: Vec<(f64, usize)> = s
-            .results
-            .iter()
-            .filter_map(|r| r.cross.get(i).and_then(|row| row.get(j)).copied())
-            .collect();
+        let cells = cross_cells(s.results.iter().map(|r| &r.cross), i, j);
         let mean = cells.iter().map(|c| c.0).sum::<f64>() / cells.len().max(1) as f64;
         let reached = cells.iter().map(|c| c.1).sum::<usize>() as f64 / games;
         format!("{mean:.1} ({:.0} %)", 100.0 * reached)

@@ -174,3 +174,21 @@ pub struct TwoSided {
     /// The files written, relative to the output directory.
     pub files: Vec<String>,
 }
+
+impl TwoSided {
+    /// The run of evader `k` ([`EVADER_POLICIES`]) of every seed that has one.
+    pub(super) fn evader_runs(&self, k: usize) -> Vec<&EvaderRun> {
+        self.results
+            .iter()
+            .filter_map(|r| r.evader_runs.get(k))
+            .collect()
+    }
+
+    /// The run of pursuer method `k` of every seed that has one.
+    pub(super) fn pursuer_runs(&self, k: usize) -> Vec<&PursuerRun> {
+        self.results
+            .iter()
+            .filter_map(|r| r.pursuer_runs.get(k))
+            .collect()
+    }
+}

@@ -1,5 +1,5 @@
 //! The divergence guard of [`FaclCore`](super::FaclCore): upper bounds on the
-//! consequents' magnitudes, and the copy a checked [`Step`](super::Step) restores.
+//! consequents' magnitudes, and the copy a checked [`UpdateStep`](super::UpdateStep) restores.
 
 /// Below this, the sum of two terms bounded by it cannot overflow.
 pub(crate) const SAFE: f64 = f64::MAX / 4.0;

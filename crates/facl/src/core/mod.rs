@@ -1,6 +1,6 @@
 //! The part of fuzzy actor–critic learning that every update rule shares:
 //! [`FaclCore`] (the fuzzy system, the consequents, the firing cache, eq. 4's TD
-//! error) and [`Step`] (one learning step as an [`Update`](crate::Update) sees it,
+//! error) and [`UpdateStep`] (one learning step as an [`Update`](crate::Update) sees it,
 //! with the divergence checks and the rollback).
 
 use rand::Rng;
@@ -14,7 +14,7 @@ mod step;
 
 pub(crate) use guard::SAFE;
 use guard::{Guard, max_abs};
-pub use step::Step;
+pub use step::UpdateStep;
 pub(crate) use step::total_strength;
 
 /// The fuzzy system, the actor and critic consequents, and the machinery around
@@ -27,9 +27,9 @@ pub(crate) use step::total_strength;
 /// fuzzy Q-learner's table kept beside the critic) can be built on it the same way:
 ///
 /// 1. [`FaclCore::act`] for `s_t`,
-/// 2. [`FaclCore::td_step`] for the transition: the TD error and a [`Step`] that
+/// 2. [`FaclCore::td_step`] for the transition: the TD error and an [`UpdateStep`] that
 ///    gives the update the firing of `s_t` and the consequents,
-/// 3. the update, through the [`Step`],
+/// 3. the update, through the [`UpdateStep`],
 /// 4. [`FaclCore::advance`] once it succeeded: `s_{t+1}` becomes the cached state.
 ///
 /// **No state is fuzzified twice.** The core keeps the firing of the last state it
@@ -40,7 +40,7 @@ pub(crate) use step::total_strength;
 /// fuzzified again (correctness first). Nothing allocates per step.
 ///
 /// **Divergence.** The core keeps upper bounds on `max |w_l|` and `max |theta_l|`.
-/// A [`Step`] first bounds the worst case of what it is about to do (a consequent
+/// A [`UpdateStep`] first bounds the worst case of what it is about to do (a consequent
 /// moves by at most `|step| sum |phi_l|`); while the bounds plus that stay below
 /// `f64::MAX / 4`, nothing can overflow and the step is applied without checks or
 /// copies (in practice always: consequents of order 1 leave a margin of 300 orders
@@ -279,7 +279,7 @@ impl<F: FuzzyInference> FaclCore<F> {
     /// The first half of a learning step: validates the transition, makes the cached
     /// firing that of `s_t`, fuzzifies `s_{t+1}` (unless terminal) and computes
     /// eq. (4)'s `delta = r + gamma V(s') - V(s)`, `V(s') = 0` at a terminal state,
-    /// with `eps = a' - a`. Returns the [`Step`] through which an update changes the
+    /// with `eps = a' - a`. Returns the [`UpdateStep`] through which an update changes the
     /// consequents; call [`FaclCore::advance`] once that succeeded. Only the caches
     /// change here.
     ///
@@ -293,7 +293,7 @@ impl<F: FuzzyInference> FaclCore<F> {
         &'a mut self,
         t: &Transition<'_>,
         params: &'a FaclValidParams,
-    ) -> Result<Step<'a>, Error> {
+    ) -> Result<UpdateStep<'a>, Error> {
         let eps = t.action.exploration();
         // One branch for the usual case; the error names the first bad field.
         if !(t.reward.is_finite()
@@ -328,8 +328,8 @@ impl<F: FuzzyInference> FaclCore<F> {
             });
         }
         // `output(&critic)` (here or in `act`) succeeded on this firing: it has one
-        // entry per rule of both consequent vectors, which `Step` relies on.
-        Ok(Step {
+        // entry per rule of both consequent vectors, which `UpdateStep` relies on.
+        Ok(UpdateStep {
             firing: &self.firing,
             actor: &mut self.actor,
             critic: &mut self.critic,

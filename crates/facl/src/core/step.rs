@@ -1,4 +1,4 @@
-//! [`Step`]: one learning step as an [`Update`](crate::Update) sees it, with the
+//! [`UpdateStep`]: one learning step as an [`Update`](crate::Update) sees it, with the
 //! divergence checks and the rollback, and the eq. (12)-shaped pass it applies.
 
 use skfacl_fuzzy::Firing;
@@ -11,17 +11,17 @@ use crate::{Error, FaclValidParams, Quantity};
 /// the consequents to change. Made by [`FaclCore::td_step`](crate::FaclCore::td_step).
 ///
 /// An update must leave the consequents as before if it fails. The simple way is
-/// [`Step::add_scaled`], which does eq. (12)-shaped steps with that guarantee. An
+/// [`UpdateStep::add_scaled`], which does eq. (12)-shaped steps with that guarantee. An
 /// update that touches more than the fired rules (eligibility traces) writes
-/// through [`Step::consequents_mut`] and keeps the guarantee itself:
+/// through [`UpdateStep::consequents_mut`] and keeps the guarantee itself:
 ///
-/// - [`Step::reserve`] the step's worst case first; if it is granted, nothing can
+/// - [`UpdateStep::reserve`] the step's worst case first; if it is granted, nothing can
 ///   overflow and the writes need no checks;
-/// - otherwise [`Step::save`], write and check every value, then
-///   [`Step::tighten_bounds`] on success or [`Step::restore`] on failure (with the
-///   error of [`Step::divergence`], or its own).
+/// - otherwise [`UpdateStep::save`], write and check every value, then
+///   [`UpdateStep::tighten_bounds`] on success or [`UpdateStep::restore`] on failure (with the
+///   error of [`UpdateStep::divergence`], or its own).
 #[derive(Debug)]
-pub struct Step<'a> {
+pub struct UpdateStep<'a> {
     pub(super) firing: &'a Firing,
     pub(super) actor: &'a mut [f64],
     pub(super) critic: &'a mut [f64],
@@ -31,7 +31,7 @@ pub struct Step<'a> {
     pub(super) eps: f64,
 }
 
-impl<'a> Step<'a> {
+impl<'a> UpdateStep<'a> {
     /// The firing of `s_t`: `(rule, phi_l)` pairs, every rule a valid index of both
     /// consequent vectors (a system may list a rule more than once).
     #[inline]
@@ -81,7 +81,7 @@ impl<'a> Step<'a> {
     ///
     /// # Errors
     /// [`Error::Diverged`] naming the first non-finite consequent
-    /// ([`Step::divergence`]); the consequents are then unchanged.
+    /// ([`UpdateStep::divergence`]); the consequents are then unchanged.
     // Forced: see `FaclCore::act`.
     #[inline(always)]
     pub fn add_scaled(&mut self, actor_scale: f64, critic_scale: f64) -> Result<(), Error> {
@@ -94,7 +94,7 @@ impl<'a> Step<'a> {
         self.checked_add_scaled(actor_scale, critic_scale)
     }
 
-    /// The checked half of [`Step::add_scaled`], out of line.
+    /// The checked half of [`UpdateStep::add_scaled`], out of line.
     #[cold]
     #[inline(never)]
     fn checked_add_scaled(&mut self, actor_scale: f64, critic_scale: f64) -> Result<(), Error> {
@@ -161,15 +161,15 @@ impl<'a> Step<'a> {
     }
 
     /// The consequent vectors, to write to directly. Writes must have been
-    /// [`Step::reserve`]d, or be checked and undone with [`Step::save`] and
-    /// [`Step::restore`] (otherwise the bounds no longer hold and a later step may
+    /// [`UpdateStep::reserve`]d, or be checked and undone with [`UpdateStep::save`] and
+    /// [`UpdateStep::restore`] (otherwise the bounds no longer hold and a later step may
     /// overflow unnoticed).
     #[inline]
     pub fn consequents_mut(&mut self) -> (&mut [f64], &mut [f64]) {
         (self.actor, self.critic)
     }
 
-    /// Copies the consequents, for [`Step::restore`] (`O(rules)`; the first call
+    /// Copies the consequents, for [`UpdateStep::restore`] (`O(rules)`; the first call
     /// allocates the copy, later ones reuse it).
     pub fn save(&mut self) {
         let guard = &mut *self.guard;
@@ -179,7 +179,7 @@ impl<'a> Step<'a> {
         guard.saved_critic.extend_from_slice(self.critic);
     }
 
-    /// Puts back the consequents copied by [`Step::save`] (and the exact bounds).
+    /// Puts back the consequents copied by [`UpdateStep::save`] (and the exact bounds).
     pub fn restore(&mut self) {
         let guard = &mut *self.guard;
         if guard.saved_actor.len() == self.actor.len() {
@@ -192,7 +192,7 @@ impl<'a> Step<'a> {
     }
 
     /// Sets the bounds to the exact maxima of the consequents (`O(rules)`), e.g.
-    /// after a checked step that was not [`Step::reserve`]d.
+    /// after a checked step that was not [`UpdateStep::reserve`]d.
     pub fn tighten_bounds(&mut self) {
         self.guard.tighten(self.actor, self.critic);
     }
@@ -237,7 +237,7 @@ pub(crate) fn total_strength(rules: &[(usize, f64)]) -> f64 {
     even + odd
 }
 
-/// The entries of [`Step::add_scaled`]; returns whether every new value is finite
+/// The entries of [`UpdateStep::add_scaled`]; returns whether every new value is finite
 /// (always true when not `CHECKED`, which checks nothing). Each value is read as the
 /// pass goes, so a rule listed twice takes both entries.
 #[inline]

@@ -4,7 +4,7 @@
 use skfacl_fuzzy::Firing;
 
 use crate::core::{SAFE, total_strength};
-use crate::{Error, OneStep, Quantity, Step, TraceKind, Update};
+use crate::{Error, OneStep, Quantity, TraceKind, Update, UpdateStep};
 
 /// A rule's traces are dropped (set to zero, the rule stops being visited) once both
 /// have decayed below this magnitude: `f64::EPSILON`, so what is dropped is below
@@ -71,7 +71,7 @@ pub const TRACE_CUTOFF: f64 = f64::EPSILON;
 /// it (the lowest rule index, trace before consequent) and leaves consequents and
 /// traces as before the call. Each step first bounds its worst case (traces grow by
 /// at most the fired strength, consequents by at most `|step| max |z|`,
-/// [`Step::reserve`]); when that is far from `f64::MAX`, as always in practice,
+/// [`UpdateStep::reserve`]); when that is far from `f64::MAX`, as always in practice,
 /// nothing can overflow and the step runs unchecked, otherwise it copies the state,
 /// checks every value and restores the copy on failure.
 ///
@@ -153,14 +153,14 @@ struct Backup {
 /// What one step multiplies in (eq. 12's factors).
 #[derive(Debug, Clone, Copy)]
 struct Steps {
-    /// `gamma lambda`.
-    decay: f64,
     eps: f64,
     /// `alpha delta`, `beta delta` and `beta delta eps`, the first and last exactly
     /// as [`OneStep`] computes them.
     critic: f64,
     actor: f64,
     fresh_actor: f64,
+    /// `1 / scale`: fresh traces are stored divided by the step's decay scale.
+    unscale: f64,
 }
 
 /// `scale` is folded back into the stored traces once below `2^-32`.
@@ -246,33 +246,33 @@ impl Traces {
     /// unchecked; otherwise the state is copied, the passes check every value, and a
     /// failure restores the copy.
     #[inline(never)]
-    fn traced(&mut self, step: &mut Step<'_>, replacing: bool) -> Result<(), Error> {
+    fn traced(&mut self, step: &mut UpdateStep<'_>, replacing: bool) -> Result<(), Error> {
         let (params, firing) = (step.params(), step.firing());
         let (delta, eps) = (step.delta(), step.exploration());
-        let steps = Steps {
-            decay: params.decay(),
-            eps,
-            critic: params.critic_rate() * delta,
-            actor: params.actor_rate() * delta,
-            // The same expression as `OneStep`, for bit-identical updates.
-            fresh_actor: params.actor_rate() * delta * eps,
-        };
+        let gamma_lambda = params.decay();
         let rules = step.actor().len();
         if self.stored_actor.len() != rules {
             self.resize(rules);
         }
         self.step += 1;
         let total_strength = total_strength(firing.rules());
-        let decayed_scale = self.scale * steps.decay;
+        let decayed_scale = self.scale * gamma_lambda;
         // A NaN scale cannot arise; if it did, it would mean no history.
         let no_history = decayed_scale.is_nan() || decayed_scale < NO_HISTORY;
         let (scale, decay) = if no_history {
             (1.0, 0.0)
         } else {
-            (decayed_scale, steps.decay)
+            (decayed_scale, gamma_lambda)
         };
-        // Divided early: the division overlaps with the history pass.
-        let unscale = 1.0 / scale;
+        let steps = Steps {
+            eps,
+            critic: params.critic_rate() * delta,
+            actor: params.actor_rate() * delta,
+            // The same expression as `OneStep`, for bit-identical updates.
+            fresh_actor: params.actor_rate() * delta * eps,
+            // Divided early: the division overlaps with the history pass.
+            unscale: 1.0 / scale,
+        };
         let next = TraceBounds {
             actor: decay * self.bounds.actor + steps.eps.abs() * total_strength,
             critic: decay * self.bounds.critic + total_strength,
@@ -280,23 +280,20 @@ impl Traces {
         // Stored traces are the true ones divided by `scale` (>= 2^-600 here).
         let stored_safe = SAFE * scale;
         let traces_safe = next.actor < stored_safe && next.critic < stored_safe;
-        let scales = [scale, unscale];
         if traces_safe
             && step.reserve(
                 steps.actor.abs() * next.actor,
                 steps.critic.abs() * next.critic,
             )
         {
-            let (actor, critic) = step.consequents_mut();
-            self.passes::<false>(firing, actor, critic, steps, replacing, scales, no_history);
+            self.passes::<false>(step, steps, replacing, scale, no_history);
             self.bounds = next;
             self.renormalise_if_small();
             return Ok(());
         }
         self.save();
         step.save();
-        let (actor, critic) = step.consequents_mut();
-        if self.passes::<true>(firing, actor, critic, steps, replacing, scales, no_history) {
+        if self.passes::<true>(step, steps, replacing, scale, no_history) {
             self.bounds = next;
             step.tighten_bounds();
             self.renormalise_if_small();
@@ -308,36 +305,36 @@ impl Traces {
         Err(error)
     }
 
-    /// Decays the traces to `scale` (`unscale = 1 / scale`) and applies the step;
+    /// Decays the traces to `scale` (`steps.unscale = 1 / scale`) and applies the
+    /// step, its history part ([`Traces::history`]) then its fresh part;
     /// returns whether every new value is finite (always true when not `CHECKED`,
     /// which checks nothing).
     ///
     /// A fired rule without history takes exactly [`OneStep`]'s update
     /// (`w + (beta delta eps) phi`), which makes `lambda = 0` bit-identical to it.
-    #[allow(
-        clippy::too_many_arguments,
-        reason = "one call site each way; the arguments are the step's factors"
-    )]
     #[inline]
     fn passes<const CHECKED: bool>(
         &mut self,
-        firing: &Firing,
-        actor: &mut [f64],
-        critic: &mut [f64],
+        step: &mut UpdateStep<'_>,
         steps: Steps,
         replacing: bool,
-        [scale, unscale]: [f64; 2],
+        scale: f64,
         no_history: bool,
     ) -> bool {
         if no_history {
             self.clear();
         }
         self.scale = scale;
-        if replacing {
-            self.replacing::<CHECKED>(firing, actor, critic, steps, unscale)
+        let firing = step.firing();
+        let (actor, critic) = step.consequents_mut();
+        let history_finite = self.history::<CHECKED>(actor, critic, steps);
+        let fresh_finite = if replacing {
+            self.sum_fired(firing);
+            self.replacing::<CHECKED>(actor, critic, steps)
         } else {
-            self.accumulating::<CHECKED>(firing, actor, critic, steps, unscale)
-        }
+            self.accumulating::<CHECKED>(firing, actor, critic, steps)
+        };
+        history_finite & fresh_finite
     }
 
     /// Every live rule takes its history's step, `step * scale * stored` (fired
@@ -398,25 +395,15 @@ impl Traces {
         actor: &mut [f64],
         critic: &mut [f64],
         steps: Steps,
-        unscale: f64,
     ) -> bool {
-        let mut finite = self.history::<CHECKED>(actor, critic, steps);
+        let mut finite = true;
         for &(l, phi) in firing.rules() {
             let w = actor[l] + steps.fresh_actor * phi;
             let theta = critic[l] + steps.critic * phi;
-            let (za, zc) = (&mut self.stored_actor[l], &mut self.stored_critic[l]);
-            *za += steps.eps * phi * unscale;
-            *zc += phi * unscale;
-            actor[l] = w;
-            critic[l] = theta;
-            if CHECKED {
-                finite &= w.is_finite() & theta.is_finite() & za.is_finite() & zc.is_finite();
-            }
-            let slot = &mut self.slots[l];
-            if !slot.live {
-                slot.live = true;
-                self.active.push(l);
-            }
+            let za = self.stored_actor[l] + steps.eps * phi * steps.unscale;
+            let zc = self.stored_critic[l] + phi * steps.unscale;
+            finite &= self.write_rule::<CHECKED>(l, actor, critic, [w, theta, za, zc]);
+            self.make_live(l);
         }
         finite
     }
@@ -426,16 +413,54 @@ impl Traces {
     /// keeps that decayed history or has its traces replaced by the fresh ones, its
     /// step becoming `step * fresh` (the history part taken back as
     /// `step * (fresh - history)`; without history, exactly [`OneStep`]'s update).
+    ///
+    /// The fired rules and their total strengths are those of [`Traces::sum_fired`].
     #[inline]
     fn replacing<const CHECKED: bool>(
         &mut self,
-        firing: &Firing,
         actor: &mut [f64],
         critic: &mut [f64],
         steps: Steps,
-        unscale: f64,
     ) -> bool {
-        let (step, scale) = (self.step, self.scale);
+        let scale = self.scale;
+        let mut finite = true;
+        // By index: `write_rule` and `make_live` borrow all of `self`.
+        for i in 0..self.fired.len() {
+            let l = self.fired[i];
+            let Slot {
+                fresh: phi, live, ..
+            } = self.slots[l];
+            let (history_a, history_c) =
+                (scale * self.stored_actor[l], scale * self.stored_critic[l]);
+            if live && phi < history_c {
+                // The decayed history stays, and so does the step it took.
+                continue;
+            }
+            let fresh_a = steps.eps * phi;
+            let (w, theta) = if live {
+                (
+                    actor[l] + steps.actor * (fresh_a - history_a),
+                    critic[l] + steps.critic * (phi - history_c),
+                )
+            } else {
+                // No history: eq. (12)'s one-step update, in `OneStep`'s order.
+                self.make_live(l);
+                (
+                    actor[l] + steps.fresh_actor * phi,
+                    critic[l] + steps.critic * phi,
+                )
+            };
+            let (za, zc) = (fresh_a * steps.unscale, phi * steps.unscale);
+            finite &= self.write_rule::<CHECKED>(l, actor, critic, [w, theta, za, zc]);
+        }
+        finite
+    }
+
+    /// Lists the distinct rules of `firing` in `fired` and sums each one's
+    /// strength into its slot's `fresh` (a system may list a rule more than once).
+    #[inline]
+    fn sum_fired(&mut self, firing: &Firing) {
+        let step = self.step;
         self.fired.clear();
         for &(l, phi) in firing.rules() {
             let slot = &mut self.slots[l];
@@ -447,41 +472,33 @@ impl Traces {
                 self.fired.push(l);
             }
         }
-        let mut finite = self.history::<CHECKED>(actor, critic, steps);
-        for &l in &self.fired {
-            let slot = &mut self.slots[l];
-            let phi = slot.fresh;
-            let (history_a, history_c) =
-                (scale * self.stored_actor[l], scale * self.stored_critic[l]);
-            if slot.live && phi < history_c {
-                // The decayed history stays, and so does the step it took.
-                continue;
-            }
-            let fresh_a = steps.eps * phi;
-            let (w, theta) = if slot.live {
-                (
-                    actor[l] + steps.actor * (fresh_a - history_a),
-                    critic[l] + steps.critic * (phi - history_c),
-                )
-            } else {
-                // No history: eq. (12)'s one-step update, in `OneStep`'s order.
-                slot.live = true;
-                self.active.push(l);
-                (
-                    actor[l] + steps.fresh_actor * phi,
-                    critic[l] + steps.critic * phi,
-                )
-            };
-            let (za, zc) = (fresh_a * unscale, phi * unscale);
-            self.stored_actor[l] = za;
-            self.stored_critic[l] = zc;
-            actor[l] = w;
-            critic[l] = theta;
-            if CHECKED {
-                finite &= w.is_finite() & theta.is_finite() & za.is_finite() & zc.is_finite();
-            }
+    }
+
+    /// Stores rule `l`'s new consequents `w`, `theta` and stored traces `za`, `zc`;
+    /// returns whether all four are finite (always true when not `CHECKED`).
+    #[inline(always)]
+    fn write_rule<const CHECKED: bool>(
+        &mut self,
+        l: usize,
+        actor: &mut [f64],
+        critic: &mut [f64],
+        [w, theta, za, zc]: [f64; 4],
+    ) -> bool {
+        self.stored_actor[l] = za;
+        self.stored_critic[l] = zc;
+        actor[l] = w;
+        critic[l] = theta;
+        !CHECKED || (w.is_finite() & theta.is_finite() & za.is_finite() & zc.is_finite())
+    }
+
+    /// Marks rule `l` live (in `active`), if it is not yet.
+    #[inline(always)]
+    fn make_live(&mut self, l: usize) {
+        let slot = &mut self.slots[l];
+        if !slot.live {
+            slot.live = true;
+            self.active.push(l);
         }
-        finite
     }
 
     /// Folds a small `scale` into the stored traces and drops the rules whose traces
@@ -570,7 +587,7 @@ impl Traces {
 impl Update for Traces {
     /// [`OneStep`] for [`TraceKind::None`], the traced step otherwise.
     #[inline]
-    fn apply(&mut self, step: &mut Step<'_>) -> Result<(), Error> {
+    fn apply(&mut self, step: &mut UpdateStep<'_>) -> Result<(), Error> {
         match step.params().trace() {
             TraceKind::None => OneStep.apply(step),
             TraceKind::Accumulating => self.traced(step, false),

@@ -58,13 +58,13 @@ pub(crate) fn figure<DB: DrawingBackend>(
 
 /// Margins and label areas of a panel, in pixels.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) struct Geometry {
-    pub(crate) left: u32,
-    pub(crate) right: u32,
-    pub(crate) top: u32,
-    pub(crate) bottom: u32,
-    pub(crate) x_labels: u32,
-    pub(crate) y_labels: u32,
+struct Geometry {
+    left: u32,
+    right: u32,
+    top: u32,
+    bottom: u32,
+    x_labels: u32,
+    y_labels: u32,
 }
 
 impl Geometry {

@@ -146,6 +146,16 @@ mod tests {
     use rand::SeedableRng;
     use rand_chacha::ChaCha8Rng;
 
+    /// The default parameters with these weights of straight, scripted and smart.
+    fn weighted(straight: f64, scripted: f64, smart: f64) -> RandomEvaderParams {
+        RandomEvaderParams {
+            straight,
+            scripted,
+            smart,
+            ..RandomEvaderParams::default()
+        }
+    }
+
     fn draws(params: &RandomEvaderParams, n: u64) -> Vec<BehaviourSpec> {
         (0..n)
             .map(|seed| params.draw(0.25, &mut ChaCha8Rng::seed_from_u64(seed)))
@@ -186,21 +196,15 @@ mod tests {
 
     #[test]
     fn weights_select_the_kinds() {
-        let only_smart = RandomEvaderParams {
-            straight: 0.0,
-            scripted: 0.0,
-            ..RandomEvaderParams::default()
-        };
+        let only_smart = weighted(0.0, 0.0, 1.0);
         assert!(
             draws(&only_smart, 50)
                 .iter()
                 .all(|s| matches!(s, BehaviourSpec::Smart(_)))
         );
         let three_turns = RandomEvaderParams {
-            straight: 0.0,
-            smart: 0.0,
             turns: [3, 3],
-            ..RandomEvaderParams::default()
+            ..weighted(0.0, 1.0, 0.0)
         };
         for spec in draws(&three_turns, 50) {
             let BehaviourSpec::Scripted { changes } = spec else {
@@ -215,15 +219,7 @@ mod tests {
         let check = |params: RandomEvaderParams| params.validate("b").unwrap_err().to_string();
         let p = RandomEvaderParams::default();
         assert!(check(RandomEvaderParams { smart: -1.0, ..p }).starts_with("b.smart = -1"));
-        assert!(
-            check(RandomEvaderParams {
-                straight: 0.0,
-                scripted: 0.0,
-                smart: 0.0,
-                ..p
-            })
-            .starts_with("b.straight + scripted + smart")
-        );
+        assert!(check(weighted(0.0, 0.0, 0.0)).starts_with("b.straight + scripted + smart"));
         assert!(check(RandomEvaderParams { turns: [0, 2], ..p }).starts_with("b.turns[0]"));
         assert!(check(RandomEvaderParams { turns: [3, 2], ..p }).starts_with("b.turns[1]"));
         assert!(
@@ -268,11 +264,7 @@ mod tests {
     #[test]
     fn the_game_flies_what_stream_1_of_the_seed_draws() {
         use crate::{Environment, PursuitGame, Scenario};
-        let params = RandomEvaderParams {
-            straight: 0.0,
-            smart: 0.0,
-            ..RandomEvaderParams::default()
-        };
+        let params = weighted(0.0, 1.0, 0.0);
         let mut game = PursuitGame::new(
             Scenario::case2().with_evader_behaviour(BehaviourSpec::Random(params)),
         )

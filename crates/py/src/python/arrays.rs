@@ -6,14 +6,15 @@ use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArrayDyn};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
+/// A read-only NumPy array of floats of any shape, as the methods take their
+/// actions, headings and observations.
+pub(super) type Floats<'py> = PyReadonlyArrayDyn<'py, f64>;
+
 /// Two arrays of the same shape.
 pub(super) type Pair<'py, A> = (Bound<'py, A>, Bound<'py, A>);
 
 /// The values of `array` as a slice, or a `ValueError` naming `name`.
-pub(super) fn values<'a>(
-    array: &'a PyReadonlyArrayDyn<'_, f64>,
-    name: &str,
-) -> PyResult<&'a [f64]> {
+pub(super) fn values<'a>(array: &'a Floats<'_>, name: &str) -> PyResult<&'a [f64]> {
     array
         .as_slice()
         .map_err(|e| PyValueError::new_err(format!("{name}: {e}")))

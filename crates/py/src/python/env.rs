@@ -1,7 +1,7 @@
 //! [`PyEnv`], the class `skfacl._skfacl.Env`: one environment, stepped with arrays
 //! (Gymnasium) or with `{agent: value}` mappings (PettingZoo).
 
-use super::arrays::{Pair, bounds, rows, values};
+use super::arrays::{Floats, Pair, bounds, rows, values};
 use super::kwargs::Options;
 use super::py_err;
 use crate::env::{AgentEnv, StepEnd};
@@ -9,7 +9,7 @@ use crate::error::Error;
 use crate::modes::ActionMode;
 use crate::observation::{OBS_DIM, evader_observation_fields};
 use crate::render;
-use numpy::{PyArray1, PyArray2, PyArray3, PyArrayMethods, PyReadonlyArrayDyn};
+use numpy::{PyArray1, PyArray2, PyArray3, PyArrayMethods};
 use pyo3::exceptions::{PyRuntimeError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyFloat, PyInt, PyString};
@@ -169,7 +169,7 @@ impl PyEnv {
     fn step_with<'py>(
         &mut self,
         py: Python<'py>,
-        array: &PyReadonlyArrayDyn<'_, f64>,
+        array: &Floats<'_>,
         name: &str,
         step: fn(&mut AgentEnv, &[f64]) -> Result<StepEnd, Error>,
     ) -> PyResult<StepResult<'py>> {
@@ -356,11 +356,7 @@ impl PyEnv {
 
     /// One step with normalised actions; returns `(observations, rewards,
     /// terminated, truncated)`.
-    fn step<'py>(
-        &mut self,
-        py: Python<'py>,
-        actions: PyReadonlyArrayDyn<'_, f64>,
-    ) -> PyResult<StepResult<'py>> {
+    fn step<'py>(&mut self, py: Python<'py>, actions: Floats<'_>) -> PyResult<StepResult<'py>> {
         self.step_with(py, &actions, "actions", AgentEnv::step)
     }
 
@@ -368,7 +364,7 @@ impl PyEnv {
     fn step_headings<'py>(
         &mut self,
         py: Python<'py>,
-        headings: PyReadonlyArrayDyn<'_, f64>,
+        headings: Floats<'_>,
     ) -> PyResult<StepResult<'py>> {
         self.step_with(py, &headings, "headings", AgentEnv::step_headings)
     }

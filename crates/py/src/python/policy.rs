@@ -1,12 +1,12 @@
 //! [`PyPolicy`], the class `skfacl._skfacl.Policy`: a saved team policy acting on
 //! observations.
 
-use super::arrays::values;
+use super::arrays::{Floats, values};
 use super::kwargs::Options;
 use super::py_err;
 use crate::modes::ActionMode;
 use crate::policy::PolicyActor;
-use numpy::{PyArray1, PyReadonlyArrayDyn};
+use numpy::PyArray1;
 use pyo3::exceptions::PyRuntimeError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -56,7 +56,7 @@ impl PyPolicy {
     fn headings<'py>(
         &mut self,
         py: Python<'py>,
-        obs: PyReadonlyArrayDyn<'_, f64>,
+        obs: Floats<'_>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         self.actor
             .headings(values(&obs, "obs")?, &mut self.out)
@@ -70,7 +70,7 @@ impl PyPolicy {
     fn actions<'py>(
         &mut self,
         py: Python<'py>,
-        obs: PyReadonlyArrayDyn<'_, f64>,
+        obs: Floats<'_>,
         action: &str,
         max_correction: Option<f64>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {

@@ -32,8 +32,8 @@ impl PyTrainRun {
         let flat = |c: &[Vec<f64>]| c.concat();
         let e = self.run.episodes;
         Ok((
-            rows(py, &flat(&curve.min_distance), e)?,
-            rows(py, &flat(&curve.min_distance_exact), e)?,
+            rows(py, &flat(&curve.miss), e)?,
+            rows(py, &flat(&curve.miss_exact), e)?,
         ))
     }
 

@@ -1,12 +1,12 @@
 //! [`PyVectorEnv`], the class `skfacl._skfacl.VectorEnv`: many environments stepped
 //! in one call.
 
-use super::arrays::{bounds, rows, values};
+use super::arrays::{Floats, bounds, rows, values};
 use super::kwargs::Options;
 use super::py_err;
 use crate::observation::OBS_DIM;
 use crate::vector::VectorEnv;
-use numpy::{PyArray1, PyArray2, PyReadonlyArrayDyn};
+use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -73,7 +73,7 @@ impl PyVectorEnv {
     fn step<'py>(
         &mut self,
         py: Python<'py>,
-        actions: PyReadonlyArrayDyn<'_, f64>,
+        actions: Floats<'_>,
     ) -> PyResult<(
         Bound<'py, PyArray2<f64>>,
         Bound<'py, PyArray1<f64>>,

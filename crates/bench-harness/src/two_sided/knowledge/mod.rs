@@ -12,10 +12,10 @@
 //! The options, runs and results are here; `report` writes the figure and
 //! `duel_knowledge.md`.
 
-use super::duel::{entries, experiment, knowledge_control, payoff, reached};
+use super::duel::{entries, knowledge_control, payoff, reached};
 use crate::Error;
 use crate::common::output::create_dir;
-use crate::common::output::{FigureDir, write_md_json};
+use crate::common::output::{FigureDir, write_report};
 use rayon::prelude::*;
 use report::{markdown, selfplay_figure};
 use serde::Serialize;
@@ -428,9 +428,10 @@ pub fn knowledge(
         })
     };
     let guides = vec![
-        alone(Guide::PurePursuit, "goal-seeking").map_err(|e| experiment("knowledge-guide", e))?,
+        alone(Guide::PurePursuit, "goal-seeking")
+            .map_err(|e| Error::experiment("knowledge-guide", e))?,
         alone(Guide::Evasion(ApolloniusEvasion::default()), "evasion")
-            .map_err(|e| experiment("knowledge-guide", e))?,
+            .map_err(|e| Error::experiment("knowledge-guide", e))?,
     ];
     let goal_seeking = guides[0].payoff;
     let target = 5.0 * goal_seeking;
@@ -438,7 +439,7 @@ pub fn knowledge(
         .into_par_iter()
         .map(|seed| {
             run_seed(options, seed, target, progress)
-                .map_err(|e| experiment(&format!("knowledge-seed-{seed}"), e))
+                .map_err(|e| Error::experiment(format!("knowledge-seed-{seed}"), e))
         })
         .collect::<Result<Vec<_>, _>>()?;
     let study = Knowledge {
@@ -455,7 +456,8 @@ pub fn knowledge(
     let mut figures = FigureDir::create(&options.out)?;
     figures.emit("duel_knowledge_selfplay", &selfplay_figure(&study))?;
     let mut files = figures.into_files();
-    write_md_json(&options.out, "duel_knowledge", &markdown(&study), &study)?;
+    let md = markdown(&study);
+    write_report(&options.out, "duel_knowledge", &[("md", &md)], &study)?;
     files.push("duel_knowledge.md".into());
     files.push("duel_knowledge.json".into());
     Ok(files)

@@ -4,8 +4,8 @@ use super::{
     EVADER_COLUMNS, EvaderRun, HELD_OUT_SEED, Knowledge, NOISE, PURSUER_ROWS, RoundRow, Rounds,
     SeedResult, VARIANTS,
 };
-use crate::common::markdown::{fmt_count_range, fmt_range, table_head, table_rows};
-use crate::common::stats::mean_range;
+use crate::common::markdown::{fmt_count_range, fmt_list, fmt_range, table_head, table_rows};
+use crate::common::stats::{cross_cells, episodes_found, mean_range};
 use crate::plot::{Figure, Panel, Series};
 use std::fmt::Write as _;
 
@@ -101,10 +101,7 @@ pub(super) fn markdown(s: &Knowledge) -> String {
     );
     for (k, name) in VARIANTS.iter().enumerate() {
         let runs: Vec<&EvaderRun> = s.results.iter().filter_map(|r| r.evaders.get(k)).collect();
-        let passes: Vec<f64> = runs
-            .iter()
-            .filter_map(|r| r.first_pass.map(|e| e as f64))
-            .collect();
+        let passes = episodes_found(runs.iter().map(|r| r.first_pass));
         let _ = writeln!(
             md,
             "| {name} | {} | {}/{} | {} | {} | {} |",
@@ -164,12 +161,7 @@ pub(super) fn markdown(s: &Knowledge) -> String {
              evader | against best-response pursuers | NashConv |\n\
              |---|---:|---|---|---:|---:|---:|---:|"
         );
-        let weights = |w: &[f64]| {
-            w.iter()
-                .map(|w| format!("{w:.2}"))
-                .collect::<Vec<_>>()
-                .join(", ")
-        };
+        let weights = |w: &[f64]| fmt_list(w, 2);
         for r in &s.results {
             for g in rows(r) {
                 let _ = writeln!(
@@ -204,11 +196,7 @@ pub(super) fn markdown(s: &Knowledge) -> String {
     );
     table_head(&mut md, "pursuers \\ evader", &EVADER_COLUMNS);
     table_rows(&mut md, &PURSUER_ROWS, EVADER_COLUMNS.len(), |i, j| {
-        let cells: Vec<(f64, f64)> = s
-            .results
-            .iter()
-            .filter_map(|r| r.cross.get(i).and_then(|row| row.get(j)).copied())
-            .collect();
+        let cells = cross_cells(s.results.iter().map(|r| &r.cross), i, j);
         let n = cells.len().max(1) as f64;
         let mean = cells.iter().map(|c| c.0).sum::<f64>() / n;
         let goal = cells.iter().map(|c| c.1).sum::<f64>() / n;
