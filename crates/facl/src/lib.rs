@@ -115,7 +115,7 @@ mod traces;
 mod update;
 mod ziggurat_tables;
 
-pub use crate::core::{FaclCore, UpdateStep};
+pub use crate::core::{FaclCore, FaclLanes, UpdateStep};
 pub use error::{Error, Quantity};
 pub use facl::{Facl, FaclLambda};
 pub use lambda_params::FaclLambdaParams;

@@ -56,20 +56,23 @@ pub struct EpisodeOutcome {
 }
 
 #[derive(Debug, Clone)]
-struct PursuerAgent<L, F, R> {
-    learner: L,
+pub(crate) struct PursuerAgent<L, F, R> {
+    pub(crate) learner: L,
     features: F,
     reward: R,
-    rng: ChaCha8Rng,
+    pub(crate) rng: ChaCha8Rng,
     eval_rng: ChaCha8Rng,
-    state: Vec<f64>,
-    next_state: Vec<f64>,
+    pub(crate) state: Vec<f64>,
+    pub(crate) next_state: Vec<f64>,
     guide_heading: f64,
     /// The guide's line of sight at the current observation, if it computed one.
     line_of_sight: Option<f64>,
-    action: Action,
+    pub(crate) action: Action,
     /// Still learning in this episode (see [`Reward::learning_over`]).
     learning: bool,
+    /// The reward of the last step and whether it ends the transition, when the
+    /// learner is to learn from it.
+    pub(crate) pending: Option<(f64, bool)>,
 }
 
 /// The SK-FACL composition: pursuer `i` flies `theta_SK = theta_guide + a'`
@@ -89,7 +92,7 @@ struct PursuerAgent<L, F, R> {
 #[derive(Debug, Clone)]
 pub struct SkFacl<G, L, F = Features, R = AnyReward> {
     guide: G,
-    agents: Vec<PursuerAgent<L, F, R>>,
+    pub(crate) agents: Vec<PursuerAgent<L, F, R>>,
     first_agent: usize,
     replan: Replan,
     bootstrap_truncated: bool,
@@ -145,6 +148,7 @@ where
                 line_of_sight: None,
                 action: Action::greedy(0.0),
                 learning: true,
+                pending: None,
             })
             .collect::<Vec<_>>();
         let n = agents.len();
@@ -290,6 +294,36 @@ where
         F: FeatureMap<E::Observation>,
         R: Reward<E::Observation>,
     {
+        self.reset_episode(env, env_seed, mode)?;
+        self.act(mode)?;
+        loop {
+            let step = env.step(&self.headings).map_err(Error::env)?;
+            let (terminated, truncated) = (step.terminated, step.truncated);
+            self.after_step(&step, mode)?;
+            if terminated || truncated {
+                return Ok(EpisodeOutcome {
+                    steps: self.steps,
+                    terminated,
+                });
+            }
+        }
+    }
+
+    /// Resets `env` from `env_seed` and prepares the episode (guide, features,
+    /// rewards), checking that the environment has the agents and actions this
+    /// team expects; the first actions are still to be chosen.
+    pub(crate) fn reset_episode<E>(
+        &mut self,
+        env: &mut E,
+        env_seed: u64,
+        mode: Mode,
+    ) -> Result<(), Error>
+    where
+        E: Environment + ?Sized,
+        E::Observation: Engagements,
+        F: FeatureMap<E::Observation>,
+        R: Reward<E::Observation>,
+    {
         let n = self.agents.len();
         let expected = env.num_actions();
         let obs = env.reset(env_seed).map_err(Error::env)?;
@@ -306,18 +340,7 @@ where
                 agents: n,
             });
         }
-        self.begin_episode(obs, env_seed, mode)?;
-        loop {
-            let step = env.step(&self.headings).map_err(Error::env)?;
-            let (terminated, truncated) = (step.terminated, step.truncated);
-            self.after_step(&step, mode)?;
-            if terminated || truncated {
-                return Ok(EpisodeOutcome {
-                    steps: self.steps,
-                    terminated,
-                });
-            }
-        }
+        self.prepare_episode(obs, env_seed, mode)
     }
 
     /// Starts an episode at its first observation: guide, features, rewards and the
@@ -328,6 +351,22 @@ where
     /// [`Error::LearnerCount`] if the observation has fewer agents than
     /// `first_agent() + learners`; the guide's and the learners' errors.
     pub fn begin_episode<O>(&mut self, obs: &O, env_seed: u64, mode: Mode) -> Result<(), Error>
+    where
+        O: Engagements + ?Sized,
+        F: FeatureMap<O>,
+        R: Reward<O>,
+    {
+        self.prepare_episode(obs, env_seed, mode)?;
+        self.act(mode)
+    }
+
+    /// [`SkFacl::begin_episode`] but the first actions: guide, features, rewards.
+    pub(crate) fn prepare_episode<O>(
+        &mut self,
+        obs: &O,
+        env_seed: u64,
+        mode: Mode,
+    ) -> Result<(), Error>
     where
         O: Engagements + ?Sized,
         F: FeatureMap<O>,
@@ -359,8 +398,9 @@ where
             }
             a.learner.start_episode();
             a.learning = true;
+            a.pending = None;
         }
-        self.act(mode)
+        Ok(())
     }
 
     /// Learns from `step`, the step that led to its observation (in [`Mode::Train`]),
@@ -370,6 +410,35 @@ where
     /// # Errors
     /// The guide's and the learners' errors, naming the agent.
     pub fn after_step<O>(&mut self, step: &Step<'_, O>, mode: Mode) -> Result<(), Error>
+    where
+        O: Engagements + ?Sized,
+        F: FeatureMap<O>,
+        R: Reward<O>,
+    {
+        let done = self.observe(step, mode)?;
+        let first = self.first_agent;
+        for (i, a) in self.agents.iter_mut().enumerate() {
+            if let Some((reward, terminal)) = a.pending {
+                let transition = Transition {
+                    state: &a.state,
+                    action: a.action,
+                    reward,
+                    next_state: &a.next_state,
+                    terminal,
+                };
+                a.learner
+                    .learn(&transition)
+                    .map_err(|e| Error::learner(first + i, e))?;
+            }
+        }
+        self.finish_step(done, mode)
+    }
+
+    /// The first half of [`SkFacl::after_step`]: the guide for the next step, the
+    /// features of the new observation and, in training, each learning agent's
+    /// reward and transition end (kept until its learner learns); returns whether
+    /// the episode is over.
+    pub(crate) fn observe<O>(&mut self, step: &Step<'_, O>, mode: Mode) -> Result<bool, Error>
     where
         O: Engagements + ?Sized,
         F: FeatureMap<O>,
@@ -395,28 +464,37 @@ where
                 line_of_sight,
                 &mut a.next_state,
             );
+            a.pending = None;
             if mode == Mode::Train && a.learning {
                 let reward = a.reward.reward(obs, first + i, done);
                 let over = a.reward.learning_over();
                 a.learning = !over;
-                let transition = Transition {
-                    state: &a.state,
-                    action: a.action,
-                    reward,
-                    next_state: &a.next_state,
-                    terminal: terminal || over,
-                };
-                a.learner
-                    .learn(&transition)
-                    .map_err(|e| Error::learner(first + i, e))?;
+                a.pending = Some((reward, terminal || over));
             }
-            std::mem::swap(&mut a.state, &mut a.next_state);
         }
+        Ok(done)
+    }
+
+    /// The second half of [`SkFacl::after_step`], after the learners learned: the
+    /// new states become the current ones and, unless the episode is over, the
+    /// next actions are chosen.
+    pub(crate) fn finish_step(&mut self, done: bool, mode: Mode) -> Result<(), Error> {
+        self.swap_states();
         if done { Ok(()) } else { self.act(mode) }
     }
 
-    /// Guide heading of every agent at `obs` when a re-plan is due at `step`,
-    /// keeping the line of sight the guide computed on the way (for the features).
+    /// The new states become the current ones.
+    pub(crate) fn swap_states(&mut self) {
+        for a in &mut self.agents {
+            std::mem::swap(&mut a.state, &mut a.next_state);
+        }
+    }
+
+    /// Steps taken in the current (or last) episode.
+    pub(crate) fn steps(&self) -> usize {
+        self.steps
+    }
+
     #[inline]
     fn run_guide<O: Engagements + ?Sized>(&mut self, obs: &O, step: usize) -> Result<(), Error> {
         if !self.replan.due(step) {
@@ -469,33 +547,44 @@ where
     #[inline]
     fn act(&mut self, mode: Mode) -> Result<(), Error> {
         let first = self.first_agent;
-        for (i, (a, heading)) in self.agents.iter_mut().zip(&mut self.headings).enumerate() {
+        for i in 0..self.agents.len() {
+            let a = &mut self.agents[i];
             let rng = if mode == Mode::Train {
                 &mut a.rng
             } else {
                 &mut a.eval_rng
             };
-            a.action = a
+            let action = a
                 .learner
                 .act(&a.state, rng)
                 .map_err(|e| Error::learner(first + i, e))?;
-            // A user's learner may return NaN: name the agent here, before the
-            // environment refuses an anonymous heading.
-            for (field, value) in [("greedy", a.action.greedy), ("explored", a.action.explored)] {
-                if !value.is_finite() {
-                    return Err(Error::NonFiniteAction {
-                        agent: first + i,
-                        field,
-                        value,
-                    });
-                }
-            }
-            let correction = match mode {
-                Mode::Greedy => a.action.greedy,
-                Mode::Train | Mode::Explore => a.action.explored,
-            };
-            *heading = wrap_angle(a.guide_heading + correction);
+            self.set_action(i, action, mode)?;
         }
+        Ok(())
+    }
+
+    /// Takes agent `i`'s action: its heading is the guide's plus the greedy
+    /// (greedy mode) or explored correction.
+    #[inline]
+    pub(crate) fn set_action(&mut self, i: usize, action: Action, mode: Mode) -> Result<(), Error> {
+        let a = &mut self.agents[i];
+        a.action = action;
+        // A user's learner may return NaN: name the agent here, before the
+        // environment refuses an anonymous heading.
+        for (field, value) in [("greedy", action.greedy), ("explored", action.explored)] {
+            if !value.is_finite() {
+                return Err(Error::NonFiniteAction {
+                    agent: self.first_agent + i,
+                    field,
+                    value,
+                });
+            }
+        }
+        let correction = match mode {
+            Mode::Greedy => action.greedy,
+            Mode::Train | Mode::Explore => action.explored,
+        };
+        self.headings[i] = wrap_angle(a.guide_heading + correction);
         Ok(())
     }
 }

@@ -6,6 +6,7 @@
 // Some values are exact by construction (same inputs, same operations).
 #![allow(clippy::float_cmp)]
 
+mod batch;
 mod boundaries;
 mod composition;
 mod fuzz_team_policy;

@@ -10,10 +10,12 @@ use skfacl_fuzzy::{Firing, FuzzyInference, RuleGrid};
 use crate::{Action, Error, FaclValidParams, Quantity, StandardNormal, Transition};
 
 mod guard;
+mod lanes;
 mod step;
 
 pub(crate) use guard::SAFE;
 use guard::{Guard, max_abs};
+pub use lanes::FaclLanes;
 pub use step::UpdateStep;
 pub(crate) use step::total_strength;
 

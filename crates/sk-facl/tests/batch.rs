@@ -1,0 +1,170 @@
+//! A batch of training runs gives every run the bits it has alone.
+
+use sk_facl::{
+    Agent, BatchRun, FaclBase, LearningConfig, Method, Mode, TrainConfig, TrainReport, Unbatchable,
+    apollonius, evaluate, train, train_batch,
+};
+use skfacl_pursuit_game::{EpisodeMetrics, PursuitGame, Scenario};
+
+/// One run's setup: what it learns, in which scenario, from which seed.
+#[derive(Debug, Clone)]
+struct Setup {
+    method: Method,
+    config: LearningConfig,
+    scenario: Scenario,
+    seed: u64,
+    train: TrainConfig,
+}
+
+impl Setup {
+    fn new(method: Method, config: LearningConfig, seed: u64, episodes: usize) -> Self {
+        Self {
+            method,
+            config,
+            scenario: Scenario::case2(),
+            seed,
+            train: TrainConfig {
+                episodes,
+                env_seed: seed,
+                eval_every: None,
+                eval_seed: seed,
+            },
+        }
+    }
+
+    fn build(&self) -> (Agent, PursuitGame) {
+        let game = PursuitGame::new(self.scenario.clone()).unwrap();
+        let pursuers = self.scenario.pursuers.len();
+        let agent = self
+            .config
+            .build(self.method, apollonius(), pursuers, self.seed)
+            .unwrap();
+        (agent, game)
+    }
+}
+
+/// Everything a run leaves that the rest of a program can see, as bits: the
+/// report, the learners' consequents, and what one more episode of training and
+/// one explored evaluation give (so the random streams count too).
+fn fingerprint(
+    report: &TrainReport<EpisodeMetrics>,
+    agent: &mut Agent,
+    game: &mut PursuitGame,
+) -> String {
+    let mut out = format!(
+        "{:?}|{:?}|{}",
+        report.curve, report.evaluations, report.steps
+    );
+    for i in 0..agent.num_agents() {
+        let facl = agent.learner(i).unwrap().as_facl().unwrap();
+        let bits: Vec<u64> = facl
+            .actor()
+            .iter()
+            .chain(facl.critic())
+            .map(|v| v.to_bits())
+            .collect();
+        out.push_str(&format!("|{bits:?}"));
+    }
+    let one_more = TrainConfig {
+        episodes: 1,
+        ..TrainConfig::default()
+    };
+    let again = train(agent, game, &one_more, |_| {}).unwrap();
+    let explored = evaluate(agent, game, 99, Mode::Explore).unwrap();
+    out.push_str(&format!("|{:?}|{explored:?}", again.curve));
+    out
+}
+
+fn alone(setup: &Setup) -> String {
+    let (mut agent, mut game) = setup.build();
+    let report = train(&mut agent, &mut game, &setup.train, |_| {}).unwrap();
+    fingerprint(&report, &mut agent, &mut game)
+}
+
+fn batched(setups: &[Setup]) -> Vec<String> {
+    let mut built: Vec<(Agent, PursuitGame)> = setups.iter().map(Setup::build).collect();
+    let mut runs: Vec<BatchRun<'_, Agent, PursuitGame>> = built
+        .iter_mut()
+        .zip(setups)
+        .map(|((agent, env), s)| BatchRun {
+            agent,
+            env,
+            config: s.train,
+        })
+        .collect();
+    let reports = train_batch(&mut runs, |_, _| {}).unwrap();
+    drop(runs);
+    reports
+        .into_iter()
+        .zip(&mut built)
+        .map(|(report, (agent, game))| fingerprint(&report.unwrap(), agent, game))
+        .collect()
+}
+
+#[test]
+fn every_run_of_a_batch_has_the_bits_it_has_alone() {
+    let default = LearningConfig::project_default();
+    let mut evaluated = Setup::new(Method::SkFacl, default, 3, 25);
+    evaluated.train.eval_every = Some(10);
+    let mut bootstrapped = default;
+    bootstrapped.bootstrap_truncated = true;
+    let mut case1 = Setup::new(Method::SkFacl, LearningConfig::paper(), 4, 12);
+    case1.scenario = Scenario::case1();
+    let setups = vec![
+        Setup::new(Method::SkFacl, default, 1, 20),
+        Setup::new(Method::SkFacl, default, 2, 20),
+        evaluated,
+        Setup::new(Method::Facl(FaclBase::LineOfSight), default, 5, 15),
+        Setup::new(Method::Facl(FaclBase::Absolute), bootstrapped, 6, 18),
+        case1,
+    ];
+    let batch = batched(&setups);
+    for (k, (setup, got)) in setups.iter().zip(&batch).enumerate() {
+        assert_eq!(
+            got,
+            &alone(setup),
+            "run {k} ({:?}, seed {})",
+            setup.method,
+            setup.seed
+        );
+    }
+}
+
+#[test]
+fn a_run_has_the_same_bits_in_batches_of_any_width() {
+    let default = LearningConfig::project_default();
+    let setups: Vec<Setup> = (0..8)
+        .map(|s| Setup::new(Method::SkFacl, default, 10 + s, 6))
+        .collect();
+    let wide = batched(&setups);
+    let narrow: Vec<String> = setups.chunks(3).flat_map(batched).collect();
+    let single: Vec<String> = setups.chunks(1).flat_map(batched).collect();
+    assert_eq!(wide, narrow);
+    assert_eq!(wide, single);
+}
+
+#[test]
+fn learners_that_cannot_share_lanes_are_refused_before_any_work() {
+    let kc = Setup::new(
+        Method::KnowledgeControl,
+        LearningConfig::project_default(),
+        1,
+        5,
+    );
+    let (mut agent, mut env) = kc.build();
+    let mut runs = vec![BatchRun {
+        agent: &mut agent,
+        env: &mut env,
+        config: kc.train,
+    }];
+    let result = train_batch(&mut runs, |_, _| {});
+    assert_eq!(
+        result.unwrap_err(),
+        Unbatchable::Learner { run: 0, agent: 0 }
+    );
+    let mut none: Vec<BatchRun<'_, Agent, PursuitGame>> = Vec::new();
+    assert_eq!(
+        train_batch(&mut none, |_, _| {}).unwrap_err(),
+        Unbatchable::Empty
+    );
+}
