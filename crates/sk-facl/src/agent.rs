@@ -58,13 +58,13 @@ pub struct EpisodeOutcome {
 #[derive(Debug, Clone)]
 pub(crate) struct PursuerAgent<L, F, R> {
     pub(crate) learner: L,
-    features: F,
-    reward: R,
+    pub(crate) features: F,
+    pub(crate) reward: R,
     pub(crate) rng: ChaCha8Rng,
     eval_rng: ChaCha8Rng,
     pub(crate) state: Vec<f64>,
     pub(crate) next_state: Vec<f64>,
-    guide_heading: f64,
+    pub(crate) guide_heading: f64,
     /// The guide's line of sight at the current observation, if it computed one.
     line_of_sight: Option<f64>,
     pub(crate) action: Action,
@@ -95,7 +95,7 @@ pub struct SkFacl<G, L, F = Features, R = AnyReward> {
     pub(crate) agents: Vec<PursuerAgent<L, F, R>>,
     first_agent: usize,
     replan: Replan,
-    bootstrap_truncated: bool,
+    pub(crate) bootstrap_truncated: bool,
     headings: Vec<f64>,
     /// Scratch for the guide's batch: one engagement and one result per pursuer.
     engagements: Vec<Engagement>,

@@ -70,7 +70,7 @@ mod two_sided;
 mod test_observation;
 
 pub use agent::{EpisodeOutcome, Mode, Replan, SkFacl};
-pub use batch::{BatchRun, LaneLearner, Unbatchable, train_batch};
+pub use batch::{BatchRun, LaneLearner, Unbatchable, train_batch, train_pursuit_batch};
 pub use config::{
     Agent, EvaderAgent, EvaderLearningConfig, FaclBase, FeatureSpec, LearningConfig, Method,
     RewardSpec, TraceParams, ValidLearningConfig, apollonius,

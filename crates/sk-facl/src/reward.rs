@@ -420,6 +420,11 @@ pub struct ZemShaping {
 }
 
 impl ZemShaping {
+    /// The scale of the shaping and whether learning stops at the pass.
+    pub(crate) fn shape(&self) -> (f64, bool) {
+        (self.scale, self.stop_at_pass)
+    }
+
     /// A ZEM-shaping reward over the whole episode.
     pub fn new(scale: f64) -> Self {
         Self {

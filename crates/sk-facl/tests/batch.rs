@@ -2,7 +2,7 @@
 
 use sk_facl::{
     Agent, BatchRun, FaclBase, LearningConfig, Method, Mode, TrainConfig, TrainReport, Unbatchable,
-    apollonius, evaluate, train, train_batch,
+    apollonius, evaluate, train, train_batch, train_pursuit_batch,
 };
 use skfacl_pursuit_game::{EpisodeMetrics, PursuitGame, Scenario};
 
@@ -81,7 +81,28 @@ fn alone(setup: &Setup) -> String {
     fingerprint(&report, &mut agent, &mut game)
 }
 
+/// How a batch is trained.
+type Trainer = fn(
+    &mut [BatchRun<'_, Agent, PursuitGame>],
+) -> Result<Vec<Result<TrainReport<EpisodeMetrics>, sk_facl::Error>>, Unbatchable>;
+
+fn general(
+    runs: &mut [BatchRun<'_, Agent, PursuitGame>],
+) -> Result<Vec<Result<TrainReport<EpisodeMetrics>, sk_facl::Error>>, Unbatchable> {
+    train_batch(runs, |_, _| {})
+}
+
+fn pursuit(
+    runs: &mut [BatchRun<'_, Agent, PursuitGame>],
+) -> Result<Vec<Result<TrainReport<EpisodeMetrics>, sk_facl::Error>>, Unbatchable> {
+    train_pursuit_batch(runs, |_, _| {})
+}
+
 fn batched(setups: &[Setup]) -> Vec<String> {
+    batched_by(general, setups)
+}
+
+fn batched_by(trainer: Trainer, setups: &[Setup]) -> Vec<String> {
     let mut built: Vec<(Agent, PursuitGame)> = setups.iter().map(Setup::build).collect();
     let mut runs: Vec<BatchRun<'_, Agent, PursuitGame>> = built
         .iter_mut()
@@ -92,7 +113,7 @@ fn batched(setups: &[Setup]) -> Vec<String> {
             config: s.train,
         })
         .collect();
-    let reports = train_batch(&mut runs, |_, _| {}).unwrap();
+    let reports = trainer(&mut runs).unwrap();
     drop(runs);
     reports
         .into_iter()
@@ -131,6 +152,49 @@ fn every_run_of_a_batch_has_the_bits_it_has_alone() {
 }
 
 #[test]
+fn the_pursuit_batch_gives_every_run_its_bits() {
+    let default = LearningConfig::project_default();
+    let mut evaluated = Setup::new(Method::SkFacl, default, 3, 25);
+    evaluated.train.eval_every = Some(10);
+    let mut bootstrapped = default;
+    bootstrapped.bootstrap_truncated = true;
+    let mut heading = default;
+    heading.features.angle = sk_facl::AngleFeature::Heading;
+    heading.facl = heading.facl.with_sigma(0.3).with_actor_rate(0.01);
+    let mut stopping = default;
+    stopping.reward = sk_facl::RewardParams::ZemShaping {
+        scale: 0.2,
+        stop_at_pass: true,
+    };
+    let mut case1 = Setup::new(Method::SkFacl, stopping, 4, 12);
+    case1.scenario = Scenario::case1();
+    let setups = vec![
+        Setup::new(Method::SkFacl, default, 1, 20),
+        evaluated,
+        Setup::new(Method::SkFacl, bootstrapped, 6, 18),
+        Setup::new(Method::SkFacl, heading, 7, 16),
+        case1,
+    ];
+    let batch = batched_by(pursuit, &setups);
+    for (k, (setup, got)) in setups.iter().zip(&batch).enumerate() {
+        assert_eq!(
+            got,
+            &alone(setup),
+            "run {k} ({:?}, seed {})",
+            setup.method,
+            setup.seed
+        );
+    }
+    // A team the fast path does not know sends the batch down the general path.
+    let mixed = [
+        setups[0].clone(),
+        Setup::new(Method::Facl(FaclBase::LineOfSight), default, 5, 9),
+    ];
+    let got = batched_by(pursuit, &mixed);
+    assert_eq!(got, mixed.iter().map(alone).collect::<Vec<_>>());
+}
+
+#[test]
 fn a_run_has_the_same_bits_in_batches_of_any_width() {
     let default = LearningConfig::project_default();
     let setups: Vec<Setup> = (0..8)
@@ -141,6 +205,11 @@ fn a_run_has_the_same_bits_in_batches_of_any_width() {
     let single: Vec<String> = setups.chunks(1).flat_map(batched).collect();
     assert_eq!(wide, narrow);
     assert_eq!(wide, single);
+    let fast: Vec<String> = setups
+        .chunks(5)
+        .flat_map(|c| batched_by(pursuit, c))
+        .collect();
+    assert_eq!(wide, fast);
 }
 
 #[test]

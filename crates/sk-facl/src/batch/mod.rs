@@ -13,6 +13,9 @@ use crate::train::{
 use skfacl_apollonius::GuideLaw;
 use skfacl_facl::{Facl, FaclLanes, Learner, Transition};
 
+mod pursuit;
+pub use pursuit::train_pursuit_batch;
+
 /// Learners a batch can put on lanes: the one-step FACL (a [`Facl`] without
 /// eligibility traces).
 pub trait LaneLearner: Learner<Error = skfacl_facl::Error> {
