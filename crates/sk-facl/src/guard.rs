@@ -312,143 +312,240 @@ where
     R: Reward<E::Observation>,
     S: GuardScore<E::Metrics> + ?Sized,
 {
-    guard.check()?;
-    let n = agent.num_agents();
-    let start = snapshots(agent)?;
-    let mut count = 0;
-    let mut validate = |agent: &mut SkFacl<G, L, F, R>, env: &mut E| {
-        count += guard.episodes;
-        validate_greedy(agent, env, guard, score)
-    };
-    let recording = env.set_recording(false);
-    let reference = validate(agent, env);
-    env.set_recording(recording);
-    let reference = reference?;
-    let mut accepted: Vec<Option<L::State>> = (0..n).map(|_| None).collect();
-    let mut deployed_from = vec![0; n];
-    let mut checks: Vec<GuardCheck> = Vec::new();
+    let mut run = GuardRun::begin(agent, env, guard, score)?;
     let report = train_with_hook(agent, env, config, progress, |done, agent, env| {
-        if !(done.is_multiple_of(guard.every) || done == config.episodes) {
-            return Ok(());
+        if run.due(done, config.episodes) {
+            run.check(done, agent, env, score)?;
         }
-        let misses = validate(agent, env)?;
+        Ok(())
+    })?;
+    run.finish(agent, env, score, report)
+}
+
+/// A guarded training run between its validations: what [`train_guarded_by`]
+/// keeps while the training runs (its reference, the accepted snapshots, the
+/// checks so far), so that a batch of runs can be guarded run by run.
+#[derive(Debug)]
+pub(crate) struct GuardRun<S> {
+    guard: GuardParams,
+    start: Vec<S>,
+    reference: Vec<(f64, f64)>,
+    accepted: Vec<Option<S>>,
+    deployed_from: Vec<usize>,
+    checks: Vec<GuardCheck>,
+    count: usize,
+}
+
+impl<S> GuardRun<S> {
+    /// Checks the parameters, snapshots the starting policy and validates it (the
+    /// reference).
+    pub(crate) fn begin<E, G, L, F, R, Sc>(
+        agent: &mut SkFacl<G, L, F, R>,
+        env: &mut E,
+        guard: &GuardParams,
+        score: &Sc,
+    ) -> Result<Self, Error>
+    where
+        E: TrainEnvironment,
+        G: GuideLaw,
+        L: Learner + Snapshot<State = S>,
+        F: FeatureMap<E::Observation>,
+        R: Reward<E::Observation>,
+        Sc: GuardScore<E::Metrics> + ?Sized,
+    {
+        guard.check()?;
+        let n = agent.num_agents();
+        let start = snapshots(agent)?;
+        let recording = env.set_recording(false);
+        let reference = validate_greedy(agent, env, guard, score);
+        env.set_recording(recording);
+        Ok(Self {
+            guard: *guard,
+            start,
+            reference: reference?,
+            accepted: (0..n).map(|_| None).collect(),
+            deployed_from: vec![0; n],
+            checks: Vec::new(),
+            count: guard.episodes,
+        })
+    }
+
+    /// Whether a validation is due after `done` of `episodes` training episodes.
+    pub(crate) fn due(&self, done: usize, episodes: usize) -> bool {
+        done.is_multiple_of(self.guard.every) || done == episodes
+    }
+
+    /// The validation after `done` training episodes: accepts, per agent, the
+    /// policy if it is no worse than the reference.
+    pub(crate) fn check<E, G, L, F, R, Sc>(
+        &mut self,
+        done: usize,
+        agent: &mut SkFacl<G, L, F, R>,
+        env: &mut E,
+        score: &Sc,
+    ) -> Result<(), Error>
+    where
+        E: TrainEnvironment,
+        G: GuideLaw,
+        L: Learner + Snapshot<State = S>,
+        F: FeatureMap<E::Observation>,
+        R: Reward<E::Observation>,
+        Sc: GuardScore<E::Metrics> + ?Sized,
+    {
+        self.count += self.guard.episodes;
+        let misses = validate_greedy(agent, env, &self.guard, score)?;
         let verdicts: Vec<bool> = misses
             .iter()
-            .zip(&reference)
-            .map(|(&m, &r)| no_worse(m, r, guard.tolerance))
+            .zip(&self.reference)
+            .map(|(&m, &r)| no_worse(m, r, self.guard.tolerance))
             .collect();
         for (i, &ok) in verdicts.iter().enumerate() {
             if let (true, Some(learner)) = (ok, agent.learner(i)) {
-                accepted[i] = Some(learner.snapshot().ok_or(Error::NoSnapshot {
+                self.accepted[i] = Some(learner.snapshot().ok_or(Error::NoSnapshot {
                     agent: agent.first_agent() + i,
                 })?);
-                deployed_from[i] = done;
+                self.deployed_from[i] = done;
             }
         }
-        checks.push(GuardCheck {
+        self.checks.push(GuardCheck {
             episode: done,
             misses,
             accepted: verdicts,
         });
         Ok(())
-    })?;
-    let trained = snapshots(agent)?;
-    // The misses of a combination: known when every agent's policy comes from one
-    // validation (the start counts as one), measured otherwise.
-    let validated = |from: &[usize]| -> Option<Vec<(f64, f64)>> {
-        let episode = *from.first()?;
-        if from.iter().any(|&e| e != episode) {
-            return None;
-        }
-        if episode == 0 {
-            return Some(reference.clone());
-        }
-        checks
-            .iter()
-            .rev()
-            .find(|c| c.episode == episode)
-            .map(|c| c.misses.clone())
-    };
-    let passes =
-        |misses: &[(f64, f64)]| (0..n).all(|i| no_worse(misses[i], reference[i], guard.tolerance));
-    let learned: Vec<usize> = (0..n).filter(|&i| deployed_from[i] != 0).collect();
-    let recording = env.set_recording(false);
-    let deployed = (|| -> Result<Vec<(f64, f64)>, Error> {
-        let snapshot_from = deployed_from.clone();
-        let install = |agent: &mut SkFacl<G, L, F, R>, keep: &[bool]| {
-            (0..n)
-                .map(|i| {
-                    let (state, from) = match (keep[i], &accepted[i]) {
-                        (true, Some(state)) => (state, snapshot_from[i]),
-                        _ => (&start[i], 0),
-                    };
-                    set_learner(agent, i, state).map(|()| from)
-                })
-                .collect::<Result<Vec<usize>, Error>>()
+    }
+
+    /// After the training: deploys, per agent, the best combination of accepted
+    /// snapshots (see [`train_guarded`]).
+    pub(crate) fn finish<E, G, L, F, R, Sc>(
+        self,
+        agent: &mut SkFacl<G, L, F, R>,
+        env: &mut E,
+        score: &Sc,
+        report: TrainReport<E::Metrics>,
+    ) -> Result<Guarded<E::Metrics, S>, Error>
+    where
+        E: TrainEnvironment,
+        G: GuideLaw,
+        L: Learner + Snapshot<State = S>,
+        F: FeatureMap<E::Observation>,
+        R: Reward<E::Observation>,
+        Sc: GuardScore<E::Metrics> + ?Sized,
+    {
+        let Self {
+            guard,
+            start,
+            reference,
+            accepted,
+            mut deployed_from,
+            checks,
+            mut count,
+        } = self;
+        let guard = &guard;
+        let n = agent.num_agents();
+        let mut validate = |agent: &mut SkFacl<G, L, F, R>, env: &mut E| {
+            count += guard.episodes;
+            validate_greedy(agent, env, guard, score)
         };
-        if learned.len() <= EXHAUSTIVE_AGENTS {
-            // Every subset of the accepted agents, the full one first: the passing
-            // combination with the smallest total miss (the empty one, the
-            // reference, always passes).
-            let (mut best_total, mut best_keep, mut best_misses) =
-                (f64::INFINITY, vec![false; n], reference.clone());
-            for mask in (0..1usize << learned.len()).rev() {
-                let mut keep = vec![false; n];
-                for (bit, &i) in learned.iter().enumerate() {
-                    keep[i] = mask & (1 << bit) != 0;
+        let trained = snapshots(agent)?;
+        // The misses of a combination: known when every agent's policy comes from one
+        // validation (the start counts as one), measured otherwise.
+        let validated = |from: &[usize]| -> Option<Vec<(f64, f64)>> {
+            let episode = *from.first()?;
+            if from.iter().any(|&e| e != episode) {
+                return None;
+            }
+            if episode == 0 {
+                return Some(reference.clone());
+            }
+            checks
+                .iter()
+                .rev()
+                .find(|c| c.episode == episode)
+                .map(|c| c.misses.clone())
+        };
+        let passes = |misses: &[(f64, f64)]| {
+            (0..n).all(|i| no_worse(misses[i], reference[i], guard.tolerance))
+        };
+        let learned: Vec<usize> = (0..n).filter(|&i| deployed_from[i] != 0).collect();
+        let recording = env.set_recording(false);
+        let deployed = (|| -> Result<Vec<(f64, f64)>, Error> {
+            let snapshot_from = deployed_from.clone();
+            let install = |agent: &mut SkFacl<G, L, F, R>, keep: &[bool]| {
+                (0..n)
+                    .map(|i| {
+                        let (state, from) = match (keep[i], &accepted[i]) {
+                            (true, Some(state)) => (state, snapshot_from[i]),
+                            _ => (&start[i], 0),
+                        };
+                        set_learner(agent, i, state).map(|()| from)
+                    })
+                    .collect::<Result<Vec<usize>, Error>>()
+            };
+            if learned.len() <= EXHAUSTIVE_AGENTS {
+                // Every subset of the accepted agents, the full one first: the passing
+                // combination with the smallest total miss (the empty one, the
+                // reference, always passes).
+                let (mut best_total, mut best_keep, mut best_misses) =
+                    (f64::INFINITY, vec![false; n], reference.clone());
+                for mask in (0..1usize << learned.len()).rev() {
+                    let mut keep = vec![false; n];
+                    for (bit, &i) in learned.iter().enumerate() {
+                        keep[i] = mask & (1 << bit) != 0;
+                    }
+                    let from = install(agent, &keep)?;
+                    let misses = match validated(&from) {
+                        Some(m) => m,
+                        None => validate(agent, env)?,
+                    };
+                    let total: f64 = misses.iter().map(|m| m.0 + m.1).sum();
+                    if passes(&misses) && total < best_total {
+                        (best_total, best_keep, best_misses) = (total, keep, misses);
+                    }
                 }
+                deployed_from = install(agent, &best_keep)?;
+                return Ok(best_misses);
+            }
+            // Many agents: revert the worse ones until none is; if they already fly
+            // their starting policy, the others' changes made them worse: revert those.
+            let mut keep: Vec<bool> = (0..n).map(|i| deployed_from[i] != 0).collect();
+            loop {
                 let from = install(agent, &keep)?;
                 let misses = match validated(&from) {
                     Some(m) => m,
                     None => validate(agent, env)?,
                 };
-                let total: f64 = misses.iter().map(|m| m.0 + m.1).sum();
-                if passes(&misses) && total < best_total {
-                    (best_total, best_keep, best_misses) = (total, keep, misses);
+                let worse: Vec<usize> = (0..n)
+                    .filter(|&i| !no_worse(misses[i], reference[i], guard.tolerance))
+                    .collect();
+                let mut revert: Vec<usize> = worse.iter().copied().filter(|&i| keep[i]).collect();
+                if revert.is_empty() {
+                    revert = (0..n).filter(|&i| keep[i]).collect();
+                }
+                if worse.is_empty() || revert.is_empty() {
+                    // No agent worse; or everyone flies the starting policy, and these
+                    // are the reference's misses.
+                    deployed_from = from;
+                    return Ok(misses);
+                }
+                for i in revert {
+                    keep[i] = false;
                 }
             }
-            deployed_from = install(agent, &best_keep)?;
-            return Ok(best_misses);
-        }
-        // Many agents: revert the worse ones until none is; if they already fly
-        // their starting policy, the others' changes made them worse: revert those.
-        let mut keep: Vec<bool> = (0..n).map(|i| deployed_from[i] != 0).collect();
-        loop {
-            let from = install(agent, &keep)?;
-            let misses = match validated(&from) {
-                Some(m) => m,
-                None => validate(agent, env)?,
-            };
-            let worse: Vec<usize> = (0..n)
-                .filter(|&i| !no_worse(misses[i], reference[i], guard.tolerance))
-                .collect();
-            let mut revert: Vec<usize> = worse.iter().copied().filter(|&i| keep[i]).collect();
-            if revert.is_empty() {
-                revert = (0..n).filter(|&i| keep[i]).collect();
-            }
-            if worse.is_empty() || revert.is_empty() {
-                // No agent worse; or everyone flies the starting policy, and these
-                // are the reference's misses.
-                deployed_from = from;
-                return Ok(misses);
-            }
-            for i in revert {
-                keep[i] = false;
-            }
-        }
-    })();
-    env.set_recording(recording);
-    Ok((
-        report,
-        GuardReport {
-            reference,
-            checks,
-            deployed_from,
-            deployed: deployed?,
-            validation_episodes: count,
-            trained,
-        },
-    ))
+        })();
+        env.set_recording(recording);
+        Ok((
+            report,
+            GuardReport {
+                reference,
+                checks,
+                deployed_from,
+                deployed: deployed?,
+                validation_episodes: count,
+                trained,
+            },
+        ))
+    }
 }
 
 #[cfg(test)]

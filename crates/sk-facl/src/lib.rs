@@ -70,7 +70,10 @@ mod two_sided;
 mod test_observation;
 
 pub use agent::{EpisodeOutcome, Mode, Replan, SkFacl};
-pub use batch::{BatchRun, LaneLearner, Unbatchable, train_batch, train_pursuit_batch};
+pub use batch::{
+    BatchRun, LaneLearner, Unbatchable, train_batch, train_batch_with_hook,
+    train_guarded_pursuit_batch, train_pursuit_batch, train_pursuit_batch_with_hook,
+};
 pub use config::{
     Agent, EvaderAgent, EvaderLearningConfig, FaclBase, FeatureSpec, LearningConfig, Method,
     RewardSpec, TraceParams, ValidLearningConfig, apollonius,

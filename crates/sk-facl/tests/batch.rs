@@ -1,8 +1,9 @@
 //! A batch of training runs gives every run the bits it has alone.
 
 use sk_facl::{
-    Agent, BatchRun, FaclBase, LearningConfig, Method, Mode, TrainConfig, TrainReport, Unbatchable,
-    apollonius, evaluate, train, train_batch, train_pursuit_batch,
+    Agent, AnyLearner, BatchRun, FaclBase, GuardParams, GuardReport, LearningConfig, Method, Mode,
+    TrainConfig, TrainReport, Unbatchable, apollonius, evaluate, train, train_batch, train_guarded,
+    train_guarded_pursuit_batch, train_pursuit_batch,
 };
 use skfacl_pursuit_game::{EpisodeMetrics, PursuitGame, Scenario};
 
@@ -236,4 +237,80 @@ fn learners_that_cannot_share_lanes_are_refused_before_any_work() {
         train_batch(&mut none, |_, _| {}).unwrap_err(),
         Unbatchable::Empty
     );
+}
+
+/// A guard's decision as bits: its validations, what it deployed, and the
+/// trained learners' consequents (not their caches, which are no result).
+fn decided(d: &GuardReport<AnyLearner>) -> String {
+    let trained: Vec<Vec<u64>> = d
+        .trained
+        .iter()
+        .map(|l| {
+            let facl = l.as_facl().unwrap();
+            facl.actor()
+                .iter()
+                .chain(facl.critic())
+                .map(|v| v.to_bits())
+                .collect()
+        })
+        .collect();
+    format!(
+        "{:?}|{:?}|{:?}|{:?}|{}|{trained:?}",
+        d.reference, d.checks, d.deployed_from, d.deployed, d.validation_episodes
+    )
+}
+
+#[test]
+fn a_guarded_batch_gives_every_run_what_the_guard_gives_it_alone() {
+    let guard = GuardParams {
+        every: 7,
+        episodes: 3,
+        ..GuardParams::default()
+    };
+    let default = LearningConfig::project_default();
+    let mut paper = Setup::new(Method::SkFacl, LearningConfig::paper(), 4, 15);
+    paper.scenario = Scenario::case1();
+    let setups = [
+        Setup::new(Method::SkFacl, default, 1, 16),
+        Setup::new(Method::SkFacl, default, 2, 21),
+        paper,
+    ];
+    let alone: Vec<String> = setups
+        .iter()
+        .map(|s| {
+            let (mut agent, mut game) = s.build();
+            let (report, decision) =
+                train_guarded(&mut agent, &mut game, &s.train, &guard, |_| {}).unwrap();
+            format!(
+                "{}|{}",
+                decided(&decision),
+                fingerprint(&report, &mut agent, &mut game)
+            )
+        })
+        .collect();
+    let mut built: Vec<(Agent, PursuitGame)> = setups.iter().map(Setup::build).collect();
+    let mut runs: Vec<BatchRun<'_, Agent, PursuitGame>> = built
+        .iter_mut()
+        .zip(&setups)
+        .map(|((agent, env), s)| BatchRun {
+            agent,
+            env,
+            config: s.train,
+        })
+        .collect();
+    let results = train_guarded_pursuit_batch(&mut runs, &guard, |_, _| {}).unwrap();
+    drop(runs);
+    let batched: Vec<String> = results
+        .into_iter()
+        .zip(&mut built)
+        .map(|(result, (agent, game))| {
+            let (report, decision) = result.unwrap();
+            format!(
+                "{}|{}",
+                decided(&decision),
+                fingerprint(&report, agent, game)
+            )
+        })
+        .collect();
+    assert_eq!(batched, alone);
 }

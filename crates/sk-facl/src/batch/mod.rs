@@ -13,8 +13,10 @@ use crate::train::{
 use skfacl_apollonius::GuideLaw;
 use skfacl_facl::{Facl, FaclLanes, Learner, Transition};
 
+mod guarded;
 mod pursuit;
-pub use pursuit::train_pursuit_batch;
+pub use guarded::train_guarded_pursuit_batch;
+pub use pursuit::{train_pursuit_batch, train_pursuit_batch_with_hook};
 
 /// Learners a batch can put on lanes: the one-step FACL (a [`Facl`] without
 /// eligibility traces).
@@ -116,7 +118,35 @@ enum Phase {
 )]
 pub fn train_batch<E, G, L, F, R>(
     runs: &mut [BatchRun<'_, SkFacl<G, L, F, R>, E>],
+    progress: impl FnMut(usize, Progress),
+) -> Result<Vec<Result<TrainReport<E::Metrics>, Error>>, Unbatchable>
+where
+    E: TrainEnvironment,
+    G: GuideLaw,
+    L: LaneLearner,
+    F: FeatureMap<E::Observation>,
+    R: Reward<E::Observation>,
+{
+    train_batch_with_hook(runs, progress, |_, _| false, |_, _, _, _| Ok(()))
+}
+
+/// [`train_batch`], calling `after_episode(r, done, agent, env)` after run `r`'s
+/// training episode `done` (counted from 1) when `due(r, done)`, as
+/// [`train_with_hook`](crate::train_with_hook) does for one run: the agent's
+/// learners hold the run's current policy during the call, and what the hook
+/// changes in them is what the run goes on with. A hook's error stops its run.
+///
+/// # Errors
+/// As [`train_batch`].
+#[allow(
+    clippy::type_complexity,
+    reason = "one result per run, inside the batch's own result"
+)]
+pub fn train_batch_with_hook<E, G, L, F, R>(
+    runs: &mut [BatchRun<'_, SkFacl<G, L, F, R>, E>],
     mut progress: impl FnMut(usize, Progress),
+    due: impl Fn(usize, usize) -> bool,
+    mut after_episode: impl FnMut(usize, usize, &mut SkFacl<G, L, F, R>, &mut E) -> Result<(), Error>,
 ) -> Result<Vec<Result<TrainReport<E::Metrics>, Error>>, Unbatchable>
 where
     E: TrainEnvironment,
@@ -184,6 +214,12 @@ where
                             },
                         );
                         phases[r] = Phase::Idle;
+                        if due(r, k + 1)
+                            && let Err(e) = bank.hook(r, k + 1, run, &mut after_episode)
+                        {
+                            errors[r] = Some(e);
+                            phases[r] = Phase::Over;
+                        }
                     }
                     Err(e) => {
                         errors[r] = Some(e);
@@ -261,6 +297,21 @@ impl Bank {
                 self.lanes.reload(self.first[r] + i, facl);
             }
         }
+    }
+
+    /// Calls `hook` on run `r` after its episode `done`, with the run's learners
+    /// holding the lanes' policy, and takes back what the hook left in them.
+    fn hook<A: Synced, E>(
+        &mut self,
+        r: usize,
+        done: usize,
+        run: &mut BatchRun<'_, A, E>,
+        hook: &mut impl FnMut(usize, usize, &mut A, &mut E) -> Result<(), Error>,
+    ) -> Result<(), Error> {
+        run.agent.store_from(self, r)?;
+        let result = hook(r, done, run.agent, run.env);
+        run.agent.reload_into(self, r);
+        result
     }
 
     /// The greedy evaluation due before training episode `k` of run `r`, if any,
@@ -372,6 +423,22 @@ impl Bank {
             agent.set_action(i, action, Mode::Train)?;
         }
         Ok(())
+    }
+}
+
+/// A team whose learners a bank writes and reads back.
+trait Synced {
+    fn store_from(&mut self, bank: &Bank, r: usize) -> Result<(), Error>;
+    fn reload_into(&self, bank: &mut Bank, r: usize);
+}
+
+impl<G: GuideLaw, L: LaneLearner, F, R> Synced for SkFacl<G, L, F, R> {
+    fn store_from(&mut self, bank: &Bank, r: usize) -> Result<(), Error> {
+        bank.store(r, self)
+    }
+
+    fn reload_into(&self, bank: &mut Bank, r: usize) {
+        bank.reload(r, self);
     }
 }
 

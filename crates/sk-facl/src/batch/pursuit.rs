@@ -2,7 +2,7 @@
 //! structure-of-arrays lanes, one lane per (run, pursuer), with the games
 //! themselves stepped as they are.
 
-use super::{Bank, BatchRun, LaneLearner, Phase, Unbatchable, train_batch};
+use super::{Bank, BatchRun, LaneLearner, Phase, Unbatchable, train_batch_with_hook};
 use crate::agent::Replan;
 use crate::config::Agent;
 use crate::features::{AngleFeature, write_state};
@@ -32,18 +32,35 @@ pub fn train_pursuit_batch(
     runs: &mut [BatchRun<'_, Agent, PursuitGame>],
     progress: impl FnMut(usize, Progress),
 ) -> Result<Vec<Result<TrainReport<EpisodeMetrics>, Error>>, Unbatchable> {
+    train_pursuit_batch_with_hook(runs, progress, |_, _| false, |_, _, _, _| Ok(()))
+}
+
+/// [`train_pursuit_batch`] with a hook, as [`train_batch_with_hook`].
+///
+/// # Errors
+/// As [`train_batch`].
+#[allow(
+    clippy::type_complexity,
+    reason = "one result per run, inside the batch's own result"
+)]
+pub fn train_pursuit_batch_with_hook(
+    runs: &mut [BatchRun<'_, Agent, PursuitGame>],
+    progress: impl FnMut(usize, Progress),
+    due: impl Fn(usize, usize) -> bool,
+    after_episode: impl FnMut(usize, usize, &mut Agent, &mut PursuitGame) -> Result<(), Error>,
+) -> Result<Vec<Result<TrainReport<EpisodeMetrics>, Error>>, Unbatchable> {
     match Lanes::new(runs) {
         Some(lanes) => {
             let bank = Bank::new(runs)?;
-            Ok(lanes.train(bank, runs, progress))
+            Ok(lanes.train(bank, runs, progress, due, after_episode))
         }
-        None => train_batch(runs, progress),
+        None => train_batch_with_hook(runs, progress, due, after_episode),
     }
 }
 
 /// Per-lane state of the composition (lane `j` is run `run[j]`'s pursuer
 /// `j - first[run[j]]`).
-struct Lanes {
+pub(super) struct Lanes {
     first: Vec<usize>,
     size: Vec<usize>,
     guide: Vec<Guide>,
@@ -75,7 +92,7 @@ const DIM: usize = 3;
 impl Lanes {
     /// The lanes of `runs`, or `None` when a team is not the composition this
     /// path knows.
-    fn new(runs: &[BatchRun<'_, Agent, PursuitGame>]) -> Option<Self> {
+    pub(super) fn new(runs: &[BatchRun<'_, Agent, PursuitGame>]) -> Option<Self> {
         let mut this = Self {
             first: Vec::new(),
             size: Vec::new(),
@@ -144,6 +161,8 @@ impl Lanes {
         mut bank: Bank,
         runs: &mut [BatchRun<'_, Agent, PursuitGame>],
         mut progress: impl FnMut(usize, Progress),
+        due: impl Fn(usize, usize) -> bool,
+        mut after_episode: impl FnMut(usize, usize, &mut Agent, &mut PursuitGame) -> Result<(), Error>,
     ) -> Vec<Result<TrainReport<EpisodeMetrics>, Error>> {
         let mut reports: Vec<TrainReport<EpisodeMetrics>> = runs
             .iter()
@@ -201,6 +220,12 @@ impl Lanes {
                                 },
                             );
                             phases[r] = Phase::Idle;
+                            if due(r, k + 1)
+                                && let Err(e) = bank.hook(r, k + 1, run, &mut after_episode)
+                            {
+                                errors[r] = Some(e);
+                                phases[r] = Phase::Over;
+                            }
                         }
                         Err(e) => {
                             errors[r] = Some(e);
