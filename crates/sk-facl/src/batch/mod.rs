@@ -14,6 +14,7 @@ use skfacl_apollonius::GuideLaw;
 use skfacl_facl::{Facl, FaclLanes, Learner, Transition};
 
 mod guarded;
+mod kernels;
 mod pursuit;
 pub use guarded::train_guarded_pursuit_batch;
 pub use pursuit::{train_pursuit_batch, train_pursuit_batch_with_hook};

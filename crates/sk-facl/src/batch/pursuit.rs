@@ -2,19 +2,17 @@
 //! structure-of-arrays lanes, one lane per (run, pursuer), with the games
 //! themselves stepped as they are.
 
+use super::kernels::{self, Isa, Scratch, Seen, Shaping};
 use super::{Bank, BatchRun, LaneLearner, Phase, Unbatchable, train_batch_with_hook};
+use crate::Error;
 use crate::agent::Replan;
 use crate::config::Agent;
-use crate::features::{AngleFeature, write_state};
-use crate::guide::{Guide, engagement};
-use crate::reward::{AnyReward, zero_effort_miss};
+use crate::features::AngleFeature;
+use crate::guide::{Engagements, Guide};
+use crate::reward::AnyReward;
 use crate::train::{LearningCurve, Progress, TrainReport, episode_seed};
-use crate::{Error, guide::Engagements};
-use skfacl_apollonius::{Engagement, GuideLaw};
 use skfacl_facl::{Action, Transition};
-use skfacl_pursuit_game::{
-    Environment, EpisodeMetrics, Observation, Point2, PursuitGame, Vector2, wrap_angle,
-};
+use skfacl_pursuit_game::{Environment, EpisodeMetrics, Observation, PursuitGame, wrap_angle};
 
 /// Trains runs of the pursuit game together, as [`train_batch`] does, faster when
 /// every team is the paper's composition: the Apollonius guide replanned every
@@ -63,28 +61,31 @@ pub fn train_pursuit_batch_with_hook(
 pub(super) struct Lanes {
     first: Vec<usize>,
     size: Vec<usize>,
-    guide: Vec<Guide>,
-    // Features.
-    angle: Vec<AngleFeature>,
+    run: Vec<usize>,
+    laws: Vec<Guide>,
+    lead: Vec<Option<f64>>,
+    line_of_sight: Vec<bool>,
     scales: Vec<(f64, f64, f64)>,
     previous_angle: Vec<f64>,
     state: Vec<f64>,
     next_state: Vec<f64>,
-    // ZEM shaping.
-    shaping: Vec<(f64, bool)>,
-    tracked: Vec<(Point2<f64>, Point2<f64>)>,
-    previous_zem: Vec<Option<f64>>,
-    start_distance: Vec<f64>,
-    previous_distance: Vec<f64>,
-    passed: Vec<bool>,
-    // Steps.
+    shaping: Shaping,
     learning: Vec<bool>,
+    /// Learning this step (a playing run's learning lane).
+    learns: Vec<bool>,
+    /// The guide is due this step (a playing run's lane, episode not over).
+    guided: Vec<bool>,
+    reward: Vec<f64>,
     pending: Vec<Option<(f64, bool)>>,
     action: Vec<Action>,
-    guided: Vec<(f64, Option<f64>)>,
-    engagements: Vec<Engagement>,
+    guide_heading: Vec<f64>,
     headings: Vec<f64>,
+    seen: Seen,
+    scratch: Scratch,
     steps: Vec<usize>,
+    /// Per run: whether this step's transition is terminal.
+    terminal: Vec<bool>,
+    isa: Isa,
 }
 
 const DIM: usize = 3;
@@ -93,67 +94,68 @@ impl Lanes {
     /// The lanes of `runs`, or `None` when a team is not the composition this
     /// path knows.
     pub(super) fn new(runs: &[BatchRun<'_, Agent, PursuitGame>]) -> Option<Self> {
-        let mut this = Self {
-            first: Vec::new(),
-            size: Vec::new(),
-            guide: Vec::new(),
-            angle: Vec::new(),
-            scales: Vec::new(),
-            previous_angle: Vec::new(),
-            state: Vec::new(),
-            next_state: Vec::new(),
-            shaping: Vec::new(),
-            tracked: Vec::new(),
-            previous_zem: Vec::new(),
-            start_distance: Vec::new(),
-            previous_distance: Vec::new(),
-            passed: Vec::new(),
-            learning: Vec::new(),
-            pending: Vec::new(),
-            action: Vec::new(),
-            guided: Vec::new(),
-            engagements: Vec::new(),
-            headings: Vec::new(),
-            steps: Vec::new(),
-        };
-        for run in runs {
+        let (mut first, mut size, mut run_of) = (Vec::new(), Vec::new(), Vec::new());
+        let (mut laws, mut lead, mut line_of_sight, mut scales) =
+            (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+        let mut shaping = Shaping::default();
+        for (r, run) in runs.iter().enumerate() {
             let agent = &*run.agent;
-            let apollonius = matches!(agent.guide(), Guide::Apollonius(_));
-            if !apollonius || agent.replan() != Replan::EveryStep || agent.first_agent() != 0 {
+            let Guide::Apollonius(law) = agent.guide() else {
+                return None;
+            };
+            if agent.replan() != Replan::EveryStep || agent.first_agent() != 0 {
                 return None;
             }
-            this.first.push(this.guide.len());
-            this.size.push(agent.num_agents());
-            this.steps.push(0);
+            first.push(laws.len());
+            size.push(agent.num_agents());
             for a in &agent.agents {
                 let AnyReward::Zem(zem) = &a.reward else {
                     return None;
                 };
                 a.learner.lane()?;
                 let p = a.features.params();
-                this.guide.push(*agent.guide());
-                this.angle.push(p.angle);
-                this.scales
-                    .push((p.distance_offset, p.distance_scale, p.rate_scale));
-                this.shaping.push(zem.shape());
+                run_of.push(r);
+                laws.push(*agent.guide());
+                lead.push(law.lead_time());
+                line_of_sight.push(p.angle == AngleFeature::LineOfSight);
+                scales.push((p.distance_offset, p.distance_scale, p.rate_scale));
+                let (scale, stop_at_pass) = zem.shape();
+                shaping.scale.push(scale);
+                shaping.stop_at_pass.push(stop_at_pass);
             }
         }
-        let m = this.guide.len();
-        this.previous_angle = vec![0.0; m];
-        this.state = vec![0.0; m * DIM];
-        this.next_state = vec![0.0; m * DIM];
-        this.tracked = vec![(Point2::origin(), Point2::origin()); m];
-        this.previous_zem = vec![None; m];
-        this.start_distance = vec![0.0; m];
-        this.previous_distance = vec![0.0; m];
-        this.passed = vec![false; m];
-        this.learning = vec![true; m];
-        this.pending = vec![None; m];
-        this.action = vec![Action::greedy(0.0); m];
-        this.guided = vec![(0.0, None); m];
-        this.engagements = Vec::with_capacity(m);
-        this.headings = vec![0.0; m];
-        Some(this)
+        let m = laws.len();
+        shaping.tracked = vec![(0.0, 0.0, 0.0, 0.0); m];
+        shaping.previous_zem = vec![None; m];
+        shaping.start_distance = vec![0.0; m];
+        shaping.previous_distance = vec![0.0; m];
+        shaping.passed = vec![false; m];
+        Some(Self {
+            steps: vec![0; first.len()],
+            terminal: vec![false; first.len()],
+            isa: Isa::detect(),
+            first,
+            size,
+            run: run_of,
+            laws,
+            lead,
+            line_of_sight,
+            scales,
+            previous_angle: vec![0.0; m],
+            state: vec![0.0; m * DIM],
+            next_state: vec![0.0; m * DIM],
+            shaping,
+            learning: vec![true; m],
+            learns: vec![false; m],
+            guided: vec![false; m],
+            reward: vec![0.0; m],
+            pending: vec![None; m],
+            action: vec![Action::greedy(0.0); m],
+            guide_heading: vec![0.0; m],
+            headings: vec![0.0; m],
+            seen: Seen::with_lanes(m),
+            scratch: Scratch::with_lanes(m),
+        })
     }
 
     fn train(
@@ -174,6 +176,7 @@ impl Lanes {
             .collect();
         let mut errors: Vec<Option<Error>> = runs.iter().map(|_| None).collect();
         let mut phases = vec![Phase::Idle; runs.len()];
+        let mut ended = vec![false; runs.len()];
         let recordings: Vec<bool> = runs
             .iter_mut()
             .map(|r| r.env.set_recording(false))
@@ -203,34 +206,26 @@ impl Lanes {
                 };
             }
             while phases.contains(&Phase::Playing) {
+                self.step(&mut bank, runs, &mut phases, &mut ended, &mut errors);
                 for (r, run) in runs.iter_mut().enumerate() {
-                    if phases[r] != Phase::Playing {
+                    if phases[r] != Phase::Playing || !ended[r] {
                         continue;
                     }
-                    match self.step(&mut bank, r, run) {
-                        Ok(false) => {}
-                        Ok(true) => {
-                            reports[r].steps += self.steps[r];
-                            reports[r].curve.record(run.env.metrics(), 0);
-                            progress(
-                                r,
-                                Progress {
-                                    done: k + 1,
-                                    total: run.config.episodes,
-                                },
-                            );
-                            phases[r] = Phase::Idle;
-                            if due(r, k + 1)
-                                && let Err(e) = bank.hook(r, k + 1, run, &mut after_episode)
-                            {
-                                errors[r] = Some(e);
-                                phases[r] = Phase::Over;
-                            }
-                        }
-                        Err(e) => {
-                            errors[r] = Some(e);
-                            phases[r] = Phase::Over;
-                        }
+                    reports[r].steps += self.steps[r];
+                    reports[r].curve.record(run.env.metrics(), 0);
+                    progress(
+                        r,
+                        Progress {
+                            done: k + 1,
+                            total: run.config.episodes,
+                        },
+                    );
+                    phases[r] = Phase::Idle;
+                    if due(r, k + 1)
+                        && let Err(e) = bank.hook(r, k + 1, run, &mut after_episode)
+                    {
+                        errors[r] = Some(e);
+                        phases[r] = Phase::Over;
                     }
                 }
             }
@@ -246,6 +241,25 @@ impl Lanes {
             .zip(errors)
             .map(|(report, error)| error.map_or(Ok(report), Err))
             .collect()
+    }
+
+    /// Copies run `r`'s observation into its lanes.
+    fn see(&mut self, r: usize, obs: &Observation) {
+        let first = self.first[r];
+        let seen = &mut self.seen;
+        for (i, p) in obs.pursuers.iter().enumerate() {
+            let j = first + i;
+            seen.px[j] = p.position.x;
+            seen.py[j] = p.position.y;
+            seen.heading[j] = p.heading;
+            seen.distance[j] = p.distance;
+            seen.speed[j] = p.believed_speed;
+            seen.evader_speed[j] = p.believed_evader_speed;
+            seen.ex[j] = obs.evader.position.x;
+            seen.ey[j] = obs.evader.position.y;
+            seen.evader_heading[j] = obs.evader.heading;
+            seen.dt[j] = obs.dt;
+        }
     }
 
     /// Starts run `r`'s episode from `seed` (as `SkFacl::begin_episode`).
@@ -273,18 +287,28 @@ impl Lanes {
                 agents: n,
             });
         }
+        self.see(r, obs);
         self.steps[r] = 0;
-        self.guide(r, obs)?;
-        for i in 0..n {
-            let j = first + i;
-            self.previous_angle[j] = self.feature_angle(j, obs, i);
-            self.features(j, obs, i, false);
-            let p = &obs.pursuers[i];
-            self.tracked[j] = (p.position, obs.evader.position);
-            self.previous_zem[j] = None;
-            self.start_distance[j] = p.distance;
-            self.previous_distance[j] = p.distance;
-            self.passed[j] = false;
+        let lanes = first..first + n;
+        for j in lanes.clone() {
+            self.guided[j] = true;
+        }
+        self.guide(r)?;
+        // The features' reset (the angle becomes the previous one), then the
+        // features.
+        for _ in 0..2 {
+            kernels::features(
+                lanes.clone(),
+                &self.seen,
+                &self.line_of_sight,
+                &self.scales,
+                &mut self.previous_angle,
+                &mut self.scratch,
+                &mut self.state,
+            );
+        }
+        for (i, j) in lanes.enumerate() {
+            self.shaping.start(&self.seen, j);
             self.learning[j] = true;
             self.pending[j] = None;
             bank.lanes.start_episode(bank.first[r] + i);
@@ -292,39 +316,137 @@ impl Lanes {
         self.act(bank, r, run.agent)
     }
 
-    /// One step of run `r` (as `SkFacl::after_step` in training); true when the
-    /// episode is over.
+    /// Run `r`'s guide headings at its lanes' observation.
+    fn guide(&mut self, r: usize) -> Result<(), Error> {
+        let first = self.first[r];
+        let mut error = None;
+        kernels::apollonius(
+            first..first + self.size[r],
+            &self.seen,
+            &self.laws,
+            &self.lead,
+            &self.guided,
+            &mut self.scratch,
+            &mut self.guide_heading,
+            |j, source| {
+                error.get_or_insert(Error::Guide {
+                    agent: j - first,
+                    source,
+                });
+            },
+        );
+        error.map_or(Ok(()), Err)
+    }
+
+    /// One step of every playing run (as `SkFacl::after_step` in training);
+    /// `ended[r]` tells whether run `r`'s episode is over, an error stops its run.
     fn step(
         &mut self,
         bank: &mut Bank,
-        r: usize,
-        run: &mut BatchRun<'_, Agent, PursuitGame>,
-    ) -> Result<bool, Error> {
-        let (n, first) = (self.size[r], self.first[r]);
-        let step = run
-            .env
-            .step(&self.headings[first..first + n])
-            .map_err(Error::env)?;
-        let obs = step.observation;
-        self.steps[r] += 1;
-        let done = step.terminated || step.truncated;
-        let terminal = step.terminated || (step.truncated && !run.agent.bootstrap_truncated);
-        if !done {
-            self.guide(r, obs)?;
-        }
-        for i in 0..n {
-            let j = first + i;
-            self.features(j, obs, i, true);
-            self.pending[j] = None;
-            if self.learning[j] {
-                let reward = self.zem_reward(j, obs, i);
-                let over = self.passed[j];
-                self.learning[j] = !over;
-                self.pending[j] = Some((reward, terminal || over));
+        runs: &mut [BatchRun<'_, Agent, PursuitGame>],
+        phases: &mut [Phase],
+        ended: &mut [bool],
+        errors: &mut [Option<Error>],
+    ) {
+        let m = self.laws.len();
+        for (r, run) in runs.iter_mut().enumerate() {
+            let lanes = self.first[r]..self.first[r] + self.size[r];
+            if phases[r] != Phase::Playing {
+                for j in lanes {
+                    self.guided[j] = false;
+                    self.learns[j] = false;
+                }
+                continue;
+            }
+            match run.env.step(&self.headings[lanes.clone()]) {
+                Ok(step) => {
+                    let done = step.terminated || step.truncated;
+                    ended[r] = done;
+                    self.terminal[r] =
+                        step.terminated || (step.truncated && !run.agent.bootstrap_truncated);
+                    self.see(r, step.observation);
+                    self.steps[r] += 1;
+                    for j in lanes {
+                        self.guided[j] = !done;
+                        self.learns[j] = self.learning[j];
+                    }
+                }
+                Err(e) => {
+                    errors[r] = Some(Error::env(e));
+                    phases[r] = Phase::Over;
+                    for j in lanes {
+                        self.guided[j] = false;
+                        self.learns[j] = false;
+                    }
+                }
             }
         }
-        for i in 0..n {
-            let j = first + i;
+        let isa = self.isa;
+        let first = &self.first;
+        let run = &self.run;
+        let Self {
+            seen,
+            line_of_sight,
+            scales,
+            previous_angle,
+            scratch,
+            next_state,
+            shaping,
+            learns,
+            reward,
+            pending,
+            learning,
+            terminal,
+            laws,
+            lead,
+            guided,
+            guide_heading,
+            ..
+        } = self;
+        isa.run(|| {
+            kernels::features(
+                0..m,
+                seen,
+                line_of_sight,
+                scales,
+                previous_angle,
+                scratch,
+                next_state,
+            );
+            shaping.rewards(0..m, seen, learns, reward);
+            for j in 0..m {
+                pending[j] = None;
+                if learns[j] {
+                    let over = shaping.passed[j];
+                    learning[j] = !over;
+                    pending[j] = Some((reward[j], terminal[run[j]] || over));
+                }
+            }
+            kernels::apollonius(
+                0..m,
+                seen,
+                laws,
+                lead,
+                guided,
+                scratch,
+                guide_heading,
+                |j, source| {
+                    let r = run[j];
+                    if errors[r].is_none() {
+                        errors[r] = Some(Error::Guide {
+                            agent: j - first[r],
+                            source,
+                        });
+                        phases[r] = Phase::Over;
+                    }
+                },
+            );
+        });
+        for j in 0..m {
+            let r = self.run[j];
+            if phases[r] != Phase::Playing {
+                continue;
+            }
             if let Some((reward, terminal)) = self.pending[j] {
                 let transition = Transition {
                     state: &self.state[j * DIM..(j + 1) * DIM],
@@ -333,85 +455,23 @@ impl Lanes {
                     next_state: &self.next_state[j * DIM..(j + 1) * DIM],
                     terminal,
                 };
-                bank.lanes
-                    .learn(bank.first[r] + i, &transition)
-                    .map_err(|e| Error::learner(i, e))?;
+                let i = j - self.first[r];
+                if let Err(e) = bank.lanes.learn(bank.first[r] + i, &transition) {
+                    errors[r] = Some(Error::learner(i, e));
+                    phases[r] = Phase::Over;
+                }
             }
         }
-        self.state[first * DIM..(first + n) * DIM]
-            .swap_with_slice(&mut self.next_state[first * DIM..(first + n) * DIM]);
-        if !done {
-            self.act(bank, r, run.agent)?;
-        }
-        Ok(done)
-    }
-
-    /// The guide's headings for run `r`'s pursuers at `obs`.
-    fn guide(&mut self, r: usize, obs: &Observation) -> Result<(), Error> {
-        let (n, first) = (self.size[r], self.first[r]);
-        self.engagements.clear();
-        self.engagements.extend((0..n).map(|i| engagement(obs, i)));
-        self.guide[first]
-            .headings_and_lines_of_sight(&self.engagements, &mut self.guided[first..first + n])
-            .map_err(|(i, source)| Error::Guide { agent: i, source })
-    }
-
-    /// The angle feature's reference minus the evader's heading (the line of
-    /// sight is the features' own: the Apollonius guide gives none).
-    #[inline]
-    fn feature_angle(&self, j: usize, obs: &Observation, i: usize) -> f64 {
-        let p = &obs.pursuers[i];
-        let reference = match self.angle[j] {
-            AngleFeature::Heading => p.heading,
-            AngleFeature::LineOfSight => {
-                let los = obs.evader.position - p.position;
-                libm::atan2(los.y, los.x)
+        std::mem::swap(&mut self.state, &mut self.next_state);
+        for (r, run) in runs.iter_mut().enumerate() {
+            if phases[r] == Phase::Playing
+                && !ended[r]
+                && let Err(e) = self.act(bank, r, run.agent)
+            {
+                errors[r] = Some(e);
+                phases[r] = Phase::Over;
             }
-        };
-        wrap_angle(reference - obs.evader.heading)
-    }
-
-    /// Lane `j`'s features at `obs`, into its next state (`next`) or its state.
-    #[inline]
-    fn features(&mut self, j: usize, obs: &Observation, i: usize, next: bool) {
-        let angle = self.feature_angle(j, obs, i);
-        let out = if next {
-            &mut self.next_state[j * DIM..(j + 1) * DIM]
-        } else {
-            &mut self.state[j * DIM..(j + 1) * DIM]
-        };
-        write_state(
-            self.scales[j],
-            obs.pursuers[i].distance,
-            angle,
-            &mut self.previous_angle[j],
-            out,
-        );
-    }
-
-    /// Lane `j`'s ZEM-shaping reward at `obs` (as `ZemShaping::reward`).
-    #[inline]
-    fn zem_reward(&mut self, j: usize, obs: &Observation, i: usize) -> f64 {
-        let p = &obs.pursuers[i];
-        let (tracked_p, tracked_e) = self.tracked[j];
-        let moved_p: Vector2<f64> = p.position - tracked_p;
-        let moved_e: Vector2<f64> = obs.evader.position - tracked_e;
-        let dt = obs.dt;
-        self.tracked[j] = (p.position, obs.evader.position);
-        let (vp, ve) = (moved_p / dt, moved_e / dt);
-        let zem = zero_effort_miss(p.position - obs.evader.position, vp - ve);
-        let (scale, stop_at_pass) = self.shaping[j];
-        let reward = self.previous_zem[j].map_or(0.0, |before| scale * (before - zem));
-        self.previous_zem[j] = Some(zem);
-        let distance = p.distance;
-        if stop_at_pass
-            && distance > self.previous_distance[j]
-            && self.previous_distance[j] < 0.5 * self.start_distance[j]
-        {
-            self.passed[j] = true;
         }
-        self.previous_distance[j] = distance;
-        reward
     }
 
     /// Run `r`'s actions from its lanes (as `SkFacl::act` in training).
@@ -437,7 +497,7 @@ impl Lanes {
                     });
                 }
             }
-            self.headings[j] = wrap_angle(self.guided[j].0 + action.explored);
+            self.headings[j] = wrap_angle(self.guide_heading[j] + action.explored);
         }
         Ok(())
     }
