@@ -2,6 +2,7 @@
 //! the learning configuration.
 
 use crate::output::{Failure, check_output_file, warn};
+use crate::seeds::{SeedList, check_output_folders, parse_seed_list};
 use clap::{Args, ValueEnum};
 use sk_facl::Side;
 use sk_facl::{FaclBase, Guide, LearningConfig, Method, apollonius};
@@ -234,12 +235,26 @@ pub(crate) struct TrainArgs {
     #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
     pub(crate) episodes: u64,
     /// Seed of the learners' exploration.
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, default_value_t = 0, conflicts_with = "seeds")]
     pub(crate) seed: u64,
-    /// Save the learned policy (JSON).
+    /// Train once per seed of LIST, in parallel, as many `--seed K` runs: `1-8`, `5`,
+    /// `1,4,7`, `1-3,10-12` (each seed at most once, at most 10000; every run
+    /// together within the limits). Reported in the order of the list: with --json
+    /// one JSON array of the runs' objects. --save and --curve then name a folder
+    /// (an existing one, or a path ending in `/`, created) that receives
+    /// seed-K.json and seed-K.csv. A seed that fails does not stop the others: the
+    /// files of the seeds that finished are written, nothing is printed, and the
+    /// command fails naming every seed that failed.
+    #[arg(long, value_name = "LIST", value_parser = parse_seed_list)]
+    pub(crate) seeds: Option<SeedList>,
+    /// Worker threads of --seeds (default: all cores). Results do not depend on it.
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=256))]
+    pub(crate) threads: Option<u64>,
+    /// Save the learned policy (JSON); with --seeds, a folder.
     #[arg(long)]
     pub(crate) save: Option<PathBuf>,
-    /// Write the training curve (per-episode minimum distances) as CSV.
+    /// Write the training curve (per-episode minimum distances) as CSV; with
+    /// --seeds, a folder.
     #[arg(long)]
     pub(crate) curve: Option<PathBuf>,
     /// Greedy evaluation every N episodes (reported in the JSON `evaluations`).
@@ -276,13 +291,18 @@ pub(crate) struct TrainArgs {
 }
 
 impl TrainArgs {
-    /// Checks the output files before the training, which may run for minutes, so
-    /// that a run is not lost to a folder that does not exist (`--save`, then
-    /// `--curve`); warns that `--eval-every` is reported only with `--json`.
+    /// Checks the output files (with `--seeds`, folders) before the training, which
+    /// may run for minutes, so that a run is not lost to a folder that does not exist
+    /// (`--save`, then `--curve`); warns that `--eval-every` is reported only with `--json`.
     pub(crate) fn check_outputs(&self) -> Result<(), Failure> {
-        for (option, path) in [("--save", &self.save), ("--curve", &self.curve)] {
-            if let Some(path) = path {
-                check_output_file(option, path)?;
+        match &self.seeds {
+            Some(seeds) => check_output_folders(self, seeds)?,
+            None => {
+                for (option, path) in [("--save", &self.save), ("--curve", &self.curve)] {
+                    if let Some(path) = path {
+                        check_output_file(option, path)?;
+                    }
+                }
             }
         }
         if self.eval_every.is_some() && !self.json {

@@ -4,17 +4,16 @@ use crate::limits::{Work, curve_bytes, evaluation_bytes, evaluations, product, t
 use crate::options::{SimulateArgs, TrainArgs};
 use crate::options::{method_label, method_of};
 use crate::output::metrics_text;
-use crate::output::{
-    Failure, check_output_file, out, progress_bar, warn, write_error, write_text, write_trajectory,
-    wrote,
-};
+use crate::output::{Failure, check_output_file, out, warn, write_trajectory};
 use crate::scenarios::load_scenario;
+use crate::seeds::{self, Learned, Report, SeedRun};
 use crate::two_sided_cli;
 use clap::Args;
+use indicatif::ProgressBar;
 use serde_json::Value;
 use sk_facl::{
-    Agent, FaclBase, GuardParams, Guide, Method, Mode, Progress, TeamPolicy, TrainConfig,
-    TrainReport, evaluate_with_trajectory, train, train_guarded,
+    Agent, FaclBase, GuardParams, Guide, Method, Mode, TeamPolicy, TrainConfig, TrainReport,
+    evaluate_with_trajectory, train, train_guarded,
 };
 use skfacl::report::team_rules;
 use skfacl::report::{TrainSummary, simulate_json, train_json};
@@ -146,91 +145,93 @@ pub(crate) fn run_train(a: &TrainArgs) -> Result<(), Failure> {
         product(&[episodes, curve_bytes(pursuers, a.curve.is_some())])
             .saturating_add(product(&[evals, evaluation_bytes(pursuers, a.json)])),
     );
-    work.check(&match a.eval_every {
+    let what = match a.eval_every {
         Some(k) => format!("--episodes {} with --eval-every {k} ({source})", a.episodes),
         None => format!("--episodes {} ({source})", a.episodes),
-    })?;
+    };
+    seeds::check_work(a, work, &what)?;
     two_sided_cli::require_scripted_evader(&scenario, "--side evader or --opponent")?;
-    let mut game = PursuitGame::new(scenario)?;
-    let mut agent = config.build(method, guide, pursuers, a.seed)?;
     let episodes = usize::try_from(a.episodes)?;
-    let train_config = TrainConfig {
-        episodes,
-        env_seed: a.seed,
-        eval_every: a.eval_every.map(usize::try_from).transpose()?,
-        eval_seed: a.seed,
+    let eval_every = a.eval_every.map(usize::try_from).transpose()?;
+    let prepare = |seed| -> Result<(PursuitGame, Agent), Failure> {
+        let game = PursuitGame::new(scenario.clone())?;
+        Ok((game, config.build(method, guide, pursuers, seed)?))
     };
-    let bar = progress_bar(a.episodes, a.quiet, "train");
-    let mut show = |p: Progress| {
-        if p.done.is_multiple_of(100) || p.done == p.total {
-            bar.set_position(p.done as u64);
-        }
-    };
-    let (report, decision) = match &guard {
-        Some(g) => {
-            let (report, decision) =
-                train_guarded(&mut agent, &mut game, &train_config, g, &mut show)?;
-            (report, Some(decision))
-        }
-        None => (
-            train(&mut agent, &mut game, &train_config, &mut show)?,
-            None,
-        ),
-    };
-    bar.finish_and_clear();
-    let (metrics, _) = evaluate_with_trajectory(&mut agent, &mut game, a.seed, Mode::Greedy)?;
-    let evader = two_sided_cli::behaviour_name(&game.scenario().evader.behaviour);
-    if let Some(path) = &a.curve {
-        write_text("--curve", path, &curve_csv(&report))?;
-    }
-    if let Some(path) = &a.save {
-        TeamPolicy::of(&agent, method, config)?
-            .save(path)
-            .map_err(|e| write_error("--save", path, &e))?;
-        wrote(path);
-    }
-    if a.json {
-        let mut object = train_json(&TrainSummary {
-            scenario: &name,
-            method,
-            guide: &guide,
+    let train_one = |seed, (mut game, mut agent): (PursuitGame, Agent), bar: &ProgressBar| {
+        let train_config = TrainConfig {
             episodes,
-            seed: a.seed,
-            report: &report,
-            metrics: &metrics,
-            evaluations: a.eval_every.is_some(),
-            guard: decision.as_ref(),
-        });
-        two_sided_cli::add_evader_json(&mut object, &metrics, evader);
-        if a.eval_every.is_some() {
-            object["evaluations"] = two_sided_cli::evaluations_json(&report.evaluations, evader);
-        }
-        out(&format!("{object}\n"))
-    } else {
-        let guard = decision.as_ref().map_or(String::new(), |d| {
-            let from: Vec<String> = d
-                .deployed_from
-                .iter()
-                .enumerate()
-                .map(|(i, &e)| match e {
-                    0 => format!("P{i} untrained (the trained policy was worse)"),
-                    e => format!("P{i} from episode {e}"),
-                })
-                .collect();
-            format!(
-                "guard ({} validation episodes): {}\n",
-                d.validation_episodes,
-                from.join(", ")
-            )
-        });
-        out(&format!(
-            "{name}, {}, {episodes} episodes, seed {}: greedy evaluation\n{}{}{guard}",
-            method_label(method, &guide),
-            a.seed,
-            metrics_text(&metrics),
-            two_sided_cli::evader_text(&metrics)
-        ))
-    }
+            env_seed: seed,
+            eval_every,
+            eval_seed: seed,
+        };
+        let mut show = seeds::progress(bar);
+        let (report, decision) = match &guard {
+            Some(g) => {
+                let (report, decision) =
+                    train_guarded(&mut agent, &mut game, &train_config, g, &mut show)?;
+                (report, Some(decision))
+            }
+            None => (
+                train(&mut agent, &mut game, &train_config, &mut show)?,
+                None,
+            ),
+        };
+        let (metrics, _) = evaluate_with_trajectory(&mut agent, &mut game, seed, Mode::Greedy)?;
+        let evader = two_sided_cli::behaviour_name(&game.scenario().evader.behaviour);
+        let curve = a.curve.as_ref().map(|_| curve_csv(&report));
+        let policy = match a.save {
+            Some(_) => Some(Learned::Pursuers(TeamPolicy::of(&agent, method, config)?)),
+            None => None,
+        };
+        let report = if a.json {
+            let mut object = train_json(&TrainSummary {
+                scenario: &name,
+                method,
+                guide: &guide,
+                episodes,
+                seed,
+                report: &report,
+                metrics: &metrics,
+                evaluations: a.eval_every.is_some(),
+                guard: decision.as_ref(),
+            });
+            two_sided_cli::add_evader_json(&mut object, &metrics, evader);
+            if a.eval_every.is_some() {
+                object["evaluations"] =
+                    two_sided_cli::evaluations_json(&report.evaluations, evader);
+            }
+            Report::Json(object)
+        } else {
+            let guard = decision.as_ref().map_or(String::new(), |d| {
+                let from: Vec<String> = d
+                    .deployed_from
+                    .iter()
+                    .enumerate()
+                    .map(|(i, &e)| match e {
+                        0 => format!("P{i} untrained (the trained policy was worse)"),
+                        e => format!("P{i} from episode {e}"),
+                    })
+                    .collect();
+                format!(
+                    "guard ({} validation episodes): {}\n",
+                    d.validation_episodes,
+                    from.join(", ")
+                )
+            });
+            Report::Text(format!(
+                "{name}, {}, {episodes} episodes, seed {seed}: greedy evaluation\n{}{}{guard}",
+                method_label(method, &guide),
+                metrics_text(&metrics),
+                two_sided_cli::evader_text(&metrics)
+            ))
+        };
+        Ok(SeedRun {
+            report,
+            curve,
+            policy,
+        })
+    };
+    seeds::train_seeds(a, prepare, train_one)
 }
 
 #[derive(Debug, Args)]

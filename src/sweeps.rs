@@ -8,6 +8,7 @@
 
 use crate::limits::{Work, curve_bytes, evaluation_bytes, evaluations, product, trajectory_bytes};
 use crate::output::{Failure, check_output_folder, out, progress_bar, wrote};
+use crate::pool::on_threads;
 use crate::scenarios::episode_steps;
 use clap::{Args, Subcommand};
 use sk_facl::{FaclBase, Method};
@@ -541,13 +542,7 @@ pub(crate) fn run_reproduce(a: &ReproduceArgs) -> Result<(), Failure> {
     check_output_folder("--out", &a.out)?;
     let options = Options::Reproduce(reproduce_options(&a.sweep)?);
     let how = a.run.how();
-    match a.threads {
-        Some(t) => rayon::ThreadPoolBuilder::new()
-            .num_threads(usize::try_from(t)?)
-            .build()?
-            .install(|| report(&options, &a.out, how)),
-        None => report(&options, &a.out, how),
-    }
+    on_threads(a.threads, || report(&options, &a.out, how))?
 }
 
 pub(crate) fn run_study(a: &StudyArgs) -> Result<(), Failure> {

@@ -17,6 +17,7 @@ use crate::limits::{Work, curve_bytes, evaluation_bytes, product};
 use crate::options::{BaseArg, ConfigArg, GuideArg, MethodArg, MethodChoice, ScenarioChoice};
 use crate::options::{SideArg, TrainArgs};
 use crate::output::{Failure, check_output_folder, out, progress_bar, wrote};
+use crate::pool::on_threads;
 use clap::{Args, ValueEnum};
 use serde_json::{Value, json};
 use sk_facl::{
@@ -393,13 +394,19 @@ fn check_work(
     json: bool,
     what: &str,
 ) -> Result<(), Failure> {
+    teams_work(steps, agents, episodes, evals, json).check(what)
+}
+
+/// The work of `episodes` training episodes and `evals` evaluations of `steps`
+/// steps, with curves of `agents` agents.
+fn teams_work(steps: u128, agents: usize, episodes: u128, evals: u128, json: bool) -> Work {
     let mut work = Work::default();
     work.add(
         product(&[episodes + evals, steps]),
         product(&[episodes, curve_bytes(agents, true)])
             .saturating_add(product(&[evals, evaluation_bytes(agents, json)])),
     );
-    work.check(what)
+    work
 }
 
 /// Whether a policy file's JSON marks it as the evader's.
@@ -478,13 +485,7 @@ fn run_study(
     let bar = progress_bar(total, a.quiet, what);
     let start = Instant::now();
     let run = || study(&|n| bar.inc(n));
-    let files = match a.threads {
-        Some(t) => rayon::ThreadPoolBuilder::new()
-            .num_threads(usize::try_from(t)?)
-            .build()?
-            .install(run)?,
-        None => run()?,
-    };
+    let files = on_threads(a.threads, run)??;
     bar.finish_and_clear();
     wrote(&a.out);
     out(&format!(

@@ -1,23 +1,26 @@
 //! `train --side evader` and `train --opponent`: one side learns against the other.
 
 use super::{
-    add_evader_json, check_work, controlled, evader_guide, evader_label, evader_method_of,
-    evader_text, evaluations_json, knowledge_control, load_team,
+    add_evader_json, controlled, evader_guide, evader_label, evader_method_of, evader_text,
+    evaluations_json, knowledge_control, load_team, teams_work,
 };
 use crate::limits::evaluations;
 use crate::options::TrainArgs;
 use crate::options::{method_label, method_of};
+use crate::output::Failure;
 use crate::output::metrics_text;
-use crate::output::{Failure, out, progress_bar, write_error, write_text, wrote};
 use crate::scenarios::load_scenario;
+use crate::seeds::{Learned, Report, SeedRun, check_work, progress, train_seeds};
+use indicatif::ProgressBar;
 use skfacl::report::{guide_used, pursuers_json};
 
 use serde_json::json;
 use sk_facl::{
-    Entry, EvaderPolicy, Method, Mixture, Mode, Side, TeamPolicy, TeamsReport, TrainConfig,
-    apollonius, evaluate_teams, train_teams,
+    Agent, Entry, EvaderAgent, EvaderLearningConfig, EvaderPolicy, Guide, LearningConfig, Method,
+    Mixture, Mode, Side, TeamPolicy, TeamsReport, TrainConfig, apollonius, evaluate_teams,
+    train_teams,
 };
-use skfacl_pursuit_game::PursuitGame;
+use skfacl_pursuit_game::{PursuitGame, Scenario};
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -60,22 +63,142 @@ pub(crate) fn run_train_two_sided(a: &TrainArgs) -> Result<(), Failure> {
     let episodes = u128::from(a.episodes);
     let evals = evaluations(episodes, a.eval_every.map(u128::from));
     check_work(
-        steps,
-        pursuers + 1,
-        episodes,
-        evals + 1,
-        a.json,
+        a,
+        teams_work(steps, pursuers + 1, episodes, evals + 1, a.json),
         &format!("--episodes {} ({source})", a.episodes),
     )?;
+    let episodes = usize::try_from(a.episodes)?;
+    let eval_every = a.eval_every.map(usize::try_from).transpose()?;
     let opponent = a.opponent.as_deref();
-    // The learning side from the method flags, the other from --opponent.
-    let (mut pursuer_team, pursuer_method, guide, pursuer_config) = match side {
-        Side::Pursuers => {
-            let (method, guide, config) = method_of(&a.game.method)?;
-            let agent = config.build(method, guide, pursuers, a.seed)?;
-            (Mixture::single(agent), method, guide, Some(config))
+    // Read once: the method flags may warn.
+    let learning = match side {
+        Side::Pursuers => Some(method_of(&a.game.method)?),
+        Side::Evader => None,
+    };
+    let prepare = |seed| prepare_teams(a, learning.as_ref(), &scenario, pursuers, seed);
+    let train_one = |seed, mut t: Teams, bar: &ProgressBar| {
+        let (pursuer_mode, evader_mode) = match side {
+            Side::Pursuers => (Mode::Train, Mode::Greedy),
+            Side::Evader => (Mode::Greedy, Mode::Train),
+        };
+        let mut teams = [
+            Entry {
+                team: &mut t.pursuer_team,
+                mode: pursuer_mode,
+            },
+            Entry {
+                team: &mut t.evader_team,
+                mode: evader_mode,
+            },
+        ];
+        let train_config = TrainConfig {
+            episodes,
+            env_seed: seed,
+            eval_every,
+            eval_seed: seed,
+        };
+        let report = train_teams(&mut t.game, &mut teams, &train_config, progress(bar))?;
+        let metrics = evaluate_teams(&mut t.game, &mut teams, seed)?;
+        let curve = a.curve.as_ref().map(|_| {
+            let team = usize::from(side == Side::Evader);
+            teams_curve_csv(&report, team, side)
+        });
+        let policy =
+            match (&a.save, side, t.pursuer_config, t.evader_config) {
+                (None, ..) => None,
+                (Some(_), Side::Pursuers, Some(config), _) => Some(Learned::Pursuers(
+                    TeamPolicy::of(&t.pursuer_team.members()[0], t.pursuer_method, config)?,
+                )),
+                (Some(_), Side::Evader, _, Some(config)) => Some(Learned::Evader(
+                    EvaderPolicy::of(&t.evader_team.members()[0], t.evader_method, config)?,
+                )),
+                _ => None,
+            };
+        let opponent_name = match (side, opponent) {
+            (Side::Evader, None) => "kc".to_owned(),
+            (_, Some(o)) => o.to_owned(),
+            (Side::Pursuers, None) => "scripted".to_owned(),
+        };
+        let report = if a.json {
+            let mut object = json!({
+                "scenario": name,
+                "side": side.name(),
+                "opponent": opponent_name,
+                "method": t.pursuer_method.name(),
+                "guide": guide_used(t.pursuer_method, &t.guide),
+                "episodes": train_config.episodes,
+                "steps": report.steps,
+                "seed": seed,
+                "pursuers": pursuers_json(&metrics),
+            });
+            if side == Side::Evader {
+                object["method"] = json!(t.evader_method.name());
+                object["guide"] = json!(evader_guide(t.evader_method, &t.evader_guide_law));
+                object["pursuers_method"] = json!(t.pursuer_method.name());
+            }
+            add_evader_json(&mut object, &metrics, t.evader_method.name());
+            if a.eval_every.is_some() {
+                object["evaluations"] =
+                    evaluations_json(&report.evaluations, t.evader_method.name());
+            }
+            Report::Json(object)
+        } else {
+            let learner = match side {
+                Side::Pursuers => {
+                    format!("pursuers {}", method_label(t.pursuer_method, &t.guide))
+                }
+                Side::Evader => format!(
+                    "evader {}",
+                    evader_label(t.evader_method, &t.evader_guide_law)
+                ),
+            };
+            Report::Text(format!(
+                "{name}, {learner} against {opponent_name}, {} episodes, seed {seed}: greedy \
+                 evaluation\n{}{}",
+                a.episodes,
+                metrics_text(&metrics),
+                evader_text(&metrics)
+            ))
+        };
+        Ok(SeedRun {
+            report,
+            curve,
+            policy,
+        })
+    };
+    train_seeds(a, prepare, train_one)
+}
+
+/// Both teams of one seed's run and the game they play, before training.
+struct Teams {
+    pursuer_team: Mixture<Agent>,
+    pursuer_method: Method,
+    guide: Guide,
+    pursuer_config: Option<LearningConfig>,
+    evader_team: Mixture<EvaderAgent>,
+    evader_method: Method,
+    evader_guide_law: Guide,
+    evader_config: Option<EvaderLearningConfig>,
+    game: PursuitGame,
+}
+
+/// The learning side from the method flags (`learning`, those of the pursuers when
+/// they learn), the other from `--opponent` (a mixture's member drawn by `seed`).
+fn prepare_teams(
+    a: &TrainArgs,
+    learning: Option<&(Method, Guide, LearningConfig)>,
+    scenario: &Scenario,
+    pursuers: usize,
+    seed: u64,
+) -> Result<Teams, Failure> {
+    let side = a.side.side();
+    let opponent = a.opponent.as_deref();
+    let (pursuer_team, pursuer_method, guide, pursuer_config) = match learning {
+        Some((method, guide, config)) => {
+            let agent = config.build(*method, *guide, pursuers, seed)?;
+            (Mixture::single(agent), *method, *guide, Some(*config))
         }
-        Side::Evader => match opponent {
+        None => match opponent {
             None | Some("kc") => (
                 Mixture::single(knowledge_control(pursuers)?),
                 Method::KnowledgeControl,
@@ -89,12 +212,12 @@ pub(crate) fn run_train_two_sided(a: &TrainArgs) -> Result<(), Failure> {
             }
             Some(path) => {
                 let (agent, method, guide) =
-                    load_team(sk_facl::load_pursuers, Path::new(path), pursuers, a.seed)?;
+                    load_team(sk_facl::load_pursuers, Path::new(path), pursuers, seed)?;
                 (agent, method, guide, None)
             }
         },
     };
-    let (mut evader_team, evader_method, evader_guide_law, evader_config) = match side {
+    let (evader_team, evader_method, evader_guide_law, evader_config) = match side {
         Side::Evader => {
             let (method, guide, config) = evader_method_of(&a.game.method)?;
             if !method.learns() {
@@ -105,7 +228,7 @@ pub(crate) fn run_train_two_sided(a: &TrainArgs) -> Result<(), Failure> {
                 );
             }
             let agent = config
-                .build(method, guide, 1, a.seed)?
+                .build(method, guide, 1, seed)?
                 .with_first_agent(pursuers);
             (Mixture::single(agent), method, guide, Some(config))
         }
@@ -119,98 +242,22 @@ pub(crate) fn run_train_two_sided(a: &TrainArgs) -> Result<(), Failure> {
                 );
             }
             let (agent, method, guide) =
-                load_team(sk_facl::load_evader, Path::new(path), pursuers, a.seed)?;
+                load_team(sk_facl::load_evader, Path::new(path), pursuers, seed)?;
             (agent, method, guide, None)
         }
     };
     if !matches!(side, Side::Evader) && !pursuer_method.learns() && a.save.is_some() {
         return Err("--save: knowledge control (--method kc) learns nothing to save".into());
     }
-    let mut game = PursuitGame::new(scenario)?;
-    let (pursuer_mode, evader_mode) = match side {
-        Side::Pursuers => (Mode::Train, Mode::Greedy),
-        Side::Evader => (Mode::Greedy, Mode::Train),
-    };
-    let mut teams = [
-        Entry {
-            team: &mut pursuer_team,
-            mode: pursuer_mode,
-        },
-        Entry {
-            team: &mut evader_team,
-            mode: evader_mode,
-        },
-    ];
-    let train_config = TrainConfig {
-        episodes: usize::try_from(a.episodes)?,
-        env_seed: a.seed,
-        eval_every: a.eval_every.map(usize::try_from).transpose()?,
-        eval_seed: a.seed,
-    };
-    let bar = progress_bar(a.episodes, a.quiet, "train");
-    let report = train_teams(&mut game, &mut teams, &train_config, |p| {
-        if p.done % 100 == 0 || p.done == p.total {
-            bar.set_position(p.done as u64);
-        }
-    })?;
-    bar.finish_and_clear();
-    let metrics = evaluate_teams(&mut game, &mut teams, a.seed)?;
-    if let Some(path) = &a.curve {
-        let team = usize::from(side == Side::Evader);
-        write_text("--curve", path, &teams_curve_csv(&report, team, side))?;
-    }
-    if let Some(path) = &a.save {
-        match (side, pursuer_config, evader_config) {
-            (Side::Pursuers, Some(config), _) => {
-                TeamPolicy::of(&pursuer_team.members()[0], pursuer_method, config)?.save(path)
-            }
-            (Side::Evader, _, Some(config)) => {
-                EvaderPolicy::of(&evader_team.members()[0], evader_method, config)?.save(path)
-            }
-            _ => Ok(()),
-        }
-        .map_err(|e| write_error("--save", path, &e))?;
-        wrote(path);
-    }
-    let opponent_name = match (side, opponent) {
-        (Side::Evader, None) => "kc".to_owned(),
-        (_, Some(o)) => o.to_owned(),
-        (Side::Pursuers, None) => "scripted".to_owned(),
-    };
-    if a.json {
-        let mut object = json!({
-            "scenario": name,
-            "side": side.name(),
-            "opponent": opponent_name,
-            "method": pursuer_method.name(),
-            "guide": guide_used(pursuer_method, &guide),
-            "episodes": train_config.episodes,
-            "steps": report.steps,
-            "seed": a.seed,
-            "pursuers": pursuers_json(&metrics),
-        });
-        if side == Side::Evader {
-            object["method"] = json!(evader_method.name());
-            object["guide"] = json!(evader_guide(evader_method, &evader_guide_law));
-            object["pursuers_method"] = json!(pursuer_method.name());
-        }
-        add_evader_json(&mut object, &metrics, evader_method.name());
-        if a.eval_every.is_some() {
-            object["evaluations"] = evaluations_json(&report.evaluations, evader_method.name());
-        }
-        out(&format!("{object}\n"))
-    } else {
-        let learner = match side {
-            Side::Pursuers => format!("pursuers {}", method_label(pursuer_method, &guide)),
-            Side::Evader => format!("evader {}", evader_label(evader_method, &evader_guide_law)),
-        };
-        out(&format!(
-            "{name}, {learner} against {opponent_name}, {} episodes, seed {}: greedy \
-             evaluation\n{}{}",
-            a.episodes,
-            a.seed,
-            metrics_text(&metrics),
-            evader_text(&metrics)
-        ))
-    }
+    Ok(Teams {
+        pursuer_team,
+        pursuer_method,
+        guide,
+        pursuer_config,
+        evader_team,
+        evader_method,
+        evader_guide_law,
+        evader_config,
+        game: PursuitGame::new(scenario.clone())?,
+    })
 }

@@ -1,0 +1,485 @@
+//! `train --seeds LIST`: one training run per seed, in parallel, reported in the
+//! order of the list. Each seed's run returns what it produced ([`SeedRun`]); the
+//! single `--seed` run writes and prints one, a batch writes every seed's files and
+//! prints their reports together, so that a batch's bytes are those of its single
+//! runs whatever the thread count.
+
+use crate::limits::Work;
+use crate::options::TrainArgs;
+use crate::output::{
+    Failure, check_output_folder, out, progress_bar, warn, write_error, write_text, wrote,
+};
+use crate::pool::on_threads;
+use indicatif::ProgressBar;
+use rayon::prelude::*;
+use serde_json::Value;
+use sk_facl::{EvaderPolicy, PolicyError, TeamPolicy};
+use std::fmt;
+use std::ops::RangeInclusive;
+use std::path::{Path, PathBuf};
+
+/// At most this many seeds in one `--seeds` list: every seed's results are kept
+/// until the batch ends, so that they are written in the order of the list.
+pub(crate) const MAX_SEEDS: u128 = 10_000;
+
+/// A list of distinct seeds, `1-8`, `5`, `1,4,7` or `1-3,10-12`, as ranges in the
+/// order written.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub(crate) struct SeedList {
+    text: String,
+    ranges: Vec<RangeInclusive<u64>>,
+}
+
+impl SeedList {
+    /// How many seeds the list holds, counted without listing them.
+    pub(crate) fn count(&self) -> u128 {
+        self.ranges
+            .iter()
+            .map(|r| u128::from(*r.end()) - u128::from(*r.start()) + 1)
+            .sum()
+    }
+
+    /// The seeds in the order of the list.
+    pub(crate) fn seeds(&self) -> impl Iterator<Item = u64> + '_ {
+        self.ranges.iter().flat_map(Clone::clone)
+    }
+}
+
+impl fmt::Display for SeedList {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.text)
+    }
+}
+
+/// One seed of a list, or a range's end, `word` of the item `part`.
+fn parse_seed(word: &str, part: &str) -> Result<u64, String> {
+    let within = if word == part {
+        String::new()
+    } else {
+        format!(" (in `{part}`)")
+    };
+    if !word.is_empty() && word.bytes().all(|b| b.is_ascii_digit()) {
+        word.parse::<u64>()
+            .map_err(|_| format!("{word}{within} is beyond the largest seed, {}", u64::MAX))
+    } else {
+        Err(format!(
+            "`{word}`{within} is not a seed (a whole number from 0 to {})",
+            u64::MAX
+        ))
+    }
+}
+
+/// Parses `--seeds`: comma-separated seeds and inclusive ascending ranges `A-B`,
+/// each seed at most once, at most [`MAX_SEEDS`] seeds. clap names the option in
+/// front of the message.
+pub(crate) fn parse_seed_list(text: &str) -> Result<SeedList, String> {
+    if text.trim().is_empty() {
+        return Err("an empty list; give seeds such as 1-8, 5, 1,4,7 or 1-3,10-12".to_owned());
+    }
+    let mut ranges = Vec::new();
+    for part in text.split(',') {
+        let part = part.trim();
+        if part.is_empty() {
+            return Err(format!("`{text}` has an empty item between commas"));
+        }
+        let (start, end) = match part.split_once('-') {
+            Some((a, b)) => (parse_seed(a.trim(), part)?, parse_seed(b.trim(), part)?),
+            None => {
+                let seed = parse_seed(part, part)?;
+                (seed, seed)
+            }
+        };
+        if start > end {
+            return Err(format!(
+                "`{part}` is a descending range; write it {end}-{start}"
+            ));
+        }
+        ranges.push(start..=end);
+    }
+    let mut sorted: Vec<&RangeInclusive<u64>> = ranges.iter().collect();
+    sorted.sort_by_key(|r| *r.start());
+    for pair in sorted.windows(2) {
+        if pair[1].start() <= pair[0].end() {
+            return Err(format!("seed {} is listed twice", pair[1].start()));
+        }
+    }
+    let list = SeedList {
+        text: text.to_owned(),
+        ranges,
+    };
+    let count = list.count();
+    if count > MAX_SEEDS {
+        return Err(format!(
+            "{count} seeds; at most {MAX_SEEDS} seeds per command"
+        ));
+    }
+    Ok(list)
+}
+
+/// A learned policy to save.
+#[derive(Debug)]
+pub(crate) enum Learned {
+    Pursuers(TeamPolicy),
+    Evader(EvaderPolicy),
+}
+
+impl Learned {
+    fn save(&self, path: &Path) -> Result<(), PolicyError> {
+        match self {
+            Learned::Pursuers(p) => p.save(path),
+            Learned::Evader(p) => p.save(path),
+        }
+    }
+}
+
+/// What one seed's training produced: the report it prints, the curve and the
+/// policy it writes when asked to.
+#[derive(Debug)]
+pub(crate) struct SeedRun {
+    /// The `--json` object, or the text block.
+    pub(crate) report: Report,
+    /// The training curve as CSV, with `--curve`.
+    pub(crate) curve: Option<String>,
+    /// The policy, with `--save`.
+    pub(crate) policy: Option<Learned>,
+}
+
+/// A seed's report on standard output.
+#[derive(Debug)]
+pub(crate) enum Report {
+    Json(Value),
+    Text(String),
+}
+
+/// Where seed `seed` writes the output `path` of an option: the path itself for a
+/// single `--seed`, `path/seed-K.<extension>` with `--seeds`.
+fn output_path(a: &TrainArgs, path: &Path, seed: u64, extension: &str) -> PathBuf {
+    match a.seeds {
+        Some(_) => path.join(format!("seed-{seed}.{extension}")),
+        None => path.to_owned(),
+    }
+}
+
+/// The options `--save` and `--curve` with their values and the extension of the
+/// files they write per seed with `--seeds`.
+fn outputs(a: &TrainArgs) -> [(&'static str, Option<&PathBuf>, &'static str); 2] {
+    [
+        ("--save", a.save.as_ref(), "json"),
+        ("--curve", a.curve.as_ref(), "csv"),
+    ]
+}
+
+/// Checks, before any work, the folders `--save` and `--curve` name with `--seeds`:
+/// an existing folder, or a path ending in `/` that can be created; no file in it
+/// that a seed writes is a folder. Nothing is created here.
+pub(crate) fn check_output_folders(a: &TrainArgs, seeds: &SeedList) -> Result<(), Failure> {
+    for (option, dir, extension) in outputs(a) {
+        let Some(dir) = dir else { continue };
+        let shown = dir.display();
+        match std::fs::metadata(dir) {
+            Ok(m) if m.is_dir() => {}
+            Ok(_) => {
+                return Err(format!(
+                    "{option} {shown}: with --seeds, {option} names a folder for one file \
+                     per seed, and this is a file"
+                )
+                .into());
+            }
+            Err(_) if dir.to_string_lossy().ends_with(std::path::is_separator) => {}
+            Err(_) => {
+                return Err(format!(
+                    "{option} {shown}: with --seeds, {option} names a folder for one file \
+                     per seed: an existing folder, or end the path with / to create it"
+                )
+                .into());
+            }
+        }
+        check_output_folder(option, dir)?;
+        for seed in seeds.seeds() {
+            let path = output_path(a, dir, seed, extension);
+            if path.is_dir() {
+                return Err(format!("{option} {}: is a folder", path.display()).into());
+            }
+        }
+    }
+    Ok(())
+}
+
+/// `what` (the options of the single run's work, such as `--episodes 30 (preset
+/// case2)`) for the whole command: prefixed by `--seeds LIST with` for a batch.
+pub(crate) fn work_of(a: &TrainArgs, what: &str) -> String {
+    match &a.seeds {
+        Some(seeds) => format!("--seeds {seeds} with {what}"),
+        None => what.to_owned(),
+    }
+}
+
+/// Checks a run's `work` against the limits: that of one seed, times the number of
+/// seeds with `--seeds`.
+pub(crate) fn check_work(a: &TrainArgs, work: Work, what: &str) -> Result<(), Failure> {
+    let count = a.seeds.as_ref().map_or(1, SeedList::count);
+    let mut total = Work::default();
+    total.add(
+        work.steps.saturating_mul(count),
+        work.bytes.saturating_mul(count),
+    );
+    total.check(&work_of(a, what))
+}
+
+/// Several seeds failed: names every one, with the first one's error as the cause.
+#[derive(Debug)]
+struct SeedsFailed {
+    list: String,
+    failed: Vec<u64>,
+    first: Failure,
+}
+
+impl fmt::Display for SeedsFailed {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.failed.as_slice() {
+            [seed] => write!(f, "--seeds {}: seed {seed} failed", self.list),
+            [first, ..] => {
+                let all: Vec<String> = self.failed.iter().map(u64::to_string).collect();
+                write!(
+                    f,
+                    "--seeds {}: seeds {} failed; seed {first}",
+                    self.list,
+                    all.join(", ")
+                )
+            }
+            [] => write!(f, "--seeds {}: failed", self.list),
+        }
+    }
+}
+
+impl std::error::Error for SeedsFailed {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        Some(&*self.first)
+    }
+}
+
+/// Every seed's result, in the order of the list.
+type SeedResults<T> = Vec<(u64, Result<T, Failure>)>;
+
+/// Runs `train` for every seed of `seeds`, in parallel on `threads` worker threads,
+/// and returns every result in the order of `seeds`; the seeds that fail do not stop
+/// the others.
+pub(crate) fn map_seeds<T: Send>(
+    seeds: Vec<u64>,
+    threads: Option<u64>,
+    train: impl Fn(u64) -> Result<T, Failure> + Sync + Send,
+) -> Result<SeedResults<T>, Failure> {
+    on_threads(threads, || {
+        seeds
+            .into_par_iter()
+            .map(|seed| (seed, train(seed)))
+            .collect()
+    })
+}
+
+/// Splits the results of a batch: the runs that finished, and the error naming
+/// every seed that failed (the first one's error as its cause) if any did.
+fn finished<T>(list: &SeedList, results: SeedResults<T>) -> (Vec<(u64, T)>, Option<Failure>) {
+    let mut done = Vec::new();
+    let mut failed = Vec::new();
+    let mut first = None;
+    for (seed, result) in results {
+        match result {
+            Ok(run) => done.push((seed, run)),
+            Err(e) => {
+                failed.push(seed);
+                first.get_or_insert(e);
+            }
+        }
+    }
+    let error = first.map(|first| -> Failure {
+        Box::new(SeedsFailed {
+            list: list.to_string(),
+            failed,
+            first,
+        })
+    });
+    (done, error)
+}
+
+/// Writes a seed's `--curve` and `--save` files (the curve first).
+fn write_files(a: &TrainArgs, seed: u64, run: &SeedRun) -> Result<(), Failure> {
+    if let (Some(path), Some(csv)) = (&a.curve, &run.curve) {
+        write_text("--curve", &output_path(a, path, seed, "csv"), csv)?;
+    }
+    if let (Some(path), Some(policy)) = (&a.save, &run.policy) {
+        let path = output_path(a, path, seed, "json");
+        policy
+            .save(&path)
+            .map_err(|e| write_error("--save", &path, &e))?;
+        wrote(&path);
+    }
+    Ok(())
+}
+
+/// Trains the seed of `--seed`, or every seed of `--seeds`, then writes the files
+/// and prints the reports. `prepare` builds a seed's learners and game; it runs for
+/// the first seed before any training, so that what it refuses is refused before
+/// the first episode. `train` trains one prepared seed, counting its episodes on
+/// the bar.
+pub(crate) fn train_seeds<P>(
+    a: &TrainArgs,
+    prepare: impl Fn(u64) -> Result<P, Failure> + Sync + Send,
+    train: impl Fn(u64, P, &ProgressBar) -> Result<SeedRun, Failure> + Sync + Send,
+) -> Result<(), Failure> {
+    let Some(list) = &a.seeds else {
+        if a.threads.is_some() {
+            warn("--threads: one --seed trains on one thread; --threads applies to --seeds");
+        }
+        let prepared = prepare(a.seed)?;
+        let bar = progress_bar(a.episodes, a.quiet, "train");
+        let run = train(a.seed, prepared, &bar)?;
+        bar.finish_and_clear();
+        write_files(a, a.seed, &run)?;
+        return out(&match run.report {
+            Report::Json(object) => format!("{object}\n"),
+            Report::Text(text) => text,
+        });
+    };
+    let seeds: Vec<u64> = list.seeds().collect();
+    if let Some(&first) = seeds.first() {
+        prepare(first)?;
+    }
+    let total = u64::try_from(seeds.len())
+        .unwrap_or(u64::MAX)
+        .saturating_mul(a.episodes);
+    let bar = progress_bar(total, a.quiet, "train");
+    let results = map_seeds(seeds, a.threads, |seed| train(seed, prepare(seed)?, &bar))?;
+    bar.finish_and_clear();
+    let (done, error) = finished(list, results);
+    for (option, dir, _) in outputs(a) {
+        if let Some(dir) = dir
+            && !done.is_empty()
+        {
+            std::fs::create_dir_all(dir).map_err(|e| write_error(option, dir, &e))?;
+        }
+    }
+    for (seed, run) in &done {
+        write_files(a, *seed, run)?;
+    }
+    if let Some(error) = error {
+        return Err(error);
+    }
+    let mut json = Vec::new();
+    let mut text = String::new();
+    for (_, run) in done {
+        match run.report {
+            Report::Json(object) => json.push(object.to_string()),
+            Report::Text(block) => text.push_str(&block),
+        }
+    }
+    if a.json {
+        out(&format!("[{}]\n", json.join(",")))
+    } else {
+        out(&text)
+    }
+}
+
+/// A progress callback for one seed's training on a bar shared by the batch: it
+/// advances the bar by the episodes done since its last call, every 100 episodes
+/// and at the end.
+pub(crate) fn progress(bar: &ProgressBar) -> impl FnMut(sk_facl::Progress) + '_ {
+    let mut shown = 0;
+    move |p: sk_facl::Progress| {
+        if p.done.is_multiple_of(100) || p.done == p.total {
+            bar.inc((p.done - shown) as u64);
+            shown = p.done;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse(text: &str) -> Result<Vec<u64>, String> {
+        parse_seed_list(text).map(|l| l.seeds().collect())
+    }
+
+    #[test]
+    fn lists_and_ranges_keep_the_order_written() {
+        assert_eq!(parse("1-8"), Ok((1..=8).collect()));
+        assert_eq!(parse("5"), Ok(vec![5]));
+        assert_eq!(parse("1,4,7"), Ok(vec![1, 4, 7]));
+        assert_eq!(parse("10-12,1-3"), Ok(vec![10, 11, 12, 1, 2, 3]));
+        assert_eq!(parse("0-0"), Ok(vec![0]));
+        let top = u64::MAX;
+        assert_eq!(parse(&format!("{top}")), Ok(vec![top]));
+        assert_eq!(parse(&format!("{}-{top}", top - 1)), Ok(vec![top - 1, top]));
+    }
+
+    #[test]
+    fn counts_without_listing() {
+        let list = parse_seed_list("1-3,10-12,20").expect("a list");
+        assert_eq!(list.count(), 7);
+        assert_eq!(list.count(), list.seeds().count() as u128);
+    }
+
+    #[test]
+    fn bad_lists_name_the_bad_part() {
+        for (text, needle) in [
+            ("", "empty"),
+            (" ", "empty"),
+            ("1,,3", "empty item"),
+            ("8-1", "`8-1` is a descending range"),
+            ("1,2,1", "seed 1 is listed twice"),
+            ("1-5,3-9", "seed 3 is listed twice"),
+            ("3-9,1-3", "seed 3 is listed twice"),
+            ("1-1e12", "`1e12` (in `1-1e12`) is not a seed"),
+            ("x", "`x` is not a seed"),
+            ("-3", "`` (in `-3`) is not a seed"),
+            ("1-2-3", "`2-3` (in `1-2-3`) is not a seed"),
+            ("18446744073709551616", "beyond the largest seed"),
+            ("0-18446744073709551616", "beyond the largest seed"),
+            (
+                "0-18446744073709551615",
+                "18446744073709551616 seeds; at most 10000",
+            ),
+            ("1-10001", "10001 seeds"),
+        ] {
+            match parse_seed_list(text) {
+                Ok(list) => panic!("{text:?} parsed as {list:?}"),
+                Err(e) => assert!(e.contains(needle), "{text:?}: {e}"),
+            }
+        }
+        assert!(parse_seed_list("1-10000").is_ok());
+    }
+
+    #[test]
+    fn a_failed_seed_is_named_and_the_others_finish() {
+        let list = parse_seed_list("1-6").expect("a list");
+        for threads in [1, 3] {
+            let results = map_seeds(list.seeds().collect(), Some(threads), |seed| {
+                if seed % 3 == 0 {
+                    Err(format!("diverged at {}", seed * 10).into())
+                } else {
+                    Ok(seed * 10)
+                }
+            })
+            .expect("a pool");
+            let (done, error) = finished(&list, results);
+            assert_eq!(done, vec![(1, 10), (2, 20), (4, 40), (5, 50)]);
+            let error = error.expect("two seeds failed");
+            assert_eq!(error.to_string(), "--seeds 1-6: seeds 3, 6 failed; seed 3");
+            assert_eq!(
+                error.source().map(ToString::to_string).as_deref(),
+                Some("diverged at 30")
+            );
+        }
+        let results = map_seeds(vec![4], None, |_| -> Result<(), Failure> {
+            Err("no".into())
+        })
+        .expect("the global pool");
+        let (done, error) = finished(&parse_seed_list("4").expect("a list"), results);
+        assert!(done.is_empty());
+        assert_eq!(
+            error.map(|e| e.to_string()).as_deref(),
+            Some("--seeds 4: seed 4 failed")
+        );
+    }
+}
