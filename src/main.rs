@@ -17,6 +17,7 @@ mod options;
 mod output;
 mod pool;
 mod scenarios;
+mod seed_list;
 mod seeds;
 mod single;
 mod sweeps;

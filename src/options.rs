@@ -1,8 +1,8 @@
 //! Options shared by several commands: the scenario, the method and its guide law,
 //! the learning configuration.
 
-use crate::output::{Failure, check_output_file, warn};
-use crate::seeds::{SeedList, check_output_folders, parse_seed_list};
+use crate::output::{Failure, warn};
+use crate::seed_list::{SeedList, parse_seed_list};
 use clap::{Args, ValueEnum};
 use sk_facl::Side;
 use sk_facl::{FaclBase, Guide, LearningConfig, Method, apollonius};
@@ -288,26 +288,4 @@ pub(crate) struct TrainArgs {
     /// evader, the default).
     #[arg(long)]
     pub(crate) opponent: Option<String>,
-}
-
-impl TrainArgs {
-    /// Checks the output files (with `--seeds`, folders) before the training, which
-    /// may run for minutes, so that a run is not lost to a folder that does not exist
-    /// (`--save`, then `--curve`); warns that `--eval-every` is reported only with `--json`.
-    pub(crate) fn check_outputs(&self) -> Result<(), Failure> {
-        match &self.seeds {
-            Some(seeds) => check_output_folders(self, seeds)?,
-            None => {
-                for (option, path) in [("--save", &self.save), ("--curve", &self.curve)] {
-                    if let Some(path) = path {
-                        check_output_file(option, path)?;
-                    }
-                }
-            }
-        }
-        if self.eval_every.is_some() && !self.json {
-            warn("--eval-every: the periodic evaluations are reported only with --json");
-        }
-        Ok(())
-    }
 }

@@ -7,114 +7,17 @@
 use crate::limits::Work;
 use crate::options::TrainArgs;
 use crate::output::{
-    Failure, check_output_folder, out, progress_bar, warn, write_error, write_text, wrote,
+    Failure, check_output_file, check_output_folder, out, progress_bar, warn, write_error,
+    write_text, wrote,
 };
 use crate::pool::on_threads;
+use crate::seed_list::SeedList;
 use indicatif::ProgressBar;
 use rayon::prelude::*;
 use serde_json::Value;
 use sk_facl::{EvaderPolicy, PolicyError, TeamPolicy};
 use std::fmt;
-use std::ops::RangeInclusive;
 use std::path::{Path, PathBuf};
-
-/// At most this many seeds in one `--seeds` list: every seed's results are kept
-/// until the batch ends, so that they are written in the order of the list.
-pub(crate) const MAX_SEEDS: u128 = 10_000;
-
-/// A list of distinct seeds, `1-8`, `5`, `1,4,7` or `1-3,10-12`, as ranges in the
-/// order written.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub(crate) struct SeedList {
-    text: String,
-    ranges: Vec<RangeInclusive<u64>>,
-}
-
-impl SeedList {
-    /// How many seeds the list holds, counted without listing them.
-    pub(crate) fn count(&self) -> u128 {
-        self.ranges
-            .iter()
-            .map(|r| u128::from(*r.end()) - u128::from(*r.start()) + 1)
-            .sum()
-    }
-
-    /// The seeds in the order of the list.
-    pub(crate) fn seeds(&self) -> impl Iterator<Item = u64> + '_ {
-        self.ranges.iter().flat_map(Clone::clone)
-    }
-}
-
-impl fmt::Display for SeedList {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.text)
-    }
-}
-
-/// One seed of a list, or a range's end, `word` of the item `part`.
-fn parse_seed(word: &str, part: &str) -> Result<u64, String> {
-    let within = if word == part {
-        String::new()
-    } else {
-        format!(" (in `{part}`)")
-    };
-    if !word.is_empty() && word.bytes().all(|b| b.is_ascii_digit()) {
-        word.parse::<u64>()
-            .map_err(|_| format!("{word}{within} is beyond the largest seed, {}", u64::MAX))
-    } else {
-        Err(format!(
-            "`{word}`{within} is not a seed (a whole number from 0 to {})",
-            u64::MAX
-        ))
-    }
-}
-
-/// Parses `--seeds`: comma-separated seeds and inclusive ascending ranges `A-B`,
-/// each seed at most once, at most [`MAX_SEEDS`] seeds. clap names the option in
-/// front of the message.
-pub(crate) fn parse_seed_list(text: &str) -> Result<SeedList, String> {
-    if text.trim().is_empty() {
-        return Err("an empty list; give seeds such as 1-8, 5, 1,4,7 or 1-3,10-12".to_owned());
-    }
-    let mut ranges = Vec::new();
-    for part in text.split(',') {
-        let part = part.trim();
-        if part.is_empty() {
-            return Err(format!("`{text}` has an empty item between commas"));
-        }
-        let (start, end) = match part.split_once('-') {
-            Some((a, b)) => (parse_seed(a.trim(), part)?, parse_seed(b.trim(), part)?),
-            None => {
-                let seed = parse_seed(part, part)?;
-                (seed, seed)
-            }
-        };
-        if start > end {
-            return Err(format!(
-                "`{part}` is a descending range; write it {end}-{start}"
-            ));
-        }
-        ranges.push(start..=end);
-    }
-    let mut sorted: Vec<&RangeInclusive<u64>> = ranges.iter().collect();
-    sorted.sort_by_key(|r| *r.start());
-    for pair in sorted.windows(2) {
-        if pair[1].start() <= pair[0].end() {
-            return Err(format!("seed {} is listed twice", pair[1].start()));
-        }
-    }
-    let list = SeedList {
-        text: text.to_owned(),
-        ranges,
-    };
-    let count = list.count();
-    if count > MAX_SEEDS {
-        return Err(format!(
-            "{count} seeds; at most {MAX_SEEDS} seeds per command"
-        ));
-    }
-    Ok(list)
-}
 
 /// A learned policy to save.
 #[derive(Debug)]
@@ -169,10 +72,31 @@ fn outputs(a: &TrainArgs) -> [(&'static str, Option<&PathBuf>, &'static str); 2]
     ]
 }
 
+/// Checks the output files (with `--seeds`, folders) before the training, which may
+/// run for minutes, so that a run is not lost to a folder that does not exist
+/// (`--save`, then `--curve`); warns that `--eval-every` is reported only with
+/// `--json`.
+pub(crate) fn check_outputs(a: &TrainArgs) -> Result<(), Failure> {
+    match &a.seeds {
+        Some(seeds) => check_output_folders(a, seeds)?,
+        None => {
+            for (option, path, _) in outputs(a) {
+                if let Some(path) = path {
+                    check_output_file(option, path)?;
+                }
+            }
+        }
+    }
+    if a.eval_every.is_some() && !a.json {
+        warn("--eval-every: the periodic evaluations are reported only with --json");
+    }
+    Ok(())
+}
+
 /// Checks, before any work, the folders `--save` and `--curve` name with `--seeds`:
 /// an existing folder, or a path ending in `/` that can be created; no file in it
 /// that a seed writes is a folder. Nothing is created here.
-pub(crate) fn check_output_folders(a: &TrainArgs, seeds: &SeedList) -> Result<(), Failure> {
+fn check_output_folders(a: &TrainArgs, seeds: &SeedList) -> Result<(), Failure> {
     for (option, dir, extension) in outputs(a) {
         let Some(dir) = dir else { continue };
         let shown = dir.display();
@@ -181,7 +105,7 @@ pub(crate) fn check_output_folders(a: &TrainArgs, seeds: &SeedList) -> Result<()
             Ok(_) => {
                 return Err(format!(
                     "{option} {shown}: with --seeds, {option} names a folder for one file \
-                     per seed, and this is a file"
+                     per seed, not a file"
                 )
                 .into());
             }
@@ -207,7 +131,7 @@ pub(crate) fn check_output_folders(a: &TrainArgs, seeds: &SeedList) -> Result<()
 
 /// `what` (the options of the single run's work, such as `--episodes 30 (preset
 /// case2)`) for the whole command: prefixed by `--seeds LIST with` for a batch.
-pub(crate) fn work_of(a: &TrainArgs, what: &str) -> String {
+fn work_of(a: &TrainArgs, what: &str) -> String {
     match &a.seeds {
         Some(seeds) => format!("--seeds {seeds} with {what}"),
         None => what.to_owned(),
@@ -226,29 +150,27 @@ pub(crate) fn check_work(a: &TrainArgs, work: Work, what: &str) -> Result<(), Fa
     total.check(&work_of(a, what))
 }
 
-/// Several seeds failed: names every one, with the first one's error as the cause.
+/// Seeds of a batch failed: names every one, with the first one's error as the
+/// cause.
 #[derive(Debug)]
 struct SeedsFailed {
     list: String,
-    failed: Vec<u64>,
+    first_seed: u64,
     first: Failure,
+    others: Vec<u64>,
 }
 
 impl fmt::Display for SeedsFailed {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self.failed.as_slice() {
-            [seed] => write!(f, "--seeds {}: seed {seed} failed", self.list),
-            [first, ..] => {
-                let all: Vec<String> = self.failed.iter().map(u64::to_string).collect();
-                write!(
-                    f,
-                    "--seeds {}: seeds {} failed; seed {first}",
-                    self.list,
-                    all.join(", ")
-                )
-            }
-            [] => write!(f, "--seeds {}: failed", self.list),
+        let (list, seed) = (&self.list, self.first_seed);
+        if self.others.is_empty() {
+            return write!(f, "--seeds {list}: seed {seed} failed");
         }
+        let others: String = self.others.iter().map(|s| format!(", {s}")).collect();
+        write!(
+            f,
+            "--seeds {list}: seeds {seed}{others} failed; seed {seed}"
+        )
     }
 }
 
@@ -281,25 +203,22 @@ pub(crate) fn map_seeds<T: Send>(
 /// every seed that failed (the first one's error as its cause) if any did.
 fn finished<T>(list: &SeedList, results: SeedResults<T>) -> (Vec<(u64, T)>, Option<Failure>) {
     let mut done = Vec::new();
-    let mut failed = Vec::new();
-    let mut first = None;
+    let mut failed: Option<SeedsFailed> = None;
     for (seed, result) in results {
-        match result {
-            Ok(run) => done.push((seed, run)),
-            Err(e) => {
-                failed.push(seed);
-                first.get_or_insert(e);
+        match (result, &mut failed) {
+            (Ok(run), _) => done.push((seed, run)),
+            (Err(_), Some(failed)) => failed.others.push(seed),
+            (Err(first), None) => {
+                failed = Some(SeedsFailed {
+                    list: list.to_string(),
+                    first_seed: seed,
+                    first,
+                    others: Vec::new(),
+                });
             }
         }
     }
-    let error = first.map(|first| -> Failure {
-        Box::new(SeedsFailed {
-            list: list.to_string(),
-            failed,
-            first,
-        })
-    });
-    (done, error)
+    (done, failed.map(|f| -> Failure { Box::new(f) }))
 }
 
 /// Writes a seed's `--curve` and `--save` files (the curve first).
@@ -396,59 +315,7 @@ pub(crate) fn progress(bar: &ProgressBar) -> impl FnMut(sk_facl::Progress) + '_ 
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn parse(text: &str) -> Result<Vec<u64>, String> {
-        parse_seed_list(text).map(|l| l.seeds().collect())
-    }
-
-    #[test]
-    fn lists_and_ranges_keep_the_order_written() {
-        assert_eq!(parse("1-8"), Ok((1..=8).collect()));
-        assert_eq!(parse("5"), Ok(vec![5]));
-        assert_eq!(parse("1,4,7"), Ok(vec![1, 4, 7]));
-        assert_eq!(parse("10-12,1-3"), Ok(vec![10, 11, 12, 1, 2, 3]));
-        assert_eq!(parse("0-0"), Ok(vec![0]));
-        let top = u64::MAX;
-        assert_eq!(parse(&format!("{top}")), Ok(vec![top]));
-        assert_eq!(parse(&format!("{}-{top}", top - 1)), Ok(vec![top - 1, top]));
-    }
-
-    #[test]
-    fn counts_without_listing() {
-        let list = parse_seed_list("1-3,10-12,20").expect("a list");
-        assert_eq!(list.count(), 7);
-        assert_eq!(list.count(), list.seeds().count() as u128);
-    }
-
-    #[test]
-    fn bad_lists_name_the_bad_part() {
-        for (text, needle) in [
-            ("", "empty"),
-            (" ", "empty"),
-            ("1,,3", "empty item"),
-            ("8-1", "`8-1` is a descending range"),
-            ("1,2,1", "seed 1 is listed twice"),
-            ("1-5,3-9", "seed 3 is listed twice"),
-            ("3-9,1-3", "seed 3 is listed twice"),
-            ("1-1e12", "`1e12` (in `1-1e12`) is not a seed"),
-            ("x", "`x` is not a seed"),
-            ("-3", "`` (in `-3`) is not a seed"),
-            ("1-2-3", "`2-3` (in `1-2-3`) is not a seed"),
-            ("18446744073709551616", "beyond the largest seed"),
-            ("0-18446744073709551616", "beyond the largest seed"),
-            (
-                "0-18446744073709551615",
-                "18446744073709551616 seeds; at most 10000",
-            ),
-            ("1-10001", "10001 seeds"),
-        ] {
-            match parse_seed_list(text) {
-                Ok(list) => panic!("{text:?} parsed as {list:?}"),
-                Err(e) => assert!(e.contains(needle), "{text:?}: {e}"),
-            }
-        }
-        assert!(parse_seed_list("1-10000").is_ok());
-    }
+    use crate::seed_list::parse_seed_list;
 
     #[test]
     fn a_failed_seed_is_named_and_the_others_finish() {

@@ -121,7 +121,7 @@ pub(crate) fn run_train(a: &TrainArgs) -> Result<(), Failure> {
     if !method.learns() && a.save.is_some() {
         return Err("--save: knowledge control (--method kc) learns nothing to save".into());
     }
-    a.check_outputs()?;
+    seeds::check_outputs(a)?;
     let pursuers = scenario.pursuers.len();
     // The final greedy evaluation records its trajectory.
     Work {

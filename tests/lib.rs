@@ -5,5 +5,6 @@
 mod binary;
 mod cli;
 mod readme;
+mod seeds;
 mod sweeps;
 mod two_sided;

@@ -10,7 +10,7 @@ use crate::options::{method_label, method_of};
 use crate::output::Failure;
 use crate::output::metrics_text;
 use crate::scenarios::load_scenario;
-use crate::seeds::{Learned, Report, SeedRun, check_work, progress, train_seeds};
+use crate::seeds::{Learned, Report, SeedRun, check_outputs, check_work, progress, train_seeds};
 use indicatif::ProgressBar;
 use skfacl::report::{guide_used, pursuers_json};
 
@@ -59,7 +59,7 @@ pub(crate) fn run_train_two_sided(a: &TrainArgs) -> Result<(), Failure> {
         Side::Pursuers => "--opponent",
     };
     let scenario = controlled(&scenario, option)?;
-    a.check_outputs()?;
+    check_outputs(a)?;
     let episodes = u128::from(a.episodes);
     let evals = evaluations(episodes, a.eval_every.map(u128::from));
     check_work(
