@@ -316,6 +316,93 @@ pub(crate) fn progress(bar: &ProgressBar) -> impl FnMut(sk_facl::Progress) + '_ 
 mod tests {
     use super::*;
     use crate::seed_list::parse_seed_list;
+    use clap::Parser;
+    use sk_facl::{LearningConfig, Method, apollonius};
+
+    #[derive(Debug, Parser)]
+    struct Train {
+        #[command(flatten)]
+        args: TrainArgs,
+    }
+
+    #[test]
+    fn the_files_of_the_seeds_that_finished_are_written_and_nothing_else() {
+        let dir = tempfile::tempdir().expect("temp dir");
+        let out = dir.path().join("runs");
+        let folder = format!("{}/", out.display());
+        let train = Train::try_parse_from([
+            "train",
+            "--episodes",
+            "3",
+            "--seeds",
+            "1-4",
+            "--save",
+            &folder,
+            "--curve",
+            &folder,
+            "--quiet",
+        ])
+        .expect("valid flags");
+        let config = LearningConfig::project_default();
+        let error = train_seeds(
+            &train.args,
+            |seed| Ok(config.build(Method::SkFacl, apollonius(), 2, seed)?),
+            |seed, agent, _| {
+                if seed == 2 || seed == 3 {
+                    return Err(format!("seed {seed} diverged").into());
+                }
+                Ok(SeedRun {
+                    report: Report::Text(format!("seed {seed}\n")),
+                    curve: Some(format!("curve of {seed}\n")),
+                    policy: Some(Learned::Pursuers(TeamPolicy::of(
+                        &agent,
+                        Method::SkFacl,
+                        config,
+                    )?)),
+                })
+            },
+        )
+        .expect_err("seeds 2 and 3 failed");
+        assert_eq!(error.to_string(), "--seeds 1-4: seeds 2, 3 failed; seed 2");
+        let mut names: Vec<String> = std::fs::read_dir(&out)
+            .expect("the folder")
+            .map(|e| {
+                e.expect("an entry")
+                    .file_name()
+                    .to_string_lossy()
+                    .into_owned()
+            })
+            .collect();
+        names.sort();
+        assert_eq!(
+            names,
+            ["seed-1.csv", "seed-1.json", "seed-4.csv", "seed-4.json"]
+        );
+        let curve = std::fs::read_to_string(out.join("seed-4.csv")).expect("a curve");
+        assert_eq!(curve, "curve of 4\n");
+        assert!(TeamPolicy::load(out.join("seed-1.json")).is_ok());
+        // No seed finished: the folder is not created.
+        let none = dir.path().join("none");
+        let folder = format!("{}/", none.display());
+        let train = Train::try_parse_from([
+            "train",
+            "--episodes",
+            "3",
+            "--seeds",
+            "5,7",
+            "--save",
+            &folder,
+        ])
+        .expect("valid flags");
+        let error = train_seeds(
+            &train.args,
+            |_| Ok(()),
+            |seed, (), _| Err(format!("seed {seed} diverged").into()),
+        )
+        .expect_err("every seed failed");
+        assert_eq!(error.to_string(), "--seeds 5,7: seeds 5, 7 failed; seed 5");
+        assert!(!none.exists());
+    }
 
     #[test]
     fn a_failed_seed_is_named_and_the_others_finish() {
