@@ -183,22 +183,6 @@ impl std::error::Error for SeedsFailed {
 /// Every seed's result, in the order of the list.
 type SeedResults<T> = Vec<(u64, Result<T, Failure>)>;
 
-/// Runs `train` for every seed of `seeds`, in parallel on `threads` worker threads,
-/// and returns every result in the order of `seeds`; the seeds that fail do not stop
-/// the others.
-pub(crate) fn map_seeds<T: Send>(
-    seeds: Vec<u64>,
-    threads: Option<u64>,
-    train: impl Fn(u64) -> Result<T, Failure> + Sync + Send,
-) -> Result<SeedResults<T>, Failure> {
-    on_threads(threads, || {
-        seeds
-            .into_par_iter()
-            .map(|seed| (seed, train(seed)))
-            .collect()
-    })
-}
-
 /// Splits the results of a batch: the runs that finished, and the error naming
 /// every seed that failed (the first one's error as its cause) if any did.
 fn finished<T>(list: &SeedList, results: SeedResults<T>) -> (Vec<(u64, T)>, Option<Failure>) {
@@ -241,10 +225,28 @@ fn write_files(a: &TrainArgs, seed: u64, run: &SeedRun) -> Result<(), Failure> {
 /// the first seed before any training, so that what it refuses is refused before
 /// the first episode. `train` trains one prepared seed, counting its episodes on
 /// the bar.
-pub(crate) fn train_seeds<P>(
+pub(crate) fn train_seeds<P: Send>(
     a: &TrainArgs,
     prepare: impl Fn(u64) -> Result<P, Failure> + Sync + Send,
     train: impl Fn(u64, P, &ProgressBar) -> Result<SeedRun, Failure> + Sync + Send,
+) -> Result<(), Failure> {
+    train_seed_batches(a, prepare, |batch, bar| {
+        batch
+            .into_iter()
+            .map(|(seed, prepared)| train(seed, prepared, bar))
+            .collect()
+    })
+}
+
+/// [`train_seeds`] where `train` takes a batch of prepared seeds at once and
+/// returns their runs in order: the seeds are split into one batch per worker
+/// thread (contiguous parts of the list), a single `--seed` is a batch of one.
+/// The bytes do not depend on the split: `train` must give each seed what it
+/// gives that seed alone.
+pub(crate) fn train_seed_batches<P: Send>(
+    a: &TrainArgs,
+    prepare: impl Fn(u64) -> Result<P, Failure> + Sync + Send,
+    train: impl Fn(Vec<(u64, P)>, &ProgressBar) -> Vec<Result<SeedRun, Failure>> + Sync + Send,
 ) -> Result<(), Failure> {
     let Some(list) = &a.seeds else {
         if a.threads.is_some() {
@@ -252,7 +254,9 @@ pub(crate) fn train_seeds<P>(
         }
         let prepared = prepare(a.seed)?;
         let bar = progress_bar(a.episodes, a.quiet, "train");
-        let run = train(a.seed, prepared, &bar)?;
+        let run = train(vec![(a.seed, prepared)], &bar)
+            .pop()
+            .unwrap_or_else(|| Err("the training returned no run".into()))?;
         bar.finish_and_clear();
         write_files(a, a.seed, &run)?;
         return out(&match run.report {
@@ -268,7 +272,27 @@ pub(crate) fn train_seeds<P>(
         .unwrap_or(u64::MAX)
         .saturating_mul(a.episodes);
     let bar = progress_bar(total, a.quiet, "train");
-    let results = map_seeds(seeds, a.threads, |seed| train(seed, prepare(seed)?, &bar))?;
+    let results = map_batches(seeds, a.threads, |batch| {
+        let mut results: Vec<Option<Result<SeedRun, Failure>>> = Vec::new();
+        let mut ready = Vec::new();
+        for &seed in batch {
+            match prepare(seed) {
+                Ok(p) => {
+                    ready.push((seed, p));
+                    results.push(None);
+                }
+                Err(e) => results.push(Some(Err(e))),
+            }
+        }
+        let mut trained = train(ready, &bar).into_iter();
+        results
+            .into_iter()
+            .map(|r| {
+                r.or_else(|| trained.next())
+                    .unwrap_or_else(|| Err("the training returned no run".into()))
+            })
+            .collect()
+    })?;
     bar.finish_and_clear();
     let (done, error) = finished(list, results);
     for (option, dir, _) in outputs(a) {
@@ -297,6 +321,27 @@ pub(crate) fn train_seeds<P>(
     } else {
         out(&text)
     }
+}
+
+/// Splits `seeds` into one contiguous batch per worker thread of a pool of
+/// `threads` (default: all cores), runs `train` on the batches in parallel and
+/// returns every seed's result in the order of `seeds`.
+fn map_batches<T: Send>(
+    seeds: Vec<u64>,
+    threads: Option<u64>,
+    train: impl Fn(&[u64]) -> Vec<Result<T, Failure>> + Sync + Send,
+) -> Result<SeedResults<T>, Failure> {
+    on_threads(threads, || {
+        let size = seeds
+            .len()
+            .div_ceil(rayon::current_num_threads().max(1))
+            .max(1);
+        let batches: Vec<Vec<(u64, Result<T, Failure>)>> = seeds
+            .par_chunks(size)
+            .map(|batch| batch.iter().copied().zip(train(batch)).collect())
+            .collect();
+        batches.into_iter().flatten().collect()
+    })
 }
 
 /// A progress callback for one seed's training on a bar shared by the batch: it
@@ -408,12 +453,17 @@ mod tests {
     fn a_failed_seed_is_named_and_the_others_finish() {
         let list = parse_seed_list("1-6").expect("a list");
         for threads in [1, 3] {
-            let results = map_seeds(list.seeds().collect(), Some(threads), |seed| {
-                if seed % 3 == 0 {
-                    Err(format!("diverged at {}", seed * 10).into())
-                } else {
-                    Ok(seed * 10)
-                }
+            let results = map_batches(list.seeds().collect(), Some(threads), |batch| {
+                batch
+                    .iter()
+                    .map(|&seed| {
+                        if seed % 3 == 0 {
+                            Err(format!("diverged at {}", seed * 10).into())
+                        } else {
+                            Ok(seed * 10)
+                        }
+                    })
+                    .collect()
             })
             .expect("a pool");
             let (done, error) = finished(&list, results);
@@ -425,8 +475,8 @@ mod tests {
                 Some("diverged at 30")
             );
         }
-        let results = map_seeds(vec![4], None, |_| -> Result<(), Failure> {
-            Err("no".into())
+        let results = map_batches(vec![4], None, |batch| -> Vec<Result<(), Failure>> {
+            batch.iter().map(|_| Err("no".into())).collect()
         })
         .expect("the global pool");
         let (done, error) = finished(&parse_seed_list("4").expect("a list"), results);

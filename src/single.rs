@@ -12,8 +12,9 @@ use clap::Args;
 use indicatif::ProgressBar;
 use serde_json::Value;
 use sk_facl::{
-    Agent, FaclBase, GuardParams, Guide, Method, Mode, TeamPolicy, TrainConfig, TrainReport,
-    evaluate_with_trajectory, train, train_guarded,
+    Agent, AnyLearner, BatchRun, FaclBase, GuardParams, GuardReport, Guide, Method, Mode, Progress,
+    TeamPolicy, TrainConfig, TrainReport, evaluate_with_trajectory, train, train_guarded,
+    train_guarded_pursuit_batch, train_pursuit_batch,
 };
 use skfacl::report::team_rules;
 use skfacl::report::{TrainSummary, simulate_json, train_json};
@@ -157,28 +158,15 @@ pub(crate) fn run_train(a: &TrainArgs) -> Result<(), Failure> {
         let game = PursuitGame::new(scenario.clone())?;
         Ok((game, config.build(method, guide, pursuers, seed)?))
     };
-    let train_one = |seed, (mut game, mut agent): (PursuitGame, Agent), bar: &ProgressBar| {
-        let train_config = TrainConfig {
-            episodes,
-            env_seed: seed,
-            eval_every,
-            eval_seed: seed,
-        };
-        let mut show = seeds::progress(bar);
-        let (report, decision) = match &guard {
-            Some(g) => {
-                let (report, decision) =
-                    train_guarded(&mut agent, &mut game, &train_config, g, &mut show)?;
-                (report, Some(decision))
-            }
-            None => (
-                train(&mut agent, &mut game, &train_config, &mut show)?,
-                None,
-            ),
-        };
+    let finish = |seed,
+                  mut game: PursuitGame,
+                  mut agent: Agent,
+                  report: &TrainReport,
+                  decision: Option<&GuardReport<AnyLearner>>|
+     -> Result<SeedRun, Failure> {
         let (metrics, _) = evaluate_with_trajectory(&mut agent, &mut game, seed, Mode::Greedy)?;
         let evader = two_sided_cli::behaviour_name(&game.scenario().evader.behaviour);
-        let curve = a.curve.as_ref().map(|_| curve_csv(&report));
+        let curve = a.curve.as_ref().map(|_| curve_csv(report));
         let policy = match a.save {
             Some(_) => Some(Learned::Pursuers(TeamPolicy::of(&agent, method, config)?)),
             None => None,
@@ -190,10 +178,10 @@ pub(crate) fn run_train(a: &TrainArgs) -> Result<(), Failure> {
                 guide: &guide,
                 episodes,
                 seed,
-                report: &report,
+                report,
                 metrics: &metrics,
                 evaluations: a.eval_every.is_some(),
-                guard: decision.as_ref(),
+                guard: decision,
             });
             two_sided_cli::add_evader_json(&mut object, &metrics, evader);
             if a.eval_every.is_some() {
@@ -202,7 +190,7 @@ pub(crate) fn run_train(a: &TrainArgs) -> Result<(), Failure> {
             }
             Report::Json(object)
         } else {
-            let guard = decision.as_ref().map_or(String::new(), |d| {
+            let guard = decision.map_or(String::new(), |d| {
                 let from: Vec<String> = d
                     .deployed_from
                     .iter()
@@ -231,8 +219,75 @@ pub(crate) fn run_train(a: &TrainArgs) -> Result<(), Failure> {
             policy,
         })
     };
-    seeds::train_seeds(a, prepare, train_one)
+    let train_config = |seed| TrainConfig {
+        episodes,
+        env_seed: seed,
+        eval_every,
+        eval_seed: seed,
+    };
+    // The seeds of a batch train together (their learners on shared lanes), each
+    // with the bits it has alone; a team that cannot share lanes (knowledge
+    // control learns nothing) trains seed by seed.
+    let train_batch = |batch: Vec<(u64, (PursuitGame, Agent))>, bar: &ProgressBar| {
+        let (seeds, mut teams): (Vec<u64>, Vec<(PursuitGame, Agent)>) = batch.into_iter().unzip();
+        let mut shows: Vec<_> = seeds.iter().map(|_| seeds::progress(bar)).collect();
+        let batched = {
+            let mut runs: Vec<BatchRun<'_, Agent, PursuitGame>> = teams
+                .iter_mut()
+                .zip(&seeds)
+                .map(|((game, agent), &seed)| BatchRun {
+                    agent,
+                    env: game,
+                    config: train_config(seed),
+                })
+                .collect();
+            let show = |r: usize, p: Progress| shows[r](p);
+            match &guard {
+                Some(g) => train_guarded_pursuit_batch(&mut runs, g, show).map(|results| {
+                    results
+                        .into_iter()
+                        .map(|r| r.map(|(report, decision)| (report, Some(decision))))
+                        .collect::<Vec<_>>()
+                }),
+                None => train_pursuit_batch(&mut runs, show).map(|results| {
+                    results
+                        .into_iter()
+                        .map(|r| r.map(|report| (report, None)))
+                        .collect()
+                }),
+            }
+        };
+        let trained: Vec<Result<Trained, sk_facl::Error>> = match batched {
+            Ok(trained) => trained,
+            Err(_) => teams
+                .iter_mut()
+                .zip(&seeds)
+                .map(|((game, agent), &seed)| {
+                    let mut show = seeds::progress(bar);
+                    match &guard {
+                        Some(g) => train_guarded(agent, game, &train_config(seed), g, &mut show)
+                            .map(|(report, decision)| (report, Some(decision))),
+                        None => train(agent, game, &train_config(seed), &mut show)
+                            .map(|report| (report, None)),
+                    }
+                })
+                .collect(),
+        };
+        seeds
+            .into_iter()
+            .zip(teams)
+            .zip(trained)
+            .map(|((seed, (game, agent)), trained)| {
+                let (report, decision) = trained?;
+                finish(seed, game, agent, &report, decision.as_ref())
+            })
+            .collect()
+    };
+    seeds::train_seed_batches(a, prepare, train_batch)
 }
+
+/// A seed's training: its report and, with the guard, the guard's decision.
+type Trained = (TrainReport, Option<GuardReport<AnyLearner>>);
 
 #[derive(Debug, Args)]
 pub(crate) struct RulesArgs {

@@ -91,6 +91,8 @@ pub(super) struct Scratch {
     a: Vec<f64>,
     b: Vec<f64>,
     c: Vec<f64>,
+    d: Vec<f64>,
+    e: Vec<f64>,
 }
 
 impl Scratch {
@@ -99,6 +101,8 @@ impl Scratch {
             a: vec![0.0; m],
             b: vec![0.0; m],
             c: vec![0.0; m],
+            d: vec![0.0; m],
+            e: vec![0.0; m],
         }
     }
 }
@@ -131,12 +135,15 @@ pub(super) fn features<'a>(
     out: &mut [f64],
 ) {
     let n = lanes.len();
-    let Scratch { a, b, c } = scratch;
+    let Scratch { a, b, c, .. } = scratch;
     let (dx, dy, angle) = (&mut a[..n], &mut b[..n], &mut c[..n]);
     let at = |v: &'a [f64]| part(v, &lanes, n);
     let (px, py, ex, ey) = (at(&seen.px), at(&seen.py), at(&seen.ex), at(&seen.ey));
-    let (heading, evader_heading, distance) =
-        (at(&seen.heading), at(&seen.evader_heading), at(&seen.distance));
+    let (heading, evader_heading, distance) = (
+        at(&seen.heading),
+        at(&seen.evader_heading),
+        at(&seen.distance),
+    );
     let line_of_sight = &line_of_sight[lanes.clone()][..n];
     let scales = &scales[lanes.clone()][..n];
     let previous = &mut previous_angle[lanes.clone()][..n];
@@ -147,7 +154,11 @@ pub(super) fn features<'a>(
     }
     atan2_all(dy, dx, angle);
     for k in 0..n {
-        let reference = if line_of_sight[k] { angle[k] } else { heading[k] };
+        let reference = if line_of_sight[k] {
+            angle[k]
+        } else {
+            heading[k]
+        };
         angle[k] = reference - evader_heading[k];
     }
     wrap_all(angle);
@@ -159,8 +170,8 @@ pub(super) fn features<'a>(
     wrap_all(rate);
     for (k, row) in out.chunks_exact_mut(3).enumerate().take(n) {
         let (offset, distance_scale, rate_scale) = scales[k];
-        row[0] =
-            ((distance[k] - offset) / distance_scale).clamp(DISTANCE_UNIVERSE.0, DISTANCE_UNIVERSE.1);
+        row[0] = ((distance[k] - offset) / distance_scale)
+            .clamp(DISTANCE_UNIVERSE.0, DISTANCE_UNIVERSE.1);
         row[1] = (angle[k] / PI).clamp(ANGLE_UNIVERSE.0, ANGLE_UNIVERSE.1);
         row[2] = (rate[k] / rate_scale).clamp(ANGLE_UNIVERSE.0, ANGLE_UNIVERSE.1);
     }
@@ -242,9 +253,10 @@ pub(super) fn apollonius<'a, L: GuideLaw>(
     heading: &mut [f64],
     mut failed: impl FnMut(usize, skfacl_apollonius::Error),
 ) {
-    let Scratch { a, b, c } = scratch;
+    let Scratch { a, b, c, d, e } = scratch;
     let r = lanes.clone();
     let (dir_x, dir_y, odd) = (&mut a[r.clone()], &mut b[r.clone()], &mut c[r.clone()]);
+    let sin_cos = (d, e);
     let n = lanes.len();
     let (dir_x, dir_y, odd) = (&mut dir_x[..n], &mut dir_y[..n], &mut odd[..n]);
     let at = |v: &'a [f64]| part(v, &lanes, n);
@@ -252,6 +264,12 @@ pub(super) fn apollonius<'a, L: GuideLaw>(
     let (headings, evader_headings) = (at(&seen.heading), at(&seen.evader_heading));
     let (speeds, evader_speeds, dts) = (at(&seen.speed), at(&seen.evader_speed), at(&seen.dt));
     let lead = &lead[lanes.clone()][..n];
+    let (ux_all, uy_all) = (&mut sin_cos.0[..n], &mut sin_cos.1[..n]);
+    for k in 0..n {
+        let (s, c) = libm::sincos(evader_headings[k]);
+        ux_all[k] = c;
+        uy_all[k] = s;
+    }
     for k in 0..n {
         let (px, py, ex, ey) = (pxs[k], pys[k], exs[k], eys[k]);
         let (v_p, v_e, dt) = (speeds[k], evader_speeds[k], dts[k]);
@@ -272,8 +290,7 @@ pub(super) fn apollonius<'a, L: GuideLaw>(
         odd[k] = if common { 0.0 } else { 1.0 };
         let distance = (rx * rx + ry * ry).sqrt();
         let (lx, ly) = (rx / distance, ry / distance);
-        let (s, c) = libm::sincos(theta_e);
-        let (ux, uy) = (c, s);
+        let (ux, uy) = (ux_all[k], uy_all[k]);
         let sin_alpha = lx * uy - ly * ux;
         let cos_alpha = -(lx * ux + ly * uy);
         let intercept = v_p >= v_e || (cos_alpha >= 0.0 && v_e * sin_alpha.abs() <= v_p);
@@ -305,8 +322,28 @@ pub(super) fn apollonius<'a, L: GuideLaw>(
     }
 }
 
-/// Runs `f` compiled for the best instruction set the CPU has (with the `simd`
-/// feature), or for the target's baseline: the same bits either way.
+/// A piece of work over lanes, run by [`Isa::run`]: its `run` must be
+/// `#[inline(always)]`, so that it is compiled into the instruction set's copy.
+pub(super) trait Kernel {
+    type Output;
+    fn run(self) -> Self::Output;
+}
+
+#[cfg(feature = "simd")]
+struct Dispatched<K>(K);
+
+#[cfg(feature = "simd")]
+impl<K: Kernel> pulp::WithSimd for Dispatched<K> {
+    type Output = K::Output;
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _simd: S) -> K::Output {
+        self.0.run()
+    }
+}
+
+/// Runs kernels compiled for the best instruction set the CPU has (with the
+/// `simd` feature), or for the target's baseline: the same bits either way.
 #[derive(Debug, Clone, Copy)]
 pub(super) struct Isa {
     #[cfg(feature = "simd")]
@@ -322,14 +359,14 @@ impl Isa {
     }
 
     #[inline(always)]
-    pub(super) fn run<R>(self, f: impl FnOnce() -> R) -> R {
+    pub(super) fn run<K: Kernel>(self, kernel: K) -> K::Output {
         #[cfg(feature = "simd")]
         {
-            self.arch.dispatch(f)
+            self.arch.dispatch(Dispatched(kernel))
         }
         #[cfg(not(feature = "simd"))]
         {
-            f()
+            kernel.run()
         }
     }
 }

@@ -2,7 +2,7 @@
 //! structure-of-arrays lanes, one lane per (run, pursuer), with the games
 //! themselves stepped as they are.
 
-use super::kernels::{self, Isa, Scratch, Seen, Shaping};
+use super::kernels::{self, Isa, Kernel, Scratch, Seen, Shaping};
 use super::{Bank, BatchRun, LaneLearner, Phase, Unbatchable, train_batch_with_hook};
 use crate::Error;
 use crate::agent::Replan;
@@ -382,9 +382,9 @@ impl Lanes {
             }
         }
         let isa = self.isa;
-        let first = &self.first;
-        let run = &self.run;
         let Self {
+            first,
+            run,
             seen,
             line_of_sight,
             scales,
@@ -403,44 +403,27 @@ impl Lanes {
             guide_heading,
             ..
         } = self;
-        isa.run(|| {
-            kernels::features(
-                0..m,
-                seen,
-                line_of_sight,
-                scales,
-                previous_angle,
-                scratch,
-                next_state,
-            );
-            shaping.rewards(0..m, seen, learns, reward);
-            for j in 0..m {
-                pending[j] = None;
-                if learns[j] {
-                    let over = shaping.passed[j];
-                    learning[j] = !over;
-                    pending[j] = Some((reward[j], terminal[run[j]] || over));
-                }
-            }
-            kernels::apollonius(
-                0..m,
-                seen,
-                laws,
-                lead,
-                guided,
-                scratch,
-                guide_heading,
-                |j, source| {
-                    let r = run[j];
-                    if errors[r].is_none() {
-                        errors[r] = Some(Error::Guide {
-                            agent: j - first[r],
-                            source,
-                        });
-                        phases[r] = Phase::Over;
-                    }
-                },
-            );
+        isa.run(Observe {
+            first,
+            run,
+            seen,
+            line_of_sight,
+            scales,
+            previous_angle,
+            scratch,
+            next_state,
+            shaping,
+            learns,
+            reward,
+            pending,
+            learning,
+            terminal,
+            laws,
+            lead,
+            guided,
+            guide_heading,
+            phases,
+            errors,
         });
         for j in 0..m {
             let r = self.run[j];
@@ -500,5 +483,78 @@ impl Lanes {
             self.headings[j] = wrap_angle(self.guide_heading[j] + action.explored);
         }
         Ok(())
+    }
+}
+
+/// The arithmetic of a step between the games and the learners: features,
+/// rewards, transitions' ends, guide headings.
+struct Observe<'a> {
+    first: &'a [usize],
+    run: &'a [usize],
+    seen: &'a Seen,
+    line_of_sight: &'a [bool],
+    scales: &'a [(f64, f64, f64)],
+    previous_angle: &'a mut [f64],
+    scratch: &'a mut Scratch,
+    next_state: &'a mut [f64],
+    shaping: &'a mut Shaping,
+    learns: &'a [bool],
+    reward: &'a mut [f64],
+    pending: &'a mut [Option<(f64, bool)>],
+    learning: &'a mut [bool],
+    terminal: &'a [bool],
+    laws: &'a [Guide],
+    lead: &'a [Option<f64>],
+    guided: &'a [bool],
+    guide_heading: &'a mut [f64],
+    phases: &'a mut [Phase],
+    errors: &'a mut [Option<Error>],
+}
+
+impl Kernel for Observe<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn run(self) {
+        let m = self.laws.len();
+        kernels::features(
+            0..m,
+            self.seen,
+            self.line_of_sight,
+            self.scales,
+            self.previous_angle,
+            self.scratch,
+            self.next_state,
+        );
+        self.shaping
+            .rewards(0..m, self.seen, self.learns, self.reward);
+        for j in 0..m {
+            self.pending[j] = None;
+            if self.learns[j] {
+                let over = self.shaping.passed[j];
+                self.learning[j] = !over;
+                self.pending[j] = Some((self.reward[j], self.terminal[self.run[j]] || over));
+            }
+        }
+        let (run, first, errors, phases) = (self.run, self.first, self.errors, self.phases);
+        kernels::apollonius(
+            0..m,
+            self.seen,
+            self.laws,
+            self.lead,
+            self.guided,
+            self.scratch,
+            self.guide_heading,
+            |j, source| {
+                let r = run[j];
+                if errors[r].is_none() {
+                    errors[r] = Some(Error::Guide {
+                        agent: j - first[r],
+                        source,
+                    });
+                    phases[r] = Phase::Over;
+                }
+            },
+        );
     }
 }
