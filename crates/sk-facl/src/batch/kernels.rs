@@ -370,3 +370,181 @@ impl Isa {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::features::{AngleFeature, FeatureMap, FeatureParams};
+    use proptest::prelude::*;
+    use skfacl_apollonius::Apollonius;
+    use skfacl_pursuit_game::{AgentState, Observation, PursuerObservation};
+
+    /// Angles near every case of `wrap_angle`: inside, within one and 2.5 turns,
+    /// far, and the special values.
+    fn angle() -> impl Strategy<Value = f64> {
+        prop_oneof![
+            -4.0 * PI..4.0 * PI,
+            -1e6..1e6f64,
+            prop::sample::select(vec![
+                PI,
+                -PI,
+                2.5 * PI,
+                -2.5 * PI,
+                3.0 * PI,
+                0.0,
+                -0.0,
+                f64::NAN,
+                f64::INFINITY,
+                1e300,
+            ]),
+        ]
+    }
+
+    proptest! {
+        #[test]
+        fn wrap_all_is_wrap_angle(values in prop::collection::vec(angle(), 0..20)) {
+            let mut wrapped = values.clone();
+            wrap_all(&mut wrapped);
+            for (w, v) in wrapped.iter().zip(&values) {
+                prop_assert_eq!(w.to_bits(), wrap_angle(*v).to_bits(), "{}", v);
+            }
+        }
+
+        #[test]
+        fn the_apollonius_kernel_is_the_law(
+            lanes in prop::collection::vec(
+                (
+                    (-3e3..3e3f64, -3e3..3e3f64, -4.0..4.0f64),
+                    (-3e3..3e3f64, -3e3..3e3f64, -4.0..4.0f64),
+                    (0.0..80.0f64, 0.0..80.0f64, prop::option::of(0.0..5.0f64)),
+                    any::<bool>(),
+                ),
+                1..9,
+            ),
+        ) {
+            let m = lanes.len();
+            let mut seen = Seen::with_lanes(m);
+            let mut laws = Vec::new();
+            let mut lead = Vec::new();
+            for (j, ((px, py, ph), (ex, ey, eh), (vp, ve, t), same)) in lanes.iter().enumerate() {
+                // Some lanes coincide with their evader (the scalar fallback).
+                let (ex, ey) = if *same { (*px, *py) } else { (*ex, *ey) };
+                seen.px[j] = *px;
+                seen.py[j] = *py;
+                seen.heading[j] = *ph;
+                seen.ex[j] = ex;
+                seen.ey[j] = ey;
+                seen.evader_heading[j] = *eh;
+                seen.speed[j] = *vp;
+                seen.evader_speed[j] = *ve;
+                seen.dt[j] = 0.1;
+                let law = match t {
+                    Some(t) => Apollonius::with_lead_time(*t).unwrap(),
+                    None => Apollonius::default(),
+                };
+                laws.push(law);
+                lead.push(*t);
+            }
+            let due = vec![true; m];
+            let mut heading = vec![0.0; m];
+            let mut scratch = Scratch::with_lanes(m);
+            let mut failures = Vec::new();
+            apollonius(0..m, &seen, &laws, &lead, &due, &mut scratch, &mut heading, |j, e| {
+                failures.push((j, e.to_string()));
+            });
+            for j in 0..m {
+                let law = laws[j];
+                match law.heading(&seen.engagement(j)) {
+                    Ok(h) => prop_assert_eq!(heading[j].to_bits(), h.to_bits(), "lane {}", j),
+                    Err(e) => prop_assert!(failures.contains(&(j, e.to_string()))),
+                }
+            }
+        }
+
+        #[test]
+        fn the_features_kernel_is_the_feature_map(
+            lanes in prop::collection::vec(
+                (
+                    (-3e3..3e3f64, -3e3..3e3f64, -4.0..4.0f64, 0.0..3e3f64),
+                    (-3e3..3e3f64, -3e3..3e3f64, -4.0..4.0f64),
+                    -4.0..4.0f64,
+                    any::<bool>(),
+                ),
+                1..9,
+            ),
+        ) {
+            let m = lanes.len();
+            let mut seen = Seen::with_lanes(m);
+            let mut previous = vec![0.0; m];
+            let mut line_of_sight = Vec::new();
+            let mut scales = Vec::new();
+            let mut expected = Vec::new();
+            for (j, ((px, py, ph, d), (ex, ey, eh), before, los)) in lanes.iter().enumerate() {
+                seen.px[j] = *px;
+                seen.py[j] = *py;
+                seen.heading[j] = *ph;
+                seen.distance[j] = *d;
+                seen.ex[j] = *ex;
+                seen.ey[j] = *ey;
+                seen.evader_heading[j] = *eh;
+                let params = FeatureParams {
+                    angle: if *los { AngleFeature::LineOfSight } else { AngleFeature::Heading },
+                    ..FeatureParams::default()
+                };
+                line_of_sight.push(*los);
+                scales.push((params.distance_offset, params.distance_scale, params.rate_scale));
+                // The feature map after a reset at an observation whose angle was
+                // `before`, then at this one.
+                let obs = |ex: f64, ey: f64, eh: f64| Observation {
+                    step: 0,
+                    time: 0.0,
+                    dt: 0.1,
+                    evader: AgentState {
+                        position: Point2::new(ex, ey),
+                        heading: eh,
+                        speed: 1.0,
+                    },
+                    pursuers: vec![PursuerObservation {
+                        position: Point2::new(*px, *py),
+                        heading: *ph,
+                        true_speed: 1.0,
+                        believed_speed: 1.0,
+                        believed_evader_speed: 1.0,
+                        distance: *d,
+                    }],
+                    goal: None,
+                    evader_controlled: false,
+                    goal_reached: false,
+                };
+                let mut map = params.check().unwrap();
+                // An evader heading that makes the reset's angle `before` (within
+                // the scalar arithmetic), so that both start from the same angle.
+                map.reset(&obs(*ex, *ey, *eh + *before), 0);
+                let mut reset_seen = Seen::with_lanes(1);
+                reset_seen.px[0] = *px;
+                reset_seen.py[0] = *py;
+                reset_seen.heading[0] = *ph;
+                reset_seen.distance[0] = *d;
+                reset_seen.ex[0] = *ex;
+                reset_seen.ey[0] = *ey;
+                reset_seen.evader_heading[0] = *eh + *before;
+                let mut p = [0.0];
+                let mut scratch = Scratch::with_lanes(1);
+                let mut out = [0.0; 3];
+                features(0..1, &reset_seen, &[*los], &[scales[j]], &mut p, &mut scratch, &mut out);
+                previous[j] = p[0];
+                let mut row = [0.0; 3];
+                map.features(&obs(*ex, *ey, *eh), 0, &mut row);
+                expected.push(row);
+            }
+            let mut scratch = Scratch::with_lanes(m);
+            let mut out = vec![0.0; 3 * m];
+            features(0..m, &seen, &line_of_sight, &scales, &mut previous, &mut scratch, &mut out);
+            for (j, row) in expected.iter().enumerate() {
+                for q in 0..3 {
+                    prop_assert_eq!(out[3 * j + q].to_bits(), row[q].to_bits(), "lane {} input {}", j, q);
+                }
+            }
+        }
+    }
+}
