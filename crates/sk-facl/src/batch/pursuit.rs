@@ -14,14 +14,15 @@ use crate::train::{LearningCurve, Progress, TrainReport, episode_seed};
 use skfacl_facl::{Action, Transition};
 use skfacl_pursuit_game::{Environment, EpisodeMetrics, Observation, PursuitGame, wrap_angle};
 
-/// Trains runs of the pursuit game together, as [`train_batch`] does, faster when
-/// every team is the paper's composition: the Apollonius guide replanned every
-/// step, the default features, ZEM shaping and one-step FACL learners. Other
-/// teams go through [`train_batch`]. Each run gives the bits it has alone
-/// (tested).
+/// Trains runs of the pursuit game together, as [`train_batch`](crate::train_batch)
+/// does; when every team is the paper's composition (the Apollonius guide
+/// replanned every step, the default features, ZEM shaping and one-step FACL
+/// learners) the features, rewards and guide headings of all lanes are computed
+/// in loops over arrays between the games' steps. Other teams go through
+/// `train_batch`. Each run gives the bits it has alone (tested).
 ///
 /// # Errors
-/// As [`train_batch`].
+/// As [`train_batch`](crate::train_batch).
 #[allow(
     clippy::type_complexity,
     reason = "one result per run, inside the batch's own result"
@@ -33,10 +34,10 @@ pub fn train_pursuit_batch(
     train_pursuit_batch_with_hook(runs, progress, |_, _| false, |_, _, _, _| Ok(()))
 }
 
-/// [`train_pursuit_batch`] with a hook, as [`train_batch_with_hook`].
+/// [`train_pursuit_batch`] with a hook, as [`train_batch_with_hook`](crate::train_batch_with_hook).
 ///
 /// # Errors
-/// As [`train_batch`].
+/// As [`train_batch`](crate::train_batch).
 #[allow(
     clippy::type_complexity,
     reason = "one result per run, inside the batch's own result"
