@@ -227,11 +227,13 @@ pub(crate) fn run_train(a: &TrainArgs) -> Result<(), Failure> {
     };
     // The seeds of a batch train together (their learners on shared lanes), each
     // with the bits it has alone; a team that cannot share lanes (knowledge
-    // control learns nothing) trains seed by seed.
+    // control learns nothing) trains seed by seed, as does a single seed.
     let train_batch = |batch: Vec<(u64, (PursuitGame, Agent))>, bar: &ProgressBar| {
         let (seeds, mut teams): (Vec<u64>, Vec<(PursuitGame, Agent)>) = batch.into_iter().unzip();
         let mut shows: Vec<_> = seeds.iter().map(|_| seeds::progress(bar)).collect();
-        let batched = {
+        // One seed trains alone: the plain trainer is faster than a batch of one
+        // (see docs/performance.md), with the same bits.
+        let batched = (seeds.len() > 1).then(|| {
             let mut runs: Vec<BatchRun<'_, Agent, PursuitGame>> = teams
                 .iter_mut()
                 .zip(&seeds)
@@ -256,10 +258,10 @@ pub(crate) fn run_train(a: &TrainArgs) -> Result<(), Failure> {
                         .collect()
                 }),
             }
-        };
+        });
         let trained: Vec<Result<Trained, sk_facl::Error>> = match batched {
-            Ok(trained) => trained,
-            Err(_) => teams
+            Some(Ok(trained)) => trained,
+            None | Some(Err(_)) => teams
                 .iter_mut()
                 .zip(&seeds)
                 .map(|((game, agent), &seed)| {
