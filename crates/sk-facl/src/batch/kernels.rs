@@ -4,7 +4,7 @@
 
 use crate::features::{ANGLE_UNIVERSE, DISTANCE_UNIVERSE};
 use crate::reward::zero_effort_miss;
-use skfacl_apollonius::{Engagement, GuideLaw};
+use skfacl_apollonius::{Engagement, GuideLaw, heading_vector};
 use skfacl_pursuit_game::{Point2, Vector2, wrap_angle};
 use std::f64::consts::{PI, TAU};
 use std::ops::Range;
@@ -266,9 +266,10 @@ pub(super) fn apollonius<'a, L: GuideLaw>(
     let lead = &lead[lanes.clone()][..n];
     let (ux_all, uy_all) = (&mut sin_cos.0[..n], &mut sin_cos.1[..n]);
     for k in 0..n {
-        let (s, c) = libm::sincos(evader_headings[k]);
-        ux_all[k] = c;
-        uy_all[k] = s;
+        // The law's own direction of a heading (its bits, whatever it computes).
+        let u = heading_vector(evader_headings[k]);
+        ux_all[k] = u.x;
+        uy_all[k] = u.y;
     }
     for k in 0..n {
         let (px, py, ex, ey) = (pxs[k], pys[k], exs[k], eys[k]);
