@@ -192,7 +192,10 @@ impl Apollonius {
             };
             (direction, Branch::Escape)
         };
-        Ok((wrap_angle(libm::atan2(direction.y, direction.x)), branch))
+        Ok((
+            wrap_angle(skfacl_lanes::atan2(direction.y, direction.x)),
+            branch,
+        ))
     }
 }
 

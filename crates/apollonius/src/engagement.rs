@@ -118,7 +118,7 @@ impl Engagement {
     #[must_use]
     pub fn distance(&self) -> f64 {
         let r = self.relative_position();
-        libm::hypot(r.x, r.y)
+        skfacl_lanes::hypot(r.x, r.y)
     }
 
     /// `beta = atan2(y_E - y_P, x_E - x_P)`, the line-of-sight angle (section 4.1).
@@ -127,7 +127,7 @@ impl Engagement {
     #[must_use]
     pub fn line_of_sight(&self) -> f64 {
         let r = self.relative_position();
-        wrap_angle(libm::atan2(r.y, r.x))
+        wrap_angle(skfacl_lanes::atan2(r.y, r.x))
     }
 
     /// `alpha = wrap(beta + pi - theta_E)`, signed, in `(-pi, pi]`: the angle at the
@@ -165,7 +165,7 @@ impl Engagement {
     #[must_use]
     pub fn line_of_sight_rate(&self) -> f64 {
         let r = self.relative_position();
-        let d = libm::hypot(r.x, r.y);
+        let d = skfacl_lanes::hypot(r.x, r.y);
         let unit = r / d;
         let v_rel = self.evader_velocity() - self.pursuer_velocity();
         (unit.x * v_rel.y - unit.y * v_rel.x) / d
@@ -304,7 +304,7 @@ impl Engagement {
         let distance = if (1e-150..=1e150).contains(&larger) {
             (r.x * r.x + r.y * r.y).sqrt()
         } else {
-            libm::hypot(r.x, r.y)
+            skfacl_lanes::hypot(r.x, r.y)
         };
         check_overflow("|evader - pursuer|", distance)?;
         Ok(Some(Separation {
@@ -322,10 +322,10 @@ impl Engagement {
         };
         // Below `f64::MAX / 2` per component the norm is at most `0.71 f64::MAX`.
         if r.x.abs().max(r.y.abs()) > f64::MAX / 2.0 {
-            let distance = libm::hypot(r.x, r.y);
+            let distance = skfacl_lanes::hypot(r.x, r.y);
             check_overflow("|evader - pursuer|", distance)?;
         }
-        let raw_beta = libm::atan2(r.y, r.x);
+        let raw_beta = skfacl_lanes::atan2(r.y, r.x);
         Ok(Some(Bearing {
             relative: r,
             // atan2 can return -pi itself (y = -0 or y/x below the rounding of pi).
@@ -361,15 +361,36 @@ impl Bearing {
     /// `|PE|`, finite and > 0 (`hypot`, as [`Engagement::distance`]).
     #[inline]
     pub fn distance(&self) -> f64 {
-        libm::hypot(self.relative.x, self.relative.y)
+        skfacl_lanes::hypot(self.relative.x, self.relative.y)
     }
 }
 
-/// The unit vector `(cos theta, sin theta)`.
+/// The unit vector `(cos theta, sin theta)`, from [`skfacl_lanes::sin_cos`].
+///
+/// Every finite `theta` gives a finite unit vector: an angle beyond
+/// [`skfacl_lanes::SIN_COS_MAX`] (`2^20` rad, where `sin_cos` gives NaN) is
+/// wrapped with [`wrap_angle`](crate::wrap_angle) first; angles up to it, every
+/// heading of a game among them, go to `sin_cos` unchanged. Infinities and NaN
+/// give NaN.
+///
+/// ```
+/// use skfacl_apollonius::heading_vector;
+///
+/// let v = heading_vector(0.5);
+/// assert_eq!((v.y, v.x), skfacl_lanes::sin_cos(0.5));
+/// let far = heading_vector(1e12);
+/// assert!(far.x.is_finite() && far.y.is_finite());
+/// assert!((far.norm() - 1.0).abs() < 1e-15);
+/// ```
 #[inline]
 #[must_use]
 pub fn heading_vector(theta: f64) -> Vector2<f64> {
-    let (s, c) = libm::sincos(theta);
+    let theta = if theta.abs() <= skfacl_lanes::SIN_COS_MAX {
+        theta
+    } else {
+        wrap_angle(theta)
+    };
+    let (s, c) = skfacl_lanes::sin_cos(theta);
     Vector2::new(c, s)
 }
 

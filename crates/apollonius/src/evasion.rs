@@ -139,8 +139,9 @@ impl Disc {
         if off.abs() >= self.half_width {
             return false;
         }
-        let along = self.centre * libm::cos(off);
-        let across = self.centre * libm::sin(off);
+        let (sin, cos) = skfacl_lanes::sin_cos(off);
+        let along = self.centre * cos;
+        let across = self.centre * sin;
         let chord = (self.radius * self.radius - across * across)
             .max(0.0)
             .sqrt();
@@ -156,7 +157,7 @@ impl Disc {
             0.0
         };
         let point = from + heading_vector(heading) * tangent;
-        tangent + libm::hypot(goal.x - point.x, goal.y - point.y)
+        tangent + skfacl_lanes::hypot(goal.x - point.x, goal.y - point.y)
     }
 
     /// How far outside the cone `heading` lies (negative inside).

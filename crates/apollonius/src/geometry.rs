@@ -6,6 +6,7 @@ use nalgebra::{Point2, Vector2};
 
 use crate::Error;
 use crate::angle::wrap_angle;
+use crate::engagement::heading_vector;
 use crate::error::{check_finite_non_negative, check_overflow, check_overflow_xy};
 
 /// The locus `{U : |PU| / |EU| = zeta}` as a plane curve.
@@ -40,10 +41,7 @@ impl Locus {
     #[must_use]
     pub fn point_at(&self, t: f64) -> Point2<f64> {
         match *self {
-            Self::Circle { center, radius } => {
-                let (s, c) = libm::sincos(t);
-                center + Vector2::new(c, s) * radius
-            }
+            Self::Circle { center, radius } => center + heading_vector(t) * radius,
             Self::Bisector {
                 midpoint,
                 direction,
@@ -96,7 +94,7 @@ impl ApolloniusCircle {
             });
         }
         let away = pursuer - evader; // E -> P
-        let distance = libm::hypot(away.x, away.y);
+        let distance = skfacl_lanes::hypot(away.x, away.y);
         check_overflow("|pursuer - evader|", distance)?;
         let locus = if is_exactly_one(zeta) {
             if distance == 0.0 {
@@ -162,7 +160,7 @@ impl ApolloniusCircle {
     pub fn ratio_at(&self, u: Point2<f64>) -> f64 {
         let pu = self.pursuer - u;
         let eu = self.evader - u;
-        libm::hypot(pu.x, pu.y) / libm::hypot(eu.x, eu.y)
+        skfacl_lanes::hypot(pu.x, pu.y) / skfacl_lanes::hypot(eu.x, eu.y)
     }
 
     /// The locus test: `| |PU|/|EU| - zeta | <= rel_tol * zeta`, eq. (13).
@@ -181,7 +179,9 @@ impl ApolloniusCircle {
     pub fn tangent_half_angle(&self) -> Option<f64> {
         let (center, radius) = self.tangent_circle()?;
         let eo = center - self.evader;
-        Some(libm::asin((radius / libm::hypot(eo.x, eo.y)).min(1.0)))
+        Some(libm::asin(
+            (radius / skfacl_lanes::hypot(eo.x, eo.y)).min(1.0),
+        ))
     }
 
     /// The virtual targets `A` and `B` of Figure 5: the points where the tangents
@@ -191,7 +191,7 @@ impl ApolloniusCircle {
     pub fn virtual_targets(&self) -> Option<[Point2<f64>; 2]> {
         let (center, radius) = self.tangent_circle()?;
         let eo = center - self.evader;
-        let eo_len = libm::hypot(eo.x, eo.y);
+        let eo_len = skfacl_lanes::hypot(eo.x, eo.y);
         let sin_half = (radius / eo_len).min(1.0);
         let cos_half = (1.0 - sin_half * sin_half).sqrt();
         let unit = eo / eo_len;
@@ -414,7 +414,7 @@ impl Intercept {
     #[must_use]
     pub fn bearing_from(&self, from: Point2<f64>) -> f64 {
         let r = self.point - from;
-        wrap_angle(libm::atan2(r.y, r.x))
+        wrap_angle(skfacl_lanes::atan2(r.y, r.x))
     }
 }
 

@@ -64,7 +64,7 @@ impl GuideLaw for ParallelNavigation {
         } else {
             (q_p.copysign(e_n), 0.0)
         };
-        Ok(wrap_angle(sight.beta + libm::atan2(p_n, p_l)))
+        Ok(wrap_angle(sight.beta + skfacl_lanes::atan2(p_n, p_l)))
     }
 }
 

@@ -127,7 +127,7 @@ proptest! {
     #[test]
     fn line_of_sight_comes_with_the_same_heading(e in engagement()) {
         let r = e.evader - e.pursuer;
-        let raw = libm::atan2(r.y, r.x);
+        let raw = skfacl_lanes::atan2(r.y, r.x);
         for (name, law) in all_laws() {
             let heading = law.heading(&e);
             let both = law.heading_and_line_of_sight(&e);

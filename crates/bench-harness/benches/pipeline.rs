@@ -108,7 +108,8 @@ fn pieces(c: &mut Criterion) {
     // Case 2 SK-FACL step, per pursuer: the Apollonius heading (one atan2 of the
     // commanded direction; the evader's sin_cos is shared by the team), the
     // line-of-sight feature (atan2) and the environment's sin/cos of the flown
-    // heading, all through libm as the crates call them.
+    // heading. Once through libm, which the crates called when the step was
+    // designed, and once through skfacl-lanes, which they call now.
     let mut j = 0;
     let scenes: Vec<(f64, f64, f64)> = (0..64)
         .map(|i| {
@@ -131,6 +132,22 @@ fn pieces(c: &mut Criterion) {
                 let guide = libm::atan2(dy + 5.0 * ue_s, dx + 5.0 * ue_c);
                 let sight = libm::atan2(dy, dx);
                 let (s, c) = libm::sincos(guide + 0.01);
+                sum += sight + s + c;
+            }
+            black_box(sum)
+        });
+    });
+    g.bench_function("lanes_calls_of_a_two_pursuer_step", |b| {
+        b.iter(|| {
+            j = (j + 1) & 63;
+            let (x, y, heading) = black_box(scenes[j]);
+            let (ue_s, ue_c) = skfacl_lanes::sin_cos(heading);
+            let mut sum = ue_s + ue_c;
+            for p in [0.0, 150.0] {
+                let (dx, dy) = (x - p, y + p);
+                let guide = skfacl_lanes::atan2(dy + 5.0 * ue_s, dx + 5.0 * ue_c);
+                let sight = skfacl_lanes::atan2(dy, dx);
+                let (s, c) = skfacl_lanes::sin_cos(guide + 0.01);
                 sum += sight + s + c;
             }
             black_box(sum)

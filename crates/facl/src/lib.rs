@@ -32,7 +32,7 @@
 //!   [`OneStep`] without traces and accumulating or replacing eligibility traces
 //!   otherwise.
 //! - [`StandardNormal`]: the exploration noise, `rand_distr`'s ziggurat ported with
-//!   the pure-Rust `libm` for its `exp` and `log`, so a seed gives the same draws on
+//!   `skfacl-lanes`' pure-Rust `exp` and `ln`, so a seed gives the same draws on
 //!   every platform.
 //! - Policy files: [`Facl::save`], [`Facl::load`], [`Facl::load_expecting`]
 //!   (versioned JSON, atomic writes, [`PolicyFile`]) and [`Facl::rule_table`].

@@ -7,8 +7,8 @@ use crate::ziggurat_tables::{ZIG_NORM_F, ZIG_NORM_R, ZIG_NORM_X};
 
 /// The standard normal distribution `N(0, 1)`, sampled by the ZIGNOR variant of the
 /// ziggurat method (Doornik 2005, "An Improved Ziggurat Method to Generate Normal
-/// Random Samples") with the pure-Rust [`libm`] for its `exp` and `log`, so a seed
-/// gives the same draws on every platform.
+/// Random Samples") with [`skfacl_lanes`]' pure-Rust `exp` and `ln`, so a seed
+/// gives the same draws on every platform (and in every lane of a lockstep batch).
 ///
 /// **Ported from `rand_distr` 0.5.1** (`StandardNormal` in `src/normal.rs` and the
 /// `ziggurat` helper in `src/utils.rs`; Copyright 2018 Developers of the Rand
@@ -19,7 +19,9 @@ use crate::ziggurat_tables::{ZIG_NORM_F, ZIG_NORM_R, ZIG_NORM_X};
 /// the Windows CRT) whenever any crate in the build enables `num-traits/std`, and
 /// the `libm` crate otherwise; those differ in the last bit for some arguments, so
 /// the same seed could give different draws on different systems, or in different
-/// builds on one system. Here both always come from [`libm`].
+/// builds on one system. Here both always come from [`skfacl_lanes`] (musl's
+/// algorithms, branch-free, with bits fixed for every lane width and instruction
+/// set).
 ///
 /// Per draw: one `u64` from the generator (8 bits choose the layer, the top 52 the
 /// uniform in `[-1, 1)`), accepted at once about 99 % of the time; the rejected
@@ -58,7 +60,7 @@ impl Distribution<f64> for StandardNormal {
             // `f_{i+1} + U (f_i - f_{i+1}) < pdf(x)` with `U = rng.random::<f64>()`.
             let uniform = (rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64);
             let f = ZIG_NORM_F[i + 1] + (ZIG_NORM_F[i] - ZIG_NORM_F[i + 1]) * uniform;
-            if f < libm::exp(-x * x / 2.0) {
+            if f < skfacl_lanes::exp(-x * x / 2.0) {
                 return x;
             }
         }
@@ -86,8 +88,8 @@ fn tail<R: Rng + ?Sized>(rng: &mut R, u: f64) -> f64 {
     let (mut x, mut y) = (1.0f64, 0.0f64);
     while -2.0 * y < x * x {
         let (x_uniform, y_uniform) = (open01(rng), open01(rng));
-        x = libm::log(x_uniform) / ZIG_NORM_R;
-        y = libm::log(y_uniform);
+        x = skfacl_lanes::ln(x_uniform) / ZIG_NORM_R;
+        y = skfacl_lanes::ln(y_uniform);
     }
     if u < 0.0 {
         x - ZIG_NORM_R
@@ -165,7 +167,7 @@ mod tests {
         // so -2y = -2 ln(eps/2) exceeds x^2 at once.
         let mut rng = words(&[0, 1 << 63, 0]);
         let z = StandardNormal.sample(&mut rng);
-        let x = libm::log(0.5 + f64::EPSILON / 2.0) / ZIG_NORM_R;
+        let x = skfacl_lanes::ln(0.5 + f64::EPSILON / 2.0) / ZIG_NORM_R;
         assert_eq!(z, x - ZIG_NORM_R);
         assert!(z < -ZIG_NORM_R);
         assert_eq!(rng.remaining(), 0);

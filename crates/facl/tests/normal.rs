@@ -17,14 +17,15 @@ const SEEDS: [u64; 4] = [0, 1, 42, 0x5eed];
 /// the same words (the streams stay aligned), and every draw outside the tail is
 /// bit-identical. A tail draw (`|z| > x_1`, `x_1 - ln(u) / x_1`) may differ where
 /// `rand_distr`'s `ln` (the platform's C library in this build, see
-/// [`StandardNormal`]) rounds differently from `libm`'s; such draws must be rare
-/// and within a few ulps, and are printed.
+/// [`StandardNormal`]) rounds differently from `skfacl_lanes::ln`; such draws must
+/// be rare and within a few ulps, and are printed.
 ///
 /// Measured on x86_64 Linux, glibc 2.36: 2 of the 4,000,000 draws (1,022 in the
-/// tail) differ, each by 1 ulp. glibc's `log` (ARM's optimized-routines code) and
-/// the `libm` crate's (FreeBSD's `e_log.c`) disagree in the last bit for about 7 %
-/// of arguments, and `x_1 - ln(u) / x_1` rounds most of that away. (The wedge
-/// test's `exp` also differs in the last bit for about 10 % of arguments, but
+/// tail) differ, each by 1 ulp (also 2 with the `libm` crate's `log`, whose
+/// algorithm `skfacl-lanes` runs branch-free). glibc's `log` (ARM's
+/// optimized-routines code) and FreeBSD's `e_log.c` disagree in the last bit for
+/// about 7 % of arguments, and `x_1 - ln(u) / x_1` rounds most of that away. (The
+/// wedge test's `exp` also differs in the last bit for about 10 % of arguments, but
 /// changes a comparison only within an ulp of the density: never seen.)
 #[test]
 fn draws_are_rand_distrs_draw_for_draw() {

@@ -1,12 +1,12 @@
 //! Lane-wise `exp`, `ln`, `sin_cos`, `atan2` and `hypot` for `f64` whose bits do
 //! not depend on the lane width or on the CPU's instruction set.
 //!
-//! The workspace's hot paths call the scalar [`libm`](https://docs.rs/libm) port of
-//! musl for headings and bearings (`atan2`, `sin_cos`, `hypot`) and for the
-//! ziggurat normal sampler of `skfacl-facl` (`exp` in the wedge test, `ln` in the
-//! tail). A trainer that advances K runs in lockstep, one SIMD lane per run, needs
-//! each lane to give the bits that the same run gives alone. This crate is that
-//! building block; nothing in the workspace calls it yet.
+//! The workspace's hot paths call these functions for headings and bearings
+//! (`atan2`, `sin_cos`, `hypot`) and in the ziggurat normal sampler of
+//! `skfacl-facl` (`exp` in the wedge test, `ln` in the tail). A trainer that
+//! advances K runs in lockstep, one SIMD lane per run, needs each lane to give the
+//! bits that the same run gives alone: the single-run code calls the scalar
+//! functions, the lockstep code the lane-wise ones, and both get the same bits.
 //!
 //! Every function comes twice: a scalar one (`exp`) and a lane-wise one over
 //! `[f64; N]` (`exp_lanes`). Both run the same per-lane kernel: the scalar function

@@ -3,7 +3,7 @@
 //! only the environment is timed; an ended episode is reset inside the loop.
 #![allow(
     clippy::disallowed_methods,
-    reason = "inputs are generated with std's math; the code measured uses libm"
+    reason = "inputs are generated with std's math; the code measured uses skfacl-lanes"
 )]
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};

@@ -11,7 +11,7 @@
 //! ```
 #![allow(
     clippy::disallowed_methods,
-    reason = "inputs are generated with std's math; the code measured uses libm"
+    reason = "inputs are generated with std's math; the code measured uses skfacl-lanes"
 )]
 
 use skfacl_pursuit_game::{

@@ -440,7 +440,7 @@ impl PursuitGame {
 
 #[inline]
 fn heading_vector(heading: f64) -> Vector2<f64> {
-    let (s, c) = libm::sincos(heading);
+    let (s, c) = skfacl_lanes::sin_cos(heading);
     Vector2::new(c, s)
 }
 

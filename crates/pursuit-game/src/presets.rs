@@ -77,7 +77,7 @@ impl Scenario {
     /// [`BehaviourSpec::Controlled`].
     pub fn duel() -> Self {
         let mut s = Self::case2().with_capture_distance(Some(DUEL_CAPTURE_DISTANCE));
-        let (sin, cos) = libm::sincos(s.evader.heading);
+        let (sin, cos) = skfacl_lanes::sin_cos(s.evader.heading);
         let reach = DUEL_GOAL_TIME * s.evader.speed;
         s.goal = Some(Goal {
             position: s.evader.position + nalgebra::Vector2::new(cos, sin) * reach,

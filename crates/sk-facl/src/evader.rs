@@ -124,7 +124,7 @@ impl EvaderFeatures {
         let course = course.unwrap_or_else(|| match &obs.goal {
             Some(goal) if goal.position != e.position => {
                 let to_goal = goal.position - e.position;
-                libm::atan2(to_goal.y, to_goal.x)
+                skfacl_lanes::atan2(to_goal.y, to_goal.x)
             }
             _ => e.heading,
         });
@@ -132,7 +132,7 @@ impl EvaderFeatures {
             Some((_, p)) => {
                 let to_threat = p.position - e.position;
                 (
-                    wrap_angle(libm::atan2(to_threat.y, to_threat.x) - course),
+                    wrap_angle(skfacl_lanes::atan2(to_threat.y, to_threat.x) - course),
                     p.distance,
                 )
             }

@@ -200,7 +200,7 @@ impl Features {
             AngleFeature::Heading => p.heading,
             AngleFeature::LineOfSight => line_of_sight.unwrap_or_else(|| {
                 let los = obs.evader.position - p.position;
-                libm::atan2(los.y, los.x)
+                skfacl_lanes::atan2(los.y, los.x)
             }),
         };
         wrap_angle(reference - obs.evader.heading)

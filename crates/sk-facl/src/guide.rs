@@ -2,9 +2,9 @@
 
 use skfacl_apollonius::{
     Apollonius, ApolloniusEvasion, Context, Engagement, Error as GuideError, Fixed, GoalGuard,
-    GuideLaw, ParallelNavigation, ProportionalNavigation, PurePursuit,
+    GuideLaw, ParallelNavigation, ProportionalNavigation, PurePursuit, heading_vector,
 };
-use skfacl_pursuit_game::{Observation, Vector2};
+use skfacl_pursuit_game::Observation;
 
 /// The engagement as pursuer `pursuer` believes it: true positions and headings (the
 /// paper's assumption 1: positions are known), believed speeds (the model error).
@@ -35,10 +35,7 @@ pub fn evader_engagement(obs: &Observation) -> Engagement {
     let e = &obs.evader;
     let target = match &obs.goal {
         Some(goal) => goal.position,
-        None => {
-            let (sin, cos) = libm::sincos(e.heading);
-            e.position + Vector2::new(cos, sin) * (e.speed * obs.dt)
-        }
+        None => e.position + heading_vector(e.heading) * (e.speed * obs.dt),
     };
     Engagement {
         pursuer: e.position,

@@ -70,7 +70,7 @@ impl EvaderBehaviour for GoalSeeking {
         match &observation.goal {
             Some(goal) if goal.position != observation.evader.position => {
                 let to_goal = goal.position - observation.evader.position;
-                libm::atan2(to_goal.y, to_goal.x)
+                skfacl_lanes::atan2(to_goal.y, to_goal.x)
             }
             _ => observation.evader.heading,
         }

@@ -6,6 +6,7 @@ use std::fmt;
 
 use rand::RngCore;
 use serde::{Deserialize, Serialize};
+use skfacl_apollonius::heading_vector;
 
 use super::behaviour::EvaderBehaviour;
 use crate::error::Error;
@@ -158,9 +159,10 @@ impl EvaderBehaviour for SmartEvader {
         self.turn_times.push(observation.time);
         let away = observation.evader.position - nearest.position;
         match self.params.turn {
-            TurnRule::Flee => libm::atan2(away.y, away.x),
+            TurnRule::Flee => skfacl_lanes::atan2(away.y, away.x),
             TurnRule::Swerve { angle } => {
-                let (s, c) = libm::sincos(current);
+                let u = heading_vector(current);
+                let (s, c) = (u.y, u.x);
                 // z of heading x (pursuer - evader): > 0 means the pursuer is on the left.
                 let side = c * (-away.y) - s * (-away.x);
                 if side > 0.0 {

@@ -297,7 +297,10 @@ fn the_evader_observes_itself_its_goal_and_the_pursuers_within_bounds() {
             (goal.position - obs.evader.position).norm()
         );
         let to_goal = goal.position - obs.evader.position;
-        assert_eq!(value("guide_heading"), libm::atan2(to_goal.y, to_goal.x));
+        assert_eq!(
+            value("guide_heading"),
+            skfacl_lanes::atan2(to_goal.y, to_goal.x)
+        );
         for (i, p) in obs.pursuers.iter().enumerate() {
             assert_eq!(value(&format!("pursuer_{i}_x")), p.position.x);
             assert_eq!(value(&format!("pursuer_{i}_heading")), p.heading);
