@@ -1,5 +1,5 @@
 //! A short training run pinned to committed values: any change of result bits
-//! (arithmetic, libm, the exploration noise, the order of updates) fails here, so
+//! (arithmetic, the math functions, the exploration noise, the order of updates) fails here, so
 //! that it is made on purpose, together with regenerating the documented results
 //! (docs/data, docs/figures). Every documented number depends on these bits.
 //!
@@ -77,10 +77,10 @@ fn a_short_sk_facl_training_run_is_pinned() {
     assert_eq!(
         run(Method::SkFacl, 300, 7),
         Pinned {
-            exact_miss_bits: [0x4043_7d50_da75_05a3, 0x4028_b47f_320e_94cf],
-            sampled_miss_bits: [0x4043_bf39_4b60_2bbb, 0x4028_e3f0_0333_332c],
-            curve_digest: 0xc1f8_e2b1_beae_bfbe,
-            consequent_digest: 0xe098_90de_1a89_abb4,
+            exact_miss_bits: [0x4043_7d50_da75_05a3, 0x4028_b47f_320e_94e8],
+            sampled_miss_bits: [0x4043_bf39_4b60_2bbb, 0x4028_e3f0_0333_3348],
+            curve_digest: 0xb919_d715_5a8f_7cc7,
+            consequent_digest: 0x3c25_1f96_d0cf_d809,
         }
     );
 }
@@ -93,8 +93,8 @@ fn a_short_pure_facl_training_run_is_pinned() {
         Pinned {
             exact_miss_bits: [0x407d_3e9f_2d49_4b98, 0x4066_6f2c_2fe5_bd52],
             sampled_miss_bits: [0x407d_4289_e600_71c5, 0x4066_7f75_9448_d08e],
-            curve_digest: 0xbb7c_99ea_cab4_ff56,
-            consequent_digest: 0xd7b3_4406_d058_8e7e,
+            curve_digest: 0xd1dc_41b5_2cd7_a495,
+            consequent_digest: 0xa252_9476_cb9e_74e1,
         }
     );
 }
