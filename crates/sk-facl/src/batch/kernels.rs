@@ -113,11 +113,21 @@ fn part<'a>(v: &'a [f64], lanes: &Range<usize>, n: usize) -> &'a [f64] {
     &v[lanes.clone()][..n]
 }
 
-/// `atan2(y[j], x[j])` into `out[j]`.
+/// `atan2(y[j], x[j])` into `out[j]` (skfacl-lanes', four lanes at a time: the
+/// bits of the scalar `skfacl_lanes::atan2` the single run calls).
 #[inline(always)]
 fn atan2_all(y: &[f64], x: &[f64], out: &mut [f64]) {
-    for ((o, &y), &x) in out.iter_mut().zip(y).zip(x) {
-        *o = libm::atan2(y, x);
+    let n = out.len().min(y.len()).min(x.len());
+    let (y, x, out) = (&y[..n], &x[..n], &mut out[..n]);
+    let mut chunks = out.chunks_exact_mut(4).zip(y.chunks_exact(4).zip(x.chunks_exact(4)));
+    for (o, (y, x)) in &mut chunks {
+        let y4 = [y[0], y[1], y[2], y[3]];
+        let x4 = [x[0], x[1], x[2], x[3]];
+        o.copy_from_slice(&skfacl_lanes::atan2_lanes(y4, x4));
+    }
+    let done = n - n % 4;
+    for k in done..n {
+        out[k] = skfacl_lanes::atan2(y[k], x[k]);
     }
 }
 
