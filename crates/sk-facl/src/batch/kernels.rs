@@ -4,7 +4,7 @@
 
 use crate::features::{ANGLE_UNIVERSE, DISTANCE_UNIVERSE};
 use crate::reward::zero_effort_miss;
-use skfacl_apollonius::{Engagement, GuideLaw, heading_vector};
+use skfacl_apollonius::{Engagement, GuideLaw};
 use skfacl_pursuit_game::{Point2, Vector2, wrap_angle};
 use std::f64::consts::{PI, TAU};
 use std::ops::Range;
@@ -119,7 +119,9 @@ fn part<'a>(v: &'a [f64], lanes: &Range<usize>, n: usize) -> &'a [f64] {
 fn atan2_all(y: &[f64], x: &[f64], out: &mut [f64]) {
     let n = out.len().min(y.len()).min(x.len());
     let (y, x, out) = (&y[..n], &x[..n], &mut out[..n]);
-    let mut chunks = out.chunks_exact_mut(4).zip(y.chunks_exact(4).zip(x.chunks_exact(4)));
+    let mut chunks = out
+        .chunks_exact_mut(4)
+        .zip(y.chunks_exact(4).zip(x.chunks_exact(4)));
     for (o, (y, x)) in &mut chunks {
         let y4 = [y[0], y[1], y[2], y[3]];
         let x4 = [x[0], x[1], x[2], x[3]];
@@ -128,6 +130,24 @@ fn atan2_all(y: &[f64], x: &[f64], out: &mut [f64]) {
     let done = n - n % 4;
     for k in done..n {
         out[k] = skfacl_lanes::atan2(y[k], x[k]);
+    }
+}
+
+/// `sin_cos(theta[j])` into `(sin[j], cos[j])` (skfacl-lanes', four lanes at a
+/// time: the bits of the scalar `skfacl_lanes::sin_cos`).
+#[inline(always)]
+fn sin_cos_all(theta: &[f64], sin: &mut [f64], cos: &mut [f64]) {
+    let n = theta.len().min(sin.len()).min(cos.len());
+    let (theta, sin, cos) = (&theta[..n], &mut sin[..n], &mut cos[..n]);
+    let done = n - n % 4;
+    for k in (0..done).step_by(4) {
+        let t = [theta[k], theta[k + 1], theta[k + 2], theta[k + 3]];
+        let (s, c) = skfacl_lanes::sin_cos_lanes(t);
+        sin[k..k + 4].copy_from_slice(&s);
+        cos[k..k + 4].copy_from_slice(&c);
+    }
+    for k in done..n {
+        (sin[k], cos[k]) = skfacl_lanes::sin_cos(theta[k]);
     }
 }
 
@@ -275,12 +295,25 @@ pub(super) fn apollonius<'a, L: GuideLaw>(
     let (speeds, evader_speeds, dts) = (at(&seen.speed), at(&seen.evader_speed), at(&seen.dt));
     let lead = &lead[lanes.clone()][..n];
     let (ux_all, uy_all) = (&mut sin_cos.0[..n], &mut sin_cos.1[..n]);
+    // `heading_vector` of the evaders' headings: angles beyond `SIN_COS_MAX`
+    // wrapped first, then `sin_cos` four lanes at a time.
+    let theta = &mut odd[..n];
     for k in 0..n {
-        // The law's own direction of a heading (its bits, whatever it computes).
-        let u = heading_vector(evader_headings[k]);
-        ux_all[k] = u.x;
-        uy_all[k] = u.y;
+        let t = evader_headings[k];
+        theta[k] = if t.abs() <= skfacl_lanes::SIN_COS_MAX {
+            t
+        } else {
+            0.0
+        };
     }
+    for k in 0..n {
+        let t = evader_headings[k];
+        let near = t.abs() <= skfacl_lanes::SIN_COS_MAX;
+        if !near {
+            theta[k] = wrap_angle(t);
+        }
+    }
+    sin_cos_all(theta, uy_all, ux_all);
     for k in 0..n {
         let (px, py, ex, ey) = (pxs[k], pys[k], exs[k], eys[k]);
         let (v_p, v_e, dt) = (speeds[k], evader_speeds[k], dts[k]);
@@ -426,7 +459,7 @@ mod tests {
             lanes in prop::collection::vec(
                 (
                     (-3e3..3e3f64, -3e3..3e3f64, -4.0..4.0f64),
-                    (-3e3..3e3f64, -3e3..3e3f64, -4.0..4.0f64),
+                    (-3e3..3e3f64, -3e3..3e3f64, prop_oneof![angle(), -1e7..1e7f64]),
                     (0.0..80.0f64, 0.0..80.0f64, prop::option::of(0.0..5.0f64)),
                     any::<bool>(),
                 ),
