@@ -1,9 +1,10 @@
 //! `atan2(y, x)`: `atan` of the ratio of the smaller to the larger magnitude
-//! (musl's `atan` kernel on `[0, 1]`), moved to its octant by selects.
+//! (musl's `atan` kernel on `[0, 1]`), moved to its octant by selects
+//! (branches in the scalar function).
 
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4};
 
-use crate::bits::{lane_functions, select};
+use crate::bits::{map2, select};
 
 /// `atan(1/2)`, `atan(1)` in high and low parts.
 const ATAN_HALF: (f64, f64) = (
@@ -27,19 +28,58 @@ const AT: [f64; 11] = [
     1.628_582_011_536_578_236_23e-2,
 ];
 
-lane_functions! {
-    /// The angle of the point `(x, y)`, in `[-pi, pi]`.
-    ///
-    /// Finite arguments: below 2 ulp from the exact value (1.585 ulp measured,
-    /// libm 1.464; see the README's table). The special values follow C99 (F.9.1.4):
-    /// NaN in either argument gives NaN; `atan2(±0, +0) = ±0`,
-    /// `atan2(±0, -0) = ±pi`, `atan2(±0, x < 0) = ±pi`, `atan2(y, ±0) = ±pi/2` for
-    /// `y != 0`; `atan2(±inf, +inf) = ±pi/4`, `atan2(±inf, -inf) = ±3pi/4`,
-    /// `atan2(±inf, finite) = ±pi/2`, `atan2(±finite, +inf) = ±0`,
-    /// `atan2(±finite, -inf) = ±pi`.
-    atan2, atan2_lanes, |y, x| atan2_lane
+/// The angle of the point `(x, y)`, in `[-pi, pi]`.
+///
+/// Finite arguments: below 2 ulp from the exact value (1.585 ulp measured,
+/// libm 1.464; see the README's table). The special values follow C99 (F.9.1.4):
+/// NaN in either argument gives NaN; `atan2(±0, +0) = ±0`,
+/// `atan2(±0, -0) = ±pi`, `atan2(±0, x < 0) = ±pi`, `atan2(y, ±0) = ±pi/2` for
+/// `y != 0`; `atan2(±inf, +inf) = ±pi/4`, `atan2(±inf, -inf) = ±3pi/4`,
+/// `atan2(±inf, finite) = ±pi/2`, `atan2(±finite, +inf) = ±0`,
+/// `atan2(±finite, -inf) = ±pi`.
+///
+/// It branches where [`atan2_lanes`] selects, computing only the path taken, with
+/// the same operations on it: its bits are those of `atan2_lanes([y], [x])[0]`.
+#[inline]
+pub fn atan2(y: f64, x: f64) -> f64 {
+    if x.is_nan() || y.is_nan() {
+        return f64::NAN;
+    }
+    let (ax, ay) = (x.abs(), y.abs());
+    let swapped = ay > ax;
+    let (small, large) = if swapped { (ax, ay) } else { (ay, ax) };
+    let ratio = if large == 0.0 {
+        0.0
+    } else if small == f64::INFINITY {
+        1.0
+    } else {
+        small / large
+    };
+    let a = if ratio >= 0.6875 {
+        atan_reduced((ratio - 1.0) / (ratio + 1.0), ATAN_ONE)
+    } else if ratio >= 0.4375 {
+        atan_reduced((2.0 * ratio - 1.0) / (2.0 + ratio), ATAN_HALF)
+    } else {
+        atan_reduced(ratio / 1.0, (0.0, 0.0))
+    };
+    let negative_x = x.is_sign_negative();
+    let angle = if swapped || negative_x {
+        let (base, base_lo) = if swapped { PIO2 } else { PI };
+        let signed = if swapped != negative_x { -a } else { a };
+        base + (base_lo + signed)
+    } else {
+        a
+    };
+    angle.copysign(y)
 }
 
+/// [`atan2`] lane by lane: bit for bit the scalar result.
+#[inline]
+pub fn atan2_lanes<const N: usize>(y: [f64; N], x: [f64; N]) -> [f64; N] {
+    map2(y, x, atan2_lane)
+}
+
+/// The branch-free kernel of one lane.
 #[inline(always)]
 fn atan2_lane(y: f64, x: f64) -> f64 {
     let (ax, ay) = (x.abs(), y.abs());
@@ -73,11 +113,16 @@ fn atan_unit(t: f64) -> f64 {
     let near_one = t >= 0.6875;
     let numerator = select(near_one, t - 1.0, select(near_half, 2.0 * t - 1.0, t));
     let denominator = select(near_one, t + 1.0, select(near_half, 2.0 + t, 1.0));
-    let u = numerator / denominator;
     let (hi, lo) = (
         select(near_one, ATAN_ONE.0, select(near_half, ATAN_HALF.0, 0.0)),
         select(near_one, ATAN_ONE.1, select(near_half, ATAN_HALF.1, 0.0)),
     );
+    atan_reduced(numerator / denominator, (hi, lo))
+}
+
+/// `atan(hi + lo) + atan(u)` for the reduced argument `u`, `|u| <= 7/16`.
+#[inline(always)]
+fn atan_reduced(u: f64, (hi, lo): (f64, f64)) -> f64 {
     let z = u * u;
     let w = z * z;
     let s1 = z * (AT[0] + w * (AT[2] + w * (AT[4] + w * (AT[6] + w * (AT[8] + w * AT[10])))));

@@ -9,9 +9,15 @@
 //! functions, the lockstep code the lane-wise ones, and both get the same bits.
 //!
 //! Every function comes twice: a scalar one (`exp`) and a lane-wise one over
-//! `[f64; N]` (`exp_lanes`). Both run the same per-lane kernel: the scalar function
-//! *is* `exp_lanes([x])[0]`. The kernels are written so that the lanes cannot
-//! diverge:
+//! `[f64; N]` (`exp_lanes`), and both give the same bits: the scalar function
+//! gives the bits of `exp_lanes([x])[0]`. For `exp`, `ln` and `hypot` it *is*
+//! that one-lane case. `sin_cos` and `atan2`, the two on the hot paths, have
+//! scalar versions of their own that branch where the lane kernel selects: they
+//! compute only the path the selects would pick, with the same operations in
+//! the same order, which is faster one call at a time; the tests compare them
+//! with the lane kernel bit for bit (a deterministic sweep of ten million
+//! inputs per function, every input class, and random lanes). The lane
+//! kernels are written so that the lanes cannot diverge:
 //! - no branches on data: both sides of every choice are computed and one is
 //!   picked (a select, or a blend once vectorised); special values (NaN, infinities,
 //!   signed zeros, subnormals) go through the same arithmetic and are patched by

@@ -6,3 +6,4 @@ mod fixed_bits;
 mod lanes;
 mod special;
 mod support;
+mod sweep;
