@@ -8,8 +8,8 @@ use crate::features::FeatureMap;
 use crate::reward::Reward;
 use crate::train::{
     EvalEnvironment, Progress, TrainConfig, TrainEnvironment, TrainReport, evaluate,
-    train_with_hook,
 };
+use crate::trainer::GuardedTrainer;
 use skfacl_apollonius::GuideLaw;
 use skfacl_facl::{Learner, Snapshot};
 use skfacl_pursuit_game::Misses;
@@ -312,31 +312,47 @@ where
     R: Reward<E::Observation>,
     S: GuardScore<E::Metrics> + ?Sized,
 {
-    let mut run = GuardRun::begin(agent, env, guard, score)?;
-    let report = train_with_hook(agent, env, config, progress, |done, agent, env| {
-        if run.due(done, config.episodes) {
-            run.check(done, agent, env, score)?;
-        }
-        Ok(())
-    })?;
-    run.finish(agent, env, score, report)
+    let mut trainer = GuardedTrainer::new(agent, env, config, guard, score)?;
+    trainer.advance(agent, env, config.episodes, score, progress)?;
+    trainer.finish(agent, env, score)
 }
 
 /// A guarded training run between its validations: what [`train_guarded_by`]
 /// keeps while the training runs (its reference, the accepted snapshots, the
 /// checks so far), so that a batch of runs can be guarded run by run.
-#[derive(Debug)]
+#[derive(Debug, Clone)]
 pub(crate) struct GuardRun<S> {
     guard: GuardParams,
-    start: Vec<S>,
-    reference: Vec<(f64, f64)>,
-    accepted: Vec<Option<S>>,
-    deployed_from: Vec<usize>,
-    checks: Vec<GuardCheck>,
-    count: usize,
+    pub(crate) start: Vec<S>,
+    pub(crate) reference: Vec<(f64, f64)>,
+    pub(crate) accepted: Vec<Option<S>>,
+    pub(crate) deployed_from: Vec<usize>,
+    pub(crate) checks: Vec<GuardCheck>,
+    pub(crate) count: usize,
 }
 
 impl<S> GuardRun<S> {
+    /// A run from its saved parts (a checkpoint's).
+    pub(crate) fn from_saved(
+        guard: GuardParams,
+        start: Vec<S>,
+        reference: Vec<(f64, f64)>,
+        accepted: Vec<Option<S>>,
+        deployed_from: Vec<usize>,
+        checks: Vec<GuardCheck>,
+        count: usize,
+    ) -> Self {
+        Self {
+            guard,
+            start,
+            reference,
+            accepted,
+            deployed_from,
+            checks,
+            count,
+        }
+    }
+
     /// Checks the parameters, snapshots the starting policy and validates it (the
     /// reference).
     pub(crate) fn begin<E, G, L, F, R, Sc>(
@@ -368,6 +384,12 @@ impl<S> GuardRun<S> {
             checks: Vec::new(),
             count: guard.episodes,
         })
+    }
+
+    /// Whether a periodic validation ([`GuardParams::every`]) falls after `done`
+    /// training episodes.
+    pub(crate) fn periodic(&self, done: usize) -> bool {
+        done.is_multiple_of(self.guard.every)
     }
 
     /// Whether a validation is due after `done` of `episodes` training episodes.

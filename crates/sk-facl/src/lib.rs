@@ -47,6 +47,7 @@
 
 mod agent;
 mod batch;
+mod checkpoint;
 mod config;
 mod error;
 mod evader;
@@ -62,6 +63,7 @@ mod reward;
 mod rules;
 mod teams;
 mod train;
+mod trainer;
 mod two_sided;
 
 /// Hand-built observations for the unit tests, shared with the integration tests.
@@ -73,6 +75,10 @@ pub use agent::{EpisodeOutcome, Mode, Replan, SkFacl};
 pub use batch::{
     BatchRun, LaneLearner, Unbatchable, train_batch, train_batch_with_hook,
     train_guarded_pursuit_batch, train_pursuit_batch, train_pursuit_batch_with_hook,
+};
+pub use checkpoint::{
+    AgentState, CHECKPOINT_FORMAT, CHECKPOINT_VERSION, Checkpoint, CheckpointError, GuardState,
+    LearnerSlot, RunSpec, RunState, SavedCheck,
 };
 pub use config::{
     Agent, EvaderAgent, EvaderLearningConfig, FaclBase, FeatureSpec, LearningConfig, Method,
@@ -113,6 +119,7 @@ pub use train::{
     EvalEnvironment, Evaluation, LearningCurve, Progress, TrainConfig, TrainEnvironment,
     TrainReport, episode_seed, evaluate, evaluate_with_trajectory, train, train_with_hook,
 };
+pub use trainer::{GuardedTrainer, Trainer};
 pub use two_sided::{
     PairEvaluation, SelfPlayConfig, SelfPlayReport, SelfPlayRound, evaluate_pair, evaluate_starts,
     selfplay, start_seed,

@@ -262,6 +262,31 @@ impl PaperReward {
     }
 }
 
+impl PaperReward {
+    /// What the reward remembers of the previous episode: its sampled distances and
+    /// minimum, if an episode has ended (the rest restarts with every episode).
+    pub(crate) fn memory(&self) -> Option<(&[f64], f64)> {
+        self.has_previous
+            .then_some((self.previous.as_slice(), self.previous_min))
+    }
+
+    /// Puts back a memory of [`PaperReward::memory`] (`None`: no episode yet).
+    pub(crate) fn set_memory(&mut self, memory: Option<(Vec<f64>, f64)>) {
+        match memory {
+            Some((previous, min)) => {
+                self.previous = previous;
+                self.previous_min = min;
+                self.has_previous = true;
+            }
+            None => {
+                self.previous.clear();
+                self.previous_min = f64::INFINITY;
+                self.has_previous = false;
+            }
+        }
+    }
+}
+
 impl Reward<Observation> for PaperReward {
     fn start_episode(&mut self, obs: &Observation, pursuer: usize) {
         let d0 = obs.pursuers[pursuer].distance;

@@ -5,6 +5,7 @@ use crate::agent::{Mode, SkFacl};
 use crate::features::FeatureMap;
 use crate::guide::Engagements;
 use crate::reward::Reward;
+use crate::trainer::Trainer;
 use skfacl_apollonius::GuideLaw;
 use skfacl_facl::Learner;
 use skfacl_pursuit_game::{Environment, EpisodeMetrics, Misses, Recording};
@@ -190,44 +191,16 @@ pub fn train_with_hook<E: TrainEnvironment, G: GuideLaw, L: Learner, F, R>(
     agent: &mut SkFacl<G, L, F, R>,
     env: &mut E,
     config: &TrainConfig,
-    mut progress: impl FnMut(Progress),
-    mut after_episode: impl FnMut(usize, &mut SkFacl<G, L, F, R>, &mut E) -> Result<(), Error>,
+    progress: impl FnMut(Progress),
+    after_episode: impl FnMut(usize, &mut SkFacl<G, L, F, R>, &mut E) -> Result<(), Error>,
 ) -> Result<TrainReport<E::Metrics>, Error>
 where
     F: FeatureMap<E::Observation>,
     R: Reward<E::Observation>,
 {
-    let n = agent.num_agents();
-    let mut report = TrainReport {
-        curve: LearningCurve::with_capacity(n, config.episodes),
-        evaluations: Vec::new(),
-        steps: 0,
-    };
-    // Trajectories are not recorded while training (they would grow without end);
-    // the caller's setting is restored on every return, errors included.
-    let recording = env.set_recording(false);
-    let first = agent.first_agent();
-    let result = (|| -> Result<(), Error> {
-        for k in 0..config.episodes {
-            config.record_evaluation(k, &mut report.evaluations, |seed| {
-                evaluate(agent, env, seed, Mode::Greedy)
-            })?;
-            let outcome = agent.run_episode(env, episode_seed(config.env_seed, k), Mode::Train)?;
-            report.steps += outcome.steps;
-            report.curve.record(env.metrics(), first);
-            progress(Progress {
-                done: k + 1,
-                total: config.episodes,
-            });
-            after_episode(k + 1, agent, env)?;
-        }
-        config.record_evaluation(config.episodes, &mut report.evaluations, |seed| {
-            evaluate(agent, env, seed, Mode::Greedy)
-        })?;
-        Ok(())
-    })();
-    env.set_recording(recording);
-    result.map(|()| report)
+    let mut trainer = Trainer::new(agent, env, config)?;
+    trainer.advance_with_hook(agent, env, config.episodes, progress, after_episode)?;
+    Ok(trainer.into_report())
 }
 
 /// Runs one evaluation episode (greedy, or with exploration noise) and returns its
