@@ -12,6 +12,7 @@ use std::fmt::Write as _;
 use std::io::Write as _;
 use std::process::ExitCode;
 
+mod checkpoints;
 mod limits;
 mod options;
 mod output;

@@ -288,4 +288,22 @@ pub(crate) struct TrainArgs {
     /// evader, the default).
     #[arg(long)]
     pub(crate) opponent: Option<String>,
+    /// Save a checkpoint of the run (everything that determines the rest of it) to
+    /// FILE every --checkpoint-every episodes and at the end, atomically; with
+    /// --seeds, a folder that receives seed-K.json. A run stopped at any moment
+    /// (even killed) and continued with --resume-from prints and saves the bytes of
+    /// the run made in one go.
+    #[arg(long, value_name = "FILE")]
+    pub(crate) checkpoint: Option<PathBuf>,
+    /// Episodes between two checkpoints (counted from the start of the run).
+    #[arg(long, value_name = "N", default_value_t = DEFAULT_CHECKPOINT_EVERY, requires = "checkpoint", value_parser = clap::value_parser!(u64).range(1..))]
+    pub(crate) checkpoint_every: u64,
+    /// Continue the run saved in FILE (a --checkpoint file of the same options; a
+    /// larger --episodes continues further); with --seeds, a folder of seed-K.json,
+    /// where a seed without a file starts from the beginning.
+    #[arg(long, value_name = "FILE")]
+    pub(crate) resume_from: Option<PathBuf>,
 }
+
+/// `--checkpoint-every`'s default.
+pub(crate) const DEFAULT_CHECKPOINT_EVERY: u64 = 1000;

@@ -56,7 +56,7 @@ pub(crate) enum Report {
 
 /// Where seed `seed` writes the output `path` of an option: the path itself for a
 /// single `--seed`, `path/seed-K.<extension>` with `--seeds`.
-fn output_path(a: &TrainArgs, path: &Path, seed: u64, extension: &str) -> PathBuf {
+pub(crate) fn output_path(a: &TrainArgs, path: &Path, seed: u64, extension: &str) -> PathBuf {
     match a.seeds {
         Some(_) => path.join(format!("seed-{seed}.{extension}")),
         None => path.to_owned(),
@@ -65,10 +65,11 @@ fn output_path(a: &TrainArgs, path: &Path, seed: u64, extension: &str) -> PathBu
 
 /// The options `--save` and `--curve` with their values and the extension of the
 /// files they write per seed with `--seeds`.
-fn outputs(a: &TrainArgs) -> [(&'static str, Option<&PathBuf>, &'static str); 2] {
+fn outputs(a: &TrainArgs) -> [(&'static str, Option<&PathBuf>, &'static str); 3] {
     [
         ("--save", a.save.as_ref(), "json"),
         ("--curve", a.curve.as_ref(), "csv"),
+        ("--checkpoint", a.checkpoint.as_ref(), "json"),
     ]
 }
 

@@ -1,5 +1,6 @@
 //! The commands of one run and one policy: `simulate`, `train` and `rules`.
 
+use crate::checkpoints::{self, Trained};
 use crate::limits::{Work, curve_bytes, evaluation_bytes, evaluations, product, trajectory_bytes};
 use crate::options::{SimulateArgs, TrainArgs};
 use crate::options::{method_label, method_of};
@@ -114,6 +115,7 @@ pub(crate) fn curve_csv(report: &TrainReport) -> String {
 }
 
 pub(crate) fn run_train(a: &TrainArgs) -> Result<(), Failure> {
+    checkpoints::check_options(a, two_sided_cli::is_two_sided(a))?;
     if two_sided_cli::is_two_sided(a) {
         return two_sided_cli::run_train_two_sided(a);
     }
@@ -233,6 +235,32 @@ pub(crate) fn run_train(a: &TrainArgs) -> Result<(), Failure> {
         let mut shows: Vec<_> = seeds.iter().map(|_| seeds::progress(bar)).collect();
         // One seed trains alone: the plain trainer is faster than a batch of one
         // (see docs/performance.md), with the same bits.
+        // Checkpointed seeds train one by one (the bits of the batch, see above).
+        if a.checkpoint.is_some() || a.resume_from.is_some() {
+            return seeds
+                .into_iter()
+                .zip(teams)
+                .map(|(seed, (mut game, mut agent))| {
+                    let spec = checkpoints::spec(
+                        &name,
+                        &scenario,
+                        (method, guide, config),
+                        seed,
+                        eval_every,
+                        guard,
+                    );
+                    let (report, decision) = checkpoints::train_resumable(
+                        a,
+                        &spec,
+                        episodes,
+                        &mut game,
+                        &mut agent,
+                        seeds::progress(bar),
+                    )?;
+                    finish(seed, game, agent, &report, decision.as_ref())
+                })
+                .collect();
+        }
         let batched = (seeds.len() > 1).then(|| {
             let mut runs: Vec<BatchRun<'_, Agent, PursuitGame>> = teams
                 .iter_mut()
@@ -287,9 +315,6 @@ pub(crate) fn run_train(a: &TrainArgs) -> Result<(), Failure> {
     };
     seeds::train_seed_batches(a, prepare, train_batch)
 }
-
-/// A seed's training: its report and, with the guard, the guard's decision.
-type Trained = (TrainReport, Option<GuardReport<AnyLearner>>);
 
 #[derive(Debug, Args)]
 pub(crate) struct RulesArgs {

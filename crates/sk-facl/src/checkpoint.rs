@@ -221,10 +221,9 @@ impl<G: GuideLaw, L: Learner, F> SkFacl<G, L, F, AnyReward> {
             .iter()
             .enumerate()
             .map(|(i, a)| {
-                let learned = a
-                    .learner
-                    .state()
-                    .ok_or_else(|| state_error(format!("the learner of agent {i} cannot save its state")))?;
+                let learned = a.learner.state().ok_or_else(|| {
+                    state_error(format!("the learner of agent {i} cannot save its state"))
+                })?;
                 let memory = match &a.reward {
                     AnyReward::Paper(r) => r.memory(),
                     _ => None,
@@ -255,7 +254,10 @@ impl<G: GuideLaw, L: Learner, F> SkFacl<G, L, F, AnyReward> {
             )));
         }
         for (i, (a, saved)) in self.agents.iter_mut().zip(&state.agents).enumerate() {
-            if !a.learner.set_state(&LearnerState::new(saved.learned.clone())) {
+            if !a
+                .learner
+                .set_state(&LearnerState::new(saved.learned.clone()))
+            {
                 return Err(state_error(format!(
                     "the learner of agent {i} does not take the saved values"
                 )));
@@ -331,7 +333,10 @@ pub struct GuardState {
 mod opt_vecs {
     use serde::{Deserialize, Deserializer, Serializer, de::Error as _};
 
-    pub(crate) fn serialize<S: Serializer>(v: &[Option<Vec<f64>>], s: S) -> Result<S::Ok, S::Error> {
+    pub(crate) fn serialize<S: Serializer>(
+        v: &[Option<Vec<f64>>],
+        s: S,
+    ) -> Result<S::Ok, S::Error> {
         s.collect_seq(v.iter().map(|x| x.as_deref().map(super::bits::encode)))
     }
 
@@ -415,7 +420,11 @@ where
     G: GuideLaw,
     L: Learner + Snapshot,
 {
-    let fail = || state_error(format!("the learner of agent {i} does not take the saved values"));
+    let fail = || {
+        state_error(format!(
+            "the learner of agent {i} does not take the saved values"
+        ))
+    };
     let learner = agent.learner_mut(i).ok_or_else(fail)?;
     let now = learner.snapshot().ok_or_else(fail)?;
     let ok = learner.set_state(values);
@@ -428,7 +437,10 @@ where
 }
 
 impl<S> GuardRun<S> {
-    fn save<G, L, F, R>(&self, agent: &mut SkFacl<G, L, F, R>) -> Result<GuardState, CheckpointError>
+    fn save<G, L, F, R>(
+        &self,
+        agent: &mut SkFacl<G, L, F, R>,
+    ) -> Result<GuardState, CheckpointError>
     where
         G: GuideLaw,
         L: Learner + Snapshot<State = S>,
@@ -499,8 +511,8 @@ impl<S> GuardRun<S> {
         let bad = |what: &str| state_error(format!("guard: damaged {what}"));
         let start = (0..n)
             .map(|i| {
-                let values =
-                    unflatten(&state.start[i], &state.start_parts[i]).ok_or_else(|| bad("start"))?;
+                let values = unflatten(&state.start[i], &state.start_parts[i])
+                    .ok_or_else(|| bad("start"))?;
                 snapshot_of(agent, i, &values)
             })
             .collect::<Result<Vec<_>, _>>()?;
@@ -594,7 +606,8 @@ fn trainer_of<M>(config: &TrainConfig, state: RunState<M>) -> Result<Trainer<M>,
             .collect(),
         steps: state.steps,
     };
-    let trainer = Trainer::from_report(config, report).map_err(|e: Error| state_error(e.to_string()))?;
+    let trainer =
+        Trainer::from_report(config, report).map_err(|e: Error| state_error(e.to_string()))?;
     if trainer.done() != state.episodes_done {
         return Err(state_error(format!(
             "episodes_done = {} but the curve has {} episodes",
@@ -629,7 +642,9 @@ impl<M: Clone> Trainer<M> {
         agent: &mut SkFacl<G, L, F, AnyReward>,
     ) -> Result<Self, CheckpointError> {
         if state.guard.is_some() {
-            return Err(state_error("the state of a guarded run (resume it guarded)"));
+            return Err(state_error(
+                "the state of a guarded run (resume it guarded)",
+            ));
         }
         agent.restore_state(&state.agent)?;
         trainer_of(config, state)
@@ -669,9 +684,7 @@ impl<M: Clone, S> GuardedTrainer<M, S> {
         G: GuideLaw,
         L: Learner + Snapshot<State = S>,
     {
-        guard
-            .check()
-            .map_err(|e| state_error(e.to_string()))?;
+        guard.check().map_err(|e| state_error(e.to_string()))?;
         let saved = state
             .guard
             .take()
@@ -754,7 +767,11 @@ fn differences(a: &Value, b: &Value, path: &str, out: &mut Vec<String>) {
             }
         }
         _ => {
-            let mut s = if path.is_empty() { "the run".to_owned() } else { path.to_owned() };
+            let mut s = if path.is_empty() {
+                "the run".to_owned()
+            } else {
+                path.to_owned()
+            };
             let _ = write!(s, " ({} saved, {} now)", short(a), short(b));
             out.push(s);
         }
@@ -764,7 +781,10 @@ fn differences(a: &Value, b: &Value, path: &str, out: &mut Vec<String>) {
 fn short(v: &Value) -> String {
     let s = v.to_string();
     if s.len() > 40 {
-        format!("{}...", &s[..s.char_indices().nth(37).map_or(s.len(), |(i, _)| i)])
+        format!(
+            "{}...",
+            &s[..s.char_indices().nth(37).map_or(s.len(), |(i, _)| i)]
+        )
     } else {
         s
     }
