@@ -3,6 +3,7 @@
 #[macro_use]
 #[path = "support/binary.rs"]
 mod binary;
+mod checkpoints;
 mod cli;
 mod readme;
 mod seeds;
