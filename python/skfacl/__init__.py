@@ -8,7 +8,8 @@
   vectorization_mode="vector_entry_point")`` steps N of them in one call.
 - ``train(preset=..., method="sk-facl", episodes=..., seed=...)``: the trainer of
   ``skfacl train``, bit for bit; ``load_policy(path)``: a saved policy as a
-  callable ``obs -> actions``.
+  callable ``obs -> actions``; ``Trainer(...)``: the same run advanced some
+  episodes at a time, saved and loaded between two calls.
 
 ``OBSERVATION_FIELDS`` names the 12 values of each pursuer's observation.
 See docs/python.md in the repository for the whole story.
@@ -17,7 +18,7 @@ See docs/python.md in the repository for the whole story.
 from ._skfacl import OBSERVATION_FIELDS, PRESETS, __version__
 from ._gymnasium import ENV_ID, PursuitEnv, PursuitVectorEnv, register
 from ._pettingzoo import PursuitParallelEnv, env, parallel_env
-from ._training import Policy, TrainResult, load_policy, train
+from ._training import Policy, TrainResult, Trainer, load_policy, train
 
 register()
 
@@ -30,6 +31,7 @@ __all__ = [
     "PursuitParallelEnv",
     "PursuitVectorEnv",
     "TrainResult",
+    "Trainer",
     "__version__",
     "env",
     "load_policy",

@@ -200,3 +200,131 @@ def train(
         **options,
     )
     return TrainResult(native)
+
+
+class Trainer:
+    """A training run advanced some episodes at a time: ``skfacl train`` split into
+    parts, with the same bits however it is split.
+
+    ``Trainer(preset=..., method=..., seed=..., **config)`` takes the options of
+    ``train`` but ``episodes`` and ``progress``; ``train(episodes)`` trains that
+    many more episodes and returns the greedy evaluations so far (with
+    ``eval_every``: ``episode`` and ``pursuers`` each, as ``TrainResult.evaluations``);
+    ``result()`` is the ``TrainResult`` of ``train(episodes=episodes_done, ...)``
+    (the guard's last check and choice, the final evaluation), and ``policy()`` its
+    policy, leaving the trainer as it is to go on. ``save(path)`` writes a
+    checkpoint (the file of ``skfacl train --checkpoint``, atomically) and
+    ``Trainer.load(path)`` reads one back, from Python or from the command line;
+    ``to_bytes()`` / ``Trainer.from_bytes(data)`` do the same in memory, and a
+    trainer pickles through them.
+    """
+
+    def __init__(
+        self,
+        preset: str | None = None,
+        method: str = "sk-facl",
+        seed: int = 0,
+        config="default",
+        *,
+        guide: str | None = None,
+        facl_base: str | None = None,
+        eval_every: int | None = None,
+        guard: bool = True,
+        guard_every: int = 2000,
+        guard_episodes: int = 100,
+        **options,
+    ):
+        seed = integer("seed", seed)
+        if eval_every is not None:
+            eval_every = integer("eval_every", eval_every, minimum=1)
+        if not isinstance(guard, bool):
+            raise TypeError(f"guard: expected True or False, got {type(guard).__name__}")
+        guard_every = integer("guard_every", guard_every, minimum=1)
+        guard_episodes = integer("guard_episodes", guard_episodes, minimum=1, limit=100_001)
+        self._native = _skfacl.Trainer(
+            seed,
+            preset=preset,
+            method=method,
+            config=config,
+            guide=guide,
+            facl_base=facl_base,
+            eval_every=eval_every,
+            guard=guard,
+            guard_every=guard_every,
+            guard_episodes=guard_episodes,
+            **options,
+        )
+
+    @classmethod
+    def _of(cls, native) -> "Trainer":
+        trainer = cls.__new__(cls)
+        trainer._native = native
+        return trainer
+
+    def train(self, episodes: int, progress=None) -> list:
+        """Trains ``episodes`` more episodes (``progress(done, total)`` every 100) and
+        returns the greedy evaluations so far."""
+        episodes = integer("episodes", episodes, minimum=1)
+        if progress is not None and not callable(progress):
+            raise TypeError(f"progress: expected a callable, got {type(progress).__name__}")
+        return json.loads(self._native.train(episodes, progress))
+
+    @property
+    def episodes_done(self) -> int:
+        """Episodes trained so far."""
+        return self._native.episodes_done
+
+    @property
+    def evaluations(self) -> list:
+        """The greedy evaluations so far."""
+        return json.loads(self._native.evaluations())
+
+    @property
+    def spec(self) -> dict:
+        """What the run is (scenario, method, guide, learning configuration, seed,
+        evaluations, guard), as its checkpoint holds it."""
+        return json.loads(self._native.spec())
+
+    def result(self) -> TrainResult:
+        """The run as ``skfacl.train(episodes=episodes_done, ...)`` returns it."""
+        if self.episodes_done == 0:
+            raise ValueError("episodes: train for at least 1 episode first")
+        return TrainResult(self._native.finished())
+
+    def policy(self, action: str = "correction", max_correction: float | None = None) -> Policy:
+        """The policy of ``result()`` as a callable (see ``load_policy``)."""
+        return self.result().policy(action, max_correction)
+
+    def save(self, path) -> None:
+        """Writes the checkpoint file (``skfacl train --checkpoint``'s), atomically."""
+        self._native.save(os.fspath(path))
+
+    @classmethod
+    def load(cls, path) -> "Trainer":
+        """The run a checkpoint file holds (``Trainer.save`` or ``skfacl train
+        --checkpoint``)."""
+        return cls._of(_skfacl.Trainer.load(os.fspath(path)))
+
+    def to_bytes(self) -> bytes:
+        """The checkpoint's bytes."""
+        return self._native.to_bytes()
+
+    @classmethod
+    def from_bytes(cls, data: bytes) -> "Trainer":
+        """The run a checkpoint's bytes hold."""
+        if not isinstance(data, (bytes, bytearray, memoryview)):
+            raise TypeError(f"data: expected bytes, got {type(data).__name__}")
+        return cls._of(_skfacl.Trainer.from_bytes(bytes(data)))
+
+    def __getstate__(self):
+        return {"checkpoint": self.to_bytes()}
+
+    def __setstate__(self, state):
+        self._native = _skfacl.Trainer.from_bytes(state["checkpoint"])
+
+    def __repr__(self):
+        spec = self.spec
+        return (
+            f"Trainer(method={spec['method']!r}, scenario={spec['scenario_name']!r}, "
+            f"seed={spec['seed']}, episodes_done={self.episodes_done})"
+        )

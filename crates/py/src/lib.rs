@@ -44,6 +44,7 @@
 
 mod env;
 mod error;
+mod incremental;
 mod modes;
 mod observation;
 mod options;
@@ -57,6 +58,7 @@ mod python;
 
 pub use env::{AgentEnv, EnvConfig, StepEnd};
 pub use error::Error;
+pub use incremental::{IncrementalTrainer, TrainerOptions};
 pub use modes::{ActionMode, EvaderMode};
 pub use observation::{
     OBS_DIM, OBSERVATION_FIELDS, evader_obs_dim, evader_observation_bounds,

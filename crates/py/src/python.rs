@@ -6,13 +6,14 @@
 //! `TypeError`, a bad value a `ValueError`, each naming the option); engine failures
 //! are `RuntimeError`s. No Rust panic is expected here, and PyO3 turns one into a
 //! Python exception. One module per class: [`env`](mod@env), [`vector`], [`policy`],
-//! [`train`]; [`arrays`] holds the NumPy conversions they share.
+//! [`train`], [`trainer`]; [`arrays`] holds the NumPy conversions they share.
 
 mod arrays;
 mod env;
 mod kwargs;
 mod policy;
 mod train;
+mod trainer;
 mod vector;
 
 use crate::error::Error;
@@ -55,6 +56,7 @@ fn skfacl_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<vector::PyVectorEnv>()?;
     m.add_class::<policy::PyPolicy>()?;
     m.add_class::<train::PyTrainRun>()?;
+    m.add_class::<trainer::PyTrainer>()?;
     m.add_function(wrap_pyfunction!(train::train, m)?)?;
     m.add_function(wrap_pyfunction!(check_action, m)?)?;
     Ok(())

@@ -63,6 +63,28 @@ pub struct TrainRun {
     pub guard: Option<GuardReport<AnyLearner>>,
 }
 
+/// The guard of a run of `method` (none for a method that learns nothing), checked.
+///
+/// # Errors
+/// [`Error::Option`] naming `guard_every`, `guard_episodes` or `guard_tolerance`.
+pub(crate) fn checked_guard(
+    method: Method,
+    guard: Option<GuardParams>,
+) -> Result<Option<GuardParams>, Error> {
+    let guard = guard.filter(|_| method.learns());
+    if let Some(g) = &guard {
+        g.check().map_err(|e| match e {
+            sk_facl::Error::InvalidParameter {
+                field,
+                value,
+                reason,
+            } => Error::option(field.replace('.', "_"), format!("{value}: {reason}")),
+            other => Error::option("guard", other.to_string()),
+        })?;
+    }
+    Ok(guard)
+}
+
 /// Trains as `skfacl train` does with the same options: the same seed gives the
 /// same bits (learning curve, evaluations, policy file).
 ///
@@ -86,17 +108,7 @@ pub fn train_run(
             "evaluate every 1 or more episodes",
         ));
     }
-    let guard = options.guard.filter(|_| method.learns());
-    if let Some(g) = &guard {
-        g.check().map_err(|e| match e {
-            sk_facl::Error::InvalidParameter {
-                field,
-                value,
-                reason,
-            } => Error::option(field.replace('.', "_"), format!("{value}: {reason}")),
-            other => Error::option("guard", other.to_string()),
-        })?;
-    }
+    let guard = checked_guard(method, options.guard)?;
     let pursuers = scenario.scenario.pursuers.len();
     let steps = scenario.scenario.num_steps() as f64;
     let episodes = options.episodes as f64;

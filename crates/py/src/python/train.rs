@@ -16,7 +16,7 @@ use std::path::PathBuf;
 /// A finished training run (see `skfacl.train`).
 #[pyclass(module = "skfacl._skfacl", name = "TrainRun")]
 pub(super) struct PyTrainRun {
-    run: TrainRun,
+    pub(super) run: TrainRun,
 }
 
 #[pymethods]
@@ -96,21 +96,7 @@ pub(super) fn train(
     options: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<PyTrainRun> {
     let mut opts = Options::new("train", options);
-    let scenario = opts.scenario()?;
-    let method = MethodOptions {
-        method: opts.take("method")?,
-        guide: opts.take("guide")?,
-        facl_base: opts.take("facl_base")?,
-        config: opts.take_text_or_dict("config")?,
-    };
-    let eval_every = opts.take("eval_every")?;
-    // `skfacl train`'s guard and its defaults, unless `guard=False`.
-    let guarded = opts.take::<bool>("guard")?.unwrap_or(true);
-    let defaults = GuardParams::default();
-    let every = opts.take::<usize>("guard_every")?.unwrap_or(defaults.every);
-    let guard_episodes = opts
-        .take::<usize>("guard_episodes")?
-        .unwrap_or(defaults.episodes);
+    let (scenario, method, eval_every, guard) = run_options(&mut opts)?;
     opts.finish()?;
     let train_options = TrainOptions {
         scenario,
@@ -118,24 +104,12 @@ pub(super) fn train(
         episodes,
         seed,
         eval_every,
-        guard: guarded.then_some(GuardParams {
-            every,
-            episodes: guard_episodes,
-            ..defaults
-        }),
+        guard,
     };
     let mut callback_error = None;
     let run = py.detach(|| {
         train_run(&train_options, |done, total| {
-            if let (Some(f), None) = (&progress, &callback_error)
-                && (done % 100 == 0 || done == total)
-            {
-                Python::attach(|py| {
-                    if let Err(e) = f.call1(py, (done, total)) {
-                        callback_error = Some(e);
-                    }
-                });
-            }
+            report_progress(progress.as_ref(), &mut callback_error, done, total);
         })
     });
     if let Some(e) = callback_error {
@@ -144,4 +118,56 @@ pub(super) fn train(
     Ok(PyTrainRun {
         run: run.map_err(py_err)?,
     })
+}
+
+/// Calls `progress(done, total)` every 100 episodes and at the end, until it fails
+/// (its error is kept in `error`).
+pub(super) fn report_progress(
+    progress: Option<&Py<PyAny>>,
+    error: &mut Option<PyErr>,
+    done: usize,
+    total: usize,
+) {
+    if let (Some(f), None) = (progress, &*error)
+        && (done.is_multiple_of(100) || done == total)
+    {
+        Python::attach(|py| {
+            if let Err(e) = f.call1(py, (done, total)) {
+                *error = Some(e);
+            }
+        });
+    }
+}
+
+/// A run's options: the scenario, the method, `eval_every` and the guard
+/// (`skfacl train`'s and its defaults, unless `guard=False`).
+pub(super) type RunOptions = (
+    ScenarioOptions,
+    MethodOptions,
+    Option<u64>,
+    Option<GuardParams>,
+);
+
+/// Takes a run's options (see [`RunOptions`]) from `opts`.
+pub(super) fn run_options(opts: &mut Options<'_>) -> PyResult<RunOptions> {
+    let scenario = opts.scenario()?;
+    let method = MethodOptions {
+        method: opts.take("method")?,
+        guide: opts.take("guide")?,
+        facl_base: opts.take("facl_base")?,
+        config: opts.take_text_or_dict("config")?,
+    };
+    let eval_every = opts.take("eval_every")?;
+    let guarded = opts.take::<bool>("guard")?.unwrap_or(true);
+    let defaults = GuardParams::default();
+    let every = opts.take::<usize>("guard_every")?.unwrap_or(defaults.every);
+    let guard_episodes = opts
+        .take::<usize>("guard_episodes")?
+        .unwrap_or(defaults.episodes);
+    let guard = guarded.then_some(GuardParams {
+        every,
+        episodes: guard_episodes,
+        ..defaults
+    });
+    Ok((scenario, method, eval_every, guard))
 }
