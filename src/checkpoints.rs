@@ -39,7 +39,11 @@ pub(crate) fn check_options(a: &TrainArgs, two_sided: bool) -> Result<(), Failur
         .into());
     }
     if let Some(path) = &a.resume_from {
+        // The run's own checkpoint, not written yet: the run starts from the
+        // beginning (so one command line serves the first start and every restart).
+        let own = a.checkpoint.as_ref() == Some(path) && !path.exists();
         match (&a.seeds, std::fs::metadata(path)) {
+            _ if own => {}
             (None, Ok(m)) if m.is_file() => {}
             (Some(_), Ok(m)) if m.is_dir() => {}
             (None, _) => {
@@ -72,10 +76,12 @@ pub(crate) fn check_options(a: &TrainArgs, two_sided: bool) -> Result<(), Failur
 pub(crate) type Trained = (TrainReport, Option<GuardReport<AnyLearner>>);
 
 /// The checkpoint to resume seed `seed` from, if any: with `--seeds`, a seed
-/// without a file in the folder starts from the beginning.
+/// without a file in the folder starts from the beginning, and so does a run whose
+/// `--resume-from` is its own `--checkpoint`, not written yet.
 fn resume_path(a: &TrainArgs, seed: u64) -> Option<PathBuf> {
     let path = output_path(a, a.resume_from.as_ref()?, seed, "json");
-    (a.seeds.is_none() || path.exists()).then_some(path)
+    let own = a.checkpoint == a.resume_from;
+    (path.exists() || (a.seeds.is_none() && !own)).then_some(path)
 }
 
 /// Trains one seed as `spec` says for `episodes` episodes, from its checkpoint with

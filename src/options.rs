@@ -295,15 +295,18 @@ pub(crate) struct TrainArgs {
     /// the run made in one go.
     #[arg(long, value_name = "FILE")]
     pub(crate) checkpoint: Option<PathBuf>,
-    /// Episodes between two checkpoints (counted from the start of the run).
+    /// Episodes between two checkpoints (counted from the start of the run). Each
+    /// holds the learning curve so far, so it grows with the run: at the default a
+    /// 50,000-episode run spends about 1 % of its time on checkpoints.
     #[arg(long, value_name = "N", default_value_t = DEFAULT_CHECKPOINT_EVERY, requires = "checkpoint", value_parser = clap::value_parser!(u64).range(1..))]
     pub(crate) checkpoint_every: u64,
     /// Continue the run saved in FILE (a --checkpoint file of the same options; a
     /// larger --episodes continues further); with --seeds, a folder of seed-K.json,
-    /// where a seed without a file starts from the beginning.
+    /// where a seed without a file starts from the beginning. FILE may be the run's
+    /// own --checkpoint, which starts the run if it is not there yet.
     #[arg(long, value_name = "FILE")]
     pub(crate) resume_from: Option<PathBuf>,
 }
 
 /// `--checkpoint-every`'s default.
-pub(crate) const DEFAULT_CHECKPOINT_EVERY: u64 = 1000;
+pub(crate) const DEFAULT_CHECKPOINT_EVERY: u64 = 10_000;

@@ -104,19 +104,10 @@ fn killed_then_resumed(checkpoint: &Path, save: &Path, at: u64, delay: Duration)
     }
     let _ = child.kill(); // SIGKILL
     let _ = child.wait();
-    // Resume from the last checkpoint, if the first run saved one.
-    let resume = if checkpoint.exists() {
-        format!(
-            "{RUN} --episodes {KILLED} --checkpoint {{}} --checkpoint-every 8 --save {{}} --resume-from {{}}"
-        )
-    } else {
-        format!("{RUN} --episodes {KILLED} --checkpoint {{}} --checkpoint-every 8 --save {{}}")
-    };
-    let mut values = vec![arg(checkpoint), arg(save)];
-    if checkpoint.exists() {
-        values.push(arg(checkpoint));
-    }
-    skfacl(&words(&resume, &values))
+    // The same command line resumes from the last checkpoint, or starts the run
+    // again if none was written.
+    let line = format!("{line} --resume-from {{}}");
+    skfacl(&words(&line, &[arg(checkpoint), arg(save), arg(checkpoint)]))
 }
 
 #[test]

@@ -171,8 +171,8 @@ def train(
       ``--no-guard``: the policy as trained.
     - ``progress``: called as ``progress(done, total)`` every 100 episodes.
 
-    The training runs in Rust without the interpreter lock; it cannot be
-    interrupted halfway.
+    The training runs in Rust without the interpreter lock; ``Trainer`` trains the
+    same run in parts, with checkpoints in between.
     """
     episodes = integer("episodes", episodes, minimum=1)
     seed = integer("seed", seed)

@@ -97,14 +97,28 @@ pub enum CheckpointError {
 /// Serde of `f64` values as the hexadecimal of their bits: exact for every value.
 mod bits {
     use serde::{Deserialize, Deserializer, Serializer, de::Error as _};
-    use std::fmt::Write as _;
+
+    /// The two hexadecimal digits of every byte.
+    const DIGITS: [[u8; 2]; 256] = {
+        const HEX: &[u8; 16] = b"0123456789abcdef";
+        let mut table = [[0u8; 2]; 256];
+        let mut i = 0;
+        while i < 256 {
+            table[i] = [HEX[i >> 4], HEX[i & 15]];
+            i += 1;
+        }
+        table
+    };
 
     pub(super) fn encode(values: &[f64]) -> String {
-        let mut s = String::with_capacity(16 * values.len());
+        let mut s = Vec::with_capacity(16 * values.len());
         for v in values {
-            let _ = write!(s, "{:016x}", v.to_bits());
+            for byte in v.to_bits().to_be_bytes() {
+                s.extend_from_slice(&DIGITS[usize::from(byte)]);
+            }
         }
-        s
+        // Only ASCII digits were written.
+        String::from_utf8(s).unwrap_or_default()
     }
 
     pub(super) fn decode(s: &str) -> Option<Vec<f64>> {
