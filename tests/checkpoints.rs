@@ -75,8 +75,9 @@ const KILLED: u64 = 240;
 
 /// Starts `RUN --episodes KILLED --checkpoint FILE --checkpoint-every 8` and kills it
 /// (SIGKILL) once the checkpoint reaches `at` episodes, or after `delay` when `at`
-/// is 0; then resumes until a run finishes.
-fn killed_then_resumed(checkpoint: &Path, save: &Path, at: u64, delay: Duration) -> Output {
+/// is 0; then resumes it with the same command line. Also says whether the kill
+/// came while the run was still going.
+fn killed_then_resumed(checkpoint: &Path, save: &Path, at: u64, delay: Duration) -> (Output, bool) {
     let line = format!(
         "{RUN} --episodes {KILLED} --checkpoint {{}} --checkpoint-every 8 --save {{}} --quiet"
     );
@@ -91,23 +92,24 @@ fn killed_then_resumed(checkpoint: &Path, save: &Path, at: u64, delay: Duration)
     loop {
         let reached = at > 0 && episodes_done(checkpoint).is_some_and(|d| d >= at);
         let waited = at == 0 && start.elapsed() >= delay;
-        let finished = child.try_wait().expect("status").is_some();
-        assert!(
-            !(finished && at > 0),
-            "the run ended before its checkpoint reached {at}"
-        );
-        if reached || waited || finished {
+        if reached || waited || child.try_wait().expect("status").is_some() {
             break;
         }
         assert!(start.elapsed() < Duration::from_secs(600), "no checkpoint");
         std::thread::sleep(Duration::from_millis(2));
     }
+    // Killed while it ran (not after it ended by itself)?
+    let mid_run = child.try_wait().expect("status").is_none();
     let _ = child.kill(); // SIGKILL
     let _ = child.wait();
     // The same command line resumes from the last checkpoint, or starts the run
     // again if none was written.
     let line = format!("{line} --resume-from {{}}");
-    skfacl(&words(&line, &[arg(checkpoint), arg(save), arg(checkpoint)]))
+    let resumed = skfacl(&words(
+        &line,
+        &[arg(checkpoint), arg(save), arg(checkpoint)],
+    ));
+    (resumed, mid_run)
 }
 
 #[test]
@@ -125,10 +127,12 @@ fn a_run_killed_at_any_moment_resumes_to_the_same_bytes() {
         (0, Duration::from_millis(300)),
         (0, Duration::from_millis(1100)),
     ];
+    let mut killed = 0;
     for (k, &(at, delay)) in points.iter().enumerate() {
         let checkpoint = dir.path().join(format!("killed-{k}.json"));
         let save = dir.path().join(format!("killed-{k}-policy.json"));
-        let o = killed_then_resumed(&checkpoint, &save, at, delay);
+        let (o, mid_run) = killed_then_resumed(&checkpoint, &save, at, delay);
+        killed += usize::from(mid_run);
         assert_success(&o);
         assert_eq!(
             String::from_utf8_lossy(&o.stdout),
@@ -142,6 +146,9 @@ fn a_run_killed_at_any_moment_resumes_to_the_same_bytes() {
         );
         assert_eq!(episodes_done(&checkpoint), Some(KILLED));
     }
+    // The early points kill a run that is still going on a machine of any speed
+    // (the late ones may come after a fast run ended by itself).
+    assert!(killed >= 3, "only {killed} runs were killed while they ran");
 }
 
 #[test]
