@@ -1,172 +1,18 @@
-//! Checkpoints of a training run: everything that determines the rest of a run of
-//! [`Trainer`] or [`GuardedTrainer`] between two episodes, in one versioned JSON file
-//! written atomically.
-//!
-//! A run between episodes is: the learners' learned values (eligibility traces are
-//! cleared at every episode's start, so there are none to keep), the position of
-//! each learner's exploration stream, the rewards' memory of the previous episode
-//! (eq. 25 compares with it), the learning curve, evaluations and steps so far, and
-//! for a guarded run the guard's reference, accepted snapshots and checks. Every
-//! number is stored as the hexadecimal of its bits, so it comes back exactly (NaN
-//! and infinities included).
+//! A run between two episodes as a checkpoint holds it: the agent's state
+//! ([`AgentState`]), the guard's ([`GuardState`]) and the trainer's ([`RunState`]),
+//! and how [`Trainer`] and [`GuardedTrainer`] save and restore them.
 
+use super::bits;
+use super::error::{CheckpointError, state_error};
 use crate::Error;
 use crate::agent::SkFacl;
-use crate::config::{LearningConfig, Method};
 use crate::guard::{GuardCheck, GuardParams, GuardRun};
-use crate::guide::Guide;
 use crate::reward::AnyReward;
 use crate::train::{Evaluation, LearningCurve, TrainConfig, TrainReport};
 use crate::trainer::{GuardedTrainer, Trainer};
-use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
-use serde_json::Value;
 use skfacl_apollonius::GuideLaw;
 use skfacl_facl::{Learner, LearnerState, Snapshot};
-use skfacl_pursuit_game::Scenario;
-use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
-
-/// The `format` of a checkpoint file.
-pub const CHECKPOINT_FORMAT: &str = "skfacl-checkpoint";
-/// The checkpoint format's version this build reads and writes.
-pub const CHECKPOINT_VERSION: u32 = 1;
-
-/// What cannot be read from, or put back from, a checkpoint.
-#[derive(Debug, thiserror::Error)]
-#[non_exhaustive]
-pub enum CheckpointError {
-    /// The file cannot be read or written.
-    #[error("checkpoint {}", path.display())]
-    Io {
-        /// The file.
-        path: PathBuf,
-        /// Why.
-        #[source]
-        source: std::io::Error,
-    },
-    /// The file is not a checkpoint's JSON (truncated, say).
-    #[error("checkpoint {source_name} is not a readable checkpoint (truncated or damaged?)")]
-    Parse {
-        /// The file, or what the bytes came from.
-        source_name: String,
-        /// The parser's error.
-        #[source]
-        source: serde_json::Error,
-    },
-    /// Another format than [`CHECKPOINT_FORMAT`].
-    #[error("{source_name} is not a checkpoint: format `{found}`, expected `{CHECKPOINT_FORMAT}`")]
-    Format {
-        /// The file.
-        source_name: String,
-        /// The format it names (empty if none).
-        found: String,
-    },
-    /// Another version than [`CHECKPOINT_VERSION`].
-    #[error(
-        "checkpoint {source_name} has format version {found}; this build reads version {CHECKPOINT_VERSION} only"
-    )]
-    Version {
-        /// The file.
-        source_name: String,
-        /// Its version.
-        found: u64,
-    },
-    /// The checkpoint is of another run configuration.
-    #[error(
-        "checkpoint {source_name} is of another run configuration; it differs in {}",
-        fields.join(", ")
-    )]
-    Config {
-        /// The file.
-        source_name: String,
-        /// The fields that differ (dotted paths).
-        fields: Vec<String>,
-    },
-    /// The saved state does not fit the run (another number of agents, learners
-    /// that cannot take it, a damaged field).
-    #[error("checkpoint {source_name}: {reason}")]
-    State {
-        /// The file.
-        source_name: String,
-        /// What does not fit.
-        reason: String,
-    },
-}
-
-/// Serde of `f64` values as the hexadecimal of their bits: exact for every value.
-mod bits {
-    use serde::{Deserialize, Deserializer, Serializer, de::Error as _};
-
-    /// The two hexadecimal digits of every byte.
-    const DIGITS: [[u8; 2]; 256] = {
-        const HEX: &[u8; 16] = b"0123456789abcdef";
-        let mut table = [[0u8; 2]; 256];
-        let mut i = 0;
-        while i < 256 {
-            table[i] = [HEX[i >> 4], HEX[i & 15]];
-            i += 1;
-        }
-        table
-    };
-
-    pub(super) fn encode(values: &[f64]) -> String {
-        let mut s = Vec::with_capacity(16 * values.len());
-        for v in values {
-            for byte in v.to_bits().to_be_bytes() {
-                s.extend_from_slice(&DIGITS[usize::from(byte)]);
-            }
-        }
-        // Only ASCII digits were written.
-        String::from_utf8(s).unwrap_or_default()
-    }
-
-    pub(super) fn decode(s: &str) -> Option<Vec<f64>> {
-        if !s.len().is_multiple_of(16) || !s.is_ascii() {
-            return None;
-        }
-        (0..s.len() / 16)
-            .map(|i| {
-                u64::from_str_radix(&s[16 * i..16 * i + 16], 16)
-                    .ok()
-                    .map(f64::from_bits)
-            })
-            .collect()
-    }
-
-    pub(super) mod vec {
-        use super::*;
-
-        pub(crate) fn serialize<S: Serializer>(v: &[f64], s: S) -> Result<S::Ok, S::Error> {
-            s.serialize_str(&encode(v))
-        }
-
-        pub(crate) fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<f64>, D::Error> {
-            let s = String::deserialize(d)?;
-            decode(&s).ok_or_else(|| D::Error::custom("not a list of 16-digit hexadecimal bits"))
-        }
-    }
-
-    pub(super) mod vecs {
-        use super::*;
-
-        pub(crate) fn serialize<S: Serializer>(v: &[Vec<f64>], s: S) -> Result<S::Ok, S::Error> {
-            s.collect_seq(v.iter().map(|x| encode(x)))
-        }
-
-        pub(crate) fn deserialize<'de, D: Deserializer<'de>>(
-            d: D,
-        ) -> Result<Vec<Vec<f64>>, D::Error> {
-            let v = Vec::<String>::deserialize(d)?;
-            v.iter()
-                .map(|s| {
-                    decode(s)
-                        .ok_or_else(|| D::Error::custom("not a list of 16-digit hexadecimal bits"))
-                })
-                .collect()
-        }
-    }
-}
 
 /// One agent's state between episodes.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -178,34 +24,11 @@ pub struct LearnerSlot {
     /// Position (32-bit words) of its exploration stream, in decimal.
     pub stream_position: String,
     /// Eq. (25)'s memory of the previous episode: its sampled distances (bits)...
-    #[serde(default, skip_serializing_if = "Option::is_none", with = "opt_bits")]
+    #[serde(default, skip_serializing_if = "Option::is_none", with = "bits::opt")]
     pub previous_episode: Option<Vec<f64>>,
     /// ... and their minimum (bits).
-    #[serde(default, skip_serializing_if = "Option::is_none", with = "opt_bits")]
+    #[serde(default, skip_serializing_if = "Option::is_none", with = "bits::opt")]
     pub previous_min: Option<Vec<f64>>,
-}
-
-mod opt_bits {
-    use serde::{Deserialize, Deserializer, Serializer, de::Error as _};
-
-    #[allow(clippy::ref_option, reason = "serde's `with` passes a reference")]
-    pub(crate) fn serialize<S: Serializer>(v: &Option<Vec<f64>>, s: S) -> Result<S::Ok, S::Error> {
-        match v {
-            Some(v) => s.serialize_some(&super::bits::encode(v)),
-            None => s.serialize_none(),
-        }
-    }
-
-    pub(crate) fn deserialize<'de, D: Deserializer<'de>>(
-        d: D,
-    ) -> Result<Option<Vec<f64>>, D::Error> {
-        Option::<String>::deserialize(d)?
-            .map(|s| {
-                super::bits::decode(&s)
-                    .ok_or_else(|| D::Error::custom("not a list of 16-digit hexadecimal bits"))
-            })
-            .transpose()
-    }
 }
 
 /// What an agent carries from one episode to the next (see the module's text).
@@ -214,13 +37,6 @@ mod opt_bits {
 pub struct AgentState {
     /// One per learning agent, in order.
     pub agents: Vec<LearnerSlot>,
-}
-
-fn state_error(reason: impl Into<String>) -> CheckpointError {
-    CheckpointError::State {
-        source_name: String::new(),
-        reason: reason.into(),
-    }
 }
 
 impl<G: GuideLaw, L: Learner, F> SkFacl<G, L, F, AnyReward> {
@@ -332,7 +148,7 @@ pub struct GuardState {
     #[serde(with = "bits::vec")]
     pub reference: Vec<f64>,
     /// Per agent: its last accepted values (flattened, with `accepted_parts`).
-    #[serde(with = "opt_vecs")]
+    #[serde(with = "bits::opt_vecs")]
     pub accepted: Vec<Option<Vec<f64>>>,
     /// Part lengths of `accepted`.
     pub accepted_parts: Vec<Option<Vec<usize>>>,
@@ -342,33 +158,6 @@ pub struct GuardState {
     pub checks: Vec<SavedCheck>,
     /// Validation episodes run so far.
     pub validation_episodes: usize,
-}
-
-mod opt_vecs {
-    use serde::{Deserialize, Deserializer, Serializer, de::Error as _};
-
-    pub(crate) fn serialize<S: Serializer>(
-        v: &[Option<Vec<f64>>],
-        s: S,
-    ) -> Result<S::Ok, S::Error> {
-        s.collect_seq(v.iter().map(|x| x.as_deref().map(super::bits::encode)))
-    }
-
-    pub(crate) fn deserialize<'de, D: Deserializer<'de>>(
-        d: D,
-    ) -> Result<Vec<Option<Vec<f64>>>, D::Error> {
-        Vec::<Option<String>>::deserialize(d)?
-            .iter()
-            .map(|x| {
-                x.as_deref()
-                    .map(|s| {
-                        super::bits::decode(s)
-                            .ok_or_else(|| D::Error::custom("not a list of hexadecimal bits"))
-                    })
-                    .transpose()
-            })
-            .collect()
-    }
 }
 
 fn flatten(state: &LearnerState) -> (Vec<f64>, Vec<usize>) {
@@ -708,233 +497,5 @@ impl<M: Clone, S> GuardedTrainer<M, S> {
         let run = GuardRun::restore(&saved, guard, agent)?;
         agent.restore_state(&state.agent)?;
         Ok(Self::from_parts(trainer_of(config, state)?, run))
-    }
-}
-
-/// What a training run is: everything that, with the episodes done, fixes its bits.
-/// A checkpoint is resumed only by a run of the same specification.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RunSpec {
-    /// The scenario's name (a preset, or the file it came from).
-    pub scenario_name: String,
-    /// The scenario.
-    pub scenario: Scenario,
-    /// The method.
-    pub method: Method,
-    /// Its guide law.
-    pub guide: Guide,
-    /// The learning configuration.
-    pub learning: LearningConfig,
-    /// Seed of the exploration, the resets and the evaluations.
-    pub seed: u64,
-    /// Greedy evaluation every this many episodes.
-    pub eval_every: Option<usize>,
-    /// The guard, for a guarded run.
-    pub guard: Option<GuardParams>,
-}
-
-impl RunSpec {
-    /// The training configuration of a run of `episodes` episodes (the command
-    /// line's: the seed is the resets' and the evaluations' seed too).
-    pub fn train_config(&self, episodes: usize) -> TrainConfig {
-        TrainConfig {
-            episodes,
-            env_seed: self.seed,
-            eval_every: self.eval_every,
-            eval_seed: self.seed,
-        }
-    }
-
-    /// A 64-bit FNV-1a hash of the specification's JSON, in hexadecimal.
-    pub fn hash(&self) -> String {
-        let text = serde_json::to_string(self).unwrap_or_default();
-        let hash = text.bytes().fold(0xcbf2_9ce4_8422_2325_u64, |h, b| {
-            (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
-        });
-        format!("{hash:016x}")
-    }
-}
-
-/// The dotted paths at which `a` and `b` differ (at most 8).
-fn differences(a: &Value, b: &Value, path: &str, out: &mut Vec<String>) {
-    if out.len() >= 8 || a == b {
-        return;
-    }
-    match (a, b) {
-        (Value::Object(x), Value::Object(y)) => {
-            let mut keys: Vec<&String> = x.keys().chain(y.keys()).collect();
-            keys.sort();
-            keys.dedup();
-            for k in keys {
-                let sub = if path.is_empty() {
-                    k.clone()
-                } else {
-                    format!("{path}.{k}")
-                };
-                differences(
-                    x.get(k).unwrap_or(&Value::Null),
-                    y.get(k).unwrap_or(&Value::Null),
-                    &sub,
-                    out,
-                );
-            }
-        }
-        _ => {
-            let mut s = if path.is_empty() {
-                "the run".to_owned()
-            } else {
-                path.to_owned()
-            };
-            let _ = write!(s, " ({} saved, {} now)", short(a), short(b));
-            out.push(s);
-        }
-    }
-}
-
-fn short(v: &Value) -> String {
-    let s = v.to_string();
-    if s.len() > 40 {
-        format!(
-            "{}...",
-            &s[..s.char_indices().nth(37).map_or(s.len(), |(i, _)| i)]
-        )
-    } else {
-        s
-    }
-}
-
-/// A checkpoint file: the run's specification (and its hash) and its state.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Checkpoint<M> {
-    /// [`CHECKPOINT_FORMAT`].
-    pub format: String,
-    /// [`CHECKPOINT_VERSION`].
-    pub version: u32,
-    /// [`RunSpec::hash`] of `spec`.
-    pub spec_hash: String,
-    /// What the run is.
-    pub spec: RunSpec,
-    /// Where it is.
-    pub state: RunState<M>,
-}
-
-impl<M: Serialize + DeserializeOwned> Checkpoint<M> {
-    /// A checkpoint of `state`, a run of `spec`.
-    pub fn new(spec: RunSpec, state: RunState<M>) -> Self {
-        Self {
-            format: CHECKPOINT_FORMAT.to_owned(),
-            version: CHECKPOINT_VERSION,
-            spec_hash: spec.hash(),
-            spec,
-            state,
-        }
-    }
-
-    /// The file's bytes (compact JSON).
-    ///
-    /// # Errors
-    /// [`CheckpointError::Parse`] if the state cannot be written as JSON (a metric
-    /// that is not finite).
-    pub fn to_bytes(&self) -> Result<Vec<u8>, CheckpointError> {
-        serde_json::to_vec(self).map_err(|source| CheckpointError::Parse {
-            source_name: "(being written)".to_owned(),
-            source,
-        })
-    }
-
-    /// Writes the file atomically (a reader or a kill never sees half of it).
-    ///
-    /// # Errors
-    /// [`CheckpointError::Io`] naming the file.
-    pub fn save(&self, path: &Path) -> Result<(), CheckpointError> {
-        let bytes = self.to_bytes()?;
-        skfacl_io::write_atomic(path, &bytes).map_err(|source| CheckpointError::Io {
-            path: path.to_owned(),
-            source,
-        })
-    }
-
-    /// Reads a checkpoint from `bytes` (named `source_name` in errors); with
-    /// `expected`, refuses one of another specification, naming the fields that
-    /// differ. The format and version are checked before anything else is read.
-    ///
-    /// # Errors
-    /// [`CheckpointError`]: not JSON, another format or version, another
-    /// configuration, a damaged state.
-    pub fn from_bytes(
-        bytes: &[u8],
-        source_name: &str,
-        expected: Option<&RunSpec>,
-    ) -> Result<Self, CheckpointError> {
-        let parse = |source| CheckpointError::Parse {
-            source_name: source_name.to_owned(),
-            source,
-        };
-        let value: Value = serde_json::from_slice(bytes).map_err(parse)?;
-        let found = value.get("format").and_then(Value::as_str).unwrap_or("");
-        if found != CHECKPOINT_FORMAT {
-            return Err(CheckpointError::Format {
-                source_name: source_name.to_owned(),
-                found: found.to_owned(),
-            });
-        }
-        let version = value.get("version").and_then(Value::as_u64).unwrap_or(0);
-        if version != u64::from(CHECKPOINT_VERSION) {
-            return Err(CheckpointError::Version {
-                source_name: source_name.to_owned(),
-                found: version,
-            });
-        }
-        if let Some(expected) = expected {
-            let now = serde_json::to_value(expected).map_err(parse)?;
-            let saved = value.get("spec").unwrap_or(&Value::Null);
-            let mut fields = Vec::new();
-            differences(saved, &now, "", &mut fields);
-            if !fields.is_empty() {
-                return Err(CheckpointError::Config {
-                    source_name: source_name.to_owned(),
-                    fields,
-                });
-            }
-        }
-        let checkpoint: Self = serde_json::from_value(value).map_err(parse)?;
-        if checkpoint.spec_hash != checkpoint.spec.hash() {
-            return Err(CheckpointError::State {
-                source_name: source_name.to_owned(),
-                reason: "spec_hash does not match spec (the file was edited or damaged)".to_owned(),
-            });
-        }
-        Ok(checkpoint)
-    }
-
-    /// Reads a checkpoint file (see [`Checkpoint::from_bytes`]).
-    ///
-    /// # Errors
-    /// [`CheckpointError::Io`] naming the file; as [`Checkpoint::from_bytes`].
-    pub fn load(path: &Path, expected: Option<&RunSpec>) -> Result<Self, CheckpointError> {
-        let bytes = std::fs::read(path).map_err(|source| CheckpointError::Io {
-            path: path.to_owned(),
-            source,
-        })?;
-        Self::from_bytes(&bytes, &path.display().to_string(), expected)
-    }
-}
-
-impl CheckpointError {
-    /// The error with the file's name where it has none yet.
-    #[must_use]
-    pub fn named(self, name: &str) -> Self {
-        match self {
-            CheckpointError::State {
-                source_name,
-                reason,
-            } if source_name.is_empty() => CheckpointError::State {
-                source_name: name.to_owned(),
-                reason,
-            },
-            other => other,
-        }
     }
 }
