@@ -370,24 +370,18 @@ mod tests {
         args: TrainArgs,
     }
 
+    /// `train --episodes 3 --seeds` followed by `rest`, parsed.
+    fn three_episodes(rest: &[&str]) -> Train {
+        let head = ["train", "--episodes", "3", "--seeds"];
+        Train::try_parse_from(head.iter().chain(rest)).expect("valid flags")
+    }
+
     #[test]
     fn the_files_of_the_seeds_that_finished_are_written_and_nothing_else() {
         let dir = tempfile::tempdir().expect("temp dir");
         let out = dir.path().join("runs");
         let folder = format!("{}/", out.display());
-        let train = Train::try_parse_from([
-            "train",
-            "--episodes",
-            "3",
-            "--seeds",
-            "1-4",
-            "--save",
-            &folder,
-            "--curve",
-            &folder,
-            "--quiet",
-        ])
-        .expect("valid flags");
+        let train = three_episodes(&["1-4", "--save", &folder, "--curve", &folder, "--quiet"]);
         let config = LearningConfig::project_default();
         let error = train_seeds(
             &train.args,
@@ -409,36 +403,17 @@ mod tests {
         )
         .expect_err("seeds 2 and 3 failed");
         assert_eq!(error.to_string(), "--seeds 1-4: seeds 2, 3 failed; seed 2");
-        let mut names: Vec<String> = std::fs::read_dir(&out)
-            .expect("the folder")
-            .map(|e| {
-                e.expect("an entry")
-                    .file_name()
-                    .to_string_lossy()
-                    .into_owned()
-            })
-            .collect();
-        names.sort();
-        assert_eq!(
-            names,
-            ["seed-1.csv", "seed-1.json", "seed-4.csv", "seed-4.json"]
-        );
+        assert_eq!(std::fs::read_dir(&out).expect("the folder").count(), 4);
+        for name in ["seed-1.csv", "seed-1.json", "seed-4.csv", "seed-4.json"] {
+            assert!(out.join(name).is_file(), "{name}");
+        }
         let curve = std::fs::read_to_string(out.join("seed-4.csv")).expect("a curve");
         assert_eq!(curve, "curve of 4\n");
         assert!(TeamPolicy::load(out.join("seed-1.json")).is_ok());
         // No seed finished: the folder is not created.
         let none = dir.path().join("none");
         let folder = format!("{}/", none.display());
-        let train = Train::try_parse_from([
-            "train",
-            "--episodes",
-            "3",
-            "--seeds",
-            "5,7",
-            "--save",
-            &folder,
-        ])
-        .expect("valid flags");
+        let train = three_episodes(&["5,7", "--save", &folder]);
         let error = train_seeds(
             &train.args,
             |_| Ok(()),

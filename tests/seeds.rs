@@ -3,23 +3,24 @@
 //! bad output paths before any work.
 
 use crate::binary::{
-    arg, assert_clean_failure, assert_success, skfacl, skfacl_into_closed_pipe, stderr, stdout,
+    arg, assert_clean_failure, assert_success, entries, skfacl, skfacl_into_closed_pipe, stderr,
+    stdout,
 };
 use std::path::Path;
 
-/// A folder's entries, sorted.
-fn entries(dir: &Path) -> Vec<String> {
-    let mut names: Vec<String> = std::fs::read_dir(dir)
-        .expect("a readable folder")
-        .map(|e| {
-            e.expect("an entry")
-                .file_name()
-                .to_string_lossy()
-                .into_owned()
-        })
-        .collect();
-    names.sort();
-    names
+/// `skfacl train --preset case2 --episodes 1000000 --seeds` followed by `rest`:
+/// a batch far too long to finish, for what is refused before any work.
+fn long_batch(rest: &[&str]) -> std::process::Output {
+    let mut args = vec![
+        "train",
+        "--preset",
+        "case2",
+        "--episodes",
+        "1000000",
+        "--seeds",
+    ];
+    args.extend_from_slice(rest);
+    skfacl(&args)
 }
 
 const RUN: &str = "train --preset case2 --method sk-facl --episodes 30";
@@ -128,17 +129,7 @@ fn bad_seed_lists_are_refused_naming_seeds_and_the_bad_part() {
         ("0-18446744073709551615", "18446744073709551616 seeds"),
         ("1-10001", "at most 10000"),
     ] {
-        let o = skfacl(&[
-            "train",
-            "--preset",
-            "case2",
-            "--episodes",
-            "1000000",
-            "--seeds",
-            list,
-            "--save",
-            &out,
-        ]);
+        let o = long_batch(&[list, "--save", &out]);
         assert_clean_failure(&o, "--seeds");
         assert_clean_failure(&o, part);
     }
@@ -173,17 +164,7 @@ fn with_seeds_save_and_curve_must_name_folders() {
             (blocked.as_str(), "not a folder"),
         ] {
             let start = std::time::Instant::now();
-            let o = skfacl(&[
-                "train",
-                "--preset",
-                "case2",
-                "--episodes",
-                "1000000",
-                "--seeds",
-                "1-2",
-                option,
-                path,
-            ]);
+            let o = long_batch(&["1-2", option, path]);
             assert!(start.elapsed().as_secs_f64() < 5.0, "trained first");
             assert_clean_failure(&o, &format!("{option} {path}"));
             assert_clean_failure(&o, needle);

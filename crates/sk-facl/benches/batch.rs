@@ -3,20 +3,12 @@
 //! Case 2, the default configuration; whole episodes, scaled to the steps done.
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
-use sk_facl::{
-    Agent, BatchRun, LearningConfig, Method, TrainConfig, apollonius, train, train_batch,
-    train_pursuit_batch,
-};
-use skfacl_pursuit_game::{PursuitGame, Scenario};
-use std::time::{Duration, Instant};
+mod common;
 
-fn team(seed: u64) -> (Agent, PursuitGame) {
-    let game = PursuitGame::new(Scenario::case2()).expect("valid scenario");
-    let agent = LearningConfig::project_default()
-        .build(Method::SkFacl, apollonius(), 2, seed)
-        .expect("valid config");
-    (agent, game)
-}
+use common::team;
+use sk_facl::{Agent, BatchRun, TrainConfig, train, train_batch, train_pursuit_batch};
+use skfacl_pursuit_game::PursuitGame;
+use std::time::{Duration, Instant};
 
 const EPISODES: usize = 4;
 

@@ -15,19 +15,11 @@
 //! pursuer-steps (printed), which removes the set-up. Without arguments (as
 //! `cargo bench` runs it) it trains one episode of each path and exits.
 
-use sk_facl::{
-    Agent, BatchRun, LearningConfig, Method, TrainConfig, apollonius, train, train_batch,
-    train_pursuit_batch,
-};
-use skfacl_pursuit_game::{PursuitGame, Scenario};
+mod common;
 
-fn team(seed: u64) -> (Agent, PursuitGame) {
-    let game = PursuitGame::new(Scenario::case2()).expect("valid scenario");
-    let agent = LearningConfig::project_default()
-        .build(Method::SkFacl, apollonius(), 2, seed)
-        .expect("valid config");
-    (agent, game)
-}
+use common::team;
+use sk_facl::{Agent, BatchRun, TrainConfig, train, train_batch, train_pursuit_batch};
+use skfacl_pursuit_game::PursuitGame;
 
 /// Trains `runs` runs of `episodes` episodes along `path`; returns the
 /// pursuer-steps taken.

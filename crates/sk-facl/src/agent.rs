@@ -416,6 +416,19 @@ where
         R: Reward<O>,
     {
         let done = self.observe(step, mode)?;
+        self.learn_pending(|_, learner, transition| learner.learn(transition))?;
+        self.finish_step(done, mode)
+    }
+
+    /// Hands each agent's pending transition (kept by [`SkFacl::observe`]) to
+    /// `learn(i, learner, transition)`; an error names the agent.
+    pub(crate) fn learn_pending<E>(
+        &mut self,
+        mut learn: impl FnMut(usize, &mut L, &Transition<'_>) -> Result<f64, E>,
+    ) -> Result<(), Error>
+    where
+        E: std::error::Error + Send + Sync + 'static,
+    {
         let first = self.first_agent;
         for (i, a) in self.agents.iter_mut().enumerate() {
             if let Some((reward, terminal)) = a.pending {
@@ -426,12 +439,10 @@ where
                     next_state: &a.next_state,
                     terminal,
                 };
-                a.learner
-                    .learn(&transition)
-                    .map_err(|e| Error::learner(first + i, e))?;
+                learn(i, &mut a.learner, &transition).map_err(|e| Error::learner(first + i, e))?;
             }
         }
-        self.finish_step(done, mode)
+        Ok(())
     }
 
     /// The first half of [`SkFacl::after_step`]: the guide for the next step, the

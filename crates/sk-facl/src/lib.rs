@@ -71,7 +71,7 @@ mod test_observation;
 
 pub use agent::{EpisodeOutcome, Mode, Replan, SkFacl};
 pub use batch::{
-    BatchRun, LaneLearner, Unbatchable, train_batch, train_batch_with_hook,
+    BatchResult, BatchRun, BatchTeam, LaneLearner, Unbatchable, train_batch, train_batch_with_hook,
     train_guarded_pursuit_batch, train_pursuit_batch, train_pursuit_batch_with_hook,
 };
 pub use config::{

@@ -123,25 +123,20 @@ fn batched_by(trainer: Trainer, setups: &[Setup]) -> Vec<String> {
         .collect()
 }
 
-#[test]
-fn every_run_of_a_batch_has_the_bits_it_has_alone() {
-    let default = LearningConfig::project_default();
+/// A run evaluated every 10 episodes (seed 3, 25 episodes) and `default` with
+/// truncated episodes bootstrapped.
+fn evaluated_and_bootstrapped(default: LearningConfig) -> (Setup, LearningConfig) {
     let mut evaluated = Setup::new(Method::SkFacl, default, 3, 25);
     evaluated.train.eval_every = Some(10);
     let mut bootstrapped = default;
     bootstrapped.bootstrap_truncated = true;
-    let mut case1 = Setup::new(Method::SkFacl, LearningConfig::paper(), 4, 12);
-    case1.scenario = Scenario::case1();
-    let setups = vec![
-        Setup::new(Method::SkFacl, default, 1, 20),
-        Setup::new(Method::SkFacl, default, 2, 20),
-        evaluated,
-        Setup::new(Method::Facl(FaclBase::LineOfSight), default, 5, 15),
-        Setup::new(Method::Facl(FaclBase::Absolute), bootstrapped, 6, 18),
-        case1,
-    ];
-    let batch = batched(&setups);
-    for (k, (setup, got)) in setups.iter().zip(&batch).enumerate() {
+    (evaluated, bootstrapped)
+}
+
+/// Asserts that run `k` of a batch gave `batch[k]`, what it gives alone.
+fn assert_each_alone(setups: &[Setup], batch: &[String]) {
+    assert_eq!(setups.len(), batch.len());
+    for (k, (setup, got)) in setups.iter().zip(batch).enumerate() {
         assert_eq!(
             got,
             &alone(setup),
@@ -153,12 +148,26 @@ fn every_run_of_a_batch_has_the_bits_it_has_alone() {
 }
 
 #[test]
+fn every_run_of_a_batch_has_the_bits_it_has_alone() {
+    let default = LearningConfig::project_default();
+    let (evaluated, bootstrapped) = evaluated_and_bootstrapped(default);
+    let mut case1 = Setup::new(Method::SkFacl, LearningConfig::paper(), 4, 12);
+    case1.scenario = Scenario::case1();
+    let setups = vec![
+        Setup::new(Method::SkFacl, default, 1, 20),
+        Setup::new(Method::SkFacl, default, 2, 20),
+        evaluated,
+        Setup::new(Method::Facl(FaclBase::LineOfSight), default, 5, 15),
+        Setup::new(Method::Facl(FaclBase::Absolute), bootstrapped, 6, 18),
+        case1,
+    ];
+    assert_each_alone(&setups, &batched(&setups));
+}
+
+#[test]
 fn the_pursuit_batch_gives_every_run_its_bits() {
     let default = LearningConfig::project_default();
-    let mut evaluated = Setup::new(Method::SkFacl, default, 3, 25);
-    evaluated.train.eval_every = Some(10);
-    let mut bootstrapped = default;
-    bootstrapped.bootstrap_truncated = true;
+    let (evaluated, bootstrapped) = evaluated_and_bootstrapped(default);
     let mut heading = default;
     heading.features.angle = sk_facl::AngleFeature::Heading;
     heading.facl = heading.facl.with_sigma(0.3).with_actor_rate(0.01);
@@ -176,23 +185,13 @@ fn the_pursuit_batch_gives_every_run_its_bits() {
         Setup::new(Method::SkFacl, heading, 7, 16),
         case1,
     ];
-    let batch = batched_by(pursuit, &setups);
-    for (k, (setup, got)) in setups.iter().zip(&batch).enumerate() {
-        assert_eq!(
-            got,
-            &alone(setup),
-            "run {k} ({:?}, seed {})",
-            setup.method,
-            setup.seed
-        );
-    }
+    assert_each_alone(&setups, &batched_by(pursuit, &setups));
     // A team the fast path does not know sends the batch down the general path.
     let mixed = [
         setups[0].clone(),
         Setup::new(Method::Facl(FaclBase::LineOfSight), default, 5, 9),
     ];
-    let got = batched_by(pursuit, &mixed);
-    assert_eq!(got, mixed.iter().map(alone).collect::<Vec<_>>());
+    assert_each_alone(&mixed, &batched_by(pursuit, &mixed));
 }
 
 #[test]
@@ -262,11 +261,8 @@ fn decided(d: &GuardReport<AnyLearner>) -> String {
 
 #[test]
 fn a_guarded_batch_gives_every_run_what_the_guard_gives_it_alone() {
-    let guard = GuardParams {
-        every: 7,
-        episodes: 3,
-        ..GuardParams::default()
-    };
+    let mut guard = GuardParams::default();
+    (guard.every, guard.episodes) = (7, 3);
     let default = LearningConfig::project_default();
     let mut paper = Setup::new(Method::SkFacl, LearningConfig::paper(), 4, 15);
     paper.scenario = Scenario::case1();

@@ -2,15 +2,13 @@
 //! side of a batch of independent training runs.
 
 use rand::Rng;
-use rand::distr::Distribution;
 use skfacl_fuzzy::{Firing, FuzzyInference, RuleGrid};
 
 use super::guard::{Guard, max_abs};
 use super::step::UpdateStep;
-use super::{invalid_transition, same_bits};
+use super::{checked_exploration, explored_action, same_bits};
 use crate::{
-    Action, Error, Facl, FaclValidParams, OneStep, Quantity, StandardNormal, TraceKind, Transition,
-    Update,
+    Action, Error, Facl, FaclValidParams, OneStep, Quantity, TraceKind, Transition, Update,
 };
 
 /// `lanes` one-step fuzzy actor–critic learners that share one [`RuleGrid`] (its
@@ -155,18 +153,7 @@ impl FaclLanes {
         let (greedy, value) =
             self.firing[j].output_pair(&self.actor[range.clone()], &self.critic[range])?;
         self.value[j] = Some(value);
-        let z: f64 = StandardNormal.sample(rng);
-        let explored = greedy + self.params[j].sigma() * z;
-        for value in [greedy, explored] {
-            if !value.is_finite() {
-                return Err(Error::Diverged {
-                    quantity: Quantity::Action,
-                    index: None,
-                    value,
-                });
-            }
-        }
-        Ok(Action { greedy, explored })
+        explored_action(greedy, self.params[j].sigma(), rng)
     }
 
     /// [`Learner::learn`](crate::Learner::learn) of lane `j`: one TD step
@@ -177,14 +164,7 @@ impl FaclLanes {
     /// a divergence (the lane's consequents are then left as they were).
     #[inline]
     pub fn learn(&mut self, j: usize, t: &Transition<'_>) -> Result<f64, Error> {
-        let eps = t.action.exploration();
-        if !(t.reward.is_finite()
-            & t.action.greedy.is_finite()
-            & t.action.explored.is_finite()
-            & eps.is_finite())
-        {
-            return Err(invalid_transition(t));
-        }
+        let eps = checked_exploration(t)?;
         self.fire_cached(j, t.state)?;
         let range = j * self.rules..(j + 1) * self.rules;
         let value_next = if t.terminal {

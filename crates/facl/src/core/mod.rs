@@ -117,6 +117,44 @@ fn invalid_transition(t: &Transition<'_>) -> Error {
     }
 }
 
+/// `eps = a' - a` of a transition whose reward and actions are finite, or the
+/// error that names its first bad field (one branch for the usual case).
+#[inline(always)]
+pub(crate) fn checked_exploration(t: &Transition<'_>) -> Result<f64, Error> {
+    let eps = t.action.exploration();
+    if t.reward.is_finite()
+        & t.action.greedy.is_finite()
+        & t.action.explored.is_finite()
+        & eps.is_finite()
+    {
+        Ok(eps)
+    } else {
+        Err(invalid_transition(t))
+    }
+}
+
+/// The action explored around `greedy` with `sigma` times `rng`'s standard normal
+/// (eq. 8), refused when either output is not finite.
+#[inline(always)]
+pub(crate) fn explored_action<R: Rng + ?Sized>(
+    greedy: f64,
+    sigma: f64,
+    rng: &mut R,
+) -> Result<Action, Error> {
+    let z: f64 = StandardNormal.sample(rng);
+    let explored = greedy + sigma * z;
+    for value in [greedy, explored] {
+        if !value.is_finite() {
+            return Err(Error::Diverged {
+                quantity: Quantity::Action,
+                index: None,
+                value,
+            });
+        }
+    }
+    Ok(Action { greedy, explored })
+}
+
 /// Same length and same bits (so `-0.0 != 0.0` and NaN never matches by accident).
 #[inline]
 fn same_bits(a: &[f64], b: &[f64]) -> bool {
@@ -264,18 +302,7 @@ impl<F: FuzzyInference> FaclCore<F> {
         self.fire_cached(state, "state")?;
         let (greedy, value) = self.firing.output_pair(&self.actor, &self.critic)?;
         self.value = Some(value);
-        let z: f64 = StandardNormal.sample(rng);
-        let explored = greedy + sigma * z;
-        for value in [greedy, explored] {
-            if !value.is_finite() {
-                return Err(Error::Diverged {
-                    quantity: Quantity::Action,
-                    index: None,
-                    value,
-                });
-            }
-        }
-        Ok(Action { greedy, explored })
+        explored_action(greedy, sigma, rng)
     }
 
     /// The first half of a learning step: validates the transition, makes the cached
@@ -296,15 +323,7 @@ impl<F: FuzzyInference> FaclCore<F> {
         t: &Transition<'_>,
         params: &'a FaclValidParams,
     ) -> Result<UpdateStep<'a>, Error> {
-        let eps = t.action.exploration();
-        // One branch for the usual case; the error names the first bad field.
-        if !(t.reward.is_finite()
-            & t.action.greedy.is_finite()
-            & t.action.explored.is_finite()
-            & eps.is_finite())
-        {
-            return Err(invalid_transition(t));
-        }
+        let eps = checked_exploration(t)?;
         self.fire_cached(t.state, "state")?;
         let value_next = if t.terminal {
             0.0

@@ -1,8 +1,8 @@
 //! Guarded training of a batch: each run keeps its own guard (reference,
 //! validations, deployment), the training itself is batched.
 
-use super::pursuit::{Lanes, train_pursuit_batch_with_hook};
-use super::{Bank, BatchRun, Unbatchable};
+use super::pursuit::train_pursuit_batch_with_hook;
+use super::{Bank, BatchResult, BatchRun};
 use crate::Error;
 use crate::config::Agent;
 use crate::guard::{GuardParams, GuardRun, Guarded, MissScore};
@@ -15,21 +15,15 @@ use skfacl_pursuit_game::{EpisodeMetrics, PursuitGame};
 /// each run's result has the bits of `train_guarded` on that run alone (tested).
 ///
 /// # Errors
-/// [`Unbatchable`] when the learners cannot share lanes (nothing is run then);
+/// [`Unbatchable`](super::Unbatchable) when the learners cannot share lanes (nothing is run then);
 /// each run's own errors in its entry.
-#[allow(
-    clippy::type_complexity,
-    reason = "one result per run, inside the batch's own result"
-)]
 pub fn train_guarded_pursuit_batch(
     runs: &mut [BatchRun<'_, Agent, PursuitGame>],
     guard: &GuardParams,
     progress: impl FnMut(usize, Progress),
-) -> Result<Vec<Result<Guarded<EpisodeMetrics, AnyLearner>, Error>>, Unbatchable> {
+) -> BatchResult<Guarded<EpisodeMetrics, AnyLearner>> {
     // Refused before any validation runs.
-    if Lanes::new(runs).is_none() {
-        Bank::new(runs)?;
-    }
+    Bank::new(runs)?;
     let mut results: Vec<Option<Result<Guarded<EpisodeMetrics, AnyLearner>, Error>>> =
         runs.iter().map(|_| None).collect();
     let mut guards = Vec::new();

@@ -3,21 +3,20 @@
 //! per (run, agent).
 
 use crate::Error;
-use crate::agent::{Mode, SkFacl};
-use crate::features::FeatureMap;
 use crate::learners::AnyLearner;
-use crate::reward::Reward;
 use crate::train::{
-    LearningCurve, Progress, TrainConfig, TrainEnvironment, TrainReport, episode_seed, evaluate,
+    LearningCurve, Progress, TrainConfig, TrainEnvironment, TrainReport, episode_seed,
 };
-use skfacl_apollonius::GuideLaw;
-use skfacl_facl::{Facl, FaclLanes, Learner, Transition};
+use skfacl_facl::{Facl, FaclLanes, Learner};
 
 mod guarded;
 mod kernels;
 mod pursuit;
+mod team;
 pub use guarded::train_guarded_pursuit_batch;
 pub use pursuit::{train_pursuit_batch, train_pursuit_batch_with_hook};
+pub use team::BatchTeam;
+use team::OnLanes;
 
 /// Learners a batch can put on lanes: the one-step FACL (a [`Facl`] without
 /// eligibility traces).
@@ -102,32 +101,27 @@ enum Phase {
     Over,
 }
 
+/// What a batch gives back: one result per run (a [`TrainReport`], or what the
+/// guard gives), or why the runs cannot share lanes.
+pub type BatchResult<T> = Result<Vec<Result<T, Error>>, Unbatchable>;
+
 /// Trains the runs of `runs` together, as [`train`](crate::train) trains each
 /// alone: run `r`'s report, learners and random streams come out with the bits
 /// that `train(runs[r].agent, runs[r].env, &runs[r].config, ..)` gives, whatever
 /// the other runs (tested). Runs may differ in everything but the learners' rule
 /// grid: seeds, schedules, hyperparameters, scenarios, environments of one type.
+/// The teams are [`SkFacl`](crate::SkFacl)s whose learners are [`LaneLearner`]s (see
+/// [`BatchTeam`]).
 ///
 /// An error stops its run only (the others go on); it is that run's entry of the
 /// result. `progress(r, p)` is called after each of run `r`'s episodes.
 ///
 /// # Errors
 /// [`Unbatchable`] when the learners cannot share lanes (nothing is trained then).
-#[allow(
-    clippy::type_complexity,
-    reason = "one result per run, inside the batch's own result"
-)]
-pub fn train_batch<E, G, L, F, R>(
-    runs: &mut [BatchRun<'_, SkFacl<G, L, F, R>, E>],
+pub fn train_batch<A: BatchTeam<E>, E: TrainEnvironment>(
+    runs: &mut [BatchRun<'_, A, E>],
     progress: impl FnMut(usize, Progress),
-) -> Result<Vec<Result<TrainReport<E::Metrics>, Error>>, Unbatchable>
-where
-    E: TrainEnvironment,
-    G: GuideLaw,
-    L: LaneLearner,
-    F: FeatureMap<E::Observation>,
-    R: Reward<E::Observation>,
-{
+) -> BatchResult<TrainReport<E::Metrics>> {
     train_batch_with_hook(runs, progress, |_, _| false, |_, _, _, _| Ok(()))
 }
 
@@ -139,34 +133,74 @@ where
 ///
 /// # Errors
 /// As [`train_batch`].
-#[allow(
-    clippy::type_complexity,
-    reason = "one result per run, inside the batch's own result"
-)]
-pub fn train_batch_with_hook<E, G, L, F, R>(
-    runs: &mut [BatchRun<'_, SkFacl<G, L, F, R>, E>],
+pub fn train_batch_with_hook<A: BatchTeam<E>, E: TrainEnvironment>(
+    runs: &mut [BatchRun<'_, A, E>],
+    progress: impl FnMut(usize, Progress),
+    due: impl Fn(usize, usize) -> bool,
+    after_episode: impl FnMut(usize, usize, &mut A, &mut E) -> Result<(), Error>,
+) -> BatchResult<TrainReport<E::Metrics>> {
+    let each = Each(Bank::new(runs)?);
+    Ok(drive(each, runs, progress, due, after_episode))
+}
+
+/// How a batch plays its runs' episodes between the driver's bookkeeping.
+trait Player<A, E> {
+    /// The runs' learners on lanes.
+    fn bank(&mut self) -> &mut Bank;
+
+    /// Starts run `r`'s episode from `seed`, up to its first actions.
+    fn begin(&mut self, r: usize, run: &mut BatchRun<'_, A, E>, seed: u64) -> Result<(), Error>;
+
+    /// One step of every playing run: `ended[r]` tells whether run `r`'s episode
+    /// is over; an error stops its run (its phase becomes [`Phase::Over`]).
+    fn step(&mut self, runs: &mut [BatchRun<'_, A, E>], at: &mut Runs);
+
+    /// The steps of run `r`'s episode so far.
+    fn steps(&self, r: usize, agent: &A) -> usize;
+}
+
+/// Where each run of a batch is.
+struct Runs {
+    phases: Vec<Phase>,
+    ended: Vec<bool>,
+    errors: Vec<Option<Error>>,
+}
+
+impl Runs {
+    /// Stops run `r` with `error`.
+    fn fail(&mut self, r: usize, error: Error) {
+        self.errors[r] = Some(error);
+        self.phases[r] = Phase::Over;
+    }
+
+    /// Whether run `r` is playing an episode.
+    fn playing(&self, r: usize) -> bool {
+        self.phases[r] == Phase::Playing
+    }
+}
+
+/// The episodes of every run, in lockstep: evaluations when due, the episodes'
+/// starts, the steps (by `player`), the curves, progress and hooks.
+fn drive<A: BatchTeam<E>, E: TrainEnvironment>(
+    mut player: impl Player<A, E>,
+    runs: &mut [BatchRun<'_, A, E>],
     mut progress: impl FnMut(usize, Progress),
     due: impl Fn(usize, usize) -> bool,
-    mut after_episode: impl FnMut(usize, usize, &mut SkFacl<G, L, F, R>, &mut E) -> Result<(), Error>,
-) -> Result<Vec<Result<TrainReport<E::Metrics>, Error>>, Unbatchable>
-where
-    E: TrainEnvironment,
-    G: GuideLaw,
-    L: LaneLearner,
-    F: FeatureMap<E::Observation>,
-    R: Reward<E::Observation>,
-{
-    let mut bank = Bank::new(runs)?;
+    mut after_episode: impl FnMut(usize, usize, &mut A, &mut E) -> Result<(), Error>,
+) -> Vec<Result<TrainReport<E::Metrics>, Error>> {
     let mut reports: Vec<TrainReport<E::Metrics>> = runs
         .iter()
         .map(|run| TrainReport {
-            curve: LearningCurve::with_capacity(run.agent.num_agents(), run.config.episodes),
+            curve: LearningCurve::with_capacity(run.agent.team_size(), run.config.episodes),
             evaluations: Vec::new(),
             steps: 0,
         })
         .collect();
-    let mut errors: Vec<Option<Error>> = runs.iter().map(|_| None).collect();
-    let mut phases = vec![Phase::Idle; runs.len()];
+    let mut at = Runs {
+        phases: vec![Phase::Idle; runs.len()],
+        ended: vec![false; runs.len()],
+        errors: runs.iter().map(|_| None).collect(),
+    };
     let recordings: Vec<bool> = runs
         .iter_mut()
         .map(|r| r.env.set_recording(false))
@@ -174,83 +208,107 @@ where
     let episodes = runs.iter().map(|r| r.config.episodes).max().unwrap_or(0);
     for k in 0..=episodes {
         for (r, run) in runs.iter_mut().enumerate() {
-            if phases[r] == Phase::Over || k > run.config.episodes {
+            if at.phases[r] == Phase::Over || k > run.config.episodes {
                 continue;
             }
-            if let Err(e) = bank.evaluate_due(r, run, k, &mut reports[r]) {
-                errors[r] = Some(e);
-                phases[r] = Phase::Over;
-                continue;
-            }
-            if k == run.config.episodes {
-                phases[r] = Phase::Over;
-                continue;
-            }
-            let seed = episode_seed(run.config.env_seed, k);
-            match bank.begin(r, run, seed) {
-                Ok(()) => phases[r] = Phase::Playing,
-                Err(e) => {
-                    errors[r] = Some(e);
-                    phases[r] = Phase::Over;
-                }
+            let started = player
+                .bank()
+                .evaluate_due(r, run, k, &mut reports[r])
+                .map(|()| k < run.config.episodes)
+                .and_then(|play| {
+                    if play {
+                        let seed = episode_seed(run.config.env_seed, k);
+                        player.begin(r, run, seed)?;
+                    }
+                    Ok(play)
+                });
+            match started {
+                Ok(true) => at.phases[r] = Phase::Playing,
+                Ok(false) => at.phases[r] = Phase::Over,
+                Err(e) => at.fail(r, e),
             }
         }
-        while phases.contains(&Phase::Playing) {
+        while at.phases.contains(&Phase::Playing) {
+            player.step(runs, &mut at);
             for (r, run) in runs.iter_mut().enumerate() {
-                if phases[r] != Phase::Playing {
+                if !at.playing(r) || !at.ended[r] {
                     continue;
                 }
-                match bank.step(r, run) {
-                    Ok(false) => {}
-                    Ok(true) => {
-                        reports[r].steps += run.agent.steps();
-                        reports[r]
-                            .curve
-                            .record(run.env.metrics(), run.agent.first_agent());
-                        progress(
-                            r,
-                            Progress {
-                                done: k + 1,
-                                total: run.config.episodes,
-                            },
-                        );
-                        phases[r] = Phase::Idle;
-                        if due(r, k + 1)
-                            && let Err(e) = bank.hook(r, k + 1, run, &mut after_episode)
-                        {
-                            errors[r] = Some(e);
-                            phases[r] = Phase::Over;
-                        }
-                    }
-                    Err(e) => {
-                        errors[r] = Some(e);
-                        phases[r] = Phase::Over;
-                    }
+                reports[r].steps += player.steps(r, run.agent);
+                reports[r]
+                    .curve
+                    .record(run.env.metrics(), run.agent.first_agent());
+                progress(
+                    r,
+                    Progress {
+                        done: k + 1,
+                        total: run.config.episodes,
+                    },
+                );
+                at.phases[r] = Phase::Idle;
+                if due(r, k + 1)
+                    && let Err(e) = player.bank().hook(r, k + 1, run, &mut after_episode)
+                {
+                    at.fail(r, e);
                 }
             }
         }
     }
     for (r, run) in runs.iter_mut().enumerate() {
-        if let Err(e) = bank.store(r, run.agent) {
-            errors[r].get_or_insert(e);
+        if let Err(e) = run.agent.store(player.bank(), r) {
+            at.errors[r].get_or_insert(e);
         }
         run.env.set_recording(recordings[r]);
     }
-    Ok(reports
+    reports
         .into_iter()
-        .zip(errors)
+        .zip(at.errors)
         .map(|(report, error)| error.map_or(Ok(report), Err))
-        .collect())
+        .collect()
 }
 
-/// The learners of a batch on lanes: run `r`'s agent `i` is lane `first[r] + i`.
-struct Bank {
+/// The player of any team and environment: each run's agent steps as it does
+/// alone, its learners on the bank's lanes.
+struct Each(Bank);
+
+impl<A: BatchTeam<E>, E: TrainEnvironment> Player<A, E> for Each {
+    fn bank(&mut self) -> &mut Bank {
+        &mut self.0
+    }
+
+    fn begin(&mut self, r: usize, run: &mut BatchRun<'_, A, E>, seed: u64) -> Result<(), Error> {
+        run.agent.begin(&mut self.0, r, run.env, seed)
+    }
+
+    fn step(&mut self, runs: &mut [BatchRun<'_, A, E>], at: &mut Runs) {
+        for (r, run) in runs.iter_mut().enumerate() {
+            if !at.playing(r) {
+                continue;
+            }
+            match run.agent.step(&mut self.0, r, run.env) {
+                Ok(done) => at.ended[r] = done,
+                Err(e) => at.fail(r, e),
+            }
+        }
+    }
+
+    fn steps(&self, _: usize, agent: &A) -> usize {
+        agent.steps()
+    }
+}
+
+/// The learners of a batch on lanes: run `r`'s agent `i` is lane `first[r] + i`
+/// (public only in name: nothing outside the crate can make or open one).
+#[derive(Debug)]
+pub struct Bank {
     lanes: FaclLanes,
     first: Vec<usize>,
 }
 
 impl Bank {
-    fn new<A: Teamed, E>(runs: &[BatchRun<'_, A, E>]) -> Result<Self, Unbatchable> {
+    fn new<A: OnLanes<E>, E: TrainEnvironment>(
+        runs: &[BatchRun<'_, A, E>],
+    ) -> Result<Self, Unbatchable> {
         let mut learners = Vec::new();
         let mut first = Vec::with_capacity(runs.len());
         for (r, run) in runs.iter().enumerate() {
@@ -273,188 +331,39 @@ impl Bank {
         Ok(Self { lanes, first })
     }
 
-    /// Writes run `r`'s lanes back into its learners.
-    fn store<G: GuideLaw, L: LaneLearner, F, R>(
-        &self,
-        r: usize,
-        agent: &mut SkFacl<G, L, F, R>,
-    ) -> Result<(), Error> {
-        let first = agent.first_agent();
-        for (i, a) in agent.agents.iter_mut().enumerate() {
-            if let Some(facl) = a.learner.lane_mut() {
-                self.lanes
-                    .store(self.first[r] + i, facl)
-                    .map_err(|e| Error::learner(first + i, e))?;
-            }
-        }
-        Ok(())
-    }
-
-    /// Reads run `r`'s learners into its lanes again (after anything outside the
-    /// batch may have changed them).
-    fn reload<G: GuideLaw, L: LaneLearner, F, R>(&mut self, r: usize, agent: &SkFacl<G, L, F, R>) {
-        for (i, a) in agent.agents.iter().enumerate() {
-            if let Some(facl) = a.learner.lane() {
-                self.lanes.reload(self.first[r] + i, facl);
-            }
-        }
-    }
-
     /// Calls `hook` on run `r` after its episode `done`, with the run's learners
     /// holding the lanes' policy, and takes back what the hook left in them.
-    fn hook<A: Synced, E>(
+    fn hook<A: OnLanes<E>, E: TrainEnvironment>(
         &mut self,
         r: usize,
         done: usize,
         run: &mut BatchRun<'_, A, E>,
         hook: &mut impl FnMut(usize, usize, &mut A, &mut E) -> Result<(), Error>,
     ) -> Result<(), Error> {
-        run.agent.store_from(self, r)?;
+        run.agent.store(self, r)?;
         let result = hook(r, done, run.agent, run.env);
-        run.agent.reload_into(self, r);
+        run.agent.reload(self, r);
         result
     }
 
     /// The greedy evaluation due before training episode `k` of run `r`, if any,
     /// on the run's own learners (synchronised with the lanes).
-    fn evaluate_due<E, G, L, F, R>(
+    fn evaluate_due<A: OnLanes<E>, E: TrainEnvironment>(
         &mut self,
         r: usize,
-        run: &mut BatchRun<'_, SkFacl<G, L, F, R>, E>,
+        run: &mut BatchRun<'_, A, E>,
         k: usize,
         report: &mut TrainReport<E::Metrics>,
-    ) -> Result<(), Error>
-    where
-        E: TrainEnvironment,
-        G: GuideLaw,
-        L: LaneLearner,
-        F: FeatureMap<E::Observation>,
-        R: Reward<E::Observation>,
-    {
+    ) -> Result<(), Error> {
         if !run.config.evaluates_at(k) {
             return Ok(());
         }
-        self.store(r, run.agent)?;
+        run.agent.store(self, r)?;
         let (agent, env) = (&mut *run.agent, &mut *run.env);
         let result = run
             .config
-            .record_evaluation(k, &mut report.evaluations, |seed| {
-                evaluate(agent, env, seed, Mode::Greedy)
-            });
-        self.reload(r, run.agent);
+            .record_evaluation(k, &mut report.evaluations, |seed| agent.evaluate(env, seed));
+        run.agent.reload(self, r);
         result
-    }
-
-    /// Starts run `r`'s episode from `seed`: reset, guide, features, rewards and
-    /// the first actions.
-    fn begin<E, G, L, F, R>(
-        &mut self,
-        r: usize,
-        run: &mut BatchRun<'_, SkFacl<G, L, F, R>, E>,
-        seed: u64,
-    ) -> Result<(), Error>
-    where
-        E: TrainEnvironment,
-        G: GuideLaw,
-        L: LaneLearner,
-        F: FeatureMap<E::Observation>,
-        R: Reward<E::Observation>,
-    {
-        run.agent.reset_episode(run.env, seed, Mode::Train)?;
-        for i in 0..run.agent.num_agents() {
-            self.lanes.start_episode(self.first[r] + i);
-        }
-        self.act(r, run.agent)
-    }
-
-    /// One step of run `r`: the environment moves, the learners learn, the next
-    /// actions are chosen; true when the episode is over.
-    fn step<E, G, L, F, R>(
-        &mut self,
-        r: usize,
-        run: &mut BatchRun<'_, SkFacl<G, L, F, R>, E>,
-    ) -> Result<bool, Error>
-    where
-        E: TrainEnvironment,
-        G: GuideLaw,
-        L: LaneLearner,
-        F: FeatureMap<E::Observation>,
-        R: Reward<E::Observation>,
-    {
-        let agent = &mut *run.agent;
-        let step = run.env.step(agent.headings()).map_err(Error::env)?;
-        let done = agent.observe(&step, Mode::Train)?;
-        let first = agent.first_agent();
-        for (i, a) in agent.agents.iter_mut().enumerate() {
-            if let Some((reward, terminal)) = a.pending {
-                let transition = Transition {
-                    state: &a.state,
-                    action: a.action,
-                    reward,
-                    next_state: &a.next_state,
-                    terminal,
-                };
-                self.lanes
-                    .learn(self.first[r] + i, &transition)
-                    .map_err(|e| Error::learner(first + i, e))?;
-            }
-        }
-        if done {
-            agent.finish_step(true, Mode::Train)?;
-        } else {
-            agent.swap_states();
-            self.act(r, agent)?;
-        }
-        Ok(done)
-    }
-
-    /// Run `r`'s actions from its lanes.
-    fn act<G: GuideLaw, L: LaneLearner, F, R>(
-        &mut self,
-        r: usize,
-        agent: &mut SkFacl<G, L, F, R>,
-    ) -> Result<(), Error> {
-        let first = agent.first_agent();
-        for i in 0..agent.agents.len() {
-            let a = &mut agent.agents[i];
-            let action = self
-                .lanes
-                .act(self.first[r] + i, &a.state, &mut a.rng)
-                .map_err(|e| Error::learner(first + i, e))?;
-            agent.set_action(i, action, Mode::Train)?;
-        }
-        Ok(())
-    }
-}
-
-/// A team whose learners a bank writes and reads back.
-trait Synced {
-    fn store_from(&mut self, bank: &Bank, r: usize) -> Result<(), Error>;
-    fn reload_into(&self, bank: &mut Bank, r: usize);
-}
-
-impl<G: GuideLaw, L: LaneLearner, F, R> Synced for SkFacl<G, L, F, R> {
-    fn store_from(&mut self, bank: &Bank, r: usize) -> Result<(), Error> {
-        bank.store(r, self)
-    }
-
-    fn reload_into(&self, bank: &mut Bank, r: usize) {
-        bank.reload(r, self);
-    }
-}
-
-/// What a batch reads of a team to put it on lanes.
-trait Teamed {
-    fn team_size(&self) -> usize;
-    fn lane_learner(&self, i: usize) -> Option<&Facl>;
-}
-
-impl<G: GuideLaw, L: LaneLearner, F, R> Teamed for SkFacl<G, L, F, R> {
-    fn team_size(&self) -> usize {
-        self.num_agents()
-    }
-
-    fn lane_learner(&self, i: usize) -> Option<&Facl> {
-        self.agents[i].learner.lane()
     }
 }

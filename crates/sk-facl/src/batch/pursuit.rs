@@ -3,14 +3,14 @@
 //! themselves stepped as they are.
 
 use super::kernels::{self, Isa, Kernel, Scratch, Seen, Shaping};
-use super::{Bank, BatchRun, LaneLearner, Phase, Unbatchable, train_batch_with_hook};
+use super::{Bank, BatchResult, BatchRun, Each, Player, Runs, drive};
 use crate::Error;
 use crate::agent::Replan;
 use crate::config::Agent;
 use crate::features::AngleFeature;
 use crate::guide::{Engagements, Guide};
 use crate::reward::AnyReward;
-use crate::train::{LearningCurve, Progress, TrainReport, episode_seed};
+use crate::train::{Progress, TrainReport};
 use skfacl_facl::{Action, Transition};
 use skfacl_pursuit_game::{Environment, EpisodeMetrics, Observation, PursuitGame, wrap_angle};
 
@@ -23,14 +23,10 @@ use skfacl_pursuit_game::{Environment, EpisodeMetrics, Observation, PursuitGame,
 ///
 /// # Errors
 /// As [`train_batch`](crate::train_batch).
-#[allow(
-    clippy::type_complexity,
-    reason = "one result per run, inside the batch's own result"
-)]
 pub fn train_pursuit_batch(
     runs: &mut [BatchRun<'_, Agent, PursuitGame>],
     progress: impl FnMut(usize, Progress),
-) -> Result<Vec<Result<TrainReport<EpisodeMetrics>, Error>>, Unbatchable> {
+) -> BatchResult<TrainReport<EpisodeMetrics>> {
     train_pursuit_batch_with_hook(runs, progress, |_, _| false, |_, _, _, _| Ok(()))
 }
 
@@ -38,28 +34,23 @@ pub fn train_pursuit_batch(
 ///
 /// # Errors
 /// As [`train_batch`](crate::train_batch).
-#[allow(
-    clippy::type_complexity,
-    reason = "one result per run, inside the batch's own result"
-)]
 pub fn train_pursuit_batch_with_hook(
     runs: &mut [BatchRun<'_, Agent, PursuitGame>],
     progress: impl FnMut(usize, Progress),
     due: impl Fn(usize, usize) -> bool,
     after_episode: impl FnMut(usize, usize, &mut Agent, &mut PursuitGame) -> Result<(), Error>,
-) -> Result<Vec<Result<TrainReport<EpisodeMetrics>, Error>>, Unbatchable> {
-    match Lanes::new(runs) {
-        Some(lanes) => {
-            let bank = Bank::new(runs)?;
-            Ok(lanes.train(bank, runs, progress, due, after_episode))
-        }
-        None => train_batch_with_hook(runs, progress, due, after_episode),
-    }
+) -> BatchResult<TrainReport<EpisodeMetrics>> {
+    let bank = Bank::new(runs)?;
+    Ok(match Lanes::new(runs, bank) {
+        Ok(lanes) => drive(lanes, runs, progress, due, after_episode),
+        Err(bank) => drive(Each(bank), runs, progress, due, after_episode),
+    })
 }
 
 /// Per-lane state of the composition (lane `j` is run `run[j]`'s pursuer
 /// `j - first[run[j]]`).
 pub(super) struct Lanes {
+    bank: Bank,
     first: Vec<usize>,
     size: Vec<usize>,
     run: Vec<usize>,
@@ -92,9 +83,13 @@ pub(super) struct Lanes {
 const DIM: usize = 3;
 
 impl Lanes {
-    /// The lanes of `runs`, or `None` when a team is not the composition this
-    /// path knows.
-    pub(super) fn new(runs: &[BatchRun<'_, Agent, PursuitGame>]) -> Option<Self> {
+    /// The lanes of `runs` beside their learners' `bank`, or the bank back when a
+    /// team is not the composition this path knows.
+    #[allow(
+        clippy::result_large_err,
+        reason = "the bank goes back to the general path, once per batch"
+    )]
+    fn new(runs: &[BatchRun<'_, Agent, PursuitGame>], bank: Bank) -> Result<Self, Bank> {
         let (mut first, mut size, mut run_of) = (Vec::new(), Vec::new(), Vec::new());
         let (mut laws, mut lead, mut line_of_sight, mut scales) =
             (Vec::new(), Vec::new(), Vec::new(), Vec::new());
@@ -102,18 +97,17 @@ impl Lanes {
         for (r, run) in runs.iter().enumerate() {
             let agent = &*run.agent;
             let Guide::Apollonius(law) = agent.guide() else {
-                return None;
+                return Err(bank);
             };
             if agent.replan() != Replan::EveryStep || agent.first_agent() != 0 {
-                return None;
+                return Err(bank);
             }
             first.push(laws.len());
             size.push(agent.num_agents());
             for a in &agent.agents {
                 let AnyReward::Zem(zem) = &a.reward else {
-                    return None;
+                    return Err(bank);
                 };
-                a.learner.lane()?;
                 let p = a.features.params();
                 run_of.push(r);
                 laws.push(*agent.guide());
@@ -131,7 +125,8 @@ impl Lanes {
         shaping.start_distance = vec![0.0; m];
         shaping.previous_distance = vec![0.0; m];
         shaping.passed = vec![false; m];
-        Some(Self {
+        Ok(Self {
+            bank,
             steps: vec![0; first.len()],
             terminal: vec![false; first.len()],
             isa: Isa::detect(),
@@ -159,91 +154,6 @@ impl Lanes {
         })
     }
 
-    fn train(
-        mut self,
-        mut bank: Bank,
-        runs: &mut [BatchRun<'_, Agent, PursuitGame>],
-        mut progress: impl FnMut(usize, Progress),
-        due: impl Fn(usize, usize) -> bool,
-        mut after_episode: impl FnMut(usize, usize, &mut Agent, &mut PursuitGame) -> Result<(), Error>,
-    ) -> Vec<Result<TrainReport<EpisodeMetrics>, Error>> {
-        let mut reports: Vec<TrainReport<EpisodeMetrics>> = runs
-            .iter()
-            .map(|run| TrainReport {
-                curve: LearningCurve::with_capacity(run.agent.num_agents(), run.config.episodes),
-                evaluations: Vec::new(),
-                steps: 0,
-            })
-            .collect();
-        let mut errors: Vec<Option<Error>> = runs.iter().map(|_| None).collect();
-        let mut phases = vec![Phase::Idle; runs.len()];
-        let mut ended = vec![false; runs.len()];
-        let recordings: Vec<bool> = runs
-            .iter_mut()
-            .map(|r| r.env.set_recording(false))
-            .collect();
-        let episodes = runs.iter().map(|r| r.config.episodes).max().unwrap_or(0);
-        for k in 0..=episodes {
-            for (r, run) in runs.iter_mut().enumerate() {
-                if phases[r] == Phase::Over || k > run.config.episodes {
-                    continue;
-                }
-                let started = bank
-                    .evaluate_due(r, run, k, &mut reports[r])
-                    .map(|()| k < run.config.episodes)
-                    .and_then(|play| {
-                        if play {
-                            self.begin(&mut bank, r, run, episode_seed(run.config.env_seed, k))?;
-                        }
-                        Ok(play)
-                    });
-                phases[r] = match started {
-                    Ok(true) => Phase::Playing,
-                    Ok(false) => Phase::Over,
-                    Err(e) => {
-                        errors[r] = Some(e);
-                        Phase::Over
-                    }
-                };
-            }
-            while phases.contains(&Phase::Playing) {
-                self.step(&mut bank, runs, &mut phases, &mut ended, &mut errors);
-                for (r, run) in runs.iter_mut().enumerate() {
-                    if phases[r] != Phase::Playing || !ended[r] {
-                        continue;
-                    }
-                    reports[r].steps += self.steps[r];
-                    reports[r].curve.record(run.env.metrics(), 0);
-                    progress(
-                        r,
-                        Progress {
-                            done: k + 1,
-                            total: run.config.episodes,
-                        },
-                    );
-                    phases[r] = Phase::Idle;
-                    if due(r, k + 1)
-                        && let Err(e) = bank.hook(r, k + 1, run, &mut after_episode)
-                    {
-                        errors[r] = Some(e);
-                        phases[r] = Phase::Over;
-                    }
-                }
-            }
-        }
-        for (r, run) in runs.iter_mut().enumerate() {
-            if let Err(e) = bank.store(r, run.agent) {
-                errors[r].get_or_insert(e);
-            }
-            run.env.set_recording(recordings[r]);
-        }
-        reports
-            .into_iter()
-            .zip(errors)
-            .map(|(report, error)| error.map_or(Ok(report), Err))
-            .collect()
-    }
-
     /// Copies run `r`'s observation into its lanes.
     fn see(&mut self, r: usize, obs: &Observation) {
         let first = self.first[r];
@@ -263,10 +173,66 @@ impl Lanes {
         }
     }
 
+    /// Run `r`'s guide headings at its lanes' observation.
+    fn guide(&mut self, r: usize) -> Result<(), Error> {
+        let first = self.first[r];
+        let mut error = None;
+        kernels::apollonius(
+            first..first + self.size[r],
+            &self.seen,
+            &self.laws,
+            &self.lead,
+            &self.guided,
+            &mut self.scratch,
+            &mut self.guide_heading,
+            |j, source| {
+                error.get_or_insert(Error::Guide {
+                    agent: j - first,
+                    source,
+                });
+            },
+        );
+        error.map_or(Ok(()), Err)
+    }
+
+    /// Run `r`'s actions from its lanes (as `SkFacl::act` in training).
+    fn act(&mut self, r: usize, agent: &mut Agent) -> Result<(), Error> {
+        let (n, first) = (self.size[r], self.first[r]);
+        for i in 0..n {
+            let j = first + i;
+            let action = self
+                .bank
+                .lanes
+                .act(
+                    self.bank.first[r] + i,
+                    &self.state[j * DIM..(j + 1) * DIM],
+                    &mut agent.agents[i].rng,
+                )
+                .map_err(|e| Error::learner(i, e))?;
+            self.action[j] = action;
+            for (field, value) in [("greedy", action.greedy), ("explored", action.explored)] {
+                if !value.is_finite() {
+                    return Err(Error::NonFiniteAction {
+                        agent: i,
+                        field,
+                        value,
+                    });
+                }
+            }
+            self.headings[j] = wrap_angle(self.guide_heading[j] + action.explored);
+        }
+        Ok(())
+    }
+}
+
+impl Player<Agent, PursuitGame> for Lanes {
+    fn bank(&mut self) -> &mut Bank {
+        &mut self.bank
+    }
+
     /// Starts run `r`'s episode from `seed` (as `SkFacl::begin_episode`).
     fn begin(
         &mut self,
-        bank: &mut Bank,
         r: usize,
         run: &mut BatchRun<'_, Agent, PursuitGame>,
         seed: u64,
@@ -312,47 +278,17 @@ impl Lanes {
             self.shaping.start(&self.seen, j);
             self.learning[j] = true;
             self.pending[j] = None;
-            bank.lanes.start_episode(bank.first[r] + i);
+            self.bank.lanes.start_episode(self.bank.first[r] + i);
         }
-        self.act(bank, r, run.agent)
+        self.act(r, run.agent)
     }
 
-    /// Run `r`'s guide headings at its lanes' observation.
-    fn guide(&mut self, r: usize) -> Result<(), Error> {
-        let first = self.first[r];
-        let mut error = None;
-        kernels::apollonius(
-            first..first + self.size[r],
-            &self.seen,
-            &self.laws,
-            &self.lead,
-            &self.guided,
-            &mut self.scratch,
-            &mut self.guide_heading,
-            |j, source| {
-                error.get_or_insert(Error::Guide {
-                    agent: j - first,
-                    source,
-                });
-            },
-        );
-        error.map_or(Ok(()), Err)
-    }
-
-    /// One step of every playing run (as `SkFacl::after_step` in training);
-    /// `ended[r]` tells whether run `r`'s episode is over, an error stops its run.
-    fn step(
-        &mut self,
-        bank: &mut Bank,
-        runs: &mut [BatchRun<'_, Agent, PursuitGame>],
-        phases: &mut [Phase],
-        ended: &mut [bool],
-        errors: &mut [Option<Error>],
-    ) {
+    /// One step of every playing run (as `SkFacl::after_step` in training).
+    fn step(&mut self, runs: &mut [BatchRun<'_, Agent, PursuitGame>], at: &mut Runs) {
         let m = self.laws.len();
         for (r, run) in runs.iter_mut().enumerate() {
             let lanes = self.first[r]..self.first[r] + self.size[r];
-            if phases[r] != Phase::Playing {
+            if !at.playing(r) {
                 for j in lanes {
                     self.guided[j] = false;
                     self.learns[j] = false;
@@ -362,7 +298,7 @@ impl Lanes {
             match run.env.step(&self.headings[lanes.clone()]) {
                 Ok(step) => {
                     let done = step.terminated || step.truncated;
-                    ended[r] = done;
+                    at.ended[r] = done;
                     self.terminal[r] =
                         step.terminated || (step.truncated && !run.agent.bootstrap_truncated);
                     self.see(r, step.observation);
@@ -373,8 +309,7 @@ impl Lanes {
                     }
                 }
                 Err(e) => {
-                    errors[r] = Some(Error::env(e));
-                    phases[r] = Phase::Over;
+                    at.fail(r, Error::env(e));
                     for j in lanes {
                         self.guided[j] = false;
                         self.learns[j] = false;
@@ -383,52 +318,10 @@ impl Lanes {
             }
         }
         let isa = self.isa;
-        let Self {
-            first,
-            run,
-            seen,
-            line_of_sight,
-            scales,
-            previous_angle,
-            scratch,
-            next_state,
-            shaping,
-            learns,
-            reward,
-            pending,
-            learning,
-            terminal,
-            laws,
-            lead,
-            guided,
-            guide_heading,
-            ..
-        } = self;
-        isa.run(Observe {
-            first,
-            run,
-            seen,
-            line_of_sight,
-            scales,
-            previous_angle,
-            scratch,
-            next_state,
-            shaping,
-            learns,
-            reward,
-            pending,
-            learning,
-            terminal,
-            laws,
-            lead,
-            guided,
-            guide_heading,
-            phases,
-            errors,
-        });
+        isa.run(Observe { lanes: self, at });
         for j in 0..m {
             let r = self.run[j];
-            if phases[r] != Phase::Playing {
+            if !at.playing(r) {
                 continue;
             }
             if let Some((reward, terminal)) = self.pending[j] {
@@ -440,76 +333,32 @@ impl Lanes {
                     terminal,
                 };
                 let i = j - self.first[r];
-                if let Err(e) = bank.lanes.learn(bank.first[r] + i, &transition) {
-                    errors[r] = Some(Error::learner(i, e));
-                    phases[r] = Phase::Over;
+                if let Err(e) = self.bank.lanes.learn(self.bank.first[r] + i, &transition) {
+                    at.fail(r, Error::learner(i, e));
                 }
             }
         }
         std::mem::swap(&mut self.state, &mut self.next_state);
         for (r, run) in runs.iter_mut().enumerate() {
-            if phases[r] == Phase::Playing
-                && !ended[r]
-                && let Err(e) = self.act(bank, r, run.agent)
+            if at.playing(r)
+                && !at.ended[r]
+                && let Err(e) = self.act(r, run.agent)
             {
-                errors[r] = Some(e);
-                phases[r] = Phase::Over;
+                at.fail(r, e);
             }
         }
     }
 
-    /// Run `r`'s actions from its lanes (as `SkFacl::act` in training).
-    fn act(&mut self, bank: &mut Bank, r: usize, agent: &mut Agent) -> Result<(), Error> {
-        let (n, first) = (self.size[r], self.first[r]);
-        for i in 0..n {
-            let j = first + i;
-            let action = bank
-                .lanes
-                .act(
-                    bank.first[r] + i,
-                    &self.state[j * DIM..(j + 1) * DIM],
-                    &mut agent.agents[i].rng,
-                )
-                .map_err(|e| Error::learner(i, e))?;
-            self.action[j] = action;
-            for (field, value) in [("greedy", action.greedy), ("explored", action.explored)] {
-                if !value.is_finite() {
-                    return Err(Error::NonFiniteAction {
-                        agent: i,
-                        field,
-                        value,
-                    });
-                }
-            }
-            self.headings[j] = wrap_angle(self.guide_heading[j] + action.explored);
-        }
-        Ok(())
+    fn steps(&self, r: usize, _: &Agent) -> usize {
+        self.steps[r]
     }
 }
 
 /// The arithmetic of a step between the games and the learners: features,
 /// rewards, transitions' ends, guide headings.
 struct Observe<'a> {
-    first: &'a [usize],
-    run: &'a [usize],
-    seen: &'a Seen,
-    line_of_sight: &'a [bool],
-    scales: &'a [(f64, f64, f64)],
-    previous_angle: &'a mut [f64],
-    scratch: &'a mut Scratch,
-    next_state: &'a mut [f64],
-    shaping: &'a mut Shaping,
-    learns: &'a [bool],
-    reward: &'a mut [f64],
-    pending: &'a mut [Option<(f64, bool)>],
-    learning: &'a mut [bool],
-    terminal: &'a [bool],
-    laws: &'a [Guide],
-    lead: &'a [Option<f64>],
-    guided: &'a [bool],
-    guide_heading: &'a mut [f64],
-    phases: &'a mut [Phase],
-    errors: &'a mut [Option<Error>],
+    lanes: &'a mut Lanes,
+    at: &'a mut Runs,
 }
 
 impl Kernel for Observe<'_> {
@@ -517,43 +366,45 @@ impl Kernel for Observe<'_> {
 
     #[inline(always)]
     fn run(self) {
-        let m = self.laws.len();
+        let (l, at) = (self.lanes, self.at);
+        let m = l.laws.len();
         kernels::features(
             0..m,
-            self.seen,
-            self.line_of_sight,
-            self.scales,
-            self.previous_angle,
-            self.scratch,
-            self.next_state,
+            &l.seen,
+            &l.line_of_sight,
+            &l.scales,
+            &mut l.previous_angle,
+            &mut l.scratch,
+            &mut l.next_state,
         );
-        self.shaping
-            .rewards(0..m, self.seen, self.learns, self.reward);
+        l.shaping.rewards(0..m, &l.seen, &l.learns, &mut l.reward);
         for j in 0..m {
-            self.pending[j] = None;
-            if self.learns[j] {
-                let over = self.shaping.passed[j];
-                self.learning[j] = !over;
-                self.pending[j] = Some((self.reward[j], self.terminal[self.run[j]] || over));
+            l.pending[j] = None;
+            if l.learns[j] {
+                let over = l.shaping.passed[j];
+                l.learning[j] = !over;
+                l.pending[j] = Some((l.reward[j], l.terminal[l.run[j]] || over));
             }
         }
-        let (run, first, errors, phases) = (self.run, self.first, self.errors, self.phases);
+        let (run, first) = (&l.run, &l.first);
         kernels::apollonius(
             0..m,
-            self.seen,
-            self.laws,
-            self.lead,
-            self.guided,
-            self.scratch,
-            self.guide_heading,
+            &l.seen,
+            &l.laws,
+            &l.lead,
+            &l.guided,
+            &mut l.scratch,
+            &mut l.guide_heading,
             |j, source| {
                 let r = run[j];
-                if errors[r].is_none() {
-                    errors[r] = Some(Error::Guide {
-                        agent: j - first[r],
-                        source,
-                    });
-                    phases[r] = Phase::Over;
+                if at.errors[r].is_none() {
+                    at.fail(
+                        r,
+                        Error::Guide {
+                            agent: j - first[r],
+                            source,
+                        },
+                    );
                 }
             },
         );
