@@ -6,10 +6,8 @@ use skfacl_fuzzy::{Firing, FuzzyInference, RuleGrid};
 
 use super::guard::{Guard, max_abs};
 use super::step::UpdateStep;
-use super::{checked_exploration, explored_action, same_bits};
-use crate::{
-    Action, Error, Facl, FaclValidParams, OneStep, Quantity, TraceKind, Transition, Update,
-};
+use super::{checked_exploration, explored_action, same_bits, td_error};
+use crate::{Action, Error, Facl, FaclValidParams, OneStep, TraceKind, Transition, Update};
 
 /// `lanes` one-step fuzzy actor–critic learners that share one [`RuleGrid`] (its
 /// shape and its partitions), each with its own consequents, hyperparameters and
@@ -167,30 +165,15 @@ impl FaclLanes {
         let eps = checked_exploration(t)?;
         self.fire_cached(j, t.state)?;
         let range = j * self.rules..(j + 1) * self.rules;
-        let value_next = if t.terminal {
-            0.0
-        } else {
-            self.grid
-                .fire(t.next_state, &mut self.next)
-                .map_err(|source| Error::State {
-                    which: "next_state",
-                    source,
-                })?;
-            self.next.output(&self.critic[range.clone()])?
-        };
-        let value = match self.value[j].take() {
-            Some(value) => value,
-            None => self.firing[j].output(&self.critic[range.clone()])?,
-        };
         let params = &self.params[j];
-        let delta = t.reward + params.gamma() * value_next - value;
-        if !delta.is_finite() {
-            return Err(Error::Diverged {
-                quantity: Quantity::TdError,
-                index: None,
-                value: delta,
-            });
-        }
+        let (firing, critic) = (&self.firing[j], &self.critic[range.clone()]);
+        let delta = td_error(
+            t,
+            params.gamma(),
+            (&self.grid, &mut self.next, critic),
+            self.value[j].take(),
+            || firing.output(critic),
+        )?;
         let mut step = UpdateStep {
             firing: &self.firing[j],
             actor: &mut self.actor[range.clone()],

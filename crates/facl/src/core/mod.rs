@@ -133,6 +133,42 @@ pub(crate) fn checked_exploration(t: &Transition<'_>) -> Result<f64, Error> {
     }
 }
 
+/// Eq. (4)'s `delta = r + gamma V(s') - V(s)`, `V(s') = 0` at a terminal state:
+/// `s'` is fuzzified by `fis` into `next`, `V = critic` there; `V(s)` is `value`,
+/// or `value_now()` when none was kept. A non-finite `delta` is a divergence.
+#[inline(always)]
+pub(crate) fn td_error<F: FuzzyInference + ?Sized>(
+    t: &Transition<'_>,
+    gamma: f64,
+    (fis, next, critic): (&F, &mut Firing, &[f64]),
+    value: Option<f64>,
+    value_now: impl FnOnce() -> Result<f64, skfacl_fuzzy::Error>,
+) -> Result<f64, Error> {
+    let value_next = if t.terminal {
+        0.0
+    } else {
+        fis.fire(t.next_state, next)
+            .map_err(|source| Error::State {
+                which: "next_state",
+                source,
+            })?;
+        next.output(critic)?
+    };
+    let value = match value {
+        Some(value) => value,
+        None => value_now()?,
+    };
+    let delta = t.reward + gamma * value_next - value;
+    if !delta.is_finite() {
+        return Err(Error::Diverged {
+            quantity: Quantity::TdError,
+            index: None,
+            value: delta,
+        });
+    }
+    Ok(delta)
+}
+
 /// The action explored around `greedy` with `sigma` times `rng`'s standard normal
 /// (eq. 8), refused when either output is not finite.
 #[inline(always)]
@@ -325,29 +361,14 @@ impl<F: FuzzyInference> FaclCore<F> {
     ) -> Result<UpdateStep<'a>, Error> {
         let eps = checked_exploration(t)?;
         self.fire_cached(t.state, "state")?;
-        let value_next = if t.terminal {
-            0.0
-        } else {
-            self.fis
-                .fire(t.next_state, &mut self.next_firing)
-                .map_err(|source| Error::State {
-                    which: "next_state",
-                    source,
-                })?;
-            self.next_firing.output(&self.critic)?
-        };
-        let value = match self.value.take() {
-            Some(value) => value,
-            None => self.firing.output(&self.critic)?,
-        };
-        let delta = t.reward + params.gamma() * value_next - value;
-        if !delta.is_finite() {
-            return Err(Error::Diverged {
-                quantity: Quantity::TdError,
-                index: None,
-                value: delta,
-            });
-        }
+        let (firing, critic) = (&self.firing, &self.critic);
+        let delta = td_error(
+            t,
+            params.gamma(),
+            (&self.fis, &mut self.next_firing, critic),
+            self.value.take(),
+            || firing.output(critic),
+        )?;
         // `output(&critic)` (here or in `act`) succeeded on this firing: it has one
         // entry per rule of both consequent vectors, which `UpdateStep` relies on.
         Ok(UpdateStep {
