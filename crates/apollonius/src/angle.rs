@@ -1,5 +1,6 @@
-//! Angle wrapping.
+//! Angles: wrapping, differences, and the unit vector of a heading.
 
+use nalgebra::Vector2;
 use std::f64::consts::{PI, TAU};
 
 /// Wraps an angle in radians to the half-open interval `(-pi, pi]`: the workspace's
@@ -76,6 +77,35 @@ fn wrap_far(a: f64) -> f64 {
 #[must_use]
 pub fn angle_difference(a: f64, b: f64) -> f64 {
     wrap_angle(a - b)
+}
+
+/// The unit vector `(cos theta, sin theta)`, from [`skfacl_lanes::sin_cos`].
+///
+/// Every finite `theta` gives a finite unit vector: an angle beyond
+/// [`skfacl_lanes::SIN_COS_MAX`] (`2^20` rad, where `sin_cos` gives NaN) is
+/// wrapped with [`wrap_angle`](crate::wrap_angle) first; angles up to it, every
+/// heading of a game among them, go to `sin_cos` unchanged. Infinities and NaN
+/// give NaN.
+///
+/// ```
+/// use skfacl_apollonius::heading_vector;
+///
+/// let v = heading_vector(0.5);
+/// assert_eq!((v.y, v.x), skfacl_lanes::sin_cos(0.5));
+/// let far = heading_vector(1e12);
+/// assert!(far.x.is_finite() && far.y.is_finite());
+/// assert!((far.norm() - 1.0).abs() < 1e-15);
+/// ```
+#[inline]
+#[must_use]
+pub fn heading_vector(theta: f64) -> Vector2<f64> {
+    let theta = if theta.abs() <= skfacl_lanes::SIN_COS_MAX {
+        theta
+    } else {
+        wrap_angle(theta)
+    };
+    let (s, c) = skfacl_lanes::sin_cos(theta);
+    Vector2::new(c, s)
 }
 
 #[cfg(test)]

@@ -4,8 +4,8 @@ use std::f64::consts::PI;
 
 use nalgebra::Vector2;
 
+use crate::angle::heading_vector;
 use crate::angle::wrap_angle;
-use crate::engagement::heading_vector;
 use crate::error::check_finite_non_negative;
 use crate::{Engagement, Error, GuideLaw};
 

@@ -5,7 +5,7 @@ use std::f64::consts::PI;
 use nalgebra::{Point2, Vector2};
 
 use crate::Error;
-use crate::angle::wrap_angle;
+use crate::angle::{heading_vector, wrap_angle};
 use crate::error::{check_overflow, check_overflow_xy};
 use crate::geometry::{ApolloniusCircle, CaptureCone, Intercept};
 
@@ -363,35 +363,6 @@ impl Bearing {
     pub fn distance(&self) -> f64 {
         skfacl_lanes::hypot(self.relative.x, self.relative.y)
     }
-}
-
-/// The unit vector `(cos theta, sin theta)`, from [`skfacl_lanes::sin_cos`].
-///
-/// Every finite `theta` gives a finite unit vector: an angle beyond
-/// [`skfacl_lanes::SIN_COS_MAX`] (`2^20` rad, where `sin_cos` gives NaN) is
-/// wrapped with [`wrap_angle`](crate::wrap_angle) first; angles up to it, every
-/// heading of a game among them, go to `sin_cos` unchanged. Infinities and NaN
-/// give NaN.
-///
-/// ```
-/// use skfacl_apollonius::heading_vector;
-///
-/// let v = heading_vector(0.5);
-/// assert_eq!((v.y, v.x), skfacl_lanes::sin_cos(0.5));
-/// let far = heading_vector(1e12);
-/// assert!(far.x.is_finite() && far.y.is_finite());
-/// assert!((far.norm() - 1.0).abs() < 1e-15);
-/// ```
-#[inline]
-#[must_use]
-pub fn heading_vector(theta: f64) -> Vector2<f64> {
-    let theta = if theta.abs() <= skfacl_lanes::SIN_COS_MAX {
-        theta
-    } else {
-        wrap_angle(theta)
-    };
-    let (s, c) = skfacl_lanes::sin_cos(theta);
-    Vector2::new(c, s)
 }
 
 #[cfg(test)]

@@ -5,8 +5,8 @@ use std::f64::consts::{FRAC_PI_2, PI};
 use nalgebra::{Point2, Vector2};
 
 use crate::Error;
+use crate::angle::heading_vector;
 use crate::angle::wrap_angle;
-use crate::engagement::heading_vector;
 use crate::error::{check_finite_non_negative, check_overflow, check_overflow_xy};
 
 /// The locus `{U : |PU| / |EU| = zeta}` as a plane curve.

@@ -108,9 +108,9 @@ mod serde_impl;
 
 pub use nalgebra::{Point2, Vector2};
 
-pub use angle::{angle_difference, wrap_angle};
+pub use angle::{angle_difference, heading_vector, wrap_angle};
 pub use apollonius::{Apollonius, ApolloniusSolution, Branch};
-pub use engagement::{Engagement, heading_vector};
+pub use engagement::Engagement;
 pub use error::{CustomError, Error};
 pub use evasion::ApolloniusEvasion;
 pub use geometry::{ApolloniusCircle, CaptureCone, HeadingInterval, Intercept, Locus};

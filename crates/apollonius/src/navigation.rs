@@ -2,8 +2,8 @@
 
 use nalgebra::Vector2;
 
+use crate::angle::heading_vector;
 use crate::angle::wrap_angle;
-use crate::engagement::heading_vector;
 use crate::error::check_overflow;
 use crate::{Engagement, Error, GuideLaw};
 
