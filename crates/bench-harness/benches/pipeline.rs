@@ -51,6 +51,27 @@ fn states() -> Vec<[f64; 3]> {
         .collect()
 }
 
+/// The transcendental calls of one two-pursuer step at `(x, y, heading)`: the
+/// evader's heading vector, then per pursuer the guide's and the line of sight's
+/// atan2 and the flown heading's sin and cos (both implementations inlined alike).
+#[inline(always)]
+fn two_pursuer_step(
+    (x, y, heading): (f64, f64, f64),
+    sin_cos: impl Fn(f64) -> (f64, f64),
+    atan2: impl Fn(f64, f64) -> f64,
+) -> f64 {
+    let (ue_s, ue_c) = sin_cos(heading);
+    let mut sum = ue_s + ue_c;
+    for p in [0.0, 150.0] {
+        let (dx, dy) = (x - p, y + p);
+        let guide = atan2(dy + 5.0 * ue_s, dx + 5.0 * ue_c);
+        let sight = atan2(dy, dx);
+        let (s, c) = sin_cos(guide + 0.01);
+        sum += sight + s + c;
+    }
+    sum
+}
+
 fn pieces(c: &mut Criterion) {
     let mut g = c.benchmark_group("pieces");
     let grid = Facl::paper_grid();
@@ -124,33 +145,22 @@ fn pieces(c: &mut Criterion) {
     g.bench_function("libm_calls_of_a_two_pursuer_step", |b| {
         b.iter(|| {
             j = (j + 1) & 63;
-            let (x, y, heading) = black_box(scenes[j]);
-            let (ue_s, ue_c) = libm::sincos(heading);
-            let mut sum = ue_s + ue_c;
-            for p in [0.0, 150.0] {
-                let (dx, dy) = (x - p, y + p);
-                let guide = libm::atan2(dy + 5.0 * ue_s, dx + 5.0 * ue_c);
-                let sight = libm::atan2(dy, dx);
-                let (s, c) = libm::sincos(guide + 0.01);
-                sum += sight + s + c;
-            }
-            black_box(sum)
+            black_box(two_pursuer_step(
+                black_box(scenes[j]),
+                libm::sincos,
+                libm::atan2,
+            ))
         });
     });
     g.bench_function("lanes_calls_of_a_two_pursuer_step", |b| {
         b.iter(|| {
             j = (j + 1) & 63;
-            let (x, y, heading) = black_box(scenes[j]);
-            let (ue_s, ue_c) = skfacl_lanes::sin_cos(heading);
-            let mut sum = ue_s + ue_c;
-            for p in [0.0, 150.0] {
-                let (dx, dy) = (x - p, y + p);
-                let guide = skfacl_lanes::atan2(dy + 5.0 * ue_s, dx + 5.0 * ue_c);
-                let sight = skfacl_lanes::atan2(dy, dx);
-                let (s, c) = skfacl_lanes::sin_cos(guide + 0.01);
-                sum += sight + s + c;
-            }
-            black_box(sum)
+            let scene = black_box(scenes[j]);
+            black_box(two_pursuer_step(
+                scene,
+                skfacl_lanes::sin_cos,
+                skfacl_lanes::atan2,
+            ))
         });
     });
     g.finish();
