@@ -60,7 +60,7 @@ enum Command {
     /// scheduler (xargs -P, GNU parallel, a Slurm job array).
     Jobs(sweeps::JobsArgs),
     /// Run the job line(s) of `skfacl jobs` on standard input; each result goes to
-    /// OUT/runs/.
+    /// OUT/runs/. A line listed by another version of skfacl is refused.
     RunJob(sweeps::RunJobArgs),
     /// Assemble a sweep's summaries and figures from the results in OUT/runs/.
     Collect(sweeps::CollectArgs),

@@ -574,9 +574,48 @@ pub(crate) fn run_jobs(a: &JobsArgs) -> Result<(), Failure> {
         Options::Ablation(o) => sweep::job_lines(&o)?,
         Options::Claims(o) => sweep::job_lines(o.as_ref())?,
     };
-    let mut text = lines.join("\n");
-    text.push('\n');
+    let mut text = String::new();
+    for line in lines {
+        // Every line is a JSON object (`{"sweep":...}`): the version goes first.
+        let fields = line
+            .strip_prefix('{')
+            .ok_or_else(|| format!("internal error: a job line that is not an object: {line}"))?;
+        text.push_str(&format!("{{\"{VERSION_FIELD}\":\"{VERSION}\",{fields}\n"));
+    }
     out(&text)
+}
+
+/// The field of a job line that names the version of skfacl that listed it.
+const VERSION_FIELD: &str = "skfacl";
+
+/// The version of this build, which `jobs` writes into each line and `run-job`
+/// requires: the same line may mean another run, or other numbers, in another
+/// version.
+const VERSION: &str = env!("CARGO_PKG_VERSION");
+
+/// Reads one job line of `skfacl jobs`, refusing a line of another version (or of
+/// none) with a message that says which.
+fn job_of_this_version(text: &str) -> Result<AnyJob, String> {
+    let mut fields: serde_json::Map<String, serde_json::Value> =
+        serde_json::from_str(text).map_err(|e| format!("not a job line of `skfacl jobs` ({e})"))?;
+    match fields.remove(VERSION_FIELD) {
+        Some(serde_json::Value::String(v)) if v == VERSION => {}
+        Some(other) => {
+            return Err(format!(
+                "a job of skfacl {other} (field \"{VERSION_FIELD}\"); this is skfacl {VERSION}: \
+                 list the jobs again with this version's `skfacl jobs`, or run them with that version"
+            ));
+        }
+        None => {
+            return Err(format!(
+                "no field \"{VERSION_FIELD}\" (the version of skfacl that listed the job); \
+                 this is skfacl {VERSION}: list the jobs with `skfacl jobs`, whose lines carry \
+                 \"{VERSION_FIELD}\":\"{VERSION}\""
+            ));
+        }
+    }
+    let rest = serde_json::to_string(&fields).map_err(|e| e.to_string())?;
+    AnyJob::from_line(&rest).map_err(|e| e.to_string())
 }
 
 /// `skfacl collect <sweep> --out DIR`: the sweep's files from its stored results.
@@ -618,7 +657,7 @@ pub(crate) fn run_run_job(a: &RunJobArgs) -> Result<(), Failure> {
         if text.trim().is_empty() {
             continue;
         }
-        let job = AnyJob::from_line(text.trim())
+        let job = job_of_this_version(text.trim())
             .map_err(|e| format!("standard input, line {number}: {e}"))?;
         let id = job.id();
         check_job(job.spec(), &format!("job {id}"))?;

@@ -283,6 +283,21 @@ fn bad_job_lines_and_missing_results_are_clear_errors() {
     let start = Instant::now();
     assert_clean_failure(&run_job(huge.as_bytes(), &out, &[]), "1e10");
     assert!(start.elapsed() < Duration::from_secs(1));
+    // A line of another version (or of none) is refused before it runs, naming both
+    // versions; nothing is written for it.
+    let version = env!("CARGO_PKG_VERSION");
+    let tag = format!("{{\"skfacl\":\"{version}\",");
+    assert!(first.starts_with(&tag), "{first}");
+    let older = first.replacen(&tag, "{\"skfacl\":\"0.0.1\",", 1);
+    let o = run_job(older.as_bytes(), &out, &[]);
+    assert_clean_failure(&o, "a job of skfacl \"0.0.1\"");
+    assert_clean_failure(&o, &format!("this is skfacl {version}"));
+    let unversioned = first.replacen(&tag, "{", 1);
+    assert_clean_failure(
+        &run_job(unversioned.as_bytes(), &out, &[]),
+        "no field \"skfacl\"",
+    );
+    assert!(run_results(&out).is_empty());
     // One job ran, the others did not: collect names what is missing.
     let o = run_job(first.as_bytes(), &out, &[]);
     assert_success(&o);
