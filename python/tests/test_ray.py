@@ -173,6 +173,21 @@ def test_workers_without_the_package_are_a_clear_error(quick, tmp_path):
     assert not (tmp_path / "out" / "summary.json").exists()
 
 
+def test_a_sweep_past_its_timeout_stops_and_is_not_collected(tmp_path):
+    jobs = jobs_file(["reproduce", "--quick", "--episodes", "50000"], tmp_path / "all.jsonl")
+    slow = [line for line in jobs.read_text().splitlines() if '"episodes":50000,' in line][:2]
+    assert len(slow) == 2
+    (tmp_path / "slow.jsonl").write_text("\n".join(slow) + "\n")
+    start = time.monotonic()
+    done = ray_sweep("run", str(tmp_path / "slow.jsonl"), "--out", str(tmp_path / "out"),
+                     "--address", ADDRESS, "--collect", "reproduce --quick --episodes 50000",
+                     "--timeout", "2", timeout=120)
+    assert done.returncode == 1
+    assert "timeout: 2 of 2 jobs not done after 2.0 s" in done.stderr, done.stderr
+    assert time.monotonic() - start < 60
+    assert not (tmp_path / "out" / "summary.json").exists()
+
+
 def second_raylet() -> int:
     """The PID of the second node's raylet (this PID namespace holds only the cluster)."""
     found = []

@@ -182,8 +182,12 @@ def _connect(address: str | None, timeout: float) -> None:
         _reachable(address, timeout)
     try:
         ray.init(address=address, log_to_driver=False, configure_logging=False)
-    except (ConnectionError, RuntimeError, ValueError) as e:
-        raise SweepError(f"--address: cannot connect to the Ray cluster at {address}: {e}") from e
+    except Exception as e:  # Ray's errors of connecting have no common base
+        first = (str(e).strip().splitlines() or [""])[0]
+        raise SweepError(
+            f"--address: cannot connect to the Ray cluster at {address} "
+            f"({type(e).__name__}: {first})"
+        ) from e
 
 
 class JobFailed(RuntimeError):
