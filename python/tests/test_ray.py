@@ -132,6 +132,27 @@ def test_a_line_of_another_version_is_refused_before_anything_runs(quick, tmp_pa
     assert not list((tmp_path / "out" / "runs").glob("*.json"))
 
 
+@pytest.mark.parametrize(
+    "change, options, message",
+    [
+        (lambda job: job.pop("skfacl"), {}, "line 1: a job of no version (field 'skfacl')"),
+        (lambda job: job.pop("sweep"), {}, "line 1: not a job line of `skfacl jobs`"),
+        (lambda job: None, {"max_retries": -1}, "max_retries (--max-retries): -1 is negative"),
+        (lambda job: None, {"timeout": 0}, "timeout (--timeout): 0 is not a positive"),
+        (lambda job: None, {"connect_timeout": -1}, "connect_timeout (--connect-timeout)"),
+    ],
+)
+def test_bad_lines_and_options_are_refused_naming_them(quick, tmp_path, change, options, message):
+    from skfacl.ray import SweepError, run
+
+    jobs, _ = quick
+    job = json.loads(jobs.read_text().splitlines()[0])
+    change(job)
+    with pytest.raises(SweepError, match=re.escape(message)):
+        run([json.dumps(job)], tmp_path / "out", address=ADDRESS, **options)
+    assert not list((tmp_path / "out" / "runs").glob("*.json"))
+
+
 def test_a_job_that_fails_on_the_cluster_stops_the_sweep_and_nothing_is_collected(
     quick, tmp_path
 ):

@@ -24,6 +24,7 @@ import shlex
 import shutil
 import socket
 import subprocess
+import sys
 import tempfile
 import time
 from collections import Counter
@@ -31,7 +32,13 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable, Iterable
 
-import ray
+try:
+    import ray
+except ImportError as e:  # the extra is not installed
+    raise ImportError(
+        'skfacl.ray needs Ray: pip install "./python[ray]" (or pip install ray) '
+        f"on every node ({e})"
+    ) from e
 
 from .. import __version__
 
@@ -76,8 +83,6 @@ def read_jobs(source) -> list[str]:
     are skipped. :class:`SweepError` naming the line otherwise."""
     if isinstance(source, (str, os.PathLike)):
         if os.fspath(source) == "-":
-            import sys
-
             lines = sys.stdin.read().splitlines()
             where = "standard input"
         else:
@@ -275,9 +280,14 @@ def run(
         collect = shlex.split(collect)
     collect = list(collect) if collect is not None else None
     if max_retries < 0:
-        raise SweepError(f"max_retries: {max_retries} is negative")
+        raise SweepError(f"max_retries (--max-retries): {max_retries} is negative")
     if timeout is not None and not timeout > 0:
-        raise SweepError(f"timeout: {timeout} is not a positive number of seconds")
+        raise SweepError(f"timeout (--timeout): {timeout} is not a positive number of seconds")
+    if not connect_timeout > 0:
+        raise SweepError(
+            f"connect_timeout (--connect-timeout): {connect_timeout} is not a positive "
+            "number of seconds"
+        )
     out = Path(out)
     runs = out / RUNS_DIR
     try:
