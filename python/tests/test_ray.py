@@ -12,6 +12,7 @@ import re
 import signal
 import subprocess
 import sys
+import threading
 import time
 from pathlib import Path
 
@@ -234,30 +235,45 @@ def test_a_node_killed_mid_sweep_costs_no_result(tmp_path):
     jobs = jobs_file(LONGER, tmp_path / "jobs.jsonl")
     total = len(jobs.read_text().splitlines())
     out = tmp_path / "ray"
+    errors = (tmp_path / "stderr.txt").open("w")
     driver = subprocess.Popen(
         [sys.executable, "-m", "skfacl.ray", "run", str(jobs), "--out", str(out), "--address",
          ADDRESS, "--collect", " ".join(LONGER), "--timeout", "400"],
         stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
+        stderr=errors,
         text=True,
         env={**os.environ, "SKFACL_CLI": CLI},
         cwd=tmp_path,
     )
+    # The driver's lines, one per finished job: "ID on node NODE (DONE/TOTAL)".
+    lines = []
+
+    def read():
+        for line in driver.stdout:
+            lines.append(line)
+
+    reader = threading.Thread(target=read, daemon=True)
+    reader.start()
     try:
-        # Kill the second node once a few results are in and most are still to come.
+        # Kill the second node once both nodes have finished jobs and most are still
+        # to come.
         deadline = time.monotonic() + 180
-        while len(list((out / "runs").glob("*.json"))) < 4:
-            assert driver.poll() is None, driver.communicate()
-            assert time.monotonic() < deadline, "no results within 180 s"
+        while len(lines) < 4 or len(
+            {line.split(" on node ")[1][:8] for line in lines if " on node " in line}
+        ) < 2:
+            assert driver.poll() is None, "the driver ended before the kill"
+            assert time.monotonic() < deadline, f"not both nodes within 180 s: {lines}"
             time.sleep(0.05)
         os.kill(second_raylet(), signal.SIGKILL)
-        at_kill = len(list((out / "runs").glob("*.json")))
-        stdout, stderr = driver.communicate(timeout=420)
+        at_kill = len(lines)
+        driver.wait(timeout=420)
+        reader.join(timeout=60)
     finally:
         if driver.poll() is None:
             driver.kill()
             driver.wait()
+        errors.close()
     assert at_kill < total
-    assert driver.returncode == 0, stderr
-    assert nodes_used(stdout) == 2, stdout
+    assert driver.returncode == 0, (tmp_path / "stderr.txt").read_text()
+    assert nodes_used("".join(lines)) == 2, lines
     assert_same_bytes(in_process(LONGER, tmp_path / "in-process"), out)
