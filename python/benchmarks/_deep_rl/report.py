@@ -4,32 +4,12 @@ packages used."""
 
 from __future__ import annotations
 
-import os
 import sys
-import tempfile
 from importlib import metadata
 from pathlib import Path
 
 import numpy as np
-
-
-def write_atomic(path: Path, data: bytes):
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
-    # mkstemp makes the file private; the result gets the usual mode (umask).
-    umask = os.umask(0)
-    os.umask(umask)
-    os.fchmod(fd, 0o666 & ~umask)
-    try:
-        with os.fdopen(fd, "wb") as f:
-            f.write(data)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+from skfacl._files import write_atomic  # noqa: F401 (the scripts write through it)
 
 
 LABELS = {

@@ -41,6 +41,7 @@ except ImportError as e:  # the extra is not installed
     ) from e
 
 from .. import __version__
+from .._files import write_atomic
 
 __all__ = ["SweepError", "SweepReport", "cli_path", "read_jobs", "run"]
 
@@ -117,24 +118,6 @@ def read_jobs(source) -> list[str]:
     if not jobs:
         raise SweepError(f"{where}: no job; give the output of `skfacl jobs <sweep>`")
     return jobs
-
-
-def _write_atomic(path: Path, data: bytes) -> None:
-    """Writes ``data`` to ``path`` through a hidden file in the same folder, synced and
-    renamed over it: a reader sees the old file or the new one, never part of one."""
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as f:
-            f.write(data)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except FileNotFoundError:
-            pass
-        raise
 
 
 def _kept_jobs(runs: Path) -> set[str]:
@@ -323,7 +306,7 @@ def run(
                         raise SweepError(
                             f"a job failed, the sweep stops ({len(pending)} not run): {_explain(e)}"
                         ) from e
-                    _write_atomic(runs / name, data)
+                    write_atomic(runs / name, data)
                     nodes[node] += 1
                     report.ran += 1
                     if progress is not None:
