@@ -324,9 +324,27 @@ where
         F: FeatureMap<E::Observation>,
         R: Reward<E::Observation>,
     {
-        let n = self.agents.len();
         let expected = env.num_actions();
         let obs = env.reset(env_seed).map_err(Error::env)?;
+        self.start_on(obs, expected, env_seed, mode)
+    }
+
+    /// [`SkFacl::reset_episode`] after the reset: checks that the first observation
+    /// `obs` and the environment's `expected` action count fit this team, then
+    /// prepares the episode.
+    pub(crate) fn start_on<O>(
+        &mut self,
+        obs: &O,
+        expected: usize,
+        env_seed: u64,
+        mode: Mode,
+    ) -> Result<(), Error>
+    where
+        O: Engagements + ?Sized,
+        F: FeatureMap<O>,
+        R: Reward<O>,
+    {
+        let n = self.agents.len();
         if obs.num_agents() != self.first_agent + n {
             return Err(Error::LearnerCount {
                 learners: n,
@@ -545,7 +563,7 @@ where
     /// Learner action of every agent and the commanded headings (guide heading plus
     /// correction), into `self.headings`.
     #[inline]
-    fn act(&mut self, mode: Mode) -> Result<(), Error> {
+    pub(crate) fn act(&mut self, mode: Mode) -> Result<(), Error> {
         let first = self.first_agent;
         for i in 0..self.agents.len() {
             let a = &mut self.agents[i];

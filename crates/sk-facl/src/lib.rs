@@ -58,6 +58,7 @@ mod meta;
 mod mixture;
 mod policy;
 mod population;
+mod record;
 mod reward;
 mod rules;
 mod teams;
@@ -101,6 +102,7 @@ pub use population::{
     Exploitability, FictitiousConfig, FictitiousReport, FictitiousRound, MetaSolver,
     population_selfplay,
 };
+pub use record::{StepRecord, evaluate_with_steps};
 pub use reward::{
     AnyReward, BonusTerm, GlobalTiming, LocalTerm, MissMeasure, MissPotential, PaperReward,
     PaperRewardParams, Reward, RewardParams, TerminalMiss, ZemShaping, zero_effort_miss,
