@@ -23,6 +23,7 @@ mod single;
 mod sweeps;
 mod turning_cli;
 mod two_sided_cli;
+mod view;
 
 /// Reproduce and extend "Accelerating Fuzzy Actor-Critic Learning via Suboptimal
 /// Knowledge for a Multi-Agent Tracking Problem" (SK-FACL).
@@ -77,6 +78,10 @@ enum Command {
     /// trained on random evader behaviours and compared on held-out ones; with
     /// --diagnose, the diagnosis on Case 3; with --tune, the tuning search.
     Turning(turning_cli::TurningArgs),
+    /// Write one self-contained HTML page (no server, no network) that plays
+    /// recorded episodes back and indexes results folders; with --gif, an animated
+    /// GIF of the playback.
+    View(view::ViewArgs),
 }
 
 fn main() -> ExitCode {
@@ -97,6 +102,7 @@ fn main() -> ExitCode {
         Command::Evaluate(a) => two_sided_cli::run_evaluate(&a),
         Command::TwoSided(a) => two_sided_cli::run_two_sided(&a),
         Command::Turning(a) => turning_cli::run_turning(&a),
+        Command::View(a) => view::run_view(&a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -219,6 +219,15 @@ pub(crate) struct SimulateArgs {
     /// most an estimated 2 GiB of recorded trajectory).
     #[arg(long)]
     pub(crate) trajectory: Option<PathBuf>,
+    /// Write the episode as JSON for `skfacl view`: the trajectory, the scenario's
+    /// capture distance, goal and speeds, and per pursuer and step the guide's
+    /// heading, the correction added to it and the reward.
+    #[arg(long, value_name = "FILE.json")]
+    pub(crate) episode: Option<PathBuf>,
+    /// Write the episode's playback as one self-contained HTML page (what `skfacl
+    /// view` makes of the `--episode` file).
+    #[arg(long, value_name = "FILE.html")]
+    pub(crate) html: Option<PathBuf>,
     /// An evader policy saved by `skfacl train --side evader --save`: the evader then
     /// flies it instead of the scenario's scripted behaviour (a scenario with a goal,
     /// such as `--preset duel`).

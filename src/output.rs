@@ -73,6 +73,11 @@ pub(crate) fn write_trajectory(
 
 /// Writes `text` to `path`, the value of `option`, and reports it on stderr.
 pub(crate) fn write_text(option: &str, path: &Path, text: &str) -> Result<(), Failure> {
+    write_bytes(option, path, text.as_bytes())
+}
+
+/// Writes `bytes` to `path`, the value of `option`, and reports it on stderr.
+pub(crate) fn write_bytes(option: &str, path: &Path, bytes: &[u8]) -> Result<(), Failure> {
     // A pipe, a terminal or a device (`--trajectory /dev/stdout`) is written in
     // place: an atomic replacement would rename a regular file over it (or fail to
     // create its temporary file in /dev).
@@ -80,10 +85,10 @@ pub(crate) fn write_text(option: &str, path: &Path, text: &str) -> Result<(), Fa
         std::fs::OpenOptions::new()
             .write(true)
             .open(path)
-            .and_then(|mut f| f.write_all(text.as_bytes()))
+            .and_then(|mut f| f.write_all(bytes))
             .map_err(|e| write_error(option, path, &e))?;
     } else {
-        write_atomic(path, text.as_bytes()).map_err(|e| write_error(option, path, &e))?;
+        write_atomic(path, bytes).map_err(|e| write_error(option, path, &e))?;
     }
     wrote(path);
     Ok(())

@@ -8,13 +8,14 @@ use crate::output::{Failure, check_output_file, out, warn, write_trajectory};
 use crate::scenarios::load_scenario;
 use crate::seeds::{self, Learned, Report, SeedRun};
 use crate::two_sided_cli;
+use crate::view;
 use clap::Args;
 use indicatif::ProgressBar;
 use serde_json::Value;
 use sk_facl::{
     Agent, AnyLearner, BatchRun, FaclBase, GuardParams, GuardReport, Guide, Method, Mode, Progress,
-    TeamPolicy, TrainConfig, TrainReport, evaluate_with_trajectory, train, train_guarded,
-    train_guarded_pursuit_batch, train_pursuit_batch,
+    TeamPolicy, TrainConfig, TrainReport, evaluate_with_steps, evaluate_with_trajectory, train,
+    train_guarded, train_guarded_pursuit_batch, train_pursuit_batch,
 };
 use skfacl::report::team_rules;
 use skfacl::report::{TrainSummary, simulate_json, train_json};
@@ -24,15 +25,26 @@ use std::fmt::Write as _;
 use std::path::PathBuf;
 
 pub(crate) fn run_simulate(a: &SimulateArgs) -> Result<(), Failure> {
-    if let Some(path) = &a.trajectory {
-        check_output_file("--trajectory", path)?;
+    for (option, path) in [
+        ("--trajectory", &a.trajectory),
+        ("--episode", &a.episode),
+        ("--html", &a.html),
+    ] {
+        if let Some(path) = path {
+            check_output_file(option, path)?;
+        }
     }
     let (name, scenario, steps, source) = load_scenario(&a.game.scenario)?.into_parts();
     let pursuers = scenario.pursuers.len();
-    // The greedy episode is always recorded; its CSV only with --trajectory.
+    // The greedy episode is always recorded; its text only with --trajectory,
+    // --episode or --html (each about as long as the CSV, counted once each).
+    let texts = [&a.trajectory, &a.episode, &a.html]
+        .iter()
+        .filter(|p| p.is_some())
+        .count() as u128;
     Work {
         steps,
-        bytes: trajectory_bytes(steps + 1, pursuers, a.trajectory.is_some()),
+        bytes: trajectory_bytes(steps + 1, pursuers, texts > 0).saturating_mul(texts.max(1)),
     }
     .check(&match &a.trajectory {
         Some(path) => format!("--trajectory {} ({source})", path.display()),
@@ -73,8 +85,16 @@ pub(crate) fn run_simulate(a: &SimulateArgs) -> Result<(), Failure> {
             )
         }
     };
-    let (metrics, trajectory) =
-        evaluate_with_trajectory(&mut agent, &mut game, a.seed, Mode::Greedy)?;
+    let (metrics, trajectory) = if a.episode.is_some() || a.html.is_some() {
+        let (metrics, trajectory, record) =
+            evaluate_with_steps(&mut agent, &mut game, a.seed, Mode::Greedy)?;
+        let label = format!("{name}, {}", method_label(method, &guide));
+        let episode = view::simulated_episode(&label, &trajectory, game.scenario(), Some(record));
+        view::write_episode_files(a.episode.as_deref(), a.html.as_deref(), &episode)?;
+        (metrics, trajectory)
+    } else {
+        evaluate_with_trajectory(&mut agent, &mut game, a.seed, Mode::Greedy)?
+    };
     let evader = two_sided_cli::behaviour_name(&game.scenario().evader.behaviour);
     write_trajectory(a.trajectory.as_deref(), &trajectory)?;
     if a.json {

@@ -8,3 +8,4 @@ mod readme;
 mod seeds;
 mod sweeps;
 mod two_sided;
+mod view;

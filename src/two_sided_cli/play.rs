@@ -11,6 +11,7 @@ use crate::options::{ScenarioChoice, method_label, method_of};
 use crate::output::metrics_text;
 use crate::output::{Failure, out, warn, write_trajectory};
 use crate::scenarios::load_scenario;
+use crate::view;
 use clap::Args;
 use serde_json::json;
 use sk_facl::{
@@ -98,6 +99,16 @@ pub(crate) fn run_simulate_two_sided(
     let metrics = evaluate_teams(&mut game, &mut teams, a.seed)?;
     let trajectory = game.take_trajectory().unwrap_or_default();
     write_trajectory(a.trajectory.as_deref(), &trajectory)?;
+    if a.episode.is_some() || a.html.is_some() {
+        let label = format!(
+            "{name}, pursuers {}, evader {}",
+            method_label(method, &guide),
+            evader_label(evader_method, &evader_guide_law)
+        );
+        // Two teams play: the pursuers' per-step values are not recorded here.
+        let episode = view::simulated_episode(&label, &trajectory, game.scenario(), None);
+        view::write_episode_files(a.episode.as_deref(), a.html.as_deref(), &episode)?;
+    }
     if a.json {
         let mut object = json!({
             "scenario": name,
