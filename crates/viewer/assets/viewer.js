@@ -452,7 +452,7 @@
       figs.id = prefix + "figures";
       results.figures.forEach(function (f) {
         var fig = el("figure");
-        fig.appendChild(el("img", { src: f.uri, alt: f.name, loading: "lazy" }));
+        fig.appendChild(el("img", { src: f.uri, alt: f.name }));
         fig.appendChild(el("figcaption", null, f.name));
         figs.appendChild(fig);
       });

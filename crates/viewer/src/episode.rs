@@ -243,3 +243,17 @@ impl Episode {
         Ok(())
     }
 }
+
+/// The speed an agent moves at, estimated: the median of its step displacements
+/// over the step durations (a trajectory CSV carries no speeds).
+pub fn estimated_speed(times: &[f64], x: &[f64], y: &[f64]) -> Option<f64> {
+    let mut speeds: Vec<f64> = (1..times.len())
+        .map(|k| (x[k] - x[k - 1]).hypot(y[k] - y[k - 1]) / (times[k] - times[k - 1]))
+        .filter(|v| v.is_finite())
+        .collect();
+    if speeds.is_empty() {
+        return None;
+    }
+    speeds.sort_by(f64::total_cmp);
+    Some(speeds[speeds.len() / 2])
+}

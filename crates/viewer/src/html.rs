@@ -82,20 +82,6 @@ pub fn embedded_instants(n: usize, extra: &[usize]) -> (usize, Vec<usize>) {
     (stride, kept)
 }
 
-/// The speed an agent moves at: the median of its step displacements over the
-/// step durations (the trajectory CSV does not carry speeds).
-fn estimated_speed(times: &[f64], x: &[f64], y: &[f64]) -> Option<f64> {
-    let mut speeds: Vec<f64> = (1..times.len())
-        .map(|k| (x[k] - x[k - 1]).hypot(y[k] - y[k - 1]) / (times[k] - times[k - 1]))
-        .filter(|v| v.is_finite())
-        .collect();
-    if speeds.is_empty() {
-        return None;
-    }
-    speeds.sort_by(f64::total_cmp);
-    Some(speeds[speeds.len() / 2])
-}
-
 fn episode_data(e: &Episode) -> Value {
     let closest: Vec<_> = (0..e.pursuers.len()).filter_map(|i| e.closest(i)).collect();
     let extra: Vec<usize> = closest.iter().map(|c| c.instant).collect();
@@ -113,7 +99,7 @@ fn episode_data(e: &Episode) -> Value {
     let speed = |track: &crate::episode::Track| {
         track
             .speed
-            .or_else(|| estimated_speed(&e.times, &track.x, &track.y))
+            .or_else(|| crate::episode::estimated_speed(&e.times, &track.x, &track.y))
     };
     let pursuers: Vec<Value> = e
         .pursuers

@@ -6,7 +6,7 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use crate::Error;
-use crate::episode::{Episode, PursuerTrack, Track};
+use crate::episode::{Episode, PursuerTrack, Track, estimated_speed};
 
 /// An input of the viewer: one or more episodes, or a folder of results.
 #[derive(Debug, Clone, PartialEq)]
@@ -209,11 +209,15 @@ pub fn parse_trajectory_csv(path: &Path, text: &str, label: &str) -> Result<Epis
     let mut columns = columns.into_iter();
     let mut next = || columns.next().unwrap_or_default();
     let times = next();
-    let mut track = || Track {
-        x: next(),
-        y: next(),
-        heading: next(),
-        speed: None,
+    let mut track = || {
+        let (x, y, heading) = (next(), next(), next());
+        let speed = estimated_speed(&times, &x, &y);
+        Track {
+            x,
+            y,
+            heading,
+            speed,
+        }
     };
     let evader = track();
     let pursuers = (0..pursuers)
