@@ -4,6 +4,7 @@ vectorised version (``gymnasium.make_vec(..., vectorization_mode="vector_entry_p
 from __future__ import annotations
 
 import numbers
+import os
 
 import gymnasium
 import numpy as np
@@ -116,6 +117,16 @@ class PursuitEnv(gymnasium.Env):
             logger.warn("render() was called without a render_mode; make the env with render_mode='rgb_array'")
             return None
         return self._native.render()
+
+    def to_html(self, path):
+        """Writes the episode so far as one self-contained HTML page to ``path``: the
+        playback of ``skfacl view`` (play/pause, a time slider, every agent's path and
+        heading, the pursuers' Apollonius circles, the values at each instant), drawn
+        by the same Rust code. Needs ``render_mode="rgb_array"``, which records the
+        trajectory."""
+        if self.render_mode is None:
+            raise RuntimeError("to_html: make the env with render_mode='rgb_array' (it records the trajectory)")
+        self._native.to_html(os.fspath(path))
 
 
 class PursuitVectorEnv(VectorEnv):

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import os
+
 import numpy as np
 from gymnasium import logger, spaces
 from gymnasium.utils import seeding
@@ -155,6 +157,16 @@ class PursuitParallelEnv(ParallelEnv):
             logger.warn("render() was called without a render_mode; make the env with render_mode='rgb_array'")
             return None
         return self._native.render()
+
+    def to_html(self, path):
+        """Writes the episode so far as one self-contained HTML page to ``path``: the
+        playback of ``skfacl view`` (play/pause, a time slider, every agent's path and
+        heading, the pursuers' Apollonius circles, the values at each instant), drawn
+        by the same Rust code. Needs ``render_mode="rgb_array"``, which records the
+        trajectory."""
+        if self.render_mode is None:
+            raise RuntimeError("to_html: make the env with render_mode='rgb_array' (it records the trajectory)")
+        self._native.to_html(os.fspath(path))
 
     def close(self):
         pass

@@ -3,8 +3,10 @@ the meaning of actions, rewards, infos, frames and errors."""
 
 from __future__ import annotations
 
+import json
 import math
 import warnings
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -246,3 +248,33 @@ def test_pettingzoos_state_test(noisy_scenario):
             skfacl.env(scenario=str(noisy_scenario)), skfacl.parallel_env(scenario=str(noisy_scenario))
         )
         state_test(skfacl.env("duel"), skfacl.parallel_env("duel"), num_cycles=300)
+
+
+def _page_data(path):
+    html = Path(path).read_text()
+    start = html.index('<script type="application/json" id="skfacl-data">')
+    start = html.index(">", start) + 1
+    return json.loads(html[start : html.index("</script>", start)])
+
+
+def test_to_html_writes_the_page_of_the_cli_for_the_same_episode(cli, tmp_path):
+    # Zero corrections fly knowledge control: the page of this episode holds the
+    # same tracks, bit for bit, as the page `skfacl simulate --html` writes.
+    env = skfacl.parallel_env("case2", render_mode="rgb_array")
+    run_episode(env, lambda obs: {a: np.zeros(1) for a in obs}, seed=0)
+    env.to_html(tmp_path / "episode.html")
+    cli.run("simulate", "--preset", "case2", "--method", "kc", "--html", str(tmp_path / "cli.html"))
+    ours = _page_data(tmp_path / "episode.html")["episodes"][0]
+    theirs = _page_data(tmp_path / "cli.html")["episodes"][0]
+    assert ours["instants"] == theirs["instants"] == 201
+    for key in ["time", "index", "evader", "capture_distance", "goal", "closest"]:
+        assert ours[key] == theirs[key], key
+    for p, q in zip(ours["pursuers"], theirs["pursuers"]):
+        for key in ["x", "y", "heading", "distance", "speed"]:
+            assert p[key] == q[key], key
+    # No page without a recorded trajectory.
+    plain = skfacl.parallel_env("case2")
+    plain.reset(seed=0)
+    with pytest.raises(RuntimeError, match="render_mode"):
+        plain.to_html(tmp_path / "nothing.html")
+    assert not (tmp_path / "nothing.html").exists()

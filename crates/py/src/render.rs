@@ -3,7 +3,8 @@
 
 use crate::error::Error;
 use skfacl_plot::{AgentTrack, StageOptions, render_rgb, trajectory_stages_with};
-use skfacl_pursuit_game::Trajectory;
+use skfacl_pursuit_game::{Trajectory, ValidScenario};
+use std::path::Path;
 
 /// Smallest and largest frame side (pixels).
 pub const FRAME_SIDES: (u32, u32) = (120, 4000);
@@ -74,6 +75,29 @@ pub fn frame(
     );
     let (rgb, (width, height)) = render_rgb(&figure).map_err(Error::engine)?;
     Ok(Frame { rgb, width, height })
+}
+
+/// The episode so far (`trajectory` of `scenario`) as the page of `skfacl view`:
+/// one self-contained HTML file titled `title`, with the scenario's capture
+/// distance, goal and speeds.
+pub fn episode_html(trajectory: &Trajectory, scenario: &ValidScenario, title: &str) -> String {
+    let episode = skfacl_viewer::Episode::from_trajectory(title, trajectory, scenario);
+    skfacl_viewer::page(title, &[skfacl_viewer::Input::Episode(episode)])
+}
+
+/// Writes [`episode_html`] to `path`, atomically (a failed write leaves no file).
+///
+/// # Errors
+/// [`Error::Option`] naming `path` with the operating system's reason.
+pub fn write_episode_html(
+    path: &Path,
+    trajectory: &Trajectory,
+    scenario: &ValidScenario,
+    title: &str,
+) -> Result<(), Error> {
+    let html = episode_html(trajectory, scenario, title);
+    skfacl_io::write_atomic(path, html.as_bytes())
+        .map_err(|e| Error::option("path", format!("{}: cannot write: {e}", path.display())))
 }
 
 #[cfg(test)]

@@ -384,6 +384,18 @@ impl PyEnv {
         )
     }
 
+    /// Writes the episode so far as one self-contained HTML page (the playback of
+    /// `skfacl view`) to `path`; needs `record=True`.
+    fn to_html(&self, py: Python<'_>, path: std::path::PathBuf) -> PyResult<()> {
+        let t = self.env.trajectory().ok_or_else(|| {
+            PyRuntimeError::new_err("to_html: the environment was made without record=True")
+        })?;
+        let scenario = self.env.game().scenario();
+        let title = self.env.name().to_owned();
+        py.detach(|| render::write_episode_html(&path, t, scenario, &title))
+            .map_err(py_err)
+    }
+
     /// The trajectories so far as an RGB frame `(height, width, 3)`; needs
     /// `record=True`.
     fn render<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray3<u8>>> {
