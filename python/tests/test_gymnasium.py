@@ -3,6 +3,7 @@ single-agent view, and the vector entry point."""
 
 from __future__ import annotations
 
+import json
 import warnings
 
 import gymnasium
@@ -143,3 +144,22 @@ def test_threads_do_not_change_the_results(noisy_scenario):
     assert all(np.array_equal(a, b) for a, b in zip(*runs))
     with pytest.raises(ValueError, match="threads"):
         skfacl.PursuitVectorEnv(num_envs=2, threads=0)
+
+
+def test_to_html_writes_the_episode_so_far(tmp_path):
+    env = gymnasium.make(skfacl.ENV_ID, preset="case2", render_mode="rgb_array")
+    env.reset(seed=0)
+    for _ in range(12):
+        env.step(np.zeros(2))
+    assert env.render().ndim == 3  # rgb_array frames still work
+    env.unwrapped.to_html(tmp_path / "episode.html")
+    html = (tmp_path / "episode.html").read_text()
+    assert html.startswith("<!DOCTYPE html>") and "https://" not in html
+    start = html.index('id="skfacl-data">') + len('id="skfacl-data">')
+    data = json.loads(html[start : html.index("</script>", start)])
+    # The start and twelve steps.
+    assert data["episodes"][0]["instants"] == 13
+    plain = gymnasium.make(skfacl.ENV_ID, preset="case2")
+    plain.reset(seed=0)
+    with pytest.raises(RuntimeError, match="render_mode"):
+        plain.unwrapped.to_html(tmp_path / "nothing.html")
