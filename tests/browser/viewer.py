@@ -271,6 +271,16 @@ def main():
             driver.save_screenshot(shot("viewer_results.png"))
         assert not console_errors(driver)
         print(f"results page: {len(runs)} runs, {tables} tables, {images} figures loaded, opened in {seconds:.2f} s")
+        # The two-sided study's folder: its reports, figures and payoff curves.
+        run(cli, "two-sided", "--quick", "--quiet", "--out", f("two-sided"))
+        run(cli, "view", f("two-sided"), "--out", f("two-sided.html"))
+        seconds = open_page(driver, f("two-sided.html"))
+        assert not console_errors(driver)
+        curves = driver.execute_script(
+            "return document.querySelectorAll('canvas.curve').length + ':' + "
+            "document.querySelectorAll('select.curve-choice option').length")
+        assert not curves.startswith("0:") and not curves.endswith(":0"), curves
+        print(f"two-sided page: curves shown:choices {curves}, opened in {seconds:.2f} s")
     finally:
         driver.quit()
         shutil.rmtree(folder, ignore_errors=True)

@@ -88,13 +88,19 @@ pub fn episode_html(trajectory: &Trajectory, scenario: &ValidScenario, title: &s
 /// Writes [`episode_html`] to `path`, atomically (a failed write leaves no file).
 ///
 /// # Errors
-/// [`Error::Option`] naming `path` with the operating system's reason.
+/// [`Error::State`] before the first reset (nothing recorded); [`Error::Option`]
+/// naming `path` with the operating system's reason.
 pub fn write_episode_html(
     path: &Path,
     trajectory: &Trajectory,
     scenario: &ValidScenario,
     title: &str,
 ) -> Result<(), Error> {
+    if trajectory.is_empty() {
+        return Err(Error::State(
+            "to_html: nothing recorded yet: reset() the environment first".into(),
+        ));
+    }
     let html = episode_html(trajectory, scenario, title);
     skfacl_io::write_atomic(path, html.as_bytes())
         .map_err(|e| Error::option("path", format!("{}: cannot write: {e}", path.display())))

@@ -357,9 +357,9 @@
     var c = el("canvas", { width: "720", height: "260", "class": "curve" });
     var ctx = c.getContext("2d");
     var x0 = Infinity, x1 = -Infinity, y0 = Infinity, y1 = -Infinity;
-    curve.pursuers.forEach(function (s) {
+    curve.series.forEach(function (s) {
       s.episode.forEach(function (v) { x0 = Math.min(x0, v); x1 = Math.max(x1, v); });
-      s.miss.forEach(function (v) { y0 = Math.min(y0, v); y1 = Math.max(y1, v); });
+      s.value.forEach(function (v) { y0 = Math.min(y0, v); y1 = Math.max(y1, v); });
     });
     if (!(x1 > x0)) { x1 = x0 + 1; }
     if (!(y1 > y0)) { y1 = y0 + 1; }
@@ -374,12 +374,17 @@
     ctx.fillText(fmt(y1, 1), 4, T + 10); ctx.fillText(fmt(y0, 1), 4, c.height - B);
     ctx.fillText("episode " + x0, L, c.height - 10);
     ctx.fillText(String(x1), c.width - R - 40, c.height - 10);
-    curve.pursuers.forEach(function (s, i) {
-      ctx.strokeStyle = PURSUER_COLOURS[i % PURSUER_COLOURS.length]; ctx.lineWidth = 1.5;
+    curve.series.forEach(function (s, i) {
+      var colour = PURSUER_COLOURS[i % PURSUER_COLOURS.length];
+      ctx.strokeStyle = colour; ctx.lineWidth = 1.5;
       ctx.beginPath();
-      s.episode.forEach(function (v, q) { if (q === 0) { ctx.moveTo(sx(v), sy(s.miss[q])); } else { ctx.lineTo(sx(v), sy(s.miss[q])); } });
+      s.episode.forEach(function (v, q) { if (q === 0) { ctx.moveTo(sx(v), sy(s.value[q])); } else { ctx.lineTo(sx(v), sy(s.value[q])); } });
       ctx.stroke();
+      ctx.fillStyle = colour;
+      ctx.fillText(s.name, c.width - R - 90 + 40 * i, T + 12);
     });
+    ctx.fillStyle = "#333";
+    ctx.fillText(curve.measure, L + 6, T + 12);
     return c;
   }
 
@@ -428,7 +433,7 @@
       link("Learning curves (" + results.curves.length + " runs)", prefix + "curves");
       var curves = section(root, "Learning curves");
       curves.id = prefix + "curves";
-      curves.appendChild(el("p", { "class": "note" }, "Greedy miss per evaluation, per pursuer (P0 blue, P1 green)."));
+      curves.appendChild(el("p", { "class": "note" }, "Per run: the measure at each evaluation (the greedy miss per pursuer, or the two-sided game's payoff) against the training episode."));
       var select = el("select", { "class": "curve-choice" });
       results.curves.forEach(function (c, i) { select.appendChild(el("option", { value: String(i) }, c.id)); });
       var holder = el("div");

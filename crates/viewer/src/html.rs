@@ -150,9 +150,11 @@ fn results_data(r: &Results) -> Value {
         })).collect::<Vec<_>>(),
         "curves": r.curves.iter().map(|c| json!({
             "id": c.id,
-            "pursuers": c.pursuers.iter().map(|s| json!({
+            "measure": c.measure,
+            "series": c.series.iter().map(|(name, s)| json!({
+                "name": name,
                 "episode": s.iter().map(|p| p.0).collect::<Vec<_>>(),
-                "miss": s.iter().map(|p| p.1).collect::<Vec<_>>(),
+                "value": s.iter().map(|p| p.1).collect::<Vec<_>>(),
             })).collect::<Vec<_>>(),
         })).collect::<Vec<_>>(),
         "episodes": r.episodes.iter().map(episode_data).collect::<Vec<_>>(),

@@ -28,14 +28,16 @@ pub struct Figure {
     pub bytes: Vec<u8>,
 }
 
-/// One learning curve of a results folder: a run's greedy miss per evaluation, per
-/// pursuer.
+/// One learning curve of a results folder: a run's measure per evaluation (the
+/// greedy miss per pursuer, or the two-sided game's payoff).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Curve {
     /// The run's id.
     pub id: String,
-    /// `(episode, miss)` per pursuer.
-    pub pursuers: Vec<Vec<(f64, f64)>>,
+    /// What is measured (the curve's y axis).
+    pub measure: String,
+    /// `(name, [(episode, value)])` per series (one per pursuer, or one).
+    pub series: Vec<(String, Vec<(f64, f64)>)>,
 }
 
 /// What a results folder holds that the viewer shows.
@@ -47,7 +49,8 @@ pub struct Results {
     pub documents: Vec<(String, String)>,
     /// The figures (`figures/*.png`, and the SVGs that have no PNG), in name order.
     pub figures: Vec<Figure>,
-    /// The learning curves (`learning_curves.csv`).
+    /// The learning curves (`learning_curves.csv`, `two_sided_curves.csv`: every
+    /// `*curves.csv`).
     pub curves: Vec<Curve>,
     /// The recorded episodes (`trajectories/*.csv`), labelled by file stem.
     pub episodes: Vec<Episode>,
@@ -281,10 +284,12 @@ pub fn read_results(dir: &Path) -> Result<Results, Error> {
             });
         }
     }
-    let curves = dir.join("learning_curves.csv");
-    if curves.is_file() {
-        let text = std::fs::read_to_string(&curves).map_err(|e| read_error(&curves, e))?;
-        results.curves = parse_curves(&curves, &text)?;
+    for name in entries(dir)? {
+        let path = dir.join(&name);
+        if name.ends_with("curves.csv") && path.is_file() {
+            let text = std::fs::read_to_string(&path).map_err(|e| read_error(&path, e))?;
+            results.curves.extend(parse_curves(&path, &text)?);
+        }
     }
     let trajectories = dir.join("trajectories");
     if trajectories.is_dir() {
@@ -324,7 +329,8 @@ fn entries(dir: &Path) -> Result<Vec<String>, Error> {
     Ok(names)
 }
 
-/// Parses `learning_curves.csv`: `id,episode,pursuer,greedy_min_distance,...`.
+/// Parses a curves file: `learning_curves.csv` (`id,episode,pursuer,
+/// greedy_min_distance,...`) or `two_sided_curves.csv` (`seed,run,episode,payoff`).
 fn parse_curves(path: &Path, text: &str) -> Result<Vec<Curve>, Error> {
     let csv_error = |line: usize, message: String| Error::Csv {
         path: PathBuf::from(path),
@@ -333,13 +339,17 @@ fn parse_curves(path: &Path, text: &str) -> Result<Vec<Curve>, Error> {
     };
     let mut lines = text.lines().enumerate();
     let header = lines.next().map(|(_, h)| h).unwrap_or_default();
-    if !header.starts_with("id,episode,pursuer,") {
+    let two_sided = header.starts_with("seed,run,episode,payoff");
+    if !two_sided && !header.starts_with("id,episode,pursuer,greedy_min_distance") {
         return Err(csv_error(
             1,
-            format!("the header must start with id,episode,pursuer, found {header:?}"),
+            format!(
+                "the header must start with id,episode,pursuer,greedy_min_distance or \
+                 seed,run,episode,payoff, found {header:?}"
+            ),
         ));
     }
-    let mut curves: BTreeMap<String, Vec<Vec<(f64, f64)>>> = BTreeMap::new();
+    let mut curves: BTreeMap<String, BTreeMap<usize, Vec<(f64, f64)>>> = BTreeMap::new();
     for (index, line) in lines {
         let fields: Vec<&str> = line.split(',').collect();
         let number = |c: usize, name: &str| {
@@ -354,25 +364,116 @@ fn parse_curves(path: &Path, text: &str) -> Result<Vec<Curve>, Error> {
                     )
                 })
         };
-        let episode = number(1, "episode")?;
-        let pursuer = number(2, "pursuer")?;
-        let miss = number(3, "greedy_min_distance")?;
-        if pursuer < 0.0 || pursuer.fract() != 0.0 || pursuer > 64.0 {
+        let (id, series, episode, value) = if two_sided {
+            let seed = number(0, "seed")?;
+            let run = fields.get(1).copied().unwrap_or_default();
+            (
+                format!("{run}, seed {seed}"),
+                0.0,
+                number(2, "episode")?,
+                number(3, "payoff")?,
+            )
+        } else {
+            let id = fields.first().copied().unwrap_or_default().to_owned();
+            (
+                id,
+                number(2, "pursuer")?,
+                number(1, "episode")?,
+                number(3, "greedy_min_distance")?,
+            )
+        };
+        if series < 0.0 || series.fract() != 0.0 || series > 64.0 {
             return Err(csv_error(
                 index + 1,
-                format!("field pursuer: {pursuer} is not an index"),
+                format!("field pursuer: {series} is not an index"),
             ));
         }
-        let series = curves.entry(fields[0].to_owned()).or_default();
         // An index checked to be a small whole number above.
-        let i = pursuer as usize;
-        if series.len() <= i {
-            series.resize(i + 1, Vec::new());
-        }
-        series[i].push((episode, miss));
+        let i = series as usize;
+        curves
+            .entry(id)
+            .or_default()
+            .entry(i)
+            .or_default()
+            .push((episode, value));
     }
+    let (measure, name) = if two_sided {
+        ("payoff", "payoff")
+    } else {
+        ("greedy miss", "P")
+    };
     Ok(curves
         .into_iter()
-        .map(|(id, pursuers)| Curve { id, pursuers })
+        .map(|(id, series)| Curve {
+            id,
+            measure: measure.to_owned(),
+            series: series
+                .into_iter()
+                .map(|(i, points)| {
+                    let label = if two_sided {
+                        name.to_owned()
+                    } else {
+                        format!("{name}{i}")
+                    };
+                    (label, points)
+                })
+                .collect(),
+        })
         .collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn both_curve_files_parse_into_series() {
+        let path = Path::new("learning_curves.csv");
+        let text = "id,episode,pursuer,greedy_min_distance,greedy_min_distance_exact\n\
+                    a,0,0,5,4\na,0,1,7,6\na,10,0,3,2\na,10,1,6,5\n";
+        let curves = parse_curves(path, text).unwrap();
+        assert_eq!(curves.len(), 1);
+        assert_eq!(
+            curves[0].series[0],
+            ("P0".to_owned(), vec![(0.0, 5.0), (10.0, 3.0)])
+        );
+        assert_eq!(curves[0].series[1].1, vec![(0.0, 7.0), (10.0, 6.0)]);
+        let text = "seed,run,episode,payoff\n0,evader,0,48\n0,evader,50,49\n1,evader,0,40\n";
+        let curves = parse_curves(Path::new("two_sided_curves.csv"), text).unwrap();
+        let ids: Vec<&str> = curves.iter().map(|c| c.id.as_str()).collect();
+        assert_eq!(ids, ["evader, seed 0", "evader, seed 1"]);
+        assert_eq!(curves[0].series[0].1, vec![(0.0, 48.0), (50.0, 49.0)]);
+        let e =
+            parse_curves(path, "id,episode,pursuer,greedy_min_distance\na,x,0,1\n").unwrap_err();
+        assert!(e.to_string().contains("line 2: field episode"), "{e}");
+        let e = parse_curves(path, "what\n").unwrap_err();
+        assert!(e.to_string().contains("line 1: the header"), "{e}");
+    }
+
+    #[test]
+    fn a_results_folder_prefers_png_figures_and_reads_its_runs() {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::create_dir_all(dir.path().join("figures")).unwrap();
+        std::fs::create_dir_all(dir.path().join("trajectories")).unwrap();
+        std::fs::write(dir.path().join("summary.md"), "# S\n").unwrap();
+        for name in ["a.png", "a.svg", "b.svg"] {
+            std::fs::write(dir.path().join("figures").join(name), name).unwrap();
+        }
+        std::fs::write(
+            dir.path().join("trajectories").join("run.csv"),
+            "t,evader_x,evader_y,evader_heading,p0_x,p0_y,p0_heading\n0,0,0,0,1,1,0\n1,2,0,0,2,1,0\n",
+        )
+        .unwrap();
+        let r = read_results(dir.path()).unwrap();
+        let names: Vec<&str> = r.figures.iter().map(|f| f.name.as_str()).collect();
+        assert_eq!(names, ["a.png", "b.svg"]);
+        assert_eq!(r.documents.len(), 1);
+        assert_eq!(r.episodes.len(), 1);
+        assert_eq!(r.episodes[0].label, "run");
+        // Speeds estimated from the displacements: the evader moves 2 per second.
+        assert_eq!(r.episodes[0].evader.speed, Some(2.0));
+        let empty = tempfile::tempdir().unwrap();
+        let e = read_results(empty.path()).unwrap_err();
+        assert!(e.to_string().contains("not a results folder"), "{e}");
+    }
 }
