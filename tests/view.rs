@@ -219,3 +219,50 @@ fn simulate_html_is_the_page_of_its_episode_file() {
     assert!(a["episodes"][0]["capture_distance"].is_null());
     assert!(a["episodes"][0]["pursuers"][0]["guide"].is_string());
 }
+
+#[test]
+fn a_results_folder_becomes_an_index_of_its_reports_figures_curves_and_runs() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let results = dir.path().join("results");
+    assert_success(&skfacl!(
+        "reproduce --quick --episodes 40 --quiet --out {}",
+        arg(&results)
+    ));
+    let html = dir.path().join("index.html");
+    assert_success(&skfacl!("view {} --out {}", arg(&results), arg(&html)));
+    let data = page_data(&std::fs::read_to_string(&html).expect("page"));
+    let folder = &data["results"][0];
+    let trajectories = std::fs::read_dir(results.join("trajectories"))
+        .expect("trajectories")
+        .count();
+    assert_eq!(
+        folder["episodes"].as_array().map(Vec::len),
+        Some(trajectories)
+    );
+    let documents = folder["documents"].as_array().expect("documents");
+    assert!(
+        documents.iter().any(|d| d["name"] == "summary.md"
+            && d["html"].as_str().is_some_and(|h| h.contains("<table>")))
+    );
+    let figures = folder["figures"].as_array().expect("figures");
+    assert!(!figures.is_empty());
+    assert!(figures.iter().all(|f| {
+        f["uri"]
+            .as_str()
+            .is_some_and(|u| u.starts_with("data:image/png;base64,"))
+    }));
+    assert!(!folder["curves"].as_array().expect("curves").is_empty());
+    // A GIF animates episodes, not folders; a folder of nothing is no results folder.
+    let gif = dir.path().join("folder.gif");
+    assert_clean_failure(
+        &skfacl!("view {} --gif {}", arg(&results), arg(&gif)),
+        "not results folders",
+    );
+    assert!(!gif.exists());
+    let empty = dir.path().join("empty");
+    std::fs::create_dir(&empty).expect("mkdir");
+    assert_clean_failure(
+        &skfacl!("view {} --out {}", arg(&empty), arg(&html)),
+        "not a results folder",
+    );
+}
