@@ -4,16 +4,16 @@ vectorised version (``gymnasium.make_vec(..., vectorization_mode="vector_entry_p
 from __future__ import annotations
 
 import numbers
-import os
 
 import gymnasium
 import numpy as np
-from gymnasium import logger, spaces
+from gymnasium import spaces
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from . import _skfacl
 from ._checks import integer, render_mode as check_render_mode
+from ._render import Rendered
 
 #: The id registered on ``import skfacl``.
 ENV_ID = "skfacl/Pursuit-v0"
@@ -40,7 +40,7 @@ def _scripted_evader(options):
     options["evader"] = "scripted"
 
 
-class PursuitEnv(gymnasium.Env):
+class PursuitEnv(Rendered, gymnasium.Env):
     """The pursuit game for one learner that steers every pursuer.
 
     Observation: the pursuers' observation vectors (``skfacl.OBSERVATION_FIELDS``,
@@ -111,22 +111,6 @@ class PursuitEnv(gymnasium.Env):
             truncated,
             self._info(rewards),
         )
-
-    def render(self):
-        if self.render_mode is None:
-            logger.warn("render() was called without a render_mode; make the env with render_mode='rgb_array'")
-            return None
-        return self._native.render()
-
-    def to_html(self, path):
-        """Writes the episode so far as one self-contained HTML page to ``path``: the
-        playback of ``skfacl view`` (play/pause, a time slider, every agent's path and
-        heading, the pursuers' Apollonius circles, the values at each instant), drawn
-        by the same Rust code. Needs ``render_mode="rgb_array"``, which records the
-        trajectory."""
-        if self.render_mode is None:
-            raise RuntimeError("to_html: make the env with render_mode='rgb_array' (it records the trajectory)")
-        self._native.to_html(os.fspath(path))
 
 
 class PursuitVectorEnv(VectorEnv):

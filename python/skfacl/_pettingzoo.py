@@ -2,22 +2,22 @@
 
 from __future__ import annotations
 
-import os
 
 import numpy as np
-from gymnasium import logger, spaces
+from gymnasium import spaces
 from gymnasium.utils import seeding
 from pettingzoo import ParallelEnv
 from pettingzoo.utils.conversions import parallel_to_aec
 
 from . import _skfacl
 from ._checks import integer, render_mode as check_render_mode
+from ._render import Rendered
 
 #: The evader's agent name, when it is an agent.
 EVADER = "evader_0"
 
 
-class PursuitParallelEnv(ParallelEnv):
+class PursuitParallelEnv(Rendered, ParallelEnv):
     """The pursuit-evasion game of SK-FACL as a PettingZoo ``ParallelEnv``.
 
     One agent per pursuer, ``pursuer_0``, ``pursuer_1``, ...; in the two-sided game
@@ -149,24 +149,6 @@ class PursuitParallelEnv(ParallelEnv):
         if result[2][self.agents[0]] or result[3][self.agents[0]]:
             self.agents = []
         return result
-
-    def render(self):
-        """With ``render_mode="rgb_array"``, the trajectories so far as an RGB
-        array ``(height, width, 3)``."""
-        if self.render_mode is None:
-            logger.warn("render() was called without a render_mode; make the env with render_mode='rgb_array'")
-            return None
-        return self._native.render()
-
-    def to_html(self, path):
-        """Writes the episode so far as one self-contained HTML page to ``path``: the
-        playback of ``skfacl view`` (play/pause, a time slider, every agent's path and
-        heading, the pursuers' Apollonius circles, the values at each instant), drawn
-        by the same Rust code. Needs ``render_mode="rgb_array"``, which records the
-        trajectory."""
-        if self.render_mode is None:
-            raise RuntimeError("to_html: make the env with render_mode='rgb_array' (it records the trajectory)")
-        self._native.to_html(os.fspath(path))
 
     def close(self):
         pass

@@ -168,6 +168,16 @@ def check_episode_page(driver, page, csvs, screenshot=None):
     return seconds, colours
 
 
+def open_folder(driver, cli, sweep, folder):
+    """Runs ``skfacl SWEEP --quick`` into ``folder``, views it as ``folder.html`` and
+    opens that page (no console errors); returns the seconds it took to open."""
+    run(cli, sweep, "--quick", "--quiet", "--out", folder)
+    run(cli, "view", folder, "--out", folder + ".html")
+    seconds = open_page(driver, folder + ".html")
+    assert not console_errors(driver)
+    return seconds
+
+
 def long_csv(cli, folder, steps):
     """A Case 2 trajectory of `steps` steps: the horizon moved out, no capture."""
     template = os.path.join(folder, "long.toml")
@@ -252,10 +262,7 @@ def main():
         assert not console_errors(driver)
         print(f"long page: {kept} embedded instants, opened in {seconds:.2f} s, one seek and redraw {redraw * 1000:.0f} ms")
         # A results folder: its index, and a run played in place.
-        run(cli, "reproduce", "--quick", "--quiet", "--out", f("results"))
-        run(cli, "view", f("results"), "--out", f("results.html"))
-        seconds = open_page(driver, f("results.html"))
-        assert not console_errors(driver)
+        seconds = open_folder(driver, cli, "reproduce", f("results"))
         runs = driver.find_elements(By.CSS_SELECTOR, ".run")
         assert runs, "no run listed"
         name = runs[0].get_attribute("data-run")
@@ -272,10 +279,7 @@ def main():
         assert not console_errors(driver)
         print(f"results page: {len(runs)} runs, {tables} tables, {images} figures loaded, opened in {seconds:.2f} s")
         # The two-sided study's folder: its reports, figures and payoff curves.
-        run(cli, "two-sided", "--quick", "--quiet", "--out", f("two-sided"))
-        run(cli, "view", f("two-sided"), "--out", f("two-sided.html"))
-        seconds = open_page(driver, f("two-sided.html"))
-        assert not console_errors(driver)
+        seconds = open_folder(driver, cli, "two-sided", f("two-sided"))
         curves = driver.execute_script(
             "return document.querySelectorAll('canvas.curve').length + ':' + "
             "document.querySelectorAll('select.curve-choice option').length")

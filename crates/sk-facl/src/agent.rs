@@ -326,31 +326,17 @@ where
     {
         let expected = env.num_actions();
         let obs = env.reset(env_seed).map_err(Error::env)?;
-        self.start_on(obs, expected, env_seed, mode)
+        self.check_start(obs.num_agents(), expected)?;
+        self.prepare_episode(obs, env_seed, mode)
     }
 
-    /// [`SkFacl::reset_episode`] after the reset: checks that the first observation
-    /// `obs` and the environment's `expected` action count fit this team, then
-    /// prepares the episode.
-    pub(crate) fn start_on<O>(
-        &mut self,
-        obs: &O,
-        expected: usize,
-        env_seed: u64,
-        mode: Mode,
-    ) -> Result<(), Error>
-    where
-        O: Engagements + ?Sized,
-        F: FeatureMap<O>,
-        R: Reward<O>,
-    {
+    /// Checks that an environment whose observations hold `agents` agents and whose
+    /// steps take `expected` actions is this team's: one action per learner, the
+    /// learners the last agents.
+    pub(crate) fn check_start(&self, agents: usize, expected: usize) -> Result<(), Error> {
         let n = self.agents.len();
-        if obs.num_agents() != self.first_agent + n {
-            return Err(Error::LearnerCount {
-                learners: n,
-                first: self.first_agent,
-                agents: obs.num_agents(),
-            });
+        if agents != self.first_agent + n {
+            return Err(self.learner_count(agents));
         }
         if expected != n {
             return Err(Error::ActionCount {
@@ -358,7 +344,16 @@ where
                 agents: n,
             });
         }
-        self.prepare_episode(obs, env_seed, mode)
+        Ok(())
+    }
+
+    /// [`Error::LearnerCount`] for an observation of `agents` agents.
+    fn learner_count(&self, agents: usize) -> Error {
+        Error::LearnerCount {
+            learners: self.agents.len(),
+            first: self.first_agent,
+            agents,
+        }
     }
 
     /// Starts an episode at its first observation: guide, features, rewards and the
@@ -390,13 +385,8 @@ where
         F: FeatureMap<O>,
         R: Reward<O>,
     {
-        let n = self.agents.len();
-        if self.first_agent + n > obs.num_agents() {
-            return Err(Error::LearnerCount {
-                learners: n,
-                first: self.first_agent,
-                agents: obs.num_agents(),
-            });
+        if self.first_agent + self.agents.len() > obs.num_agents() {
+            return Err(self.learner_count(obs.num_agents()));
         }
         self.steps = 0;
         // The guide runs before the features, so that they can reuse its line of sight.

@@ -8,6 +8,7 @@ use skfacl_pursuit_game::Recording;
 use crate::agent::{Mode, SkFacl};
 use crate::error::Error;
 use crate::features::FeatureMap;
+use crate::guide::Engagements;
 use crate::reward::Reward;
 use crate::train::EvalEnvironment;
 
@@ -73,7 +74,8 @@ where
     };
     let expected = env.num_actions();
     let obs = env.reset(env_seed).map_err(Error::env)?;
-    agent.start_on(obs, expected, env_seed, mode)?;
+    agent.check_start(obs.num_agents(), expected)?;
+    agent.prepare_episode(obs, env_seed, mode)?;
     let mut rewards: Vec<R> = agent.agents.iter().map(|a| a.reward.clone()).collect();
     for (i, r) in rewards.iter_mut().enumerate() {
         r.start_episode(obs, first + i);

@@ -380,12 +380,17 @@ mod tests {
         }
     }
 
+    /// The default options but the number of frames.
+    fn frames(frames: usize) -> GifOptions {
+        GifOptions {
+            frames,
+            ..GifOptions::default()
+        }
+    }
+
     #[test]
     fn a_gif_is_deterministic_animated_and_of_the_asked_size() {
-        let options = GifOptions {
-            frames: 5,
-            ..GifOptions::default()
-        };
+        let options = frames(5);
         let a = render_gif(&[episode(30)], &options).unwrap();
         let b = render_gif(&[episode(30)], &options).unwrap();
         assert_eq!(a, b);
@@ -406,10 +411,7 @@ mod tests {
 
     #[test]
     fn bad_options_are_refused_by_name() {
-        let options = GifOptions {
-            frames: 0,
-            ..GifOptions::default()
-        };
+        let options = frames(0);
         let e = render_gif(&[episode(3)], &options).unwrap_err();
         assert!(e.to_string().contains("0 frames"), "{e}");
         let e = render_gif(&[], &GifOptions::default()).unwrap_err();

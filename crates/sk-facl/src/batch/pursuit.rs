@@ -241,19 +241,7 @@ impl Player<Agent, PursuitGame> for Lanes {
         let first = self.first[r];
         let expected = run.env.num_actions();
         let obs = run.env.reset(seed).map_err(Error::env)?;
-        if obs.num_agents() != n {
-            return Err(Error::LearnerCount {
-                learners: n,
-                first: 0,
-                agents: obs.num_agents(),
-            });
-        }
-        if expected != n {
-            return Err(Error::ActionCount {
-                expected,
-                agents: n,
-            });
-        }
+        run.agent.check_start(obs.num_agents(), expected)?;
         self.see(r, obs);
         self.steps[r] = 0;
         let lanes = first..first + n;
