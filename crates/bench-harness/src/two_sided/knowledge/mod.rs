@@ -313,57 +313,72 @@ fn final_mixtures(
     ))
 }
 
-fn run_seed(
+/// The duel's game and its held-out evaluation game (start noise).
+fn games() -> Result<(PursuitGame, PursuitGame), sk_facl::Error> {
+    let duel = Scenario::duel().with_evader_behaviour(BehaviourSpec::Controlled);
+    Ok((
+        PursuitGame::new(duel.clone())?,
+        PursuitGame::new(duel.with_start_noise(Some(NOISE)))?,
+    ))
+}
+
+/// Learning variant `k` of seed `seed`: as `skfacl train --side evader --seed S
+/// --eval-every N`, then its greedy payoff and held-out evaluation.
+fn run_variant(
     o: &KnowledgeOptions,
     seed: u64,
+    k: usize,
     target: f64,
     progress: &(dyn Fn(u64) + Sync),
-) -> Result<SeedResult, sk_facl::Error> {
-    let duel = Scenario::duel().with_evader_behaviour(BehaviourSpec::Controlled);
-    let mut game = PursuitGame::new(duel.clone())?;
-    let mut eval = PursuitGame::new(duel.with_start_noise(Some(NOISE)))?;
-    let mut evaders = Vec::with_capacity(VARIANTS.len());
-    let mut trained = Vec::with_capacity(VARIANTS.len());
-    for (k, name) in VARIANTS.iter().enumerate() {
-        let mut kc = knowledge_control()?;
-        let mut evader = variant(k, seed)?;
-        // As `skfacl train --side evader --seed S --eval-every N`.
-        let config = TrainConfig {
-            episodes: o.evader_episodes,
-            env_seed: seed,
-            eval_every: Some(o.eval_every),
-            eval_seed: seed,
-        };
-        let mut teams = entries(&mut kc, Mode::Greedy, &mut evader, Mode::Train);
-        let mut last = 0;
-        let report = train_teams(&mut game, &mut teams, &config, |p| {
-            if p.done % 1000 == 0 || p.done == p.total {
-                progress((p.done - last) as u64);
-                last = p.done;
-            }
-        })?;
-        let metrics = evaluate_teams(&mut game, &mut teams, seed)?;
-        let curve: Vec<(usize, f64)> = report
-            .evaluations
-            .iter()
-            .map(|e| (e.episode, payoff(&e.metrics)))
-            .collect();
-        let held_out = evaluate_pair(&mut eval, &mut kc, &mut evader, o.starts, HELD_OUT_SEED)?;
-        evaders.push(EvaderRun {
-            name,
-            payoff: payoff(&metrics),
-            reached_goal: reached(&metrics),
-            first_pass: curve.iter().find(|(_, p)| *p >= target).map(|c| c.0),
-            best: curve.iter().map(|c| c.1).fold(f64::NEG_INFINITY, f64::max),
-            held_out,
-        });
-        trained.push(evader);
-    }
+) -> Result<(EvaderRun, EvaderAgent), sk_facl::Error> {
+    let (mut game, mut eval) = games()?;
+    let mut kc = knowledge_control()?;
+    let mut evader = variant(k, seed)?;
+    let config = TrainConfig {
+        episodes: o.evader_episodes,
+        env_seed: seed,
+        eval_every: Some(o.eval_every),
+        eval_seed: seed,
+    };
+    let mut teams = entries(&mut kc, Mode::Greedy, &mut evader, Mode::Train);
+    let mut last = 0;
+    let report = train_teams(&mut game, &mut teams, &config, |p| {
+        if p.done % 1000 == 0 || p.done == p.total {
+            progress((p.done - last) as u64);
+            last = p.done;
+        }
+    })?;
+    let metrics = evaluate_teams(&mut game, &mut teams, seed)?;
+    let curve: Vec<(usize, f64)> = report
+        .evaluations
+        .iter()
+        .map(|e| (e.episode, payoff(&e.metrics)))
+        .collect();
+    let held_out = evaluate_pair(&mut eval, &mut kc, &mut evader, o.starts, HELD_OUT_SEED)?;
+    let run = EvaderRun {
+        name: VARIANTS[k],
+        payoff: payoff(&metrics),
+        reached_goal: reached(&metrics),
+        first_pass: curve.iter().find(|(_, p)| *p >= target).map(|c| c.0),
+        best: curve.iter().map(|c| c.1).fold(f64::NEG_INFINITY, f64::max),
+        held_out,
+    };
+    Ok((run, evader))
+}
 
-    let fictitious = population(o, seed, MetaSolver::Uniform, &mut game, &mut eval, progress)?;
-    let psro = population(o, seed, MetaSolver::Nash, &mut game, &mut eval, progress)?;
-    let (fsp_p, fsp_e) = final_mixtures(&fictitious)?;
-    let (psro_p, psro_e) = final_mixtures(&psro)?;
+/// A seed's result from its trained variants (in order) and population methods:
+/// the cross table on the held-out starts.
+fn finish_seed(
+    o: &KnowledgeOptions,
+    seed: u64,
+    variants: Vec<(EvaderRun, EvaderAgent)>,
+    fictitious: &FictitiousReport<Agent, EvaderAgent>,
+    psro: &FictitiousReport<Agent, EvaderAgent>,
+) -> Result<SeedResult, sk_facl::Error> {
+    let (evaders, mut trained): (Vec<EvaderRun>, Vec<EvaderAgent>) = variants.into_iter().unzip();
+    let (fsp_p, fsp_e) = final_mixtures(fictitious)?;
+    let (psro_p, psro_e) = final_mixtures(psro)?;
+    let (_, mut eval) = games()?;
 
     // Cross table on the held-out starts.
     let mut p_rows: Vec<Box<dyn Team<Observation>>> = vec![
@@ -390,10 +405,58 @@ fn run_seed(
     Ok(SeedResult {
         seed,
         evaders,
-        rounds: round_rows(&fictitious),
-        psro: round_rows(&psro),
+        rounds: round_rows(fictitious),
+        psro: round_rows(psro),
         cross,
     })
+}
+
+/// Every seed's runs in parallel: each run starts its own games and learners
+/// from its seed, so runs give the bits they have one after the other, on any
+/// thread. The population methods (the longest) first, then the variants; then
+/// each seed's result, in seed order (its first error as the sequential study
+/// met it: the variants in order, fictitious self-play, PSRO).
+fn run_seeds(
+    o: &KnowledgeOptions,
+    target: f64,
+    progress: &(dyn Fn(u64) + Sync),
+) -> Result<Vec<SeedResult>, Error> {
+    let seeds = 0..o.seeds as u64;
+    let population_of = |seed, solver| {
+        let (mut game, mut eval) = games()?;
+        population(o, seed, solver, &mut game, &mut eval, progress)
+    };
+    let populations: Vec<_> = seeds
+        .clone()
+        .into_par_iter()
+        .map(|seed| {
+            rayon::join(
+                || population_of(seed, MetaSolver::Uniform),
+                || population_of(seed, MetaSolver::Nash),
+            )
+        })
+        .collect();
+    let variants: Vec<Vec<_>> = seeds
+        .clone()
+        .into_par_iter()
+        .map(|seed| {
+            (0..VARIANTS.len())
+                .into_par_iter()
+                .map(|k| run_variant(o, seed, k, target, progress))
+                .collect()
+        })
+        .collect();
+    seeds
+        .zip(variants)
+        .zip(populations)
+        .map(|((seed, trained), (fictitious, psro))| {
+            trained
+                .into_iter()
+                .collect::<Result<Vec<_>, _>>()
+                .and_then(|trained| finish_seed(o, seed, trained, &fictitious?, &psro?))
+                .map_err(|e| Error::experiment(format!("knowledge-seed-{seed}"), e))
+        })
+        .collect()
 }
 
 /// Runs the study and writes `duel_knowledge.md`, `duel_knowledge.json` and the
@@ -435,13 +498,7 @@ pub fn knowledge(
     ];
     let goal_seeking = guides[0].payoff;
     let target = 5.0 * goal_seeking;
-    let results = (0..options.seeds as u64)
-        .into_par_iter()
-        .map(|seed| {
-            run_seed(options, seed, target, progress)
-                .map_err(|e| Error::experiment(format!("knowledge-seed-{seed}"), e))
-        })
-        .collect::<Result<Vec<_>, _>>()?;
+    let results = run_seeds(options, target, progress)?;
     let study = Knowledge {
         seeds: options.seeds,
         evader_episodes: options.evader_episodes,
