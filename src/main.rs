@@ -24,6 +24,7 @@ mod single;
 mod sweeps;
 mod turning_cli;
 mod two_sided_cli;
+mod view;
 
 /// Reproduce and extend "Accelerating Fuzzy Actor-Critic Learning via Suboptimal
 /// Knowledge for a Multi-Agent Tracking Problem" (SK-FACL).
@@ -61,7 +62,7 @@ enum Command {
     /// scheduler (xargs -P, GNU parallel, a Slurm job array).
     Jobs(sweeps::JobsArgs),
     /// Run the job line(s) of `skfacl jobs` on standard input; each result goes to
-    /// OUT/runs/.
+    /// OUT/runs/. A line listed by another version of skfacl is refused.
     RunJob(sweeps::RunJobArgs),
     /// Assemble a sweep's summaries and figures from the results in OUT/runs/.
     Collect(sweeps::CollectArgs),
@@ -78,6 +79,10 @@ enum Command {
     /// trained on random evader behaviours and compared on held-out ones; with
     /// --diagnose, the diagnosis on Case 3; with --tune, the tuning search.
     Turning(turning_cli::TurningArgs),
+    /// Write one self-contained HTML page (no server, no network) that plays
+    /// recorded episodes back and indexes results folders; with --gif, an animated
+    /// GIF of the playback.
+    View(view::ViewArgs),
 }
 
 fn main() -> ExitCode {
@@ -98,6 +103,7 @@ fn main() -> ExitCode {
         Command::Evaluate(a) => two_sided_cli::run_evaluate(&a),
         Command::TwoSided(a) => two_sided_cli::run_two_sided(&a),
         Command::Turning(a) => turning_cli::run_turning(&a),
+        Command::View(a) => view::run_view(&a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

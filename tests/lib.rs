@@ -9,3 +9,4 @@ mod readme;
 mod seeds;
 mod sweeps;
 mod two_sided;
+mod view;

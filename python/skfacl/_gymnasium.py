@@ -7,12 +7,13 @@ import numbers
 
 import gymnasium
 import numpy as np
-from gymnasium import logger, spaces
+from gymnasium import spaces
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from . import _skfacl
 from ._checks import integer, render_mode as check_render_mode
+from ._render import Rendered
 
 #: The id registered on ``import skfacl``.
 ENV_ID = "skfacl/Pursuit-v0"
@@ -39,7 +40,7 @@ def _scripted_evader(options):
     options["evader"] = "scripted"
 
 
-class PursuitEnv(gymnasium.Env):
+class PursuitEnv(Rendered, gymnasium.Env):
     """The pursuit game for one learner that steers every pursuer.
 
     Observation: the pursuers' observation vectors (``skfacl.OBSERVATION_FIELDS``,
@@ -110,12 +111,6 @@ class PursuitEnv(gymnasium.Env):
             truncated,
             self._info(rewards),
         )
-
-    def render(self):
-        if self.render_mode is None:
-            logger.warn("render() was called without a render_mode; make the env with render_mode='rgb_array'")
-            return None
-        return self._native.render()
 
 
 class PursuitVectorEnv(VectorEnv):

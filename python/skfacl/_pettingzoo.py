@@ -2,20 +2,22 @@
 
 from __future__ import annotations
 
+
 import numpy as np
-from gymnasium import logger, spaces
+from gymnasium import spaces
 from gymnasium.utils import seeding
 from pettingzoo import ParallelEnv
 from pettingzoo.utils.conversions import parallel_to_aec
 
 from . import _skfacl
 from ._checks import integer, render_mode as check_render_mode
+from ._render import Rendered
 
 #: The evader's agent name, when it is an agent.
 EVADER = "evader_0"
 
 
-class PursuitParallelEnv(ParallelEnv):
+class PursuitParallelEnv(Rendered, ParallelEnv):
     """The pursuit-evasion game of SK-FACL as a PettingZoo ``ParallelEnv``.
 
     One agent per pursuer, ``pursuer_0``, ``pursuer_1``, ...; in the two-sided game
@@ -147,14 +149,6 @@ class PursuitParallelEnv(ParallelEnv):
         if result[2][self.agents[0]] or result[3][self.agents[0]]:
             self.agents = []
         return result
-
-    def render(self):
-        """With ``render_mode="rgb_array"``, the trajectories so far as an RGB
-        array ``(height, width, 3)``."""
-        if self.render_mode is None:
-            logger.warn("render() was called without a render_mode; make the env with render_mode='rgb_array'")
-            return None
-        return self._native.render()
 
     def close(self):
         pass

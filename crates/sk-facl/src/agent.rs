@@ -324,15 +324,19 @@ where
         F: FeatureMap<E::Observation>,
         R: Reward<E::Observation>,
     {
-        let n = self.agents.len();
         let expected = env.num_actions();
         let obs = env.reset(env_seed).map_err(Error::env)?;
-        if obs.num_agents() != self.first_agent + n {
-            return Err(Error::LearnerCount {
-                learners: n,
-                first: self.first_agent,
-                agents: obs.num_agents(),
-            });
+        self.check_start(obs.num_agents(), expected)?;
+        self.prepare_episode(obs, env_seed, mode)
+    }
+
+    /// Checks that an environment whose observations hold `agents` agents and whose
+    /// steps take `expected` actions is this team's: one action per learner, the
+    /// learners the last agents.
+    pub(crate) fn check_start(&self, agents: usize, expected: usize) -> Result<(), Error> {
+        let n = self.agents.len();
+        if agents != self.first_agent + n {
+            return Err(self.learner_count(agents));
         }
         if expected != n {
             return Err(Error::ActionCount {
@@ -340,7 +344,16 @@ where
                 agents: n,
             });
         }
-        self.prepare_episode(obs, env_seed, mode)
+        Ok(())
+    }
+
+    /// [`Error::LearnerCount`] for an observation of `agents` agents.
+    fn learner_count(&self, agents: usize) -> Error {
+        Error::LearnerCount {
+            learners: self.agents.len(),
+            first: self.first_agent,
+            agents,
+        }
     }
 
     /// Starts an episode at its first observation: guide, features, rewards and the
@@ -372,13 +385,8 @@ where
         F: FeatureMap<O>,
         R: Reward<O>,
     {
-        let n = self.agents.len();
-        if self.first_agent + n > obs.num_agents() {
-            return Err(Error::LearnerCount {
-                learners: n,
-                first: self.first_agent,
-                agents: obs.num_agents(),
-            });
+        if self.first_agent + self.agents.len() > obs.num_agents() {
+            return Err(self.learner_count(obs.num_agents()));
         }
         self.steps = 0;
         // The guide runs before the features, so that they can reuse its line of sight.
@@ -416,6 +424,19 @@ where
         R: Reward<O>,
     {
         let done = self.observe(step, mode)?;
+        self.learn_pending(|_, learner, transition| learner.learn(transition))?;
+        self.finish_step(done, mode)
+    }
+
+    /// Hands each agent's pending transition (kept by [`SkFacl::observe`]) to
+    /// `learn(i, learner, transition)`; an error names the agent.
+    pub(crate) fn learn_pending<E>(
+        &mut self,
+        mut learn: impl FnMut(usize, &mut L, &Transition<'_>) -> Result<f64, E>,
+    ) -> Result<(), Error>
+    where
+        E: std::error::Error + Send + Sync + 'static,
+    {
         let first = self.first_agent;
         for (i, a) in self.agents.iter_mut().enumerate() {
             if let Some((reward, terminal)) = a.pending {
@@ -426,12 +447,10 @@ where
                     next_state: &a.next_state,
                     terminal,
                 };
-                a.learner
-                    .learn(&transition)
-                    .map_err(|e| Error::learner(first + i, e))?;
+                learn(i, &mut a.learner, &transition).map_err(|e| Error::learner(first + i, e))?;
             }
         }
-        self.finish_step(done, mode)
+        Ok(())
     }
 
     /// The first half of [`SkFacl::after_step`]: the guide for the next step, the
@@ -545,7 +564,7 @@ where
     /// Learner action of every agent and the commanded headings (guide heading plus
     /// correction), into `self.headings`.
     #[inline]
-    fn act(&mut self, mode: Mode) -> Result<(), Error> {
+    pub(crate) fn act(&mut self, mode: Mode) -> Result<(), Error> {
         let first = self.first_agent;
         for i in 0..self.agents.len() {
             let a = &mut self.agents[i];

@@ -59,6 +59,7 @@ mod meta;
 mod mixture;
 mod policy;
 mod population;
+mod record;
 mod reward;
 mod rules;
 mod teams;
@@ -73,7 +74,7 @@ mod test_observation;
 
 pub use agent::{EpisodeOutcome, Mode, Replan, SkFacl};
 pub use batch::{
-    BatchRun, LaneLearner, Unbatchable, train_batch, train_batch_with_hook,
+    BatchResult, BatchRun, BatchTeam, LaneLearner, Unbatchable, train_batch, train_batch_with_hook,
     train_guarded_pursuit_batch, train_pursuit_batch, train_pursuit_batch_with_hook,
 };
 pub use checkpoint::{
@@ -107,6 +108,7 @@ pub use population::{
     Exploitability, FictitiousConfig, FictitiousReport, FictitiousRound, MetaSolver,
     population_selfplay,
 };
+pub use record::{StepRecord, evaluate_with_steps};
 pub use reward::{
     AnyReward, BonusTerm, GlobalTiming, LocalTerm, MissMeasure, MissPotential, PaperReward,
     PaperRewardParams, Reward, RewardParams, TerminalMiss, ZemShaping, zero_effort_miss,

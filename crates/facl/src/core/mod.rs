@@ -117,6 +117,80 @@ fn invalid_transition(t: &Transition<'_>) -> Error {
     }
 }
 
+/// `eps = a' - a` of a transition whose reward and actions are finite, or the
+/// error that names its first bad field (one branch for the usual case).
+#[inline(always)]
+pub(crate) fn checked_exploration(t: &Transition<'_>) -> Result<f64, Error> {
+    let eps = t.action.exploration();
+    if t.reward.is_finite()
+        & t.action.greedy.is_finite()
+        & t.action.explored.is_finite()
+        & eps.is_finite()
+    {
+        Ok(eps)
+    } else {
+        Err(invalid_transition(t))
+    }
+}
+
+/// Eq. (4)'s `delta = r + gamma V(s') - V(s)`, `V(s') = 0` at a terminal state:
+/// `s'` is fuzzified by `fis` into `next`, `V = critic` there; `V(s)` is `value`,
+/// or `value_now()` when none was kept. A non-finite `delta` is a divergence.
+#[inline(always)]
+pub(crate) fn td_error<F: FuzzyInference + ?Sized>(
+    t: &Transition<'_>,
+    gamma: f64,
+    (fis, next, critic): (&F, &mut Firing, &[f64]),
+    value: Option<f64>,
+    value_now: impl FnOnce() -> Result<f64, skfacl_fuzzy::Error>,
+) -> Result<f64, Error> {
+    let value_next = if t.terminal {
+        0.0
+    } else {
+        fis.fire(t.next_state, next)
+            .map_err(|source| Error::State {
+                which: "next_state",
+                source,
+            })?;
+        next.output(critic)?
+    };
+    let value = match value {
+        Some(value) => value,
+        None => value_now()?,
+    };
+    let delta = t.reward + gamma * value_next - value;
+    if !delta.is_finite() {
+        return Err(Error::Diverged {
+            quantity: Quantity::TdError,
+            index: None,
+            value: delta,
+        });
+    }
+    Ok(delta)
+}
+
+/// The action explored around `greedy` with `sigma` times `rng`'s standard normal
+/// (eq. 8), refused when either output is not finite.
+#[inline(always)]
+pub(crate) fn explored_action<R: Rng + ?Sized>(
+    greedy: f64,
+    sigma: f64,
+    rng: &mut R,
+) -> Result<Action, Error> {
+    let z: f64 = StandardNormal.sample(rng);
+    let explored = greedy + sigma * z;
+    for value in [greedy, explored] {
+        if !value.is_finite() {
+            return Err(Error::Diverged {
+                quantity: Quantity::Action,
+                index: None,
+                value,
+            });
+        }
+    }
+    Ok(Action { greedy, explored })
+}
+
 /// Same length and same bits (so `-0.0 != 0.0` and NaN never matches by accident).
 #[inline]
 fn same_bits(a: &[f64], b: &[f64]) -> bool {
@@ -264,18 +338,7 @@ impl<F: FuzzyInference> FaclCore<F> {
         self.fire_cached(state, "state")?;
         let (greedy, value) = self.firing.output_pair(&self.actor, &self.critic)?;
         self.value = Some(value);
-        let z: f64 = StandardNormal.sample(rng);
-        let explored = greedy + sigma * z;
-        for value in [greedy, explored] {
-            if !value.is_finite() {
-                return Err(Error::Diverged {
-                    quantity: Quantity::Action,
-                    index: None,
-                    value,
-                });
-            }
-        }
-        Ok(Action { greedy, explored })
+        explored_action(greedy, sigma, rng)
     }
 
     /// The first half of a learning step: validates the transition, makes the cached
@@ -296,39 +359,16 @@ impl<F: FuzzyInference> FaclCore<F> {
         t: &Transition<'_>,
         params: &'a FaclValidParams,
     ) -> Result<UpdateStep<'a>, Error> {
-        let eps = t.action.exploration();
-        // One branch for the usual case; the error names the first bad field.
-        if !(t.reward.is_finite()
-            & t.action.greedy.is_finite()
-            & t.action.explored.is_finite()
-            & eps.is_finite())
-        {
-            return Err(invalid_transition(t));
-        }
+        let eps = checked_exploration(t)?;
         self.fire_cached(t.state, "state")?;
-        let value_next = if t.terminal {
-            0.0
-        } else {
-            self.fis
-                .fire(t.next_state, &mut self.next_firing)
-                .map_err(|source| Error::State {
-                    which: "next_state",
-                    source,
-                })?;
-            self.next_firing.output(&self.critic)?
-        };
-        let value = match self.value.take() {
-            Some(value) => value,
-            None => self.firing.output(&self.critic)?,
-        };
-        let delta = t.reward + params.gamma() * value_next - value;
-        if !delta.is_finite() {
-            return Err(Error::Diverged {
-                quantity: Quantity::TdError,
-                index: None,
-                value: delta,
-            });
-        }
+        let (firing, critic) = (&self.firing, &self.critic);
+        let delta = td_error(
+            t,
+            params.gamma(),
+            (&self.fis, &mut self.next_firing, critic),
+            self.value.take(),
+            || firing.output(critic),
+        )?;
         // `output(&critic)` (here or in `act`) succeeded on this firing: it has one
         // entry per rule of both consequent vectors, which `UpdateStep` relies on.
         Ok(UpdateStep {
