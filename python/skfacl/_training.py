@@ -137,6 +137,24 @@ class TrainResult:
         return Policy(self._native.policy(), action, max_correction)
 
 
+def _checked_run(seed, eval_every, guard, guard_every, guard_episodes):
+    """The checked options every training run has: ``seed``, ``eval_every``,
+    ``guard_every`` and ``guard_episodes`` (``guard`` must be a bool)."""
+    seed = integer("seed", seed)
+    if eval_every is not None:
+        eval_every = integer("eval_every", eval_every, minimum=1)
+    if not isinstance(guard, bool):
+        raise TypeError(f"guard: expected True or False, got {type(guard).__name__}")
+    guard_every = integer("guard_every", guard_every, minimum=1)
+    guard_episodes = integer("guard_episodes", guard_episodes, minimum=1, limit=100_001)
+    return seed, eval_every, guard_every, guard_episodes
+
+
+def _check_progress(progress):
+    if progress is not None and not callable(progress):
+        raise TypeError(f"progress: expected a callable, got {type(progress).__name__}")
+
+
 def train(
     preset: str | None = None,
     method: str = "sk-facl",
@@ -175,15 +193,10 @@ def train(
     same run in parts, with checkpoints in between.
     """
     episodes = integer("episodes", episodes, minimum=1)
-    seed = integer("seed", seed)
-    if eval_every is not None:
-        eval_every = integer("eval_every", eval_every, minimum=1)
-    if not isinstance(guard, bool):
-        raise TypeError(f"guard: expected True or False, got {type(guard).__name__}")
-    guard_every = integer("guard_every", guard_every, minimum=1)
-    guard_episodes = integer("guard_episodes", guard_episodes, minimum=1, limit=100_001)
-    if progress is not None and not callable(progress):
-        raise TypeError(f"progress: expected a callable, got {type(progress).__name__}")
+    seed, eval_every, guard_every, guard_episodes = _checked_run(
+        seed, eval_every, guard, guard_every, guard_episodes
+    )
+    _check_progress(progress)
     native = _skfacl.train(
         episodes,
         seed,
@@ -234,13 +247,9 @@ class Trainer:
         guard_episodes: int = 100,
         **options,
     ):
-        seed = integer("seed", seed)
-        if eval_every is not None:
-            eval_every = integer("eval_every", eval_every, minimum=1)
-        if not isinstance(guard, bool):
-            raise TypeError(f"guard: expected True or False, got {type(guard).__name__}")
-        guard_every = integer("guard_every", guard_every, minimum=1)
-        guard_episodes = integer("guard_episodes", guard_episodes, minimum=1, limit=100_001)
+        seed, eval_every, guard_every, guard_episodes = _checked_run(
+            seed, eval_every, guard, guard_every, guard_episodes
+        )
         self._native = _skfacl.Trainer(
             seed,
             preset=preset,
@@ -265,8 +274,7 @@ class Trainer:
         """Trains ``episodes`` more episodes (``progress(done, total)`` every 100) and
         returns the greedy evaluations so far."""
         episodes = integer("episodes", episodes, minimum=1)
-        if progress is not None and not callable(progress):
-            raise TypeError(f"progress: expected a callable, got {type(progress).__name__}")
+        _check_progress(progress)
         return json.loads(self._native.train(episodes, progress))
 
     @property
