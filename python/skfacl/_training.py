@@ -295,6 +295,38 @@ class Trainer:
         """The policy of ``result()`` as a callable (see ``load_policy``)."""
         return self.result().policy(action, max_correction)
 
+    def with_learning(
+        self,
+        *,
+        critic_rate: float | None = None,
+        actor_rate: float | None = None,
+        sigma: float | None = None,
+        gamma: float | None = None,
+    ) -> "Trainer":
+        """The run going on from where this one is with other learning parameters
+        (population-based training's explore step); this trainer stays as it is.
+
+        The learned values, traces, random streams, curve, evaluations and guard go
+        on; the given values (``None`` keeps the run's) are checked as a starting
+        configuration is and become the run's configuration: ``spec["learning"]``,
+        the checkpoint and its hash (``skfacl train --resume-from`` then asks for
+        them). Changing nothing is the run itself, the same bits as going on.
+        A bad value raises ``ValueError`` naming the parameter.
+        """
+        values = {}
+        for name, value in (
+            ("critic_rate", critic_rate),
+            ("actor_rate", actor_rate),
+            ("sigma", sigma),
+            ("gamma", gamma),
+        ):
+            if value is None:
+                continue
+            if isinstance(value, bool) or not isinstance(value, (int, float, np.floating, np.integer)):
+                raise TypeError(f"{name}: expected a number, got {type(value).__name__}")
+            values[name] = float(value)
+        return Trainer._of(self._native.with_learning(**values))
+
     def save(self, path) -> None:
         """Writes the checkpoint file (``skfacl train --checkpoint``'s), atomically."""
         self._native.save(os.fspath(path))

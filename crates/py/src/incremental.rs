@@ -30,6 +30,20 @@ pub struct TrainerOptions {
     pub guard: Option<GuardParams>,
 }
 
+/// New values of the learning parameters that a run may change between episodes
+/// ([`IncrementalTrainer::with_learning`]); `None` keeps the run's value.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct LearningChange {
+    /// `alpha_L`, the critic's learning rate, in `(0, 1)`.
+    pub critic_rate: Option<f64>,
+    /// `beta_L`, the actor's learning rate, in `(0, 1)`.
+    pub actor_rate: Option<f64>,
+    /// `sigma`, the exploration noise's standard deviation (rad), `>= 0`.
+    pub sigma: Option<f64>,
+    /// `gamma`, the discount factor, in `[0, 1]`.
+    pub gamma: Option<f64>,
+}
+
 /// The run's trainer, guarded or not.
 #[derive(Debug, Clone)]
 enum Run {
@@ -272,6 +286,55 @@ impl IncrementalTrainer {
         })
     }
 
+    /// The run going on from where this one is (its checkpoint) with other values of
+    /// the learning parameters: what population-based training's explore step does.
+    /// The learned values, traces, random streams, curve, evaluations and guard go
+    /// on as they are; the new values are checked as the configuration is when a run
+    /// starts and become the run's configuration (in its specification, its
+    /// checkpoint and its hash: `skfacl train --resume-from` then asks for them). A
+    /// change of no value is the run itself: the same bits as going on.
+    ///
+    /// # Errors
+    /// [`Error::Option`] naming the parameter with a bad value, or `method` for
+    /// knowledge control (it has no learner); as [`IncrementalTrainer::checkpoint`].
+    pub fn with_learning(&self, change: &LearningChange) -> Result<Self, Error> {
+        if self.spec.method == sk_facl::Method::KnowledgeControl {
+            return Err(Error::option(
+                "method",
+                "kc has no learner, so no learning parameters to change",
+            ));
+        }
+        let mut checkpoint = self.checkpoint()?;
+        let mut spec = checkpoint.spec.clone();
+        let facl = &mut spec.learning.facl;
+        let fields: [(&str, Option<f64>, &mut f64); 4] = [
+            ("critic_rate", change.critic_rate, &mut facl.critic_rate),
+            ("actor_rate", change.actor_rate, &mut facl.actor_rate),
+            ("sigma", change.sigma, &mut facl.sigma),
+            ("gamma", change.gamma, &mut facl.gamma),
+        ];
+        let mut changed = Vec::new();
+        for (name, value, field) in fields {
+            if let Some(value) = value {
+                *field = value;
+                changed.push(name);
+            }
+        }
+        if let Err(e) = spec.learning.check() {
+            let text = sk_facl::Report(&e).to_string();
+            // The parameter the check names, or the first one changed.
+            let option = changed
+                .iter()
+                .find(|name| text.contains(*name))
+                .or(changed.first())
+                .copied()
+                .unwrap_or("learning");
+            return Err(Error::option(option, text));
+        }
+        checkpoint = Checkpoint::new(spec, checkpoint.state);
+        Self::from_checkpoint(checkpoint, "(the run with new learning parameters)")
+    }
+
     /// Reads a checkpoint file.
     ///
     /// # Errors
@@ -352,5 +415,95 @@ mod tests {
             "{err}"
         );
         assert!(err.to_string().contains("truncated"), "{err}");
+    }
+
+    #[test]
+    fn a_change_of_no_value_goes_on_as_the_run() {
+        let mut alone = IncrementalTrainer::new(&options(None)).unwrap();
+        alone.train(7, |_, _| {}).unwrap();
+        let mut t = IncrementalTrainer::new(&options(None)).unwrap();
+        t.train(3, |_, _| {}).unwrap();
+        let mut t = t.with_learning(&LearningChange::default()).unwrap();
+        t.train(4, |_, _| {}).unwrap();
+        assert_eq!(t.to_bytes().unwrap(), alone.to_bytes().unwrap());
+    }
+
+    #[test]
+    fn new_learning_parameters_become_the_runs_and_change_what_it_learns() {
+        let mut t = IncrementalTrainer::new(&options(None)).unwrap();
+        t.train(3, |_, _| {}).unwrap();
+        let change = LearningChange {
+            critic_rate: Some(0.05),
+            actor_rate: Some(0.02),
+            sigma: Some(0.1),
+            gamma: Some(0.9),
+        };
+        let mut changed = t.with_learning(&change).unwrap();
+        let facl = changed.spec().learning.facl;
+        assert_eq!(
+            (facl.critic_rate, facl.actor_rate, facl.sigma, facl.gamma),
+            (0.05, 0.02, 0.1, 0.9)
+        );
+        // The checkpoint holds the new configuration and reads back (its hash fits).
+        let back = IncrementalTrainer::from_bytes(&changed.to_bytes().unwrap()).unwrap();
+        assert_eq!(back.spec(), changed.spec());
+        // The episodes done stay done; the next ones learn with the new values.
+        assert_eq!(changed.done(), 3);
+        assert_eq!(changed.report(), t.report());
+        t.train(2, |_, _| {}).unwrap();
+        changed.train(2, |_, _| {}).unwrap();
+        assert_eq!(
+            changed.report().curve.miss[0][..3],
+            t.report().curve.miss[0][..3]
+        );
+        assert_ne!(changed.report().curve.miss, t.report().curve.miss);
+    }
+
+    #[test]
+    fn bad_learning_parameters_are_refused_naming_them() {
+        let t = IncrementalTrainer::new(&options(None)).unwrap();
+        for (change, name) in [
+            (
+                LearningChange {
+                    critic_rate: Some(1.5),
+                    ..LearningChange::default()
+                },
+                "critic_rate",
+            ),
+            (
+                LearningChange {
+                    sigma: Some(f64::NAN),
+                    ..LearningChange::default()
+                },
+                "sigma",
+            ),
+            (
+                LearningChange {
+                    actor_rate: Some(0.01),
+                    gamma: Some(-1.0),
+                    ..LearningChange::default()
+                },
+                "gamma",
+            ),
+        ] {
+            let err = t.with_learning(&change).unwrap_err();
+            assert!(
+                matches!(&err, Error::Option { option, .. } if option == name),
+                "{change:?}: {err}"
+            );
+        }
+        let kc = IncrementalTrainer::new(&TrainerOptions {
+            method: MethodOptions {
+                method: Some("kc".to_owned()),
+                ..MethodOptions::default()
+            },
+            ..options(None)
+        })
+        .unwrap();
+        let err = kc.with_learning(&LearningChange::default()).unwrap_err();
+        assert!(
+            matches!(&err, Error::Option { option, .. } if option == "method"),
+            "{err}"
+        );
     }
 }

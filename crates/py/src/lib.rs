@@ -58,7 +58,7 @@ mod python;
 
 pub use env::{AgentEnv, EnvConfig, StepEnd};
 pub use error::Error;
-pub use incremental::{IncrementalTrainer, TrainerOptions};
+pub use incremental::{IncrementalTrainer, LearningChange, TrainerOptions};
 pub use modes::{ActionMode, EvaderMode};
 pub use observation::{
     OBS_DIM, OBSERVATION_FIELDS, evader_obs_dim, evader_observation_bounds,

@@ -4,7 +4,7 @@
 use super::kwargs::Options;
 use super::py_err;
 use super::train::{PyTrainRun, report_progress, run_options};
-use crate::incremental::{IncrementalTrainer, TrainerOptions};
+use crate::incremental::{IncrementalTrainer, LearningChange, TrainerOptions};
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict};
 use std::path::PathBuf;
@@ -81,6 +81,29 @@ impl PyTrainer {
         let trainer = &self.trainer;
         let run = py.detach(|| trainer.finished()).map_err(py_err)?;
         Ok(PyTrainRun { run })
+    }
+
+    /// The run going on with other learning parameters (`None` keeps one).
+    #[pyo3(signature = (critic_rate=None, actor_rate=None, sigma=None, gamma=None))]
+    fn with_learning(
+        &self,
+        py: Python<'_>,
+        critic_rate: Option<f64>,
+        actor_rate: Option<f64>,
+        sigma: Option<f64>,
+        gamma: Option<f64>,
+    ) -> PyResult<Self> {
+        let change = LearningChange {
+            critic_rate,
+            actor_rate,
+            sigma,
+            gamma,
+        };
+        let trainer = &self.trainer;
+        let trainer = py
+            .detach(|| trainer.with_learning(&change))
+            .map_err(py_err)?;
+        Ok(Self { trainer })
     }
 
     /// Writes the checkpoint file.
