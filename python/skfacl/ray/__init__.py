@@ -42,7 +42,16 @@ except ImportError as e:  # the extra is not installed
 
 from .. import __version__
 
-__all__ = ["SweepError", "SweepReport", "cli_path", "read_jobs", "run"]
+__all__ = ["SweepError", "SweepReport", "cli_path", "read_jobs", "run", "tune"]
+
+
+def __getattr__(name):
+    # Ray Tune (skfacl.ray.tuning) is imported when first used: sweeps do without it.
+    if name == "tune":
+        from .tuning import tune
+
+        return tune
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 #: The field of a job line naming the version of skfacl that listed it.
 VERSION_FIELD = "skfacl"
