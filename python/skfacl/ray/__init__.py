@@ -13,6 +13,9 @@ this package) stops the sweep with :class:`SweepError`, and nothing is collected
 
 From the shell: ``python -m skfacl.ray run JOBS.jsonl --out DIR [--address ADDR]
 [--collect "reproduce --quick"]`` (``--help`` for every option).
+
+``tune(...)`` tunes the learning parameters of a training run with Ray Tune (ASHA or
+population-based training over ``skfacl.Trainer``; see ``skfacl.ray.tuning``).
 """
 
 from __future__ import annotations
