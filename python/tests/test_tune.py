@@ -45,6 +45,12 @@ def test_bad_options_are_refused_before_any_trial():
         skfacl.ray.tune(space={"sigma": []})
     with pytest.raises(ValueError, match="episodes"):
         skfacl.ray.tune(episodes=0)
+    with pytest.raises(ValueError, match="cpus_per_trial"):
+        skfacl.ray.tune(cpus_per_trial=0)
+    with pytest.raises(ValueError, match="time_budget_s"):
+        skfacl.ray.tune(time_budget_s=float("nan"))
+    with pytest.raises(ValueError, match="eval_every: .*report_every"):
+        skfacl.ray.tune(eval_every=5)
     with pytest.raises(TypeError, match="colour"):
         skfacl.ray.tune(colour=1)
 

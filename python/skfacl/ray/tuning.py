@@ -208,7 +208,8 @@ def tune(
       to list of values, default ``DEFAULT_SPACE``; a parameter not in it keeps the
       configuration's value) with the search seed ``seed``; each trains at most
       ``episodes`` episodes, reporting every ``report_every`` (default
-      ``episodes // 20``, at least 1).
+      ``episodes // 20``, at least 1). PBT's perturbations draw from Python's
+      ``random`` module, which ``tune`` seeds with ``seed``.
     - ``trainer_options``: the run, as ``skfacl.Trainer``'s keywords (``preset``,
       ``method``, ``seed``, ``config``, ``guard``, scenario options...). The default
       is ``skfacl tune``'s run: ``preset="case2"``, ``guard=False``; ``eval_every``
@@ -235,9 +236,23 @@ def tune(
     report_every = integer("report_every", report_every, minimum=1)
     seed = integer("seed", seed)
     space = _space(space)
+    for option, value in (("cpus_per_trial", cpus_per_trial), ("time_budget_s", time_budget_s)):
+        if value is None and option == "time_budget_s":
+            continue
+        if (
+            isinstance(value, bool)
+            or not isinstance(value, (int, float))
+            or not math.isfinite(value)
+            or value <= 0
+        ):
+            raise ValueError(f"{option}: expected a positive number, got {value!r}")
+    if max_concurrent_trials is not None:
+        max_concurrent_trials = integer("max_concurrent_trials", max_concurrent_trials, minimum=1)
     options = {"preset": "case2", "guard": False, **trainer_options, "eval_every": report_every}
-    if "episodes" in trainer_options or "eval_every" in trainer_options:
-        raise ValueError("trainer_options: episodes and eval_every are tune's own (episodes, report_every)")
+    if "eval_every" in trainer_options:
+        raise ValueError(
+            "eval_every: a trial is evaluated every report_every episodes; give report_every"
+        )
     # The options are checked here, before any trial starts.
     Trainer(**options)
 
