@@ -51,6 +51,8 @@ def test_bad_options_are_refused_before_any_trial():
         skfacl.ray.tune(time_budget_s=float("nan"))
     with pytest.raises(ValueError, match="eval_every: .*report_every"):
         skfacl.ray.tune(eval_every=5)
+    with pytest.raises(ValueError, match="method: kc"):
+        skfacl.ray.tune(method="kc")
     with pytest.raises(TypeError, match="colour"):
         skfacl.ray.tune(colour=1)
 

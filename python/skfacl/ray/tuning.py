@@ -104,7 +104,9 @@ def trainable(config: dict) -> None:
     run ``config["trainer"]`` (``Trainer``'s keywords) with the learning parameters of
     ``config`` (any of ``LEARNING_PARAMETERS``), ``config["report_every"]`` episodes
     per report; goes on from ``tune.get_checkpoint()`` when Tune gives one, with the
-    parameters of ``config`` if they changed (population-based training's explore)."""
+    parameters of ``config`` if they changed (population-based training's explore).
+    A run whose training fails (a diverged learner) reports a score of infinity, as
+    ``skfacl tune`` scores it, and ends."""
     options = dict(config["trainer"])
     episodes = integer("episodes", config["episodes"], minimum=1)
     every = integer("report_every", config["report_every"], minimum=1)
@@ -122,7 +124,24 @@ def trainable(config: dict) -> None:
             trainer = trainer.with_learning(**change)
             changes += 1
     while trainer.episodes_done < episodes:
-        evaluations = trainer.train(min(every, episodes - trainer.episodes_done))
+        try:
+            evaluations = trainer.train(min(every, episodes - trainer.episodes_done))
+        except RuntimeError as e:
+            # A diverged learner: a bad configuration, not a failed search. It scores
+            # infinity, as in skfacl tune, and the trial ends.
+            _tune.report(
+                {
+                    "score": math.inf,
+                    "miss": math.inf,
+                    "miss_exact": math.inf,
+                    "episodes": trainer.episodes_done,
+                    "node": ray.get_runtime_context().get_node_id(),
+                    "changes": changes,
+                    "diverged": str(e),
+                    **values,
+                }
+            )
+            return
         metrics = {
             **score(evaluations),
             "episodes": trainer.episodes_done,
@@ -212,8 +231,9 @@ def tune(
       ``random`` module, which ``tune`` seeds with ``seed``.
     - ``trainer_options``: the run, as ``skfacl.Trainer``'s keywords (``preset``,
       ``method``, ``seed``, ``config``, ``guard``, scenario options...). The default
-      is ``skfacl tune``'s run: ``preset="case2"``, ``guard=False``; ``eval_every``
-      is ``report_every``.
+      is ``skfacl tune``'s run: ``preset="case2"`` (without ``preset`` or
+      ``scenario``; a scenario file must be where every node finds it),
+      ``guard=False``; ``eval_every`` is ``report_every``.
     - ``address``: the Ray cluster (``ray.init``'s; default: a running cluster or a
       local one); ``storage_path``: where the trials' checkpoints go (default a
       temporary folder; on a cluster of several machines, a folder every node sees
@@ -248,7 +268,14 @@ def tune(
             raise ValueError(f"{option}: expected a positive number, got {value!r}")
     if max_concurrent_trials is not None:
         max_concurrent_trials = integer("max_concurrent_trials", max_concurrent_trials, minimum=1)
-    options = {"preset": "case2", "guard": False, **trainer_options, "eval_every": report_every}
+    if trainer_options.get("method") == "kc":
+        raise ValueError("method: kc has no learner, so no learning parameters to tune")
+    options = {"guard": False, **trainer_options, "eval_every": report_every}
+    if options.get("preset") is None and options.get("scenario") is None:
+        options["preset"] = "case2"
+    if options.get("scenario") is not None:
+        # The trials run in folders of their own, on any node.
+        options["scenario"] = os.path.abspath(os.fspath(options["scenario"]))
     if "eval_every" in trainer_options:
         raise ValueError(
             "eval_every: a trial is evaluated every report_every episodes; give report_every"
