@@ -13,6 +13,9 @@ this package) stops the sweep with :class:`SweepError`, and nothing is collected
 
 From the shell: ``python -m skfacl.ray run JOBS.jsonl --out DIR [--address ADDR]
 [--collect "reproduce --quick"]`` (``--help`` for every option).
+
+``tune(...)`` tunes the learning parameters of a training run with Ray Tune (ASHA or
+population-based training over ``skfacl.Trainer``; see ``skfacl.ray.tuning``).
 """
 
 from __future__ import annotations
@@ -43,7 +46,16 @@ except ImportError as e:  # the extra is not installed
 from .. import __version__
 from .._files import write_atomic
 
-__all__ = ["SweepError", "SweepReport", "cli_path", "read_jobs", "run"]
+__all__ = ["SweepError", "SweepReport", "cli_path", "read_jobs", "run", "tune"]
+
+
+def __getattr__(name):
+    # Ray Tune (skfacl.ray.tuning) is imported when first used: sweeps do without it.
+    if name == "tune":
+        from .tuning import tune
+
+        return tune
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 #: The field of a job line naming the version of skfacl that listed it.
 VERSION_FIELD = "skfacl"
