@@ -6,10 +6,7 @@ use crate::Error;
 use crate::agent::{Mode, SkFacl};
 use crate::features::FeatureMap;
 use crate::reward::Reward;
-use crate::train::{
-    EvalEnvironment, Progress, TrainConfig, TrainEnvironment, TrainReport, evaluate,
-};
-use crate::trainer::GuardedTrainer;
+use crate::train::{EvalEnvironment, TrainEnvironment, TrainReport, evaluate};
 use skfacl_apollonius::GuideLaw;
 use skfacl_facl::{Learner, Snapshot};
 use skfacl_pursuit_game::Misses;
@@ -45,7 +42,7 @@ impl<M, S: Fn(&M, usize) -> (f64, f64)> GuardScore<M> for S {
     }
 }
 
-/// How the guard validates (see [`train_guarded`]).
+/// How the guard validates (see [`train_guarded`](crate::train_guarded)).
 ///
 /// The default validates every 2000 training episodes on 100 greedy episodes, from
 /// resets `2_000_000 + j` (`j < 100`): over 50,000 training episodes that is 2,600
@@ -248,73 +245,6 @@ where
             })
         })
         .collect()
-}
-
-/// [`train`](crate::train) with a conservative improvement rule: every agent ends
-/// with a policy that greedy validation found no worse than the policy training
-/// started from, per agent.
-///
-/// Before training, the policy the agent starts with is validated: its mean greedy
-/// miss per agent over [`GuardParams::episodes`] validation episodes is the
-/// reference. For an untrained SK-FACL agent every correction is zero, so the
-/// reference is the guide alone (knowledge control); for pure FACL, its base. Every
-/// [`GuardParams::every`] episodes and at the end, the current policies are
-/// validated the same way; an agent whose mean sampled and mean exact miss are
-/// both at most the reference's plus the tolerance is accepted and its learner
-/// kept as a snapshot. Training itself is not changed (the validations use their
-/// own random streams and learn nothing): the report's `trained` learners are those
-/// of [`train`](crate::train) with the same arguments, bit for bit.
-///
-/// At the end every agent gets its last accepted snapshot or its starting policy.
-/// Agents can interact through the environment (a smart evader reacts to the
-/// nearest pursuer), so a combination of snapshots is validated as a whole: with
-/// up to four accepted agents, every subset of them keeps its snapshots in turn
-/// (the others fly their starting policy), and the combination in which no agent
-/// is worse than the reference and the total of the mean misses is smallest is
-/// deployed; with more, agents still worse than the reference go back to their
-/// starting policy until none is. So, on the validation episodes, the deployed
-/// policy of each agent is no worse than the reference by construction; on other
-/// episodes it is what validation predicts.
-///
-/// # Errors
-/// [`Error::InvalidParameter`] for bad guard parameters; otherwise as
-/// [`train`](crate::train).
-pub fn train_guarded<E: TrainEnvironment, G: GuideLaw, L: Learner + Snapshot, F, R>(
-    agent: &mut SkFacl<G, L, F, R>,
-    env: &mut E,
-    config: &TrainConfig,
-    guard: &GuardParams,
-    progress: impl FnMut(Progress),
-) -> Result<Guarded<E::Metrics, L::State>, Error>
-where
-    F: FeatureMap<E::Observation>,
-    R: Reward<E::Observation>,
-{
-    train_guarded_by(agent, env, config, guard, &MissScore, progress)
-}
-
-/// [`train_guarded`] with another [`GuardScore`] than the misses: the same rule,
-/// each agent judged by the mean of `score` over the validation episodes.
-/// [`MissScore`] gives [`train_guarded`], bit for bit.
-///
-/// # Errors
-/// As [`train_guarded`].
-pub fn train_guarded_by<E: TrainEnvironment, G: GuideLaw, L: Learner + Snapshot, F, R, S>(
-    agent: &mut SkFacl<G, L, F, R>,
-    env: &mut E,
-    config: &TrainConfig,
-    guard: &GuardParams,
-    score: &S,
-    progress: impl FnMut(Progress),
-) -> Result<Guarded<E::Metrics, L::State>, Error>
-where
-    F: FeatureMap<E::Observation>,
-    R: Reward<E::Observation>,
-    S: GuardScore<E::Metrics> + ?Sized,
-{
-    let mut trainer = GuardedTrainer::new(agent, env, config, guard, score)?;
-    trainer.advance(agent, env, config.episodes, score, progress)?;
-    trainer.finish(agent, env, score)
 }
 
 /// A guarded training run between its validations: what [`train_guarded_by`]

@@ -91,8 +91,7 @@ pub use features::{
     ANGLE_UNIVERSE, AngleFeature, DISTANCE_UNIVERSE, FeatureMap, FeatureParams, Features,
 };
 pub use guard::{
-    GuardCheck, GuardParams, GuardReport, GuardScore, Guarded, MissScore, train_guarded,
-    train_guarded_by, validate_greedy,
+    GuardCheck, GuardParams, GuardReport, GuardScore, Guarded, MissScore, validate_greedy,
 };
 pub use guide::{Engagements, Guide, engagement, evader_engagement, evader_threats};
 pub use learners::{AnyLearner, NoLearning};
@@ -119,9 +118,11 @@ pub use teams::{
 };
 pub use train::{
     EvalEnvironment, Evaluation, LearningCurve, Progress, TrainConfig, TrainEnvironment,
-    TrainReport, episode_seed, evaluate, evaluate_with_trajectory, train, train_with_hook,
+    TrainReport, episode_seed, evaluate, evaluate_with_trajectory,
 };
-pub use trainer::{GuardedTrainer, Trainer};
+pub use trainer::{
+    GuardedTrainer, Trainer, train, train_guarded, train_guarded_by, train_with_hook,
+};
 pub use two_sided::{
     PairEvaluation, SelfPlayConfig, SelfPlayReport, SelfPlayRound, evaluate_pair, evaluate_starts,
     selfplay, start_seed,

@@ -5,7 +5,6 @@ use crate::agent::{Mode, SkFacl};
 use crate::features::FeatureMap;
 use crate::guide::Engagements;
 use crate::reward::Reward;
-use crate::trainer::Trainer;
 use skfacl_apollonius::GuideLaw;
 use skfacl_facl::Learner;
 use skfacl_pursuit_game::{Environment, EpisodeMetrics, Misses, Recording};
@@ -121,7 +120,7 @@ pub struct Evaluation<M = EpisodeMetrics> {
     pub metrics: M,
 }
 
-/// What [`train`] returns; `M` is the environment's metrics type.
+/// What [`train`](crate::train) returns; `M` is the environment's metrics type.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct TrainReport<M = EpisodeMetrics> {
     /// Training-episode learning curve.
@@ -149,58 +148,6 @@ pub fn episode_seed(seed: u64, episode: usize) -> u64 {
     z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
     z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
     z ^ (z >> 31)
-}
-
-/// Trains `agent` for `config.episodes` episodes of `env`, each from
-/// `reset(episode_seed(config.env_seed, k))` (for the pursuit game without start
-/// noise: the scenario's initial state, section 5.2), and records the learning curve
-/// from the environment's [`Misses`].
-///
-/// Any [`Environment`] trains whose observation gives the agents' engagements and
-/// whose metrics report their misses; the pursuit game is one. Recording (see
-/// [`Environment::set_recording`]) is off while training and restored on every
-/// return, errors included. `progress` is called after every episode; the library
-/// itself prints nothing.
-///
-/// # Errors
-/// Whatever [`SkFacl::run_episode`] returns; training stops at the first error (for
-/// example a diverged learner), naming the agent.
-pub fn train<E: TrainEnvironment, G: GuideLaw, L: Learner, F, R>(
-    agent: &mut SkFacl<G, L, F, R>,
-    env: &mut E,
-    config: &TrainConfig,
-    progress: impl FnMut(Progress),
-) -> Result<TrainReport<E::Metrics>, Error>
-where
-    F: FeatureMap<E::Observation>,
-    R: Reward<E::Observation>,
-{
-    train_with_hook(agent, env, config, progress, |_, _, _| Ok(()))
-}
-
-/// [`train`], calling `after_episode(done, agent, env)` after training episode
-/// `done` (counted from 1) and its progress report: for checkpoints, validation or
-/// early stopping. An [`evaluate`] in the hook leaves training as it would have
-/// been without it (evaluations draw from their own streams and learn nothing);
-/// anything that changes the learners changes the rest of the run. An error of the
-/// hook ends the training and is returned.
-///
-/// # Errors
-/// As [`train`], and the hook's errors.
-pub fn train_with_hook<E: TrainEnvironment, G: GuideLaw, L: Learner, F, R>(
-    agent: &mut SkFacl<G, L, F, R>,
-    env: &mut E,
-    config: &TrainConfig,
-    progress: impl FnMut(Progress),
-    after_episode: impl FnMut(usize, &mut SkFacl<G, L, F, R>, &mut E) -> Result<(), Error>,
-) -> Result<TrainReport<E::Metrics>, Error>
-where
-    F: FeatureMap<E::Observation>,
-    R: Reward<E::Observation>,
-{
-    let mut trainer = Trainer::new(agent, env, config)?;
-    trainer.advance_with_hook(agent, env, config.episodes, progress, after_episode)?;
-    Ok(trainer.into_report())
 }
 
 /// Runs one evaluation episode (greedy, or with exploration noise) and returns its
@@ -253,7 +200,7 @@ where
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::{LearningConfig, Method, apollonius};
+    use crate::{LearningConfig, Method, apollonius, train};
     use skfacl_pursuit_game::{PursuitGame, Scenario};
 
     #[test]

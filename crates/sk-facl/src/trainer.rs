@@ -8,7 +8,7 @@
 use crate::Error;
 use crate::agent::{Mode, SkFacl};
 use crate::features::FeatureMap;
-use crate::guard::{GuardParams, GuardRun, GuardScore, Guarded};
+use crate::guard::{GuardParams, GuardRun, GuardScore, Guarded, MissScore};
 use crate::reward::Reward;
 use crate::train::{
     Evaluation, LearningCurve, Progress, TrainConfig, TrainEnvironment, TrainReport, episode_seed,
@@ -16,6 +16,125 @@ use crate::train::{
 };
 use skfacl_apollonius::GuideLaw;
 use skfacl_facl::{Learner, Snapshot};
+
+/// Trains `agent` for `config.episodes` episodes of `env`, each from
+/// `reset(episode_seed(config.env_seed, k))` (for the pursuit game without start
+/// noise: the scenario's initial state, section 5.2), and records the learning curve
+/// from the environment's [`Misses`](skfacl_pursuit_game::Misses).
+///
+/// Any [`Environment`](skfacl_pursuit_game::Environment) trains whose observation gives the agents' engagements and
+/// whose metrics report their misses; the pursuit game is one. Recording (see
+/// [`Environment::set_recording`](skfacl_pursuit_game::Environment::set_recording)) is off while training and restored on every
+/// return, errors included. `progress` is called after every episode; the library
+/// itself prints nothing.
+///
+/// # Errors
+/// Whatever [`SkFacl::run_episode`] returns; training stops at the first error (for
+/// example a diverged learner), naming the agent.
+pub fn train<E: TrainEnvironment, G: GuideLaw, L: Learner, F, R>(
+    agent: &mut SkFacl<G, L, F, R>,
+    env: &mut E,
+    config: &TrainConfig,
+    progress: impl FnMut(Progress),
+) -> Result<TrainReport<E::Metrics>, Error>
+where
+    F: FeatureMap<E::Observation>,
+    R: Reward<E::Observation>,
+{
+    train_with_hook(agent, env, config, progress, |_, _, _| Ok(()))
+}
+
+/// [`train`], calling `after_episode(done, agent, env)` after training episode
+/// `done` (counted from 1) and its progress report: for checkpoints, validation or
+/// early stopping. An [`evaluate`] in the hook leaves training as it would have
+/// been without it (evaluations draw from their own streams and learn nothing);
+/// anything that changes the learners changes the rest of the run. An error of the
+/// hook ends the training and is returned.
+///
+/// # Errors
+/// As [`train`], and the hook's errors.
+pub fn train_with_hook<E: TrainEnvironment, G: GuideLaw, L: Learner, F, R>(
+    agent: &mut SkFacl<G, L, F, R>,
+    env: &mut E,
+    config: &TrainConfig,
+    progress: impl FnMut(Progress),
+    after_episode: impl FnMut(usize, &mut SkFacl<G, L, F, R>, &mut E) -> Result<(), Error>,
+) -> Result<TrainReport<E::Metrics>, Error>
+where
+    F: FeatureMap<E::Observation>,
+    R: Reward<E::Observation>,
+{
+    let mut trainer = Trainer::new(agent, env, config)?;
+    trainer.advance_with_hook(agent, env, config.episodes, progress, after_episode)?;
+    Ok(trainer.into_report())
+}
+
+/// [`train`](crate::train) with a conservative improvement rule: every agent ends
+/// with a policy that greedy validation found no worse than the policy training
+/// started from, per agent.
+///
+/// Before training, the policy the agent starts with is validated: its mean greedy
+/// miss per agent over [`GuardParams::episodes`] validation episodes is the
+/// reference. For an untrained SK-FACL agent every correction is zero, so the
+/// reference is the guide alone (knowledge control); for pure FACL, its base. Every
+/// [`GuardParams::every`] episodes and at the end, the current policies are
+/// validated the same way; an agent whose mean sampled and mean exact miss are
+/// both at most the reference's plus the tolerance is accepted and its learner
+/// kept as a snapshot. Training itself is not changed (the validations use their
+/// own random streams and learn nothing): the report's `trained` learners are those
+/// of [`train`](crate::train) with the same arguments, bit for bit.
+///
+/// At the end every agent gets its last accepted snapshot or its starting policy.
+/// Agents can interact through the environment (a smart evader reacts to the
+/// nearest pursuer), so a combination of snapshots is validated as a whole: with
+/// up to four accepted agents, every subset of them keeps its snapshots in turn
+/// (the others fly their starting policy), and the combination in which no agent
+/// is worse than the reference and the total of the mean misses is smallest is
+/// deployed; with more, agents still worse than the reference go back to their
+/// starting policy until none is. So, on the validation episodes, the deployed
+/// policy of each agent is no worse than the reference by construction; on other
+/// episodes it is what validation predicts.
+///
+/// # Errors
+/// [`Error::InvalidParameter`] for bad guard parameters; otherwise as
+/// [`train`](crate::train).
+pub fn train_guarded<E: TrainEnvironment, G: GuideLaw, L: Learner + Snapshot, F, R>(
+    agent: &mut SkFacl<G, L, F, R>,
+    env: &mut E,
+    config: &TrainConfig,
+    guard: &GuardParams,
+    progress: impl FnMut(Progress),
+) -> Result<Guarded<E::Metrics, L::State>, Error>
+where
+    F: FeatureMap<E::Observation>,
+    R: Reward<E::Observation>,
+{
+    train_guarded_by(agent, env, config, guard, &MissScore, progress)
+}
+
+/// [`train_guarded`] with another [`GuardScore`] than the misses: the same rule,
+/// each agent judged by the mean of `score` over the validation episodes.
+/// [`MissScore`] gives [`train_guarded`], bit for bit.
+///
+/// # Errors
+/// As [`train_guarded`].
+pub fn train_guarded_by<E: TrainEnvironment, G: GuideLaw, L: Learner + Snapshot, F, R, S>(
+    agent: &mut SkFacl<G, L, F, R>,
+    env: &mut E,
+    config: &TrainConfig,
+    guard: &GuardParams,
+    score: &S,
+    progress: impl FnMut(Progress),
+) -> Result<Guarded<E::Metrics, L::State>, Error>
+where
+    F: FeatureMap<E::Observation>,
+    R: Reward<E::Observation>,
+    S: GuardScore<E::Metrics> + ?Sized,
+{
+    let mut trainer = GuardedTrainer::new(agent, env, config, guard, score)?;
+    trainer.advance(agent, env, config.episodes, score, progress)?;
+    trainer.finish(agent, env, score)
+}
 
 /// A training run between two episodes: the configuration, the episodes done and
 /// the report so far (learning curve, greedy evaluations, steps).

@@ -4,7 +4,7 @@
 use serde_json::{Value, json};
 
 use crate::episode::Episode;
-use crate::markdown::markdown_to_html;
+use crate::markdown::{escape_html, markdown_to_html};
 use crate::read::{Input, Results};
 
 const SCRIPT: &str = include_str!("../assets/viewer.js");
@@ -51,21 +51,6 @@ pub fn page(title: &str, inputs: &[Input]) -> String {
 /// strings in JSON) is written as the escape `\u003c`, so no `</script>` appears.
 pub fn script_safe_json(value: &Value) -> String {
     value.to_string().replace('<', "\\u003c")
-}
-
-/// `text` with `&`, `<`, `>` and `"` escaped for HTML.
-pub fn escape_html(text: &str) -> String {
-    let mut s = String::with_capacity(text.len());
-    for c in text.chars() {
-        match c {
-            '&' => s.push_str("&amp;"),
-            '<' => s.push_str("&lt;"),
-            '>' => s.push_str("&gt;"),
-            '"' => s.push_str("&quot;"),
-            _ => s.push(c),
-        }
-    }
-    s
 }
 
 /// The instants of an episode of `n` instants that the page embeds: all of them up

@@ -2,8 +2,6 @@
 //! pipe tables, fenced code and inline code. Everything else is kept as text
 //! (escaped), so a report always shows, if plainly.
 
-use crate::html::escape_html;
-
 /// `text` (a report's markdown) as HTML.
 pub fn markdown_to_html(text: &str) -> String {
     let mut html = String::new();
@@ -135,6 +133,21 @@ fn inline(text: &str) -> String {
         }
     }
     html
+}
+
+/// `text` with `&`, `<`, `>` and `"` escaped for HTML.
+pub fn escape_html(text: &str) -> String {
+    let mut s = String::with_capacity(text.len());
+    for c in text.chars() {
+        match c {
+            '&' => s.push_str("&amp;"),
+            '<' => s.push_str("&lt;"),
+            '>' => s.push_str("&gt;"),
+            '"' => s.push_str("&quot;"),
+            _ => s.push(c),
+        }
+    }
+    s
 }
 
 #[cfg(test)]
