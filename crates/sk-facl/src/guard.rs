@@ -324,7 +324,7 @@ impl<S> GuardRun<S> {
 
     /// Whether a validation is due after `done` of `episodes` training episodes.
     pub(crate) fn due(&self, done: usize, episodes: usize) -> bool {
-        done.is_multiple_of(self.guard.every) || done == episodes
+        self.periodic(done) || done == episodes
     }
 
     /// The validation after `done` training episodes: accepts, per agent, the
