@@ -324,10 +324,11 @@
       e.pursuers.forEach(function (p, i) {
         var colour = PURSUER_COLOURS[i % PURSUER_COLOURS.length];
         var px = p.x[k], py = p.y[k];
-        // The Apollonius circle: points the pursuer and the evader reach at once.
+        // The Apollonius circle (eq. 14): points the pursuer and the evader reach at
+        // once; it surrounds the (slower) pursuer.
         if (p.speed && e.evader.speed && p.speed < e.evader.speed) {
           var l2 = Math.pow(p.speed / e.evader.speed, 2);
-          var cx = (ex - l2 * px) / (1 - l2), cy = (ey - l2 * py) / (1 - l2);
+          var cx = (px - l2 * ex) / (1 - l2), cy = (py - l2 * ey) / (1 - l2);
           var r = Math.sqrt(l2) * Math.hypot(ex - px, ey - py) / (1 - l2);
           ctx.setLineDash([]); ctx.strokeStyle = colour; ctx.globalAlpha = 0.45; ctx.lineWidth = 1;
           ctx.beginPath(); ctx.arc(sx(cx), sy(cy), r * scale, 0, 2 * Math.PI); ctx.stroke();

@@ -333,7 +333,9 @@ fn draw_frame(
                 && j == 0
             {
                 let l2 = (vp / ve).powi(2);
-                let (cx, cy) = ((ex - l2 * px) / (1.0 - l2), (ey - l2 * py) / (1.0 - l2));
+                // Eq. (14): the circle of points the pursuer reaches no later than
+                // the evader, around the pursuer.
+                let (cx, cy) = ((px - l2 * ex) / (1.0 - l2), (py - l2 * ey) / (1.0 - l2));
                 let r = l2.sqrt() * (ex - px).hypot(ey - py) / (1.0 - l2) * view.scale;
                 if r < 4.0 * f64::from(options.width) {
                     root.draw(&Circle::new(view.px(cx, cy), r.round() as i32, c.mix(0.5)))
